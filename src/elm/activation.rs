@@ -1,0 +1,91 @@
+//! The logistic sigmoid, evaluated branch-free so that loops over neurons vectorise.
+//!
+//! `std`'s `f64::exp` is a libm call that LLVM cannot vectorise; the hidden layer of a
+//! single sample (the flutter simulation's hot loop) spends most of its time there.
+//! [`exp`] is a Cody-Waite range reduction with a degree-13 Taylor polynomial on
+//! |r| <= ln2/2, accurate to a few ulp (tested against `f64::exp`), with its argument
+//! clamped so that it never overflows to infinity or produces a subnormal scale.
+
+const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+const LOG2_E: f64 = std::f64::consts::LOG2_E;
+/// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer (ties to even).
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// e^x for x in [-708, 709] (clamped outside), a few ulp from the correctly rounded value.
+#[inline(always)]
+pub fn exp(x: f64) -> f64 {
+    let x = x.clamp(-708.0, 709.0);
+    let n = (x * LOG2_E + ROUND_MAGIC) - ROUND_MAGIC;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // Horner form of sum_{k<=13} r^k / k!; the truncation error is below 2^-60 for |r| <= 0.347.
+    let mut p = 1.0 / 6_227_020_800.0;
+    p = p * r + 1.0 / 479_001_600.0;
+    p = p * r + 1.0 / 39_916_800.0;
+    p = p * r + 1.0 / 3_628_800.0;
+    p = p * r + 1.0 / 362_880.0;
+    p = p * r + 1.0 / 40_320.0;
+    p = p * r + 1.0 / 5_040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // 2^n by building the exponent bits; n is in [-1022, 1023] after the clamp.
+    let scale = f64::from_bits(((n as i64 + 1023) as u64) << 52);
+    p * scale
+}
+
+/// The logistic sigmoid 1 / (1 + e^-x), finite and in [0, 1] for every finite x.
+///
+/// For large negative x, e^-x is clamped at e^708, giving about 3e-308 instead of the
+/// (subnormal or zero) exact value: an absolute error below 1e-307.
+#[inline(always)]
+pub fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + exp(-x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_matches_std_to_a_few_ulp() {
+        let mut worst: f64 = 0.0;
+        let mut x = -700.0;
+        while x < 700.0 {
+            let rel = (exp(x) - x.exp()).abs() / x.exp();
+            worst = worst.max(rel);
+            x += 0.012_345_67;
+        }
+        // 4 ulp at 2^-52 per ulp: what a polynomial evaluated in f64 and scaled exactly achieves.
+        assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn sigmoid_is_finite_and_bounded_everywhere() {
+        for &x in &[
+            -f64::MAX,
+            -1e308,
+            -1000.0,
+            -40.0,
+            -1.0,
+            0.0,
+            1.0,
+            40.0,
+            1000.0,
+            f64::MAX,
+        ] {
+            let s = sigmoid(x);
+            assert!(
+                s.is_finite() && (0.0..=1.0).contains(&s),
+                "sigmoid({x}) = {s}"
+            );
+        }
+        assert_eq!(sigmoid(0.0), 0.5);
+        assert!((sigmoid(2.0) - 1.0 / (1.0 + (-2.0f64).exp())).abs() < 1e-16);
+        assert!((sigmoid(-30.0) - (-30.0f64).exp() / (1.0 + (-30.0f64).exp())).abs() < 1e-28);
+    }
+}

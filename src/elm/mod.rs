@@ -1,0 +1,20 @@
+//! The extreme-learning-machine engine: pure numerics, no I/O.
+//!
+//! * [`hidden`]: the seeded random layer; [`activation`]: the sigmoid.
+//! * [`factor`]: streaming QR / Gram summaries of [H | Y] and the Tikhonov solves.
+//! * [`model`]: one fit with fixed hyper-parameters, the trained [`Elm`], prediction.
+//! * [`select`]: grouped K-fold selection of neurons x lambda from one factorisation
+//!   per fold.
+
+pub mod activation;
+pub mod data;
+pub mod error;
+pub mod factor;
+pub mod hidden;
+pub mod model;
+pub mod random;
+pub mod scaling;
+
+pub use data::Dataset;
+pub use error::ElmError;
+pub use model::{Elm, FitParams, PathChoice, Scratch, SolvePath, TargetFit, fit, fit_with};

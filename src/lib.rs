@@ -1,0 +1,7 @@
+//! aeroelm: extreme-learning-machine models of the self-excited aerodynamic loads of
+//! bridge decks, Scanlan flutter derivatives and flutter prediction.
+//!
+//! Map of the crate (domain first; only `http` knows about JSON status codes and axum):
+//! * [`elm`]: the learning engine, pure numerics.
+
+pub mod elm;
