@@ -6,8 +6,9 @@
 //! |r| <= ln2/2, accurate to a few ulp (tested against `f64::exp`), with its argument
 //! clamped so that it never overflows to infinity or produces a subnormal scale.
 
-const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+/// ln 2 split as in fdlibm: the high part has 32 trailing zero bits, so n * LN2_HI is exact.
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer (ties to even).
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
