@@ -4,4 +4,5 @@
 //! Map of the crate (domain first; only `http` knows about JSON status codes and axum):
 //! * [`elm`]: the learning engine, pure numerics.
 
+pub mod control;
 pub mod elm;

@@ -14,7 +14,9 @@ pub mod hidden;
 pub mod model;
 pub mod random;
 pub mod scaling;
+pub mod select;
 
 pub use data::Dataset;
 pub use error::ElmError;
 pub use model::{Elm, FitParams, PathChoice, Scratch, SolvePath, TargetFit, fit, fit_with};
+pub use select::{SelectionParams, SelectionReport, select};

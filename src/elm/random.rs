@@ -52,6 +52,20 @@ impl NormalStream {
     }
 }
 
+/// Fisher-Yates shuffle driven by the same ChaCha8 stream (independent of [`NormalStream`]'s
+/// position: a fresh stream for `seed`). Uses `u64 % k`; its bias (< k / 2^64) is irrelevant
+/// for fold assignment.
+pub fn shuffle<T>(items: &mut [T], seed: u64) {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    key[8] = 1;
+    let mut rng = ChaCha8Rng::from_seed(key);
+    for i in (1..items.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        items.swap(i, j);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

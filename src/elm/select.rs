@@ -1,0 +1,670 @@
+//! Grouped K-fold selection of the neuron count and lambda, per target.
+//!
+//! Folds hold out whole groups (forced-oscillation records): rows of one harmonic record
+//! are near-duplicates, so row-wise folds reward fitting noise.
+//!
+//! Cost. One streaming QR of [H_Nmax | Y] per fold (together: one QR of all rows). The
+//! training factor of fold k, R_{-k}, is the QR of the other folds' stacked R factors,
+//! built from prefix and suffix products (3K - 4 small 2w x w QRs instead of K(K - 1)).
+//! For every count n the leading n x n block of R_{-k} is the R of H's first n columns
+//! and its SVD gives the whole lambda sweep; the validation error comes from the held-out
+//! fold's own factor: ||H_k b - y_k||^2 = ||R_k[:n,:n] b - c_k[:n]||^2 + sum_{i>=n} R_k[i, y]^2,
+//! the second term read off the factor without subtracting large squares. The final
+//! model reuses the full-data factor (the last prefix), so it costs one more SVD.
+//!
+//! Scaling is fitted once on all rows and shared by the folds (a fold-wise scaling would
+//! change H per fold and forfeit the shared factorisations); the leak is two moments per
+//! column.
+
+use super::data::Dataset;
+use super::error::ElmError;
+use super::factor::{Svd, combine_r};
+use super::hidden::HiddenLayer;
+use super::model::{Elm, Prepared, SolvePath, TargetFit, check_lambda, check_neurons};
+use super::random::shuffle;
+use crate::control::Control;
+use faer::{Accum, Mat, MatRef, Par};
+use serde::{Deserialize, Serialize};
+
+/// Grids and rule of a selection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelectionParams {
+    /// Neuron counts to try (sorted and de-duplicated on validation), each 1..=5000.
+    pub neuron_grid: Vec<usize>,
+    /// Lambdas to try, each finite and >= 0.
+    pub regularization_grid: Vec<f64>,
+    /// Number of folds K >= 2 (at most the number of groups).
+    pub folds: usize,
+    /// Cells whose mean validation MSE is within this fraction of the best are
+    /// equivalent; the smallest neuron count among them wins. Default 0.01.
+    pub tolerance: f64,
+    /// Seed of the hidden layer and of the fold assignment.
+    pub seed: u64,
+}
+
+/// Default neuron grid before the row cap: roughly log-spaced over the paper's 10..5000.
+pub const DEFAULT_NEURONS: [usize; 9] = [10, 20, 50, 100, 200, 500, 1000, 2000, 5000];
+
+/// Default lambda grid: 1e-10, 1e-9, ..., 1 (the paper's range, one point per decade).
+pub fn default_regularization_grid() -> Vec<f64> {
+    (-10..=0).map(|e| 10f64.powi(e)).collect()
+}
+
+impl SelectionParams {
+    /// The default selection for a data set of `rows` rows: [`DEFAULT_NEURONS`] up to
+    /// rows / 8 (at least the first entry; more neurons than that only interpolate the
+    /// near-duplicate rows of harmonic records, and cost O(n^3) per fold), the default
+    /// lambda grid, 5 folds, 1% tolerance.
+    pub fn default_for(rows: usize, seed: u64) -> Self {
+        let cap = (rows / 8).max(DEFAULT_NEURONS[0]);
+        Self {
+            neuron_grid: DEFAULT_NEURONS
+                .iter()
+                .copied()
+                .filter(|&n| n <= cap)
+                .collect(),
+            regularization_grid: default_regularization_grid(),
+            folds: 5,
+            tolerance: 0.01,
+            seed,
+        }
+    }
+
+    /// Checks every value and returns the grids sorted and de-duplicated.
+    pub fn validated(&self) -> Result<Self, ElmError> {
+        if self.neuron_grid.is_empty() {
+            return Err(ElmError::Empty {
+                what: "neuron_grid",
+            });
+        }
+        if self.regularization_grid.is_empty() {
+            return Err(ElmError::Empty {
+                what: "regularization_grid",
+            });
+        }
+        for &n in &self.neuron_grid {
+            check_neurons("neuron_grid", n)?;
+        }
+        for &l in &self.regularization_grid {
+            check_lambda("regularization_grid", l)?;
+        }
+        if self.folds < 2 {
+            return Err(ElmError::OutOfRange {
+                what: "folds",
+                value: self.folds.to_string(),
+                range: "an integer >= 2",
+            });
+        }
+        if !(self.tolerance.is_finite() && (0.0..=1.0).contains(&self.tolerance)) {
+            return Err(ElmError::OutOfRange {
+                what: "tolerance",
+                value: self.tolerance.to_string(),
+                range: "a number in [0, 1]",
+            });
+        }
+        let mut out = self.clone();
+        out.neuron_grid.sort_unstable();
+        out.neuron_grid.dedup();
+        out.regularization_grid.sort_by(f64::total_cmp);
+        out.regularization_grid.dedup();
+        Ok(out)
+    }
+}
+
+/// The grid of one target: validation MSE of the standardised target (a fraction of its
+/// variance), mean and standard deviation over folds, `[neuron][lambda]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TargetGrid {
+    /// Mean over folds.
+    pub mean_mse: Vec<Vec<f64>>,
+    /// Standard deviation over folds (population).
+    pub std_mse: Vec<Vec<f64>>,
+    /// Chosen neuron count.
+    pub neurons: usize,
+    /// Chosen lambda.
+    pub regularization: f64,
+    /// Mean validation MSE of the chosen cell.
+    pub validation_mse: f64,
+}
+
+/// Everything a selection measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SelectionReport {
+    /// Neuron counts tried.
+    pub neuron_grid: Vec<usize>,
+    /// Lambdas tried.
+    pub regularization_grid: Vec<f64>,
+    /// Folds.
+    pub folds: usize,
+    /// Equivalence tolerance used by the rule.
+    pub tolerance: f64,
+    /// Per target.
+    pub targets: Vec<TargetGrid>,
+}
+
+/// Assigns groups to `folds` folds: a seeded shuffle of the distinct groups, then each
+/// to the fold with the fewest rows so far (ties: lowest index). Returns each row's fold.
+pub fn assign_folds(groups: &[usize], folds: usize, seed: u64) -> Result<Vec<usize>, ElmError> {
+    let mut ids: Vec<usize> = groups.to_vec();
+    ids.sort_unstable();
+    ids.dedup();
+    if ids.len() < folds {
+        return Err(ElmError::TooFewGroups {
+            folds,
+            groups: ids.len(),
+        });
+    }
+    let mut sizes = vec![0usize; ids.len()];
+    for g in groups {
+        sizes[ids.binary_search(g).expect("id present")] += 1;
+    }
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    shuffle(&mut order, seed);
+    let mut fold_of_group = vec![0usize; ids.len()];
+    let mut load = vec![0usize; folds];
+    for gi in order {
+        let f = (0..folds)
+            .min_by_key(|&f| (load[f], f))
+            .expect("folds >= 2");
+        fold_of_group[gi] = f;
+        load[f] += sizes[gi];
+    }
+    Ok(groups
+        .iter()
+        .map(|g| fold_of_group[ids.binary_search(g).expect("id present")])
+        .collect())
+}
+
+/// Selects neurons and lambda per target by grouped K-fold cross-validation and returns
+/// the model refitted on all rows with each target's choice, and the report.
+pub fn select(
+    data: &Dataset<'_>,
+    params: &SelectionParams,
+    control: Control<'_>,
+    par: Par,
+) -> Result<(Elm, SelectionReport), ElmError> {
+    let p = params.validated()?;
+    if data.groups().is_empty() {
+        return Err(ElmError::Empty {
+            what: "group ids (selection holds out whole groups)",
+        });
+    }
+    let fold_of_row = assign_folds(data.groups(), p.folds, p.seed)?;
+    let prep = Prepared::new(data);
+    let (k_folds, t) = (p.folds, prep.targets());
+    let n_max = *p.neuron_grid.last().expect("non-empty");
+    let layer = HiddenLayer::random(prep.x.ncols(), n_max, p.seed);
+    let rows_of: Vec<Vec<usize>> = (0..k_folds)
+        .map(|k| (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect())
+        .collect();
+    let total_rows = data.rows();
+
+    // Progress budget: fold factors 45%, combinations 10%, sweeps 40%, final 5%.
+    let mut fold_r: Vec<Option<Mat<f64>>> = Vec::with_capacity(k_folds);
+    for (k, rows) in rows_of.iter().enumerate() {
+        control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+        fold_r.push(Some(prep.qr_factor(&layer, n_max, rows, par)));
+        control.report(0.45 * (k + 1) as f64 / k_folds as f64);
+    }
+    // suffix[k] = R of folds k..K; kept only while needed.
+    let mut suffix: Vec<Option<Mat<f64>>> = vec![None; k_folds];
+    suffix[k_folds - 1] = fold_r[k_folds - 1].clone();
+    for k in (1..k_folds - 1).rev() {
+        control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+        let s = combine_r(
+            fold_r[k].as_ref().expect("present").as_ref(),
+            suffix[k + 1].as_ref().expect("present").as_ref(),
+            par,
+        );
+        suffix[k] = Some(s);
+    }
+    control.report(0.5);
+
+    let (nn, nl) = (p.neuron_grid.len(), p.regularization_grid.len());
+    // mse[target][neuron][lambda][fold]
+    let mut mse = vec![vec![vec![vec![0.0; k_folds]; nl]; nn]; t];
+    let mut prefix: Option<Mat<f64>> = None;
+    for k in 0..k_folds {
+        let rk = fold_r[k].take().expect("present");
+        let train = match (&prefix, suffix.get_mut(k + 1).and_then(Option::take)) {
+            (Some(pre), Some(suf)) => combine_r(pre.as_ref(), suf.as_ref(), par),
+            (Some(pre), None) => pre.clone(),
+            (None, Some(suf)) => suf,
+            (None, None) => unreachable!("K >= 2"),
+        };
+        let train_rows = total_rows - rows_of[k].len();
+        for (ni, &n) in p.neuron_grid.iter().enumerate() {
+            control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+            let cells = fold_errors(
+                train.as_ref(),
+                rk.as_ref(),
+                n,
+                n_max,
+                t,
+                train_rows,
+                &p.regularization_grid,
+                par,
+            )?;
+            for (j, per_lambda) in cells.into_iter().enumerate() {
+                for (li, e) in per_lambda.into_iter().enumerate() {
+                    mse[j][ni][li][k] = e / rows_of[k].len() as f64;
+                }
+            }
+            let done = (k * nn + ni + 1) as f64 / (k_folds * nn) as f64;
+            control.report(0.5 + 0.45 * done);
+        }
+        prefix = Some(match prefix.take() {
+            Some(pre) => combine_r(pre.as_ref(), rk.as_ref(), par),
+            None => rk,
+        });
+    }
+    let full = prefix.expect("K >= 2");
+
+    let targets: Vec<TargetGrid> = mse.iter().map(|cells| choose(cells, &p)).collect();
+    let elm = refit(
+        &prep,
+        &layer,
+        full.as_ref(),
+        n_max,
+        total_rows,
+        &targets,
+        par,
+    )?;
+    control.report(1.0);
+    Ok((
+        elm,
+        SelectionReport {
+            neuron_grid: p.neuron_grid.clone(),
+            regularization_grid: p.regularization_grid.clone(),
+            folds: k_folds,
+            tolerance: p.tolerance,
+            targets,
+        },
+    ))
+}
+
+/// Squared validation error of every (target, lambda) at count n for one fold:
+/// `[target][lambda]`.
+#[allow(clippy::too_many_arguments)]
+fn fold_errors(
+    train: MatRef<'_, f64>,
+    held: MatRef<'_, f64>,
+    n: usize,
+    n_max: usize,
+    t: usize,
+    train_rows: usize,
+    lambdas: &[f64],
+    par: Par,
+) -> Result<Vec<Vec<f64>>, ElmError> {
+    let w = n_max + t;
+    let svd = Svd::of(train.submatrix(0, 0, n, n), train_rows, par)?;
+    // g = U^T c_train (n x t); a = R_k[:n,:n] V (n x n).
+    let mut g = Mat::<f64>::zeros(n, t);
+    faer::linalg::matmul::matmul(
+        g.as_mut(),
+        Accum::Replace,
+        svd.u.transpose(),
+        train.submatrix(0, n_max, n, t),
+        1.0,
+        par,
+    );
+    let mut a = Mat::<f64>::zeros(n, n);
+    faer::linalg::matmul::matmul(
+        a.as_mut(),
+        Accum::Replace,
+        held.submatrix(0, 0, n, n),
+        svd.v.as_ref(),
+        1.0,
+        par,
+    );
+    let nl = lambdas.len();
+    // d[:, j * nl + l] = filter(lambda_l) .* g[:, j]
+    let mut f = vec![0.0; n];
+    let mut d = Mat::<f64>::zeros(n, t * nl);
+    for (l, &lambda) in lambdas.iter().enumerate() {
+        svd.filter(lambda, &mut f);
+        for j in 0..t {
+            for i in 0..n {
+                d[(i, j * nl + l)] = f[i] * g[(i, j)];
+            }
+        }
+    }
+    let mut pred = Mat::<f64>::zeros(n, t * nl);
+    faer::linalg::matmul::matmul(
+        pred.as_mut(),
+        Accum::Replace,
+        a.as_ref(),
+        d.as_ref(),
+        1.0,
+        par,
+    );
+    let mut out = vec![vec![0.0; nl]; t];
+    for (j, row) in out.iter_mut().enumerate() {
+        let col = n_max + j;
+        let tail: f64 = (n..w).map(|i| held[(i, col)] * held[(i, col)]).sum();
+        for (l, e) in row.iter_mut().enumerate() {
+            let head: f64 = (0..n)
+                .map(|i| (pred[(i, j * nl + l)] - held[(i, col)]).powi(2))
+                .sum();
+            *e = head + tail;
+        }
+    }
+    Ok(out)
+}
+
+/// Applies the rule to one target's `[neuron][lambda][fold]` errors.
+fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
+    let stats = |v: &Vec<f64>| {
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len() as f64;
+        (m, var.sqrt())
+    };
+    let mean_mse: Vec<Vec<f64>> = cells
+        .iter()
+        .map(|r| r.iter().map(|v| stats(v).0).collect())
+        .collect();
+    let std_mse: Vec<Vec<f64>> = cells
+        .iter()
+        .map(|r| r.iter().map(|v| stats(v).1).collect())
+        .collect();
+    let best = mean_mse
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let limit = best * (1.0 + p.tolerance);
+    // Smallest neuron count with an equivalent cell; within it, the lowest mean.
+    let (ni, li) = mean_mse
+        .iter()
+        .enumerate()
+        .find_map(|(ni, row)| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, m)| **m <= limit)
+                .min_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(li, _)| (ni, li))
+        })
+        .unwrap_or((0, 0));
+    TargetGrid {
+        validation_mse: mean_mse[ni][li],
+        neurons: p.neuron_grid[ni],
+        regularization: p.regularization_grid[li],
+        mean_mse,
+        std_mse,
+    }
+}
+
+/// The final model from the full-data factor: one SVD per distinct chosen count.
+fn refit(
+    prep: &Prepared,
+    layer: &HiddenLayer,
+    full: MatRef<'_, f64>,
+    n_max: usize,
+    rows: usize,
+    targets: &[TargetGrid],
+    par: Par,
+) -> Result<Elm, ElmError> {
+    let t = targets.len();
+    let n_used = targets.iter().map(|g| g.neurons).max().unwrap_or(1);
+    let mut beta = vec![0.0; n_used * t];
+    let mut fits = Vec::with_capacity(t);
+    let mut cache: Option<(usize, Svd)> = None;
+    let mut order: Vec<usize> = (0..t).collect();
+    order.sort_by_key(|&j| targets[j].neurons);
+    let mut slots = vec![None; t];
+    for j in order {
+        let n = targets[j].neurons;
+        if cache.as_ref().is_none_or(|(cn, _)| *cn != n) {
+            cache = Some((n, Svd::of(full.submatrix(0, 0, n, n), rows, par)?));
+        }
+        let svd = &cache.as_ref().expect("just set").1;
+        let c: Vec<f64> = (0..n).map(|i| full[(i, n_max + j)]).collect();
+        let b = svd.solve(&c, targets[j].regularization);
+        beta[j * n_used..j * n_used + n].copy_from_slice(&b);
+        slots[j] = Some(TargetFit {
+            neurons: n,
+            regularization: targets[j].regularization,
+            path: SolvePath::Qr,
+            rank: Some(svd.rank()),
+        });
+    }
+    fits.extend(slots.into_iter().map(|s| s.expect("every target fitted")));
+    Ok(Elm {
+        input_scaling: prep.input_scaling.clone(),
+        target_scaling: prep.target_scaling.clone(),
+        hidden: layer.truncated(n_used),
+        beta,
+        fits,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elm::model::tests::harmonic_inputs;
+    use crate::elm::model::{FitParams, PathChoice, fit_prepared};
+
+    /// 12 records of 50 rows, targets nonlinear in the inputs plus deterministic "noise".
+    fn records() -> (Mat<f64>, Mat<f64>, Vec<usize>) {
+        let x = harmonic_inputs(600);
+        let y = Mat::from_fn(600, 2, |i, j| {
+            let (a, b) = (x[(i, 0)], x[(i, 1)]);
+            let noise = 0.02 * ((i * 7919 + j * 104_729) as f64).sin();
+            if j == 0 {
+                0.8 * a - 0.4 * b + 0.2 * (a * b).tanh() + noise
+            } else {
+                (a + 0.3 * b).sin() + noise
+            }
+        });
+        let groups = (0..600).map(|i| i / 50).collect();
+        (x, y, groups)
+    }
+
+    fn params() -> SelectionParams {
+        SelectionParams {
+            neuron_grid: vec![5, 20, 60],
+            regularization_grid: vec![0.0, 1e-10, 1e-6, 1e-4, 1e-2, 1e-1, 1.0],
+            folds: 4,
+            tolerance: 0.01,
+            seed: 17,
+        }
+    }
+
+    #[test]
+    fn folds_hold_out_whole_groups_balanced_and_deterministic() {
+        let groups: Vec<usize> = (0..1000).map(|i| (i * 13 % 37) + 100).collect();
+        let a = assign_folds(&groups, 5, 3).unwrap();
+        assert_eq!(a, assign_folds(&groups, 5, 3).unwrap());
+        for (g, f) in groups.iter().zip(&a) {
+            for (g2, f2) in groups.iter().zip(&a) {
+                if g == g2 {
+                    assert_eq!(f, f2, "group {g} split");
+                }
+            }
+        }
+        let mut load = [0usize; 5];
+        a.iter().for_each(|&f| load[f] += 1);
+        // 37 groups of ~27 rows over 5 folds: greedy balance leaves at most one group's
+        // size between the fullest and the emptiest fold.
+        assert!(
+            load.iter().max().unwrap() - load.iter().min().unwrap() <= 28,
+            "{load:?}"
+        );
+        assert_eq!(
+            assign_folds(&[1, 1, 2, 2], 3, 0),
+            Err(ElmError::TooFewGroups {
+                folds: 3,
+                groups: 2
+            })
+        );
+    }
+
+    #[test]
+    fn nested_block_selection_equals_direct_fits() {
+        let (x, y, groups) = records();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let p = params();
+        let (elm, report) = select(&data, &p, Control::none(), Par::Seq).unwrap();
+        let prep = Prepared::new(&data);
+        let folds = assign_folds(&groups, p.folds, p.seed).unwrap();
+        let mut worst: f64 = 0.0;
+        for (ni, &n) in p.neuron_grid.iter().enumerate() {
+            for (li, &lambda) in p.regularization_grid.iter().enumerate() {
+                let mut sum = [0.0; 2];
+                for k in 0..p.folds {
+                    let train: Vec<usize> = (0..600).filter(|&r| folds[r] != k).collect();
+                    let held: Vec<usize> = (0..600).filter(|&r| folds[r] == k).collect();
+                    let fp = FitParams {
+                        neurons: n,
+                        regularization: lambda,
+                        seed: p.seed,
+                    };
+                    let m = fit_prepared(
+                        &prep,
+                        &train,
+                        &fp,
+                        PathChoice::Force(SolvePath::Qr),
+                        Par::Seq,
+                    )
+                    .unwrap();
+                    let xh = Mat::from_fn(held.len(), 3, |i, d| x[(held[i], d)]);
+                    let pred = m.predict(xh.as_ref(), Par::Seq).unwrap();
+                    for (j, s) in sum.iter_mut().enumerate() {
+                        let sd = prep.target_scaling.scale[j];
+                        let e: f64 = held
+                            .iter()
+                            .enumerate()
+                            .map(|(i, &r)| ((pred[(i, j)] - y[(r, j)]) / sd).powi(2))
+                            .sum();
+                        *s += e / held.len() as f64;
+                    }
+                }
+                for (j, s) in sum.iter().enumerate() {
+                    let direct = s / p.folds as f64;
+                    let nested = report.targets[j].mean_mse[ni][li];
+                    worst = worst.max((nested - direct).abs() / direct);
+                }
+            }
+        }
+        assert!(worst <= 1e-9, "worst relative difference {worst:e}");
+        // The final model equals a direct fit of each target's choice on all rows.
+        let all: Vec<usize> = (0..600).collect();
+        let pred = elm.predict(x.as_ref(), Par::Seq).unwrap();
+        for (j, g) in report.targets.iter().enumerate() {
+            let fp = FitParams {
+                neurons: g.neurons,
+                regularization: g.regularization,
+                seed: p.seed,
+            };
+            let m =
+                fit_prepared(&prep, &all, &fp, PathChoice::Force(SolvePath::Qr), Par::Seq).unwrap();
+            let direct = m.predict(x.as_ref(), Par::Seq).unwrap();
+            for i in 0..600 {
+                let d = (pred[(i, j)] - direct[(i, j)]).abs();
+                assert!(
+                    d <= 1e-9 * prep.target_scaling.scale[j],
+                    "row {i} target {j}: {d:e}"
+                );
+            }
+            assert_eq!(elm.fits[j].neurons, g.neurons);
+        }
+    }
+
+    #[test]
+    fn rule_takes_the_smallest_equivalent_network_and_is_deterministic() {
+        let (x, y, groups) = records();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let (a, ra) = select(&data, &params(), Control::none(), Par::Seq).unwrap();
+        let (b, rb) = select(&data, &params(), Control::none(), Par::Seq).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(ra, rb);
+        for g in &ra.targets {
+            let best = g
+                .mean_mse
+                .iter()
+                .flatten()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            assert!(g.validation_mse <= best * 1.01);
+            let ni = params()
+                .neuron_grid
+                .iter()
+                .position(|&n| n == g.neurons)
+                .unwrap();
+            for row in &g.mean_mse[..ni] {
+                assert!(
+                    row.iter().all(|&m| m > best * 1.01),
+                    "a smaller network was equivalent"
+                );
+            }
+            assert!(
+                g.std_mse
+                    .iter()
+                    .flatten()
+                    .all(|s| s.is_finite() && *s >= 0.0)
+            );
+        }
+    }
+
+    #[test]
+    fn invalid_selections_are_rejected() {
+        let (x, y, groups) = records();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let cases = [
+            SelectionParams {
+                neuron_grid: vec![],
+                ..params()
+            },
+            SelectionParams {
+                neuron_grid: vec![0],
+                ..params()
+            },
+            SelectionParams {
+                neuron_grid: vec![10_000_000],
+                ..params()
+            },
+            SelectionParams {
+                regularization_grid: vec![-1.0],
+                ..params()
+            },
+            SelectionParams {
+                regularization_grid: vec![f64::NAN],
+                ..params()
+            },
+            SelectionParams {
+                folds: 1,
+                ..params()
+            },
+            SelectionParams {
+                folds: 13,
+                ..params()
+            },
+            SelectionParams {
+                tolerance: -0.1,
+                ..params()
+            },
+        ];
+        for c in cases {
+            assert!(
+                select(&data, &c, Control::none(), Par::Seq).is_err(),
+                "{c:?}"
+            );
+        }
+        let ungrouped = Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap();
+        assert!(select(&ungrouped, &params(), Control::none(), Par::Seq).is_err());
+    }
+
+    #[test]
+    fn cancellation_stops_a_selection() {
+        let (x, y, groups) = records();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let flag = std::sync::atomic::AtomicBool::new(true);
+        let r = select(
+            &data,
+            &params(),
+            Control::none().with_cancel(&flag),
+            Par::Seq,
+        );
+        assert_eq!(r.err(), Some(ElmError::Cancelled));
+    }
+}
