@@ -4,5 +4,6 @@
 //! Map of the crate (domain first; only `http` knows about JSON status codes and axum):
 //! * [`elm`]: the learning engine, pure numerics.
 
+pub mod aero;
 pub mod control;
 pub mod elm;

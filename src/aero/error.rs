@@ -1,0 +1,56 @@
+//! Errors of the aerodynamic domain.
+
+use crate::elm::ElmError;
+use thiserror::Error;
+
+/// A fault in aerodynamic input or in the training beneath it.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum AeroError {
+    /// A value of the request is invalid. `path` names the field as slash-separated
+    /// segments from the request's root (`records/3/dt`, `section/width`).
+    #[error("{path}: {reason}")]
+    Invalid {
+        /// Which field.
+        path: String,
+        /// Why, in words.
+        reason: String,
+    },
+    /// The learning engine refused (bad hyper-parameters) or failed.
+    #[error("{context}: {source}")]
+    Engine {
+        /// Where in the section model (e.g. `training/heave`).
+        context: String,
+        /// The engine's error.
+        source: ElmError,
+    },
+    /// Cancelled through the control flag.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+impl AeroError {
+    /// Shorthand for [`AeroError::Invalid`].
+    pub fn invalid(path: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self::Invalid {
+            path: path.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Checks that `v` is finite and > 0.
+pub fn positive(path: &str, v: f64) -> Result<f64, AeroError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(AeroError::invalid(path, format!("must be a finite number > 0, got {v}")))
+    }
+}
+
+/// Checks that every value is finite.
+pub fn finite_all(path: &str, v: &[f64]) -> Result<(), AeroError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(AeroError::invalid(format!("{path}/{i}"), "must be a finite number")),
+        None => Ok(()),
+    }
+}
