@@ -5,5 +5,7 @@
 //! * [`elm`]: the learning engine, pure numerics.
 
 pub mod aero;
+pub mod bundled;
 pub mod control;
 pub mod elm;
+pub mod store;

@@ -2,7 +2,11 @@
 //! oracle, derivative extraction and comparison metrics. Pure domain code.
 
 pub mod calculus;
+pub mod derivatives;
 pub mod error;
+pub mod flat_plate;
+pub mod model;
+pub mod records;
 pub mod theodorsen;
 
 pub use error::AeroError;

@@ -40,6 +40,16 @@ impl HiddenLayer {
         }
     }
 
+    /// The weights, row-major `inputs x neurons`.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// The biases.
+    pub fn bias(&self) -> &[f64] {
+        &self.bias
+    }
+
     /// Number of inputs.
     pub fn inputs(&self) -> usize {
         self.inputs

@@ -52,11 +52,11 @@ pub fn default_regularization_grid() -> Vec<f64> {
 
 impl SelectionParams {
     /// The default selection for a data set of `rows` rows: [`DEFAULT_NEURONS`] up to
-    /// rows / 8 (at least the first entry; more neurons than that only interpolate the
-    /// near-duplicate rows of harmonic records, and cost O(n^3) per fold), the default
-    /// lambda grid, 5 folds, 1% tolerance.
+    /// rows / 4 (at least the first entry: a fold's training set then keeps three or more
+    /// rows per neuron, and each count costs O(n^3) per fold), the default lambda grid,
+    /// 5 folds, 1% tolerance.
     pub fn default_for(rows: usize, seed: u64) -> Self {
-        let cap = (rows / 8).max(DEFAULT_NEURONS[0]);
+        let cap = (rows / 4).max(DEFAULT_NEURONS[0]);
         Self {
             neuron_grid: DEFAULT_NEURONS
                 .iter()

@@ -1,0 +1,219 @@
+//! Scanlan derivatives from a section model: predict forces for harmonic motion at each
+//! reduced velocity and fit Scanlan's linear model by least squares.
+
+use super::error::{AeroError, positive};
+use super::model::SectionModel;
+use super::records::Motion;
+use super::theodorsen::Derivatives;
+use crate::elm::Scratch;
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Samples per cycle and cycles of the synthetic harmonic motion.
+const POINTS_PER_CYCLE: usize = 64;
+const CYCLES: usize = 4;
+
+/// Derivatives versus reduced velocity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[allow(non_snake_case, missing_docs)]
+pub struct DerivativeTable {
+    pub reduced_velocity: Vec<f64>,
+    pub H1: Vec<f64>,
+    pub H2: Vec<f64>,
+    pub H3: Vec<f64>,
+    pub H4: Vec<f64>,
+    pub A1: Vec<f64>,
+    pub A2: Vec<f64>,
+    pub A3: Vec<f64>,
+    pub A4: Vec<f64>,
+}
+
+impl DerivativeTable {
+    /// Appends one row.
+    pub fn push(&mut self, v_r: f64, d: &Derivatives) {
+        self.reduced_velocity.push(v_r);
+        self.H1.push(d.H1);
+        self.H2.push(d.H2);
+        self.H3.push(d.H3);
+        self.H4.push(d.H4);
+        self.A1.push(d.A1);
+        self.A2.push(d.A2);
+        self.A3.push(d.A3);
+        self.A4.push(d.A4);
+    }
+
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> Derivatives {
+        Derivatives {
+            H1: self.H1[i],
+            H2: self.H2[i],
+            H3: self.H3[i],
+            H4: self.H4[i],
+            A1: self.A1[i],
+            A2: self.A2[i],
+            A3: self.A3[i],
+            A4: self.A4[i],
+        }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.reduced_velocity.len()
+    }
+
+    /// True without rows.
+    pub fn is_empty(&self) -> bool {
+        self.reduced_velocity.is_empty()
+    }
+
+    /// The columns in the order H1..H4, A1..A4, with names.
+    pub fn columns(&self) -> [(&'static str, &Vec<f64>); 8] {
+        [
+            ("H1", &self.H1),
+            ("H2", &self.H2),
+            ("H3", &self.H3),
+            ("H4", &self.H4),
+            ("A1", &self.A1),
+            ("A2", &self.A2),
+            ("A3", &self.A3),
+            ("A4", &self.A4),
+        ]
+    }
+}
+
+/// R^2 of each least-squares fit, per reduced velocity.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct FitQuality {
+    /// C_Lh fit (H1, H4).
+    pub lift_heave: Vec<f64>,
+    /// C_Mh fit (A1, A4).
+    pub moment_heave: Vec<f64>,
+    /// C_La fit (H2, H3).
+    pub lift_pitch: Vec<f64>,
+    /// C_Ma fit (A2, A3).
+    pub moment_pitch: Vec<f64>,
+}
+
+/// The extraction's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Extraction {
+    /// The derivatives.
+    pub table: DerivativeTable,
+    /// Fit quality.
+    pub fit_r2: FitQuality,
+    /// Amplitudes used (m, rad).
+    pub heave_amplitude: f64,
+    /// See `heave_amplitude`.
+    pub pitch_amplitude: f64,
+    /// Reduced velocities outside the trained ranges.
+    pub warnings: Vec<String>,
+}
+
+/// Least squares y ~ c0 + c1 r1 + c2 r2; returns (c1, c2, R^2). The constant absorbs a
+/// static offset of the model, which is not part of the self-excited force.
+fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
+    let n = y.len();
+    let a = Mat::from_fn(n, 3, |i, j| [1.0, r1[i], r2[i]][j]);
+    let b = Mat::from_fn(n, 1, |i, _| y[i]);
+    let qr = a.qr();
+    let x = faer::linalg::solvers::SolveLstsq::solve_lstsq(&qr, &b);
+    let mean = y.iter().sum::<f64>() / n as f64;
+    let sst: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
+    let sse: f64 = (0..n)
+        .map(|i| (y[i] - x[(0, 0)] - x[(1, 0)] * r1[i] - x[(2, 0)] * r2[i]).powi(2))
+        .sum();
+    let r2v = if sst > 0.0 { 1.0 - sse / sst } else { 0.0 };
+    (x[(1, 0)], x[(2, 0)], r2v)
+}
+
+/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
+/// of each motion's trained range.
+pub fn extract(
+    model: &SectionModel,
+    reduced_velocities: &[f64],
+    heave_amplitude: Option<f64>,
+    pitch_amplitude: Option<f64>,
+) -> Result<Extraction, AeroError> {
+    if reduced_velocities.is_empty() {
+        return Err(AeroError::invalid("reduced_velocities", "must not be empty"));
+    }
+    for (i, &v) in reduced_velocities.iter().enumerate() {
+        positive(&format!("reduced_velocities/{i}"), v)?;
+    }
+    let mid = |m: Motion| {
+        let a = model.motion(m).domain.amplitude;
+        0.5 * (a[0] + a[1])
+    };
+    let h0 = match heave_amplitude {
+        Some(a) => positive("heave_amplitude", a)?,
+        None => mid(Motion::Heave),
+    };
+    let a0 = match pitch_amplitude {
+        Some(a) => positive("pitch_amplitude", a)?,
+        None => mid(Motion::Pitch),
+    };
+    let b = model.section.width;
+    let mut table = DerivativeTable::default();
+    let mut q = FitQuality::default();
+    let mut warnings = Vec::new();
+    let mut scratch = Scratch::default();
+    for &v_r in reduced_velocities {
+        for m in Motion::ALL {
+            let d = &model.motion(m).domain;
+            if v_r < d.reduced_velocity[0] || v_r > d.reduced_velocity[1] {
+                warnings.push(format!(
+                    "v_r = {v_r} is outside the {} model's trained range [{:.3}, {:.3}]",
+                    m.name(),
+                    d.reduced_velocity[0],
+                    d.reduced_velocity[1]
+                ));
+            }
+        }
+        let u = model.heave.domain.mean_wind_speed;
+        let kk = 2.0 * PI / v_r;
+        let w = kk * u / b;
+        let n = POINTS_PER_CYCLE * CYCLES;
+        let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
+        let mut out = Derivatives::default();
+        for m in Motion::ALL {
+            let amp = if m == Motion::Heave { h0 } else { a0 };
+            let mm = model.motion(m);
+            let (mut cl, mut cm, mut r_vel, mut r_disp) = (vec![], vec![], vec![], vec![]);
+            for i in 0..n {
+                let t = i as f64 * dt;
+                let (s, c) = (w * t).sin_cos();
+                let (x, xd, xdd) = (amp * s, amp * w * c, -amp * w * w * s);
+                let f = m.features(b, u, x, xd, xdd);
+                let (l, mo) = mm.coefficients(&f, &mut scratch);
+                cl.push(l);
+                cm.push(mo);
+                // Regressors of Scanlan's model: K * (velocity feature), K^2 * (displacement feature).
+                r_vel.push(kk * f[1]);
+                r_disp.push(kk * kk * f[0]);
+            }
+            let (l1, l2, rl) = fit2(&cl, &r_vel, &r_disp);
+            let (m1, m2, rm) = fit2(&cm, &r_vel, &r_disp);
+            match m {
+                Motion::Heave => {
+                    (out.H1, out.H4, out.A1, out.A4) = (l1, l2, m1, m2);
+                    q.lift_heave.push(rl);
+                    q.moment_heave.push(rm);
+                }
+                Motion::Pitch => {
+                    (out.H2, out.H3, out.A2, out.A3) = (l1, l2, m1, m2);
+                    q.lift_pitch.push(rl);
+                    q.moment_pitch.push(rm);
+                }
+            }
+        }
+        table.push(v_r, &out);
+    }
+    Ok(Extraction {
+        table,
+        fit_r2: q,
+        heave_amplitude: h0,
+        pitch_amplitude: a0,
+        warnings,
+    })
+}

@@ -1,0 +1,161 @@
+//! Generator of flat-plate forced-oscillation records (Theodorsen forces, steady state).
+//! It makes the bundled default model and the tests' data.
+
+use super::error::{AeroError, positive};
+use super::records::{RecordInput, Section};
+use super::theodorsen::flat_plate_derivatives;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// What to generate: one heave record per (v_r, heave amplitude) and one pitch record
+/// per (v_r, pitch amplitude), each starting at zero displacement.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FlatPlateRecords {
+    /// B (m).
+    pub width: f64,
+    /// rho (kg/m^3).
+    pub air_density: f64,
+    /// U (m/s) of every record.
+    pub wind_speed: f64,
+    /// Reduced velocities v_r = U / (f B).
+    pub reduced_velocities: Vec<f64>,
+    /// Heave amplitudes (m).
+    pub heave_amplitudes: Vec<f64>,
+    /// Pitch amplitudes (rad).
+    pub pitch_amplitudes: Vec<f64>,
+    /// Samples per cycle.
+    pub points_per_cycle: usize,
+    /// Cycles per record.
+    pub cycles: usize,
+}
+
+impl Default for FlatPlateRecords {
+    /// The default training set of the bundled model: v_r 1.5..17 in steps of 0.25 (so
+    /// the derivative range 2.5..15.5 and the flutter point, v_r ~ 13.4, lie well inside),
+    /// four heave amplitudes 0.01..0.03 B and four pitch amplitudes 1..3 degrees, 20
+    /// points per cycle, 2 cycles (steady-state harmonics repeat exactly, so more cycles
+    /// add rows but no information). 10,080 rows per motion type.
+    ///
+    /// Chosen by measurement (median / max relative error of the four transfer
+    /// functions against Theodorsen over v_r 2.5..15.5, default selection): v_r step 0.5
+    /// with 2 amplitudes, 25 points, 8 cycles: 3.6% / 13.8%; step 0.5, 4 amplitudes:
+    /// 1.8% / 5.5%; step 0.25, 3 amplitudes: 1.3% / 5.0%; step 0.25, 5 amplitudes, 25
+    /// points: 0.79% / 3.2%; this set: 0.79% / 2.6%. Variety of v_r and amplitude is
+    /// what the ELM needs; repeated cycles are not.
+    fn default() -> Self {
+        Self {
+            width: 31.0,
+            air_density: 1.2,
+            wind_speed: 40.0,
+            reduced_velocities: (0..63).map(|i| 1.5 + 0.25 * i as f64).collect(),
+            heave_amplitudes: (0..4).map(|i| 31.0 * (0.01 + 0.02 * i as f64 / 3.0)).collect(),
+            pitch_amplitudes: (0..4).map(|i| (1.0 + 2.0 * i as f64 / 3.0).to_radians()).collect(),
+            points_per_cycle: 20,
+            cycles: 2,
+        }
+    }
+}
+
+/// Longest record the generator writes, to bound a request's work.
+pub const MAX_GENERATED_SAMPLES: usize = 1_000_000;
+
+impl FlatPlateRecords {
+    /// The section of the records.
+    pub fn section(&self) -> Section {
+        Section {
+            width: self.width,
+            air_density: self.air_density,
+            description: Some("flat plate (Theodorsen), generated".into()),
+        }
+    }
+
+    /// Checks the options.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        positive("width", self.width)?;
+        positive("air_density", self.air_density)?;
+        positive("wind_speed", self.wind_speed)?;
+        for (name, list) in [
+            ("reduced_velocities", &self.reduced_velocities),
+            ("heave_amplitudes", &self.heave_amplitudes),
+            ("pitch_amplitudes", &self.pitch_amplitudes),
+        ] {
+            for (i, &v) in list.iter().enumerate() {
+                positive(&format!("{name}/{i}"), v)?;
+            }
+        }
+        if self.reduced_velocities.is_empty() {
+            return Err(AeroError::invalid("reduced_velocities", "must not be empty"));
+        }
+        if self.heave_amplitudes.is_empty() && self.pitch_amplitudes.is_empty() {
+            return Err(AeroError::invalid("heave_amplitudes", "give heave or pitch amplitudes"));
+        }
+        if !(8..=10_000).contains(&self.points_per_cycle) {
+            return Err(AeroError::invalid("points_per_cycle", "must be an integer in 8..=10000"));
+        }
+        if !(2..=10_000).contains(&self.cycles) {
+            return Err(AeroError::invalid("cycles", "must be an integer in 2..=10000"));
+        }
+        let total = self.points_per_cycle
+            * self.cycles
+            * self.reduced_velocities.len()
+            * (self.heave_amplitudes.len() + self.pitch_amplitudes.len());
+        if total > MAX_GENERATED_SAMPLES {
+            return Err(AeroError::invalid(
+                "cycles",
+                format!("would generate {total} samples; at most {MAX_GENERATED_SAMPLES}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The records, heave first, dimensional forces, exact velocity and acceleration.
+    pub fn generate(&self) -> Result<Vec<RecordInput>, AeroError> {
+        self.validate()?;
+        let section = self.section();
+        let (b, u) = (self.width, self.wind_speed);
+        let mut out = Vec::new();
+        for (motion, amps) in [("heave", &self.heave_amplitudes), ("pitch", &self.pitch_amplitudes)] {
+            for &v_r in &self.reduced_velocities {
+                for &amp in amps.iter() {
+                    let f = u / (v_r * b);
+                    let w = 2.0 * PI * f;
+                    let kk = w * b / u;
+                    let d = flat_plate_derivatives(v_r);
+                    let dt = 1.0 / (f * self.points_per_cycle as f64);
+                    let n = self.points_per_cycle * self.cycles;
+                    let mut rec = RecordInput {
+                        motion: motion.into(),
+                        wind_speed: u,
+                        dt,
+                        frequency: Some(f),
+                        ..Default::default()
+                    };
+                    let (mut x, mut xd, mut xdd, mut lift, mut moment) = (vec![], vec![], vec![], vec![], vec![]);
+                    for i in 0..n {
+                        let t = i as f64 * dt;
+                        let (s, c) = (w * t).sin_cos();
+                        let (p, v) = (amp * s, amp * w * c);
+                        let (cl, cm) = if motion == "heave" {
+                            d.coefficients(kk, p / b, v / u, 0.0, 0.0)
+                        } else {
+                            d.coefficients(kk, 0.0, 0.0, p, v * b / u)
+                        };
+                        x.push(p);
+                        xd.push(v);
+                        xdd.push(-w * w * p);
+                        lift.push(cl * section.lift_scale(u));
+                        moment.push(cm * section.moment_scale(u));
+                    }
+                    rec.displacement = x;
+                    rec.velocity = Some(xd);
+                    rec.acceleration = Some(xdd);
+                    rec.lift = Some(lift);
+                    rec.moment = Some(moment);
+                    out.push(rec);
+                }
+            }
+        }
+        Ok(out)
+    }
+}

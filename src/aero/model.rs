@@ -1,0 +1,410 @@
+//! The section model: two ELMs (heave, pitch), each with outputs (C_L, C_M), i.e. the
+//! four components C_Lh, C_Mh, C_La, C_Ma; training from records and prediction for
+//! arbitrary motion histories.
+
+use super::calculus::{derivative, dominant_frequency};
+use super::error::{AeroError, finite_all, positive};
+use super::records::{MIN_SAMPLES, Motion, Record, RecordInput, Sampling, Section};
+use crate::control::Control;
+use crate::elm::{self, Dataset, Elm, ElmError, FitParams, Scratch, SelectionParams, SelectionReport};
+use faer::{Mat, Par};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// A hyper-parameter that is either chosen by cross-validation or fixed.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Choice<T> {
+    /// Chosen by grouped K-fold cross-validation.
+    #[default]
+    Auto,
+    /// Fixed by the user.
+    Fixed(T),
+}
+
+/// How to train.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainingOptions {
+    /// Neurons per motion type.
+    pub neurons: Choice<usize>,
+    /// Tikhonov lambda.
+    pub regularization: Choice<f64>,
+    /// Seed of the hidden layers and folds.
+    pub seed: u64,
+    /// Folds of the cross-validation.
+    pub folds: usize,
+    /// Neuron grid (default: [`SelectionParams::default_for`]).
+    pub neuron_grid: Option<Vec<usize>>,
+    /// Lambda grid (default 1e-10..1).
+    pub regularization_grid: Option<Vec<f64>>,
+    /// Sampling of the records.
+    pub sampling: Sampling,
+}
+
+impl Default for TrainingOptions {
+    fn default() -> Self {
+        Self {
+            neurons: Choice::Auto,
+            regularization: Choice::Auto,
+            seed: 0,
+            folds: 5,
+            neuron_grid: None,
+            regularization_grid: None,
+            sampling: Sampling::default(),
+        }
+    }
+}
+
+/// Where a motion model was trained: what it may be asked without extrapolating.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MotionDomain {
+    /// Reduced velocities U / (f B) of the records, [lo, hi].
+    pub reduced_velocity: [f64; 2],
+    /// Amplitudes (m or rad), [lo, hi].
+    pub amplitude: [f64; 2],
+    /// Non-dimensional amplitudes (h/B or a), [lo, hi].
+    pub amplitude_nondimensional: [f64; 2],
+    /// Per feature, the smallest and largest training value.
+    pub feature_min: [f64; 3],
+    /// See `feature_min`.
+    pub feature_max: [f64; 3],
+    /// Mean wind speed of the records (m/s).
+    pub mean_wind_speed: f64,
+}
+
+/// One motion type's ELM (targets C_L, C_M) and its training facts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MotionModel {
+    /// The network: inputs the three features, targets (C_L, C_M).
+    pub elm: Elm,
+    /// Training domain.
+    pub domain: MotionDomain,
+    /// The cross-validation grid and choice (absent when both hyper-parameters were fixed).
+    pub selection: Option<SelectionReport>,
+    /// Training rows.
+    pub rows: usize,
+}
+
+/// A trained section: the four component models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SectionModel {
+    /// The section.
+    pub section: Section,
+    /// C_Lh, C_Mh.
+    pub heave: MotionModel,
+    /// C_La, C_Ma.
+    pub pitch: MotionModel,
+    /// Seed used.
+    pub seed: u64,
+    /// Wall time of training (s).
+    pub training_seconds: f64,
+}
+
+/// Validates records, applies sampling and returns the training arrays of one motion:
+/// features (rows x 3), targets (rows x 2: C_L, C_M), group = record index.
+pub fn training_arrays(
+    section: &Section,
+    records: &[Record],
+    motion: Motion,
+    sampling: &Sampling,
+) -> Result<(Mat<f64>, Mat<f64>, Vec<usize>, MotionDomain), AeroError> {
+    let b = section.width;
+    let mut feats: Vec<[f64; 3]> = Vec::new();
+    let mut targets: Vec<[f64; 2]> = Vec::new();
+    let mut groups = Vec::new();
+    let (mut vr, mut amp) = ([f64::INFINITY, f64::NEG_INFINITY], [f64::INFINITY, f64::NEG_INFINITY]);
+    let (mut fmin, mut fmax) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    let (mut u_sum, mut count) = (0.0, 0usize);
+    for (index, r) in records.iter().enumerate().filter(|(_, r)| r.motion == motion) {
+        let keep = sampling.indices(r, index)?;
+        let v = r.wind_speed / (r.frequency * b);
+        let a = keep.iter().map(|&i| r.displacement[i].abs()).fold(0.0, f64::max);
+        vr = [vr[0].min(v), vr[1].max(v)];
+        amp = [amp[0].min(a), amp[1].max(a)];
+        u_sum += r.wind_speed;
+        count += 1;
+        for i in keep {
+            let f = motion.features(b, r.wind_speed, r.displacement[i], r.velocity[i], r.acceleration[i]);
+            for d in 0..3 {
+                fmin[d] = fmin[d].min(f[d]);
+                fmax[d] = fmax[d].max(f[d]);
+            }
+            feats.push(f);
+            targets.push([r.cl[i], r.cm[i]]);
+            groups.push(index);
+        }
+    }
+    if count == 0 {
+        return Err(AeroError::invalid(
+            "records",
+            format!("no {} records: a section model needs both heave and pitch records", motion.name()),
+        ));
+    }
+    let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
+    let x = Mat::from_fn(feats.len(), 3, |i, d| feats[i][d]);
+    let y = Mat::from_fn(targets.len(), 2, |i, j| targets[i][j]);
+    let domain = MotionDomain {
+        reduced_velocity: vr,
+        amplitude: amp,
+        amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
+        feature_min: fmin,
+        feature_max: fmax,
+        mean_wind_speed: u_sum / count as f64,
+    };
+    Ok((x, y, groups, domain))
+}
+
+fn engine(context: String) -> impl FnOnce(ElmError) -> AeroError {
+    move |source| match source {
+        ElmError::Cancelled => AeroError::Cancelled,
+        source => AeroError::Engine { context, source },
+    }
+}
+
+/// Trains a section model from request records.
+pub fn train(
+    section: &Section,
+    inputs: &[RecordInput],
+    options: &TrainingOptions,
+    control: Control<'_>,
+    par: Par,
+) -> Result<SectionModel, AeroError> {
+    let start = Instant::now();
+    section.validate("section")?;
+    options.sampling.validate("training")?;
+    if inputs.is_empty() {
+        return Err(AeroError::invalid("records", "must not be empty"));
+    }
+    let records = inputs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| r.validate(i, section))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut models = Vec::with_capacity(2);
+    for (m, motion) in Motion::ALL.into_iter().enumerate() {
+        let (x, y, groups, domain) = training_arrays(section, &records, motion, &options.sampling)?;
+        let context = format!("training/{}", motion.name());
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).map_err(engine(context.clone()))?;
+        let sub = control.mapped(0.5 * m as f64, 0.5);
+        let ctl = control.with_progress(&sub);
+        let (elm, selection) = match (options.neurons, options.regularization) {
+            (Choice::Fixed(n), Choice::Fixed(l)) => {
+                let p = FitParams {
+                    neurons: n,
+                    regularization: l,
+                    seed: options.seed,
+                };
+                ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
+                (elm::fit(&data, &p, par).map_err(engine(context))?, None)
+            }
+            (n, l) => {
+                let mut p = SelectionParams::default_for(x.nrows(), options.seed);
+                p.folds = options.folds;
+                p.neuron_grid = match n {
+                    Choice::Fixed(n) => vec![n],
+                    Choice::Auto => options.neuron_grid.clone().unwrap_or(p.neuron_grid),
+                };
+                p.regularization_grid = match l {
+                    Choice::Fixed(l) => vec![l],
+                    Choice::Auto => options.regularization_grid.clone().unwrap_or(p.regularization_grid),
+                };
+                let (elm, report) = elm::select(&data, &p, ctl, par).map_err(engine(context))?;
+                (elm, Some(report))
+            }
+        };
+        models.push(MotionModel {
+            elm,
+            domain,
+            selection,
+            rows: x.nrows(),
+        });
+    }
+    let pitch = models.pop().expect("two motions");
+    let heave = models.pop().expect("two motions");
+    Ok(SectionModel {
+        section: section.clone(),
+        heave,
+        pitch,
+        seed: options.seed,
+        training_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// A motion history to predict forces for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PredictionInput {
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// dt (s).
+    pub dt: f64,
+    /// h(t) (m); absent = zero.
+    #[serde(default)]
+    pub heave: Option<Vec<f64>>,
+    /// a(t) (rad); absent = zero.
+    #[serde(default)]
+    pub pitch: Option<Vec<f64>>,
+}
+
+/// The four components and their sums.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Components {
+    /// C_L from heave.
+    pub cl_h: Vec<f64>,
+    /// C_M from heave.
+    pub cm_h: Vec<f64>,
+    /// C_L from pitch.
+    pub cl_a: Vec<f64>,
+    /// C_M from pitch.
+    pub cm_a: Vec<f64>,
+}
+
+/// Forces predicted for a motion history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Prediction {
+    /// C_L = C_Lh + C_La.
+    pub cl: Vec<f64>,
+    /// C_M = C_Mh + C_Ma.
+    pub cm: Vec<f64>,
+    /// L (N/m).
+    pub lift: Vec<f64>,
+    /// M (N m/m).
+    pub moment: Vec<f64>,
+    /// The components.
+    pub components: Components,
+    /// Where the motion leaves the training domain.
+    pub warnings: Vec<String>,
+}
+
+impl MotionModel {
+    /// (C_L, C_M) for one non-dimensional state; allocation-free with a reused scratch.
+    #[inline]
+    pub fn coefficients(&self, features: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
+        let mut out = [0.0; 2];
+        self.elm.predict_one(features, scratch, &mut out);
+        (out[0], out[1])
+    }
+
+    /// Predicts (C_L, C_M) for a history and collects domain warnings.
+    fn history(
+        &self,
+        motion: Motion,
+        b: f64,
+        u: f64,
+        dt: f64,
+        x: &[f64],
+        par: Par,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Vec<f64>, Vec<f64>), AeroError> {
+        let xd = derivative(x, dt, 1);
+        let xdd = derivative(x, dt, 2);
+        let feats = Mat::from_fn(x.len(), 3, |i, d| motion.features(b, u, x[i], xd[i], xdd[i])[d]);
+        let out = self
+            .elm
+            .predict(feats.as_ref(), par)
+            .map_err(engine(format!("predict/{}", motion.name())))?;
+        self.check_domain(motion, b, u, dt, x, feats.as_ref(), warnings);
+        Ok(((0..x.len()).map(|i| out[(i, 0)]).collect(), (0..x.len()).map(|i| out[(i, 1)]).collect()))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn check_domain(
+        &self,
+        motion: Motion,
+        b: f64,
+        u: f64,
+        dt: f64,
+        x: &[f64],
+        feats: faer::MatRef<'_, f64>,
+        warnings: &mut Vec<String>,
+    ) {
+        let d = &self.domain;
+        let name = motion.name();
+        let amp = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // 5% slack: amplitudes between trained ones are interpolation, not extrapolation.
+        if amp > d.amplitude[1] * 1.05 {
+            warnings.push(format!(
+                "{name} amplitude {amp:.4e} exceeds the trained range [{:.4e}, {:.4e}]: extrapolation",
+                d.amplitude[0], d.amplitude[1]
+            ));
+        }
+        if let Some(f) = dominant_frequency(x, dt) {
+            let v = u / (f * b);
+            if v < d.reduced_velocity[0] * 0.95 || v > d.reduced_velocity[1] * 1.05 {
+                warnings.push(format!(
+                    "{name} dominant reduced velocity {v:.3} is outside the trained range [{:.3}, {:.3}]",
+                    d.reduced_velocity[0], d.reduced_velocity[1]
+                ));
+            }
+        }
+        let outside = (0..feats.nrows())
+            .filter(|&i| {
+                (0..3).any(|k| {
+                    let span = (d.feature_max[k] - d.feature_min[k]).max(f64::MIN_POSITIVE);
+                    feats[(i, k)] < d.feature_min[k] - 0.05 * span || feats[(i, k)] > d.feature_max[k] + 0.05 * span
+                })
+            })
+            .count();
+        if outside > 0 {
+            warnings.push(format!(
+                "{outside} of {} {name} samples lie outside the trained motion states (displacement, velocity, acceleration)",
+                feats.nrows()
+            ));
+        }
+    }
+}
+
+impl SectionModel {
+    /// The motion model of `motion`.
+    pub fn motion(&self, motion: Motion) -> &MotionModel {
+        match motion {
+            Motion::Heave => &self.heave,
+            Motion::Pitch => &self.pitch,
+        }
+    }
+
+    /// Forces for arbitrary histories h(t), a(t) at wind speed U.
+    pub fn predict(&self, input: &PredictionInput, par: Par) -> Result<Prediction, AeroError> {
+        let u = positive("wind_speed", input.wind_speed)?;
+        let dt = positive("dt", input.dt)?;
+        let n = match (&input.heave, &input.pitch) {
+            (None, None) => return Err(AeroError::invalid("heave", "give heave, pitch or both")),
+            (Some(h), Some(a)) if h.len() != a.len() => {
+                return Err(AeroError::invalid(
+                    "pitch",
+                    format!("has {} samples but heave has {}", a.len(), h.len()),
+                ));
+            }
+            (Some(h), _) => h.len(),
+            (None, Some(a)) => a.len(),
+        };
+        if n < MIN_SAMPLES {
+            let field = if input.heave.is_some() { "heave" } else { "pitch" };
+            return Err(AeroError::invalid(field, format!("has {n} samples; at least {MIN_SAMPLES} are needed")));
+        }
+        let b = self.section.width;
+        let mut warnings = Vec::new();
+        let mut comps = Components::default();
+        if let Some(h) = &input.heave {
+            finite_all("heave", h)?;
+            (comps.cl_h, comps.cm_h) = self.heave.history(Motion::Heave, b, u, dt, h, par, &mut warnings)?;
+        } else {
+            (comps.cl_h, comps.cm_h) = (vec![0.0; n], vec![0.0; n]);
+        }
+        if let Some(a) = &input.pitch {
+            finite_all("pitch", a)?;
+            (comps.cl_a, comps.cm_a) = self.pitch.history(Motion::Pitch, b, u, dt, a, par, &mut warnings)?;
+        } else {
+            (comps.cl_a, comps.cm_a) = (vec![0.0; n], vec![0.0; n]);
+        }
+        let cl: Vec<f64> = comps.cl_h.iter().zip(&comps.cl_a).map(|(a, b)| a + b).collect();
+        let cm: Vec<f64> = comps.cm_h.iter().zip(&comps.cm_a).map(|(a, b)| a + b).collect();
+        let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
+        Ok(Prediction {
+            lift: cl.iter().map(|c| c * ls).collect(),
+            moment: cm.iter().map(|c| c * ms).collect(),
+            cl,
+            cm,
+            components: comps,
+            warnings,
+        })
+    }
+}
