@@ -30,9 +30,15 @@ fn records(spec: &FlatPlateRecords) -> Vec<Record> {
 /// `v_r` count x amplitudes x (points per cycle * cycles) rows per motion type.
 fn spec(n_vr: usize, amps: usize, points: usize, cycles: usize) -> FlatPlateRecords {
     FlatPlateRecords {
-        reduced_velocities: (0..n_vr).map(|i| 1.5 + 15.5 * i as f64 / (n_vr - 1) as f64).collect(),
-        heave_amplitudes: (0..amps).map(|i| 31.0 * (0.01 + 0.02 * i as f64 / (amps - 1) as f64)).collect(),
-        pitch_amplitudes: (0..amps).map(|i| (1.0 + 2.0 * i as f64 / (amps - 1) as f64).to_radians()).collect(),
+        reduced_velocities: (0..n_vr)
+            .map(|i| 1.5 + 15.5 * i as f64 / (n_vr - 1) as f64)
+            .collect(),
+        heave_amplitudes: (0..amps)
+            .map(|i| 31.0 * (0.01 + 0.02 * i as f64 / (amps - 1) as f64))
+            .collect(),
+        pitch_amplitudes: (0..amps)
+            .map(|i| (1.0 + 2.0 * i as f64 / (amps - 1) as f64).to_radians())
+            .collect(),
         points_per_cycle: points,
         cycles,
         ..FlatPlateRecords::default()
@@ -40,7 +46,11 @@ fn spec(n_vr: usize, amps: usize, points: usize, cycles: usize) -> FlatPlateReco
 }
 
 fn write_npy(path: &Path, m: MatRef<'_, f64>) {
-    let header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", m.nrows(), m.ncols());
+    let header = format!(
+        "{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}",
+        m.nrows(),
+        m.ncols()
+    );
     let mut h = header.into_bytes();
     while (10 + h.len() + 1) % 64 != 0 {
         h.push(b' ');
@@ -78,7 +88,8 @@ fn python() -> String {
 }
 
 fn run_numpy(dir: &Path, path: &str) -> Option<serde_json::Value> {
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/elm_reference.py");
+    let script =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/elm_reference.py");
     let out = std::process::Command::new(python())
         .arg(script)
         .arg(dir)
@@ -86,7 +97,10 @@ fn run_numpy(dir: &Path, path: &str) -> Option<serde_json::Value> {
         .output()
         .ok()?;
     if !out.status.success() {
-        eprintln!("numpy reference failed: {}", String::from_utf8_lossy(&out.stderr));
+        eprintln!(
+            "numpy reference failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         return None;
     }
     serde_json::from_slice(&out.stdout).ok()
@@ -97,15 +111,26 @@ fn bench_fit(par: Par) {
     let recs = records(&spec);
     let section = spec.section();
     let dir = data_dir();
-    let p = FitParams { neurons: 1000, regularization: 1e-3, seed: 1 };
+    let p = FitParams {
+        neurons: 1000,
+        regularization: 1e-3,
+        seed: 1,
+    };
     let mut arrays = Vec::new();
     for m in Motion::ALL {
-        let (x, y, g, _) = training_arrays(&section, &recs, m, &Sampling::default()).unwrap();
+        let a = training_arrays(&section, &recs, m, &Sampling::default()).unwrap();
+        let (x, y, g) = (a.inputs, a.targets, a.groups);
         let layer = elm::hidden::HiddenLayer::random(3, p.neurons, p.seed);
         write_npy(&dir.join(format!("{}_x.npy", m.name())), x.as_ref());
         write_npy(&dir.join(format!("{}_y.npy", m.name())), y.as_ref());
-        write_npy(&dir.join(format!("{}_w.npy", m.name())), MatRef::from_row_major_slice(layer.weights(), 3, p.neurons));
-        write_npy(&dir.join(format!("{}_b.npy", m.name())), MatRef::from_row_major_slice(layer.bias(), 1, p.neurons));
+        write_npy(
+            &dir.join(format!("{}_w.npy", m.name())),
+            MatRef::from_row_major_slice(layer.weights(), 3, p.neurons),
+        );
+        write_npy(
+            &dir.join(format!("{}_b.npy", m.name())),
+            MatRef::from_row_major_slice(layer.bias(), 1, p.neurons),
+        );
         arrays.push((x, y, g));
     }
     let rows = arrays[0].0.nrows();
@@ -113,7 +138,15 @@ fn bench_fit(par: Par) {
         let t = Instant::now();
         let models: Vec<_> = arrays
             .iter()
-            .map(|(x, y, _)| elm::fit_with(&Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap(), &p, choice, par).unwrap())
+            .map(|(x, y, _)| {
+                elm::fit_with(
+                    &Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap(),
+                    &p,
+                    choice,
+                    par,
+                )
+                .unwrap()
+            })
             .collect();
         (t.elapsed().as_secs_f64(), models)
     };
@@ -124,7 +157,9 @@ fn bench_fit(par: Par) {
     let path = models[0].fits[0].path;
     let (rust_qr, _) = fit_all(PathChoice::Force(SolvePath::Qr));
     println!("## fit: 4 components, {rows} rows per motion type, N_n = 1000, lambda = 1e-3");
-    println!("rust (auto path: {path:?}, best of 3): {rust:.2} s; rust forced QR path: {rust_qr:.2} s");
+    println!(
+        "rust (auto path: {path:?}, best of 3): {rust:.2} s; rust forced QR path: {rust_qr:.2} s"
+    );
     for path in ["normal", "svd"] {
         let Some(v) = run_numpy(&dir, path) else {
             println!("numpy {path}: skipped (needs `pip install numpy`)");
@@ -153,9 +188,14 @@ fn bench_fit(par: Par) {
 fn bench_select(par: Par) {
     let spec = spec(32, 3, 50, 10);
     let recs = records(&spec);
-    let (x, y, g, _) = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let a = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let (x, y, g) = (a.inputs, a.targets, a.groups);
     let data = Dataset::new(x.as_ref(), y.as_ref(), &g).unwrap();
-    let p = FitParams { neurons: 1000, regularization: 1e-3, seed: 1 };
+    let p = FitParams {
+        neurons: 1000,
+        regularization: 1e-3,
+        seed: 1,
+    };
     let t = Instant::now();
     elm::fit(&data, &p, par).unwrap();
     let fit_auto = t.elapsed().as_secs_f64();
@@ -172,14 +212,20 @@ fn bench_select(par: Par) {
     let t = Instant::now();
     let (_, report) = elm::select(&data, &sp, Control::none(), par).unwrap();
     let sel = t.elapsed().as_secs_f64();
-    println!("## selection: {} rows (heave, 2 targets), 5 folds x 5 counts (200..1000) x 11 lambdas", x.nrows());
+    println!(
+        "## selection: {} rows (heave, 2 targets), 5 folds x 5 counts (200..1000) x 11 lambdas",
+        x.nrows()
+    );
     println!(
         "selection {sel:.2} s; one fit at 1000: auto (Gram) {fit_auto:.2} s, QR/SVD {fit_qr:.2} s; ratio {:.2} vs Gram fit, {:.2} vs QR fit",
         sel / fit_auto,
         sel / fit_qr
     );
     for t in &report.targets {
-        println!("  chose n = {}, lambda = {:e}, validation MSE {:.3e}", t.neurons, t.regularization, t.validation_mse);
+        println!(
+            "  chose n = {}, lambda = {:e}, validation MSE {:.3e}",
+            t.neurons, t.regularization, t.validation_mse
+        );
     }
 }
 
@@ -187,12 +233,20 @@ fn paper_scale_child(par: Par) {
     // 40 v_r x 3 amplitudes x 1000 samples = 120,000 rows per motion type.
     let spec = spec(40, 3, 100, 10);
     let recs = records(&spec);
-    let (x, y, _, _) = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let a = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let (x, y) = (a.inputs, a.targets);
     drop(recs);
     let data = Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap();
     let before = peak_rss_mib();
-    for (label, lambda) in [("lambda 1e-3 (QR path at this size)", 1e-3), ("lambda 1e-2 (Gram path)", 1e-2)] {
-        let p = FitParams { neurons: 1890, regularization: lambda, seed: 1 };
+    for (label, lambda) in [
+        ("lambda 1e-3 (QR path at this size)", 1e-3),
+        ("lambda 1e-2 (Gram path)", 1e-2),
+    ] {
+        let p = FitParams {
+            neurons: 1890,
+            regularization: lambda,
+            seed: 1,
+        };
         let t = Instant::now();
         let m = elm::fit(&data, &p, par).unwrap();
         println!(

@@ -19,9 +19,17 @@ pub const BUNDLED_CREATED_AT: &str = "2026-12-13T00:00:00Z";
 /// recorded (0) for the same reason.
 pub fn build_flat_plate() -> StoredModel {
     let spec = FlatPlateRecords::default();
-    let records = spec.generate().expect("the default generator options are valid");
-    let mut model = train(&spec.section(), &records, &TrainingOptions::default(), Control::none(), Par::rayon(2))
-        .expect("the default flat-plate data set trains");
+    let records = spec
+        .generate()
+        .expect("the default generator options are valid");
+    let mut model = train(
+        &spec.section(),
+        &records,
+        &TrainingOptions::default(),
+        Control::none(),
+        Par::rayon(2),
+    )
+    .expect("the default flat-plate data set trains");
     model.training_seconds = 0.0;
     model.section.description = Some("flat plate (Theodorsen), bundled default".into());
     StoredModel {

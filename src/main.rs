@@ -7,7 +7,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "aeroelm", version, about = "ELM models of bridge-deck aerodynamics and flutter")]
+#[command(
+    name = "aeroelm",
+    version,
+    about = "ELM models of bridge-deck aerodynamics and flutter"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -36,7 +40,9 @@ fn main() -> ExitCode {
                 }
             };
             let path = models.join(format!("{}.aeroelm", stored.id));
-            if let Err(e) = std::fs::create_dir_all(&models).and_then(|_| std::fs::write(&path, &bytes)) {
+            if let Err(e) =
+                std::fs::create_dir_all(&models).and_then(|_| std::fs::write(&path, &bytes))
+            {
                 eprintln!("error: writing {}: {e}", path.display());
                 return ExitCode::FAILURE;
             }

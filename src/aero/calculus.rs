@@ -70,18 +70,27 @@ pub fn derivative(y: &[f64], dt: f64, order: usize) -> Vec<f64> {
         } else {
             (i - half, central.clone())
         };
-        *o = w.iter().zip(&y[start..start + STENCIL]).map(|(a, b)| a * b).sum::<f64>() / scale;
+        *o = w
+            .iter()
+            .zip(&y[start..start + STENCIL])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+            / scale;
     }
     out
 }
 
 /// Dominant frequency (Hz) of `y` sampled at `dt`: the peak of the zero-padded (x8)
-/// periodogram of the de-meaned signal, refined by parabolic interpolation of the
-/// log-magnitude. None when the signal has no variation.
+/// periodogram of the de-meaned signal, refined by maximising the variance explained by
+/// a least-squares sinusoid a sin + b cos + c (golden-section search over one padded bin
+/// on either side). The refinement is exact for a clean sinusoid, which the periodogram
+/// peak is not for short records (leakage of the negative-frequency image: ~1% bias at
+/// four cycles). None when the signal has no variation.
 pub fn dominant_frequency(y: &[f64], dt: f64) -> Option<f64> {
     let n = y.len();
     let mean = y.iter().sum::<f64>() / n as f64;
-    if y.iter().all(|v| (v - mean).abs() <= 1e-300) {
+    let spread = y.iter().fold(0.0f64, |m, v| m.max((v - mean).abs()));
+    if n < 4 || spread <= 1e-12 * mean.abs() || spread == 0.0 {
         return None;
     }
     let len = (n * 8).next_power_of_two();
@@ -89,20 +98,72 @@ pub fn dominant_frequency(y: &[f64], dt: f64) -> Option<f64> {
         .map(|i| Complex64::new(if i < n { y[i] - mean } else { 0.0 }, 0.0))
         .collect();
     FftPlanner::new().plan_fft_forward(len).process(&mut buf);
-    let mag: Vec<f64> = buf[..len / 2].iter().map(|c| c.norm()).collect();
-    let (peak, _) = mag
+    let (peak, _) = buf[..len / 2]
         .iter()
+        .map(|c| c.norm_sqr())
         .enumerate()
         .skip(1)
-        .max_by(|a, b| a.1.total_cmp(b.1))?;
-    let shift = if peak + 1 < mag.len() && mag[peak - 1] > 0.0 && mag[peak + 1] > 0.0 {
-        let (a, b, c) = (mag[peak - 1].ln(), mag[peak].ln(), mag[peak + 1].ln());
-        let den = a - 2.0 * b + c;
-        if den.abs() > 0.0 { 0.5 * (a - c) / den } else { 0.0 }
-    } else {
-        0.0
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let bin = 1.0 / (len as f64 * dt);
+    let explained = |f: f64| sinusoid_fit_energy(y, dt, f);
+    let (mut lo, mut hi) = (
+        ((peak as f64) - 1.0).max(0.5) * bin,
+        (peak as f64 + 1.0) * bin,
+    );
+    let g = 0.618_033_988_749_894_9;
+    let (mut a, mut b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut fa, mut fb) = (explained(a), explained(b));
+    for _ in 0..60 {
+        if fa > fb {
+            hi = b;
+            (b, fb) = (a, fa);
+            a = hi - g * (hi - lo);
+            fa = explained(a);
+        } else {
+            lo = a;
+            (a, fa) = (b, fb);
+            b = lo + g * (hi - lo);
+            fb = explained(b);
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Sum of squares of `y` explained by its least-squares fit a sin(wt) + b cos(wt) + c
+/// (3 x 3 normal equations, Cramer's rule); the constant is fitted jointly, so a record
+/// of a fractional number of cycles is not biased by de-meaning.
+fn sinusoid_fit_energy(y: &[f64], dt: f64, f: f64) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * f;
+    let mut g = [[0.0f64; 3]; 3];
+    let mut r = [0.0f64; 3];
+    for (i, v) in y.iter().enumerate() {
+        let (s, c) = (w * i as f64 * dt).sin_cos();
+        let basis = [1.0, s, c];
+        for p in 0..3 {
+            r[p] += v * basis[p];
+            for q in 0..3 {
+                g[p][q] += basis[p] * basis[q];
+            }
+        }
+    }
+    let det3 = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
-    Some((peak as f64 + shift) / (len as f64 * dt))
+    let d = det3(&g);
+    if d.abs() <= 1e-300 {
+        return 0.0;
+    }
+    (0..3)
+        .map(|k| {
+            let mut m = g;
+            for (row, rv) in m.iter_mut().zip(&r) {
+                row[k] = *rv;
+            }
+            det3(&m) / d * r[k]
+        })
+        .sum()
 }
 
 #[cfg(test)]
@@ -144,10 +205,18 @@ mod tests {
     fn dominant_frequency_of_a_harmonic() {
         let dt = 0.01;
         for f in [0.37, 1.0, 2.345] {
-            let y: Vec<f64> = (0..3000).map(|i| 2.0 + (2.0 * PI * f * i as f64 * dt).sin()).collect();
+            let y: Vec<f64> = (0..3000)
+                .map(|i| 2.0 + (2.0 * PI * f * i as f64 * dt + 0.4).sin())
+                .collect();
             let est = dominant_frequency(&y, dt).unwrap();
-            assert!((est - f).abs() / f < 1e-3, "{f} -> {est}");
+            assert!((est - f).abs() / f < 1e-6, "{f} -> {est}");
         }
+        // Four cycles only.
+        let y: Vec<f64> = (0..100)
+            .map(|i| (2.0 * PI * i as f64 / 25.0 + 1.0).sin())
+            .collect();
+        let est = dominant_frequency(&y, 1.0).unwrap();
+        assert!((est - 0.04).abs() / 0.04 < 1e-6, "{est}");
         assert_eq!(dominant_frequency(&[1.0; 64], 0.1), None);
     }
 }

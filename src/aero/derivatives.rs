@@ -136,7 +136,10 @@ pub fn extract(
     pitch_amplitude: Option<f64>,
 ) -> Result<Extraction, AeroError> {
     if reduced_velocities.is_empty() {
-        return Err(AeroError::invalid("reduced_velocities", "must not be empty"));
+        return Err(AeroError::invalid(
+            "reduced_velocities",
+            "must not be empty",
+        ));
     }
     for (i, &v) in reduced_velocities.iter().enumerate() {
         positive(&format!("reduced_velocities/{i}"), v)?;

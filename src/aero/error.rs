@@ -43,14 +43,20 @@ pub fn positive(path: &str, v: f64) -> Result<f64, AeroError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(AeroError::invalid(path, format!("must be a finite number > 0, got {v}")))
+        Err(AeroError::invalid(
+            path,
+            format!("must be a finite number > 0, got {v}"),
+        ))
     }
 }
 
 /// Checks that every value is finite.
 pub fn finite_all(path: &str, v: &[f64]) -> Result<(), AeroError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(AeroError::invalid(format!("{path}/{i}"), "must be a finite number")),
+        Some(i) => Err(AeroError::invalid(
+            format!("{path}/{i}"),
+            "must be a finite number",
+        )),
         None => Ok(()),
     }
 }

@@ -31,26 +31,37 @@ pub struct FlatPlateRecords {
 }
 
 impl Default for FlatPlateRecords {
-    /// The default training set of the bundled model: v_r 1.5..17 in steps of 0.25 (so
-    /// the derivative range 2.5..15.5 and the flutter point, v_r ~ 13.4, lie well inside),
-    /// four heave amplitudes 0.01..0.03 B and four pitch amplitudes 1..3 degrees, 20
-    /// points per cycle, 2 cycles (steady-state harmonics repeat exactly, so more cycles
-    /// add rows but no information). 10,080 rows per motion type.
+    /// The default training set of the bundled model: 63 reduced velocities log-spaced
+    /// over 1.5..17 (uniform steps of 4% in K = 2 pi / v_r, so the fast-varying low-v_r end
+    /// is as densely covered as the rest; the derivative range 2.5..15.5 and the flutter
+    /// point, v_r ~ 13.4, lie inside), four heave amplitudes 0.01..0.03 B, four pitch
+    /// amplitudes 1..3 degrees, 20 points per cycle, 2 cycles (steady-state harmonics
+    /// repeat exactly, so more cycles add rows but no information), start phases spread
+    /// over the cycle (see [`FlatPlateRecords::generate`]). 10,080 rows per motion type.
     ///
-    /// Chosen by measurement (median / max relative error of the four transfer
-    /// functions against Theodorsen over v_r 2.5..15.5, default selection): v_r step 0.5
-    /// with 2 amplitudes, 25 points, 8 cycles: 3.6% / 13.8%; step 0.5, 4 amplitudes:
-    /// 1.8% / 5.5%; step 0.25, 3 amplitudes: 1.3% / 5.0%; step 0.25, 5 amplitudes, 25
-    /// points: 0.79% / 3.2%; this set: 0.79% / 2.6%. Variety of v_r and amplitude is
-    /// what the ELM needs; repeated cycles are not.
+    /// Chosen by measurement, default selection, scored by the median / max relative error
+    /// of the four transfer functions against Theodorsen on v_r 2.5..15.5 in steps of 0.125
+    /// (i.e. between training points too) and the worst held-out record NRMSE:
+    /// linear v_r step 0.25 with 4 amplitudes: 1.35% / 5.0%, 10.6%; log 63 x 4 amplitudes:
+    /// 1.19% / 4.8%, 6.8%; log 80 x 4 at 16 points: 1.15% / 4.8%, 6.7%; log 63 x 6 at 16
+    /// points: 1.08% / 4.7%, 7.4%. The selection always took the largest count (2000),
+    /// so more neurons would help at O(n^3) cost. Before the start phases were spread,
+    /// tiny-lambda models looked excellent in cross-validation and failed between the
+    /// sampled phases.
     fn default() -> Self {
         Self {
             width: 31.0,
             air_density: 1.2,
             wind_speed: 40.0,
-            reduced_velocities: (0..63).map(|i| 1.5 + 0.25 * i as f64).collect(),
-            heave_amplitudes: (0..4).map(|i| 31.0 * (0.01 + 0.02 * i as f64 / 3.0)).collect(),
-            pitch_amplitudes: (0..4).map(|i| (1.0 + 2.0 * i as f64 / 3.0).to_radians()).collect(),
+            reduced_velocities: (0..63)
+                .map(|i| 1.5 * (17.0f64 / 1.5).powf(i as f64 / 62.0))
+                .collect(),
+            heave_amplitudes: (0..4)
+                .map(|i| 31.0 * (0.01 + 0.02 * i as f64 / 3.0))
+                .collect(),
+            pitch_amplitudes: (0..4)
+                .map(|i| (1.0 + 2.0 * i as f64 / 3.0).to_radians())
+                .collect(),
             points_per_cycle: 20,
             cycles: 2,
         }
@@ -85,16 +96,28 @@ impl FlatPlateRecords {
             }
         }
         if self.reduced_velocities.is_empty() {
-            return Err(AeroError::invalid("reduced_velocities", "must not be empty"));
+            return Err(AeroError::invalid(
+                "reduced_velocities",
+                "must not be empty",
+            ));
         }
         if self.heave_amplitudes.is_empty() && self.pitch_amplitudes.is_empty() {
-            return Err(AeroError::invalid("heave_amplitudes", "give heave or pitch amplitudes"));
+            return Err(AeroError::invalid(
+                "heave_amplitudes",
+                "give heave or pitch amplitudes",
+            ));
         }
         if !(8..=10_000).contains(&self.points_per_cycle) {
-            return Err(AeroError::invalid("points_per_cycle", "must be an integer in 8..=10000"));
+            return Err(AeroError::invalid(
+                "points_per_cycle",
+                "must be an integer in 8..=10000",
+            ));
         }
         if !(2..=10_000).contains(&self.cycles) {
-            return Err(AeroError::invalid("cycles", "must be an integer in 2..=10000"));
+            return Err(AeroError::invalid(
+                "cycles",
+                "must be an integer in 2..=10000",
+            ));
         }
         let total = self.points_per_cycle
             * self.cycles
@@ -110,12 +133,21 @@ impl FlatPlateRecords {
     }
 
     /// The records, heave first, dimensional forces, exact velocity and acceleration.
+    ///
+    /// Record j starts at phase 2 pi frac(j / golden ratio) / N_tp: a sub-sample shift, so
+    /// that together the records sample the whole cycle instead of the same N_tp phases
+    /// (with a common start phase, a model sees only N_tp rays of each motion ellipse and
+    /// is untested between them: measured, a prediction at 40 points per cycle from a
+    /// model trained at 20 was 70% off with a common phase).
     pub fn generate(&self) -> Result<Vec<RecordInput>, AeroError> {
         self.validate()?;
         let section = self.section();
         let (b, u) = (self.width, self.wind_speed);
         let mut out = Vec::new();
-        for (motion, amps) in [("heave", &self.heave_amplitudes), ("pitch", &self.pitch_amplitudes)] {
+        for (motion, amps) in [
+            ("heave", &self.heave_amplitudes),
+            ("pitch", &self.pitch_amplitudes),
+        ] {
             for &v_r in &self.reduced_velocities {
                 for &amp in amps.iter() {
                     let f = u / (v_r * b);
@@ -124,6 +156,9 @@ impl FlatPlateRecords {
                     let d = flat_plate_derivatives(v_r);
                     let dt = 1.0 / (f * self.points_per_cycle as f64);
                     let n = self.points_per_cycle * self.cycles;
+                    let golden = 0.618_033_988_749_894_9;
+                    let phase = 2.0 * PI * ((out.len() as f64 * golden).fract())
+                        / self.points_per_cycle as f64;
                     let mut rec = RecordInput {
                         motion: motion.into(),
                         wind_speed: u,
@@ -131,10 +166,11 @@ impl FlatPlateRecords {
                         frequency: Some(f),
                         ..Default::default()
                     };
-                    let (mut x, mut xd, mut xdd, mut lift, mut moment) = (vec![], vec![], vec![], vec![], vec![]);
+                    let (mut x, mut xd, mut xdd, mut lift, mut moment) =
+                        (vec![], vec![], vec![], vec![], vec![]);
                     for i in 0..n {
                         let t = i as f64 * dt;
-                        let (s, c) = (w * t).sin_cos();
+                        let (s, c) = (w * t + phase).sin_cos();
                         let (p, v) = (amp * s, amp * w * c);
                         let (cl, cm) = if motion == "heave" {
                             d.coefficients(kk, p / b, v / u, 0.0, 0.0)

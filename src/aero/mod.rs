@@ -5,8 +5,10 @@ pub mod calculus;
 pub mod derivatives;
 pub mod error;
 pub mod flat_plate;
+pub mod metrics;
 pub mod model;
 pub mod records;
 pub mod theodorsen;
+pub mod wagner;
 
 pub use error::AeroError;

@@ -6,7 +6,9 @@ use super::calculus::{derivative, dominant_frequency};
 use super::error::{AeroError, finite_all, positive};
 use super::records::{MIN_SAMPLES, Motion, Record, RecordInput, Sampling, Section};
 use crate::control::Control;
-use crate::elm::{self, Dataset, Elm, ElmError, FitParams, Scratch, SelectionParams, SelectionReport};
+use crate::elm::{
+    self, Dataset, Elm, ElmError, FitParams, Scratch, SelectionParams, SelectionReport,
+};
 use faer::{Mat, Par};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -99,44 +101,86 @@ pub struct SectionModel {
     pub training_seconds: f64,
 }
 
-/// Validates records, applies sampling and returns the training arrays of one motion:
-/// features (rows x 3), targets (rows x 2: C_L, C_M), group = record index.
+/// The training arrays of one motion type.
+pub struct TrainingArrays {
+    /// Features, rows x 3.
+    pub inputs: Mat<f64>,
+    /// Targets, rows x 2: C_L, C_M.
+    pub targets: Mat<f64>,
+    /// Cross-validation group of each row.
+    pub groups: Vec<usize>,
+    /// The domain the rows span.
+    pub domain: MotionDomain,
+}
+
+/// Applies sampling to validated records and returns the training arrays of one motion.
 pub fn training_arrays(
     section: &Section,
     records: &[Record],
     motion: Motion,
     sampling: &Sampling,
-) -> Result<(Mat<f64>, Mat<f64>, Vec<usize>, MotionDomain), AeroError> {
+) -> Result<TrainingArrays, AeroError> {
     let b = section.width;
     let mut feats: Vec<[f64; 3]> = Vec::new();
     let mut targets: Vec<[f64; 2]> = Vec::new();
     let mut groups = Vec::new();
-    let (mut vr, mut amp) = ([f64::INFINITY, f64::NEG_INFINITY], [f64::INFINITY, f64::NEG_INFINITY]);
+    let (mut vr, mut amp) = (
+        [f64::INFINITY, f64::NEG_INFINITY],
+        [f64::INFINITY, f64::NEG_INFINITY],
+    );
     let (mut fmin, mut fmax) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let (mut u_sum, mut count) = (0.0, 0usize);
-    for (index, r) in records.iter().enumerate().filter(|(_, r)| r.motion == motion) {
+    // Cross-validation groups: records at the same reduced velocity (to 0.5%) form one
+    // group. For a linear section they are scaled copies of each other, so holding out
+    // one while training on its twin would measure amplitude interpolation only and
+    // reward fitting noise between frequencies.
+    let mut group_vr: Vec<f64> = Vec::new();
+    for (index, r) in records
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.motion == motion)
+    {
         let keep = sampling.indices(r, index)?;
         let v = r.wind_speed / (r.frequency * b);
-        let a = keep.iter().map(|&i| r.displacement[i].abs()).fold(0.0, f64::max);
+        let group = match group_vr.iter().position(|g| (g - v).abs() <= 5e-3 * v) {
+            Some(g) => g,
+            None => {
+                group_vr.push(v);
+                group_vr.len() - 1
+            }
+        };
+        let a = keep
+            .iter()
+            .map(|&i| r.displacement[i].abs())
+            .fold(0.0, f64::max);
         vr = [vr[0].min(v), vr[1].max(v)];
         amp = [amp[0].min(a), amp[1].max(a)];
         u_sum += r.wind_speed;
         count += 1;
         for i in keep {
-            let f = motion.features(b, r.wind_speed, r.displacement[i], r.velocity[i], r.acceleration[i]);
+            let f = motion.features(
+                b,
+                r.wind_speed,
+                r.displacement[i],
+                r.velocity[i],
+                r.acceleration[i],
+            );
             for d in 0..3 {
                 fmin[d] = fmin[d].min(f[d]);
                 fmax[d] = fmax[d].max(f[d]);
             }
             feats.push(f);
             targets.push([r.cl[i], r.cm[i]]);
-            groups.push(index);
+            groups.push(group);
         }
     }
     if count == 0 {
         return Err(AeroError::invalid(
             "records",
-            format!("no {} records: a section model needs both heave and pitch records", motion.name()),
+            format!(
+                "no {} records: a section model needs both heave and pitch records",
+                motion.name()
+            ),
         ));
     }
     let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
@@ -150,7 +194,12 @@ pub fn training_arrays(
         feature_max: fmax,
         mean_wind_speed: u_sum / count as f64,
     };
-    Ok((x, y, groups, domain))
+    Ok(TrainingArrays {
+        inputs: x,
+        targets: y,
+        groups,
+        domain,
+    })
 }
 
 fn engine(context: String) -> impl FnOnce(ElmError) -> AeroError {
@@ -179,11 +228,21 @@ pub fn train(
         .enumerate()
         .map(|(i, r)| r.validate(i, section))
         .collect::<Result<Vec<_>, _>>()?;
+    let arrays = Motion::ALL
+        .into_iter()
+        .map(|motion| training_arrays(section, &records, motion, &options.sampling))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut models = Vec::with_capacity(2);
-    for (m, motion) in Motion::ALL.into_iter().enumerate() {
-        let (x, y, groups, domain) = training_arrays(section, &records, motion, &options.sampling)?;
+    for (m, (motion, arr)) in Motion::ALL.into_iter().zip(arrays).enumerate() {
+        let TrainingArrays {
+            inputs: x,
+            targets: y,
+            groups,
+            domain,
+        } = arr;
         let context = format!("training/{}", motion.name());
-        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).map_err(engine(context.clone()))?;
+        let data =
+            Dataset::new(x.as_ref(), y.as_ref(), &groups).map_err(engine(context.clone()))?;
         let sub = control.mapped(0.5 * m as f64, 0.5);
         let ctl = control.with_progress(&sub);
         let (elm, selection) = match (options.neurons, options.regularization) {
@@ -205,7 +264,10 @@ pub fn train(
                 };
                 p.regularization_grid = match l {
                     Choice::Fixed(l) => vec![l],
-                    Choice::Auto => options.regularization_grid.clone().unwrap_or(p.regularization_grid),
+                    Choice::Auto => options
+                        .regularization_grid
+                        .clone()
+                        .unwrap_or(p.regularization_grid),
                 };
                 let (elm, report) = elm::select(&data, &p, ctl, par).map_err(engine(context))?;
                 (elm, Some(report))
@@ -274,6 +336,14 @@ pub struct Prediction {
     pub warnings: Vec<String>,
 }
 
+/// Chord width, wind speed and sampling interval of a history.
+#[derive(Clone, Copy)]
+struct Sampled {
+    b: f64,
+    u: f64,
+    dt: f64,
+}
+
 impl MotionModel {
     /// (C_L, C_M) for one non-dimensional state; allocation-free with a reused scratch.
     #[inline]
@@ -287,35 +357,37 @@ impl MotionModel {
     fn history(
         &self,
         motion: Motion,
-        b: f64,
-        u: f64,
-        dt: f64,
+        at: Sampled,
         x: &[f64],
         par: Par,
         warnings: &mut Vec<String>,
     ) -> Result<(Vec<f64>, Vec<f64>), AeroError> {
+        let Sampled { b, u, dt } = at;
         let xd = derivative(x, dt, 1);
         let xdd = derivative(x, dt, 2);
-        let feats = Mat::from_fn(x.len(), 3, |i, d| motion.features(b, u, x[i], xd[i], xdd[i])[d]);
+        let feats = Mat::from_fn(x.len(), 3, |i, d| {
+            motion.features(b, u, x[i], xd[i], xdd[i])[d]
+        });
         let out = self
             .elm
             .predict(feats.as_ref(), par)
             .map_err(engine(format!("predict/{}", motion.name())))?;
-        self.check_domain(motion, b, u, dt, x, feats.as_ref(), warnings);
-        Ok(((0..x.len()).map(|i| out[(i, 0)]).collect(), (0..x.len()).map(|i| out[(i, 1)]).collect()))
+        self.check_domain(motion, at, x, feats.as_ref(), warnings);
+        Ok((
+            (0..x.len()).map(|i| out[(i, 0)]).collect(),
+            (0..x.len()).map(|i| out[(i, 1)]).collect(),
+        ))
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn check_domain(
         &self,
         motion: Motion,
-        b: f64,
-        u: f64,
-        dt: f64,
+        at: Sampled,
         x: &[f64],
         feats: faer::MatRef<'_, f64>,
         warnings: &mut Vec<String>,
     ) {
+        let Sampled { b, u, dt } = at;
         let d = &self.domain;
         let name = motion.name();
         let amp = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -339,7 +411,8 @@ impl MotionModel {
             .filter(|&i| {
                 (0..3).any(|k| {
                     let span = (d.feature_max[k] - d.feature_min[k]).max(f64::MIN_POSITIVE);
-                    feats[(i, k)] < d.feature_min[k] - 0.05 * span || feats[(i, k)] > d.feature_max[k] + 0.05 * span
+                    feats[(i, k)] < d.feature_min[k] - 0.05 * span
+                        || feats[(i, k)] > d.feature_max[k] + 0.05 * span
                 })
             })
             .count();
@@ -377,26 +450,51 @@ impl SectionModel {
             (None, Some(a)) => a.len(),
         };
         if n < MIN_SAMPLES {
-            let field = if input.heave.is_some() { "heave" } else { "pitch" };
-            return Err(AeroError::invalid(field, format!("has {n} samples; at least {MIN_SAMPLES} are needed")));
+            let field = if input.heave.is_some() {
+                "heave"
+            } else {
+                "pitch"
+            };
+            return Err(AeroError::invalid(
+                field,
+                format!("has {n} samples; at least {MIN_SAMPLES} are needed"),
+            ));
         }
-        let b = self.section.width;
+        let at = Sampled {
+            b: self.section.width,
+            u,
+            dt,
+        };
         let mut warnings = Vec::new();
         let mut comps = Components::default();
         if let Some(h) = &input.heave {
             finite_all("heave", h)?;
-            (comps.cl_h, comps.cm_h) = self.heave.history(Motion::Heave, b, u, dt, h, par, &mut warnings)?;
+            (comps.cl_h, comps.cm_h) =
+                self.heave
+                    .history(Motion::Heave, at, h, par, &mut warnings)?;
         } else {
             (comps.cl_h, comps.cm_h) = (vec![0.0; n], vec![0.0; n]);
         }
         if let Some(a) = &input.pitch {
             finite_all("pitch", a)?;
-            (comps.cl_a, comps.cm_a) = self.pitch.history(Motion::Pitch, b, u, dt, a, par, &mut warnings)?;
+            (comps.cl_a, comps.cm_a) =
+                self.pitch
+                    .history(Motion::Pitch, at, a, par, &mut warnings)?;
         } else {
             (comps.cl_a, comps.cm_a) = (vec![0.0; n], vec![0.0; n]);
         }
-        let cl: Vec<f64> = comps.cl_h.iter().zip(&comps.cl_a).map(|(a, b)| a + b).collect();
-        let cm: Vec<f64> = comps.cm_h.iter().zip(&comps.cm_a).map(|(a, b)| a + b).collect();
+        let cl: Vec<f64> = comps
+            .cl_h
+            .iter()
+            .zip(&comps.cl_a)
+            .map(|(a, b)| a + b)
+            .collect();
+        let cm: Vec<f64> = comps
+            .cm_h
+            .iter()
+            .zip(&comps.cm_a)
+            .map(|(a, b)| a + b)
+            .collect();
         let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
         Ok(Prediction {
             lift: cl.iter().map(|c| c * ls).collect(),

@@ -172,7 +172,10 @@ impl RecordInput {
                 same_len("lift", l)?;
                 same_len("moment", m)?;
                 let (ls, ms) = (section.lift_scale(u), section.moment_scale(u));
-                (l.iter().map(|v| v / ls).collect(), m.iter().map(|v| v / ms).collect())
+                (
+                    l.iter().map(|v| v / ls).collect(),
+                    m.iter().map(|v| v / ms).collect(),
+                )
             }
             (None, None, Some(l), Some(m)) => {
                 same_len("cl", l)?;
@@ -185,7 +188,9 @@ impl RecordInput {
                     "no forces: give either lift and moment, or cl and cm",
                 ));
             }
-            _ if (self.lift.is_some() || self.moment.is_some()) && (self.cl.is_some() || self.cm.is_some()) => {
+            _ if (self.lift.is_some() || self.moment.is_some())
+                && (self.cl.is_some() || self.cm.is_some()) =>
+            {
                 return Err(AeroError::invalid(
                     p("cl"),
                     "both force pairs given: give either lift and moment, or cl and cm, not both",
@@ -198,7 +203,10 @@ impl RecordInput {
                     _ if self.moment.is_some() => "lift",
                     _ => "cl",
                 };
-                return Err(AeroError::invalid(p(missing), "missing: forces come in pairs (lift with moment, cl with cm)"));
+                return Err(AeroError::invalid(
+                    p(missing),
+                    "missing: forces come in pairs (lift with moment, cl with cm)",
+                ));
             }
         };
         let velocity = match &self.velocity {
@@ -221,13 +229,20 @@ impl RecordInput {
                 if f >= 0.5 / dt {
                     return Err(AeroError::invalid(
                         p("frequency"),
-                        format!("{f} Hz is at or above the Nyquist frequency {} Hz of dt", 0.5 / dt),
+                        format!(
+                            "{f} Hz is at or above the Nyquist frequency {} Hz of dt",
+                            0.5 / dt
+                        ),
                     ));
                 }
                 f
             }
-            None => dominant_frequency(&self.displacement, dt)
-                .ok_or_else(|| AeroError::invalid(p("displacement"), "is constant: no oscillation to learn from"))?,
+            None => dominant_frequency(&self.displacement, dt).ok_or_else(|| {
+                AeroError::invalid(
+                    p("displacement"),
+                    "is constant: no oscillation to learn from",
+                )
+            })?,
         };
         Ok(Record {
             motion,
@@ -260,10 +275,16 @@ impl Sampling {
         if let Some(n) = self.points_per_cycle
             && !(4..=100_000).contains(&n)
         {
-            return Err(AeroError::invalid(format!("{path}/points_per_cycle"), "must be an integer in 4..=100000"));
+            return Err(AeroError::invalid(
+                format!("{path}/points_per_cycle"),
+                "must be an integer in 4..=100000",
+            ));
         }
         if self.cycles == Some(0) {
-            return Err(AeroError::invalid(format!("{path}/cycles"), "must be an integer >= 1"));
+            return Err(AeroError::invalid(
+                format!("{path}/cycles"),
+                "must be an integer >= 1",
+            ));
         }
         Ok(())
     }
@@ -276,7 +297,9 @@ impl Sampling {
             Some(p) => ((per_cycle / p as f64).round() as usize).max(1),
             None => 1,
         };
-        let start = (self.skip_cycles.unwrap_or(0) as f64 * per_cycle).ceil() as usize;
+        // The 1e-9 keeps a whole number of samples per cycle from rounding up by one.
+        let start =
+            (self.skip_cycles.unwrap_or(0) as f64 * per_cycle * (1.0 - 1e-9)).ceil() as usize;
         let end = match self.cycles {
             Some(c) => (start + (c as f64 * per_cycle).round() as usize).min(n),
             None => n,
@@ -289,7 +312,8 @@ impl Sampling {
                     "only {} samples remain after skipping {} cycles and keeping {} points per cycle",
                     keep.len(),
                     self.skip_cycles.unwrap_or(0),
-                    self.points_per_cycle.map_or("all".to_string(), |p| p.to_string())
+                    self.points_per_cycle
+                        .map_or("all".to_string(), |p| p.to_string())
                 ),
             ));
         }

@@ -38,8 +38,14 @@ impl Derivatives {
     /// motion state: h/B, h'/U, a, a' B/U.
     pub fn coefficients(&self, k_big: f64, h_b: f64, hd_u: f64, a: f64, ad_bu: f64) -> (f64, f64) {
         let k2 = k_big * k_big;
-        let cl = k_big * self.H1 * hd_u + k_big * self.H2 * ad_bu + k2 * self.H3 * a + k2 * self.H4 * h_b;
-        let cm = k_big * self.A1 * hd_u + k_big * self.A2 * ad_bu + k2 * self.A3 * a + k2 * self.A4 * h_b;
+        let cl = k_big * self.H1 * hd_u
+            + k_big * self.H2 * ad_bu
+            + k2 * self.H3 * a
+            + k2 * self.H4 * h_b;
+        let cm = k_big * self.A1 * hd_u
+            + k_big * self.A2 * ad_bu
+            + k2 * self.A3 * a
+            + k2 * self.A4 * h_b;
         (cl, cm)
     }
 
@@ -89,7 +95,10 @@ mod tests {
             (1.0, 0.53943, -0.10027),
         ] {
             let c = theodorsen(k);
-            assert!((c.re - re).abs() < 6e-6 && (c.im - im).abs() < 6e-6, "C({k}) = {c}");
+            assert!(
+                (c.re - re).abs() < 6e-6 && (c.im - im).abs() < 6e-6,
+                "C({k}) = {c}"
+            );
         }
         // Limits: C -> 1 as k -> 0 and C -> 1/2 as k -> infinity.
         assert!((theodorsen(1e-6) - Complex64::new(1.0, 0.0)).norm() < 1e-4);
@@ -100,11 +109,34 @@ mod tests {
     fn bessel_functions_match_reference_values() {
         // Abramowitz & Stegun table 9.1 (10 significant digits), checked to 1e-12 absolute.
         for (x, j0, j1, y0, y1) in [
-            (1.0, 0.765_197_686_6, 0.440_050_585_7, 0.088_256_964_2, -0.781_212_821_3),
-            (2.0, 0.223_890_779_1, 0.576_724_807_8, 0.510_375_672_6, -0.107_032_431_5),
-            (5.0, -0.177_596_771_3, -0.327_579_137_6, -0.308_517_625_2, 0.147_863_143_4),
+            (
+                1.0,
+                0.765_197_686_6,
+                0.440_050_585_7,
+                0.088_256_964_2,
+                -0.781_212_821_3,
+            ),
+            (
+                2.0,
+                0.223_890_779_1,
+                0.576_724_807_8,
+                0.510_375_672_6,
+                -0.107_032_431_5,
+            ),
+            (
+                5.0,
+                -0.177_596_771_3,
+                -0.327_579_137_6,
+                -0.308_517_625_2,
+                0.147_863_143_4,
+            ),
         ] {
-            for (got, want) in [(libm::j0(x), j0), (libm::j1(x), j1), (libm::y0(x), y0), (libm::y1(x), y1)] {
+            for (got, want) in [
+                (libm::j0(x), j0),
+                (libm::j1(x), j1),
+                (libm::y0(x), y0),
+                (libm::y1(x), y1),
+            ] {
                 assert!((got - want).abs() < 6e-11, "x {x}: {got} vs {want}");
             }
         }
@@ -132,7 +164,12 @@ mod tests {
             y1s += sign * (2.0 * harm + 1.0 / (k + 1) as f64) * t1;
         }
         let l = (q.ln() + gamma) * 2.0 / PI;
-        [j0, j1, l * j0 + 2.0 / PI * y0s, l * j1 - 2.0 / (PI * x) - y1s / PI]
+        [
+            j0,
+            j1,
+            l * j0 + 2.0 / PI * y0s,
+            l * j1 - 2.0 / (PI * x) - y1s / PI,
+        ]
     }
 
     #[test]
@@ -141,7 +178,10 @@ mod tests {
             let want = series(x);
             let got = [libm::j0(x), libm::j1(x), libm::y0(x), libm::y1(x)];
             for (g, w) in got.iter().zip(want) {
-                assert!((g - w).abs() < 1e-13 * w.abs().max(1.0), "x {x}: {got:?} vs {want:?}");
+                assert!(
+                    (g - w).abs() < 1e-13 * w.abs().max(1.0),
+                    "x {x}: {got:?} vs {want:?}"
+                );
             }
         }
     }

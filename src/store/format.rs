@@ -111,7 +111,10 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
     let (value, used) = bincode::serde::decode_from_slice(payload, bincode::config::standard())
         .map_err(|e| FormatError::Decode(e.to_string()))?;
     if used != payload.len() {
-        return Err(FormatError::Decode(format!("{} trailing bytes", payload.len() - used)));
+        return Err(FormatError::Decode(format!(
+            "{} trailing bytes",
+            payload.len() - used
+        )));
     }
     Ok(value)
 }
@@ -122,21 +125,37 @@ mod tests {
 
     #[test]
     fn round_trip_and_every_kind_of_damage_is_refused() {
-        let value = (String::from("flat-plate"), vec![1.5f64, -2.0, f64::MIN_POSITIVE], 7u64);
+        let value = (
+            String::from("flat-plate"),
+            vec![1.5f64, -2.0, f64::MIN_POSITIVE],
+            7u64,
+        );
         let bytes = encode(&value).unwrap();
         assert_eq!(decode::<(String, Vec<f64>, u64)>(&bytes).unwrap(), value);
         for cut in [0, 5, HEADER_LEN, bytes.len() - 1] {
-            assert!(matches!(decode::<(String, Vec<f64>, u64)>(&bytes[..cut]), Err(FormatError::Truncated { .. })));
+            assert!(matches!(
+                decode::<(String, Vec<f64>, u64)>(&bytes[..cut]),
+                Err(FormatError::Truncated { .. })
+            ));
         }
         let mut bad = bytes.clone();
         bad[0] = b'X';
-        assert_eq!(decode::<(String, Vec<f64>, u64)>(&bad), Err(FormatError::BadMagic));
+        assert_eq!(
+            decode::<(String, Vec<f64>, u64)>(&bad),
+            Err(FormatError::BadMagic)
+        );
         let mut bad = bytes.clone();
         bad[8] = 9;
-        assert_eq!(decode::<(String, Vec<f64>, u64)>(&bad), Err(FormatError::Version(9)));
+        assert_eq!(
+            decode::<(String, Vec<f64>, u64)>(&bad),
+            Err(FormatError::Version(9))
+        );
         let mut bad = bytes.clone();
         *bad.last_mut().unwrap() ^= 0x40;
-        assert_eq!(decode::<(String, Vec<f64>, u64)>(&bad), Err(FormatError::Checksum));
+        assert_eq!(
+            decode::<(String, Vec<f64>, u64)>(&bad),
+            Err(FormatError::Checksum)
+        );
         let mut longer = bytes.clone();
         longer.push(0);
         assert!(decode::<(String, Vec<f64>, u64)>(&longer).is_err());
