@@ -7,5 +7,6 @@
 pub mod aero;
 pub mod bundled;
 pub mod control;
+pub mod dynamics;
 pub mod elm;
 pub mod store;

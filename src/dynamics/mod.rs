@@ -1,0 +1,6 @@
+//! Structural dynamics and flutter: the 2-DOF structure, the frequency-domain solution
+//! from derivative tables, and the time-domain simulation with ELM forces.
+
+pub mod frequency;
+pub mod spline;
+pub mod structure;
