@@ -14,6 +14,9 @@ use aeroelm::control::Control;
 use aeroelm::elm::{self, Dataset, FitParams, PathChoice, SelectionParams, SolvePath};
 use faer::{MatRef, Par};
 use std::io::Write;
+
+mod common;
+use common::{data_dir, peak_rss_mib, python, write_npy};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,67 +46,6 @@ fn spec(n_vr: usize, amps: usize, points: usize, cycles: usize) -> FlatPlateReco
         cycles,
         ..FlatPlateRecords::default()
     }
-}
-
-fn write_npy(path: &Path, m: MatRef<'_, f64>) {
-    let header = format!(
-        "{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}",
-        m.nrows(),
-        m.ncols()
-    );
-    let mut h = header.into_bytes();
-    while (10 + h.len() + 1) % 64 != 0 {
-        h.push(b' ');
-    }
-    h.push(b'\n');
-    let mut out = Vec::with_capacity(10 + h.len() + 8 * m.nrows() * m.ncols());
-    out.extend_from_slice(b"\x93NUMPY\x01\x00");
-    out.extend_from_slice(&(h.len() as u16).to_le_bytes());
-    out.extend_from_slice(&h);
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            out.extend_from_slice(&m[(i, j)].to_le_bytes());
-        }
-    }
-    std::fs::write(path, out).unwrap();
-}
-
-fn data_dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/bench-data");
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn peak_rss_mib() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    s.lines()
-        .find(|l| l.starts_with("VmHWM:"))
-        .and_then(|l| l.split_whitespace().nth(1))
-        .and_then(|v| v.parse::<f64>().ok())
-        .map_or(f64::NAN, |kb| kb / 1024.0)
-}
-
-fn python() -> String {
-    std::env::var("AEROELM_PYTHON").unwrap_or_else(|_| "python3".into())
-}
-
-fn run_numpy(dir: &Path, path: &str) -> Option<serde_json::Value> {
-    let script =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/elm_reference.py");
-    let out = std::process::Command::new(python())
-        .arg(script)
-        .arg(dir)
-        .args(["--path", path, "--lam", "1e-3"])
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        eprintln!(
-            "numpy reference failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        return None;
-    }
-    serde_json::from_slice(&out.stdout).ok()
 }
 
 fn bench_fit(par: Par) {

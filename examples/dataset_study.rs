@@ -25,7 +25,12 @@ fn main() {
         a[4] as usize,
     );
     let mut spec = FlatPlateRecords::default();
-    if vstep > 0.0 {
+    if vstep == 0.0 {
+        spec.reduced_velocities = (0..25)
+            .map(|i| 1.5 * (5.0f64 / 1.5).powf(i as f64 / 25.0))
+            .chain((0..49).map(|i| 5.0 + 0.25 * i as f64))
+            .collect();
+    } else if vstep > 0.0 {
         let nv = ((17.0 - 1.5) / vstep).round() as usize + 1;
         spec.reduced_velocities = (0..nv).map(|i| 1.5 + vstep * i as f64).collect();
     } else {
@@ -44,13 +49,14 @@ fn main() {
     spec.cycles = cyc;
     let recs = spec.generate().unwrap();
     let opts = TrainingOptions {
-        neuron_grid: Some(
-            aeroelm::elm::select::DEFAULT_NEURONS
+        neuron_grid: Some(match nmax {
+            1 => vec![1000, 1500, 2000, 2500],
+            _ => aeroelm::elm::select::DEFAULT_NEURONS
                 .iter()
                 .copied()
                 .filter(|&n| n <= nmax)
                 .collect(),
-        ),
+        }),
         regularization_grid: (a.len() > 5)
             .then(|| (-10..=0).map(|e| 10f64.powf(e as f64 * a[5])).collect()),
         ..TrainingOptions::default()
@@ -123,6 +129,21 @@ fn main() {
         "\nholdout worst small-amp {:.4} large-amp {:.4}",
         worst[0], worst[1]
     );
+    let st = aeroelm::dynamics::structure::Structure {
+        mass: 22740.0,
+        inertia: 2.47e6,
+        heave_frequency: 0.1,
+        pitch_frequency: 0.278,
+        damping_ratio: 0.01,
+        heave_damping_ratio: None,
+        pitch_damping_ratio: None,
+    }
+    .modal("s")
+    .unwrap();
+    let vg: Vec<f64> = (0..=60).map(|i| 2.0 + 0.25 * i as f64).collect();
+    let table = extract(&m, &vg, None, None).unwrap().table;
+    let fd = aeroelm::dynamics::frequency::frequency_domain(&table, &m.section, &st, None).unwrap();
+    println!("FD U_cr {:?} (oracle 79.078)", fd.critical_wind_speed);
     println!(
         "rows {} train {:.1}s median {:.4} max {:.4}",
         m.heave.rows,

@@ -31,37 +31,32 @@ pub struct FlatPlateRecords {
 }
 
 impl Default for FlatPlateRecords {
-    /// The default training set of the bundled model: 63 reduced velocities log-spaced
-    /// over 1.5..17 (uniform steps of 4% in K = 2 pi / v_r, so the fast-varying low-v_r end
-    /// is as densely covered as the rest; the derivative range 2.5..15.5 and the flutter
-    /// point, v_r ~ 13.4, lie inside), four heave amplitudes 0.01..0.03 B, four pitch
-    /// amplitudes 1..3 degrees, 20 points per cycle, 2 cycles (steady-state harmonics
-    /// repeat exactly, so more cycles add rows but no information), start phases spread
-    /// over the cycle (see [`FlatPlateRecords::generate`]). 10,080 rows per motion type.
+    /// The default training set of the bundled model: reduced velocities 1.5..17 in steps
+    /// of 0.2 (79 values; the derivative range 2.5..15.5 and the flutter point, v_r ~ 13.4,
+    /// lie inside), three heave amplitudes 0.01, 0.02, 0.03 B and three pitch amplitudes
+    /// 1, 2, 3 degrees, 20 points per cycle, 2 cycles (steady-state harmonics repeat
+    /// exactly: more cycles add rows, not information), start phases spread over the
+    /// cycle (see [`FlatPlateRecords::generate`]). 9,480 rows per motion type.
     ///
-    /// Chosen by measurement, default selection, scored by the median / max relative error
-    /// of the four transfer functions against Theodorsen on v_r 2.5..15.5 in steps of 0.125
-    /// (i.e. between training points too) and the worst held-out record NRMSE:
-    /// linear v_r step 0.25 with 4 amplitudes: 1.35% / 5.0%, 10.6%; log 63 x 4 amplitudes:
-    /// 1.19% / 4.8%, 6.8%; log 80 x 4 at 16 points: 1.15% / 4.8%, 6.7%; log 63 x 6 at 16
-    /// points: 1.08% / 4.7%, 7.4%. The selection always took the largest count (2000),
-    /// so more neurons would help at O(n^3) cost. Before the start phases were spread,
-    /// tiny-lambda models looked excellent in cross-validation and failed between the
-    /// sampled phases.
+    /// Chosen by measurement (`examples/dataset_study.rs`), default selection, scored by
+    /// the transfer-function error against Theodorsen on v_r 2.5..15.5 in steps of 0.125
+    /// (on and between training points; median / max), the frequency-domain U_cr from the
+    /// extracted derivatives (oracle 79.078 m/s at 1% damping) and the worst held-out
+    /// record NRMSE. Log-spaced 63 v_r x 4 amplitudes: 1.2% / 4.8%, 77.98 m/s, 6.8%;
+    /// log 63 x 6: 0.8% / 4.3%, 78.34 m/s; log 1.5..5 + linear 5..17: 1.4% / 4.0%,
+    /// 78.37 m/s; this set: 1.3% / 3.6%, 78.46 m/s. Flutter hinges on A2 (torsional
+    /// damping) near v_r 13, where the velocity feature is small and Tikhonov shrinkage
+    /// biases |A2| low (~10% at v_r 13.4): sets dense at high v_r do best. Before the start
+    /// phases were spread, tiny-lambda models looked excellent in cross-validation and
+    /// failed between the sampled phases.
     fn default() -> Self {
         Self {
             width: 31.0,
             air_density: 1.2,
             wind_speed: 40.0,
-            reduced_velocities: (0..63)
-                .map(|i| 1.5 * (17.0f64 / 1.5).powf(i as f64 / 62.0))
-                .collect(),
-            heave_amplitudes: (0..4)
-                .map(|i| 31.0 * (0.01 + 0.02 * i as f64 / 3.0))
-                .collect(),
-            pitch_amplitudes: (0..4)
-                .map(|i| (1.0 + 2.0 * i as f64 / 3.0).to_radians())
-                .collect(),
+            reduced_velocities: (0..79).map(|i| 1.5 + 0.2 * i as f64).collect(),
+            heave_amplitudes: vec![0.31, 0.62, 0.93],
+            pitch_amplitudes: [1.0f64, 2.0, 3.0].map(f64::to_radians).to_vec(),
             points_per_cycle: 20,
             cycles: 2,
         }

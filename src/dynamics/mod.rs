@@ -2,5 +2,7 @@
 //! from derivative tables, and the time-domain simulation with ELM forces.
 
 pub mod frequency;
+pub mod search;
 pub mod spline;
 pub mod structure;
+pub mod time_domain;

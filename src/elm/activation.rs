@@ -15,9 +15,13 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
 /// e^x for x in [-708, 709] (clamped outside), a few ulp from the correctly rounded value.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // max/min maps a NaN to a bound; clamp would propagate it
 pub fn exp(x: f64) -> f64 {
-    let x = x.clamp(-708.0, 709.0);
-    let n = (x * LOG2_E + ROUND_MAGIC) - ROUND_MAGIC;
+    // max/min (not clamp) and integer work on the bits of t (not an f64 -> i64 cast):
+    // both map to plain AVX2 instructions, so loops over neurons vectorise.
+    let x = x.max(-708.0).min(709.0);
+    let t = x * LOG2_E + ROUND_MAGIC;
+    let n = t - ROUND_MAGIC;
     let r = (x - n * LN2_HI) - n * LN2_LO;
     // Horner form of sum_{k<=13} r^k / k!; the truncation error is below 2^-60 for |r| <= 0.347.
     let mut p = 1.0 / 6_227_020_800.0;
@@ -34,8 +38,10 @@ pub fn exp(x: f64) -> f64 {
     p = p * r + 0.5;
     p = p * r + 1.0;
     p = p * r + 1.0;
-    // 2^n by building the exponent bits; n is in [-1022, 1023] after the clamp.
-    let scale = f64::from_bits(((n as i64 + 1023) as u64) << 52);
+    // 2^n from the exponent bits. t = 1.5 * 2^52 + n exactly (its ulp is 1), so the low bits
+    // of t hold n in two's complement; n is in [-1022, 1023] after the clamp.
+    let n_bits = t.to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
+    let scale = f64::from_bits(n_bits.wrapping_add(1023) << 52);
     p * scale
 }
 

@@ -42,8 +42,11 @@ pub struct SelectionParams {
     pub seed: u64,
 }
 
-/// Default neuron grid before the row cap: roughly log-spaced over the paper's 10..5000.
-pub const DEFAULT_NEURONS: [usize; 9] = [10, 20, 50, 100, 200, 500, 1000, 2000, 5000];
+/// Default neuron grid before the row cap: log-spaced over the paper's 10..5000, finer
+/// above 1000 where accurate section models land (the flat plate takes 1500-2000).
+pub const DEFAULT_NEURONS: [usize; 13] = [
+    10, 20, 50, 100, 200, 500, 1000, 1500, 2000, 2500, 3000, 4000, 5000,
+];
 
 /// Default lambda grid: 1e-10, 1e-9, ..., 1 (the paper's range, one point per decade).
 pub fn default_regularization_grid() -> Vec<f64> {

@@ -1,0 +1,167 @@
+//! Flutter benchmark: the whole time-domain search on a 1000-neuron-per-motion model
+//! against ONE simulation of the numpy reference (scripts/reference/flutter_reference.py)
+//! of the same scheme and length (40 heave periods, 100 steps per pitch period).
+//! `cargo bench --bench flutter`.
+
+use aeroelm::aero::flat_plate::FlatPlateRecords;
+use aeroelm::aero::model::{Choice, SectionModel, TrainingOptions, train};
+use aeroelm::control::Control;
+use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::structure::Structure;
+use aeroelm::dynamics::time_domain::{SimulationOptions, simulate};
+use faer::{MatRef, Par};
+use std::path::PathBuf;
+use std::time::Instant;
+
+mod common;
+use common::{data_dir, python, write_npy};
+
+fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
+    for (name, mm) in [("heave", &model.heave), ("pitch", &model.pitch)] {
+        let e = &mm.elm;
+        let n = e.hidden.neurons();
+        write_npy(
+            &dir.join(format!("model_{name}_w.npy")),
+            MatRef::from_row_major_slice(e.hidden.weights(), 3, n),
+        );
+        write_npy(
+            &dir.join(format!("model_{name}_b.npy")),
+            MatRef::from_row_major_slice(e.hidden.bias(), 1, n),
+        );
+        write_npy(
+            &dir.join(format!("model_{name}_beta.npy")),
+            MatRef::from_column_major_slice(&e.beta, n, 2),
+        );
+        let xs: Vec<f64> = e
+            .input_scaling
+            .mean
+            .iter()
+            .chain(&e.input_scaling.scale)
+            .copied()
+            .collect();
+        let ys: Vec<f64> = e
+            .target_scaling
+            .mean
+            .iter()
+            .chain(&e.target_scaling.scale)
+            .copied()
+            .collect();
+        write_npy(
+            &dir.join(format!("model_{name}_xs.npy")),
+            MatRef::from_row_major_slice(&xs, 2, 3),
+        );
+        write_npy(
+            &dir.join(format!("model_{name}_ys.npy")),
+            MatRef::from_row_major_slice(&ys, 2, 2),
+        );
+    }
+    let json = serde_json::json!({
+        "width": model.section.width, "air_density": model.section.air_density,
+        "mass": st.mass, "inertia": st.inertia, "heave_frequency": st.heave_frequency,
+        "pitch_frequency": st.pitch_frequency, "damping_ratio": st.damping_ratio,
+        "heave_amplitude_max": model.heave.domain.amplitude[1],
+        "pitch_amplitude_max": model.pitch.domain.amplitude[1],
+    });
+    std::fs::write(dir.join("structure.json"), json.to_string()).unwrap();
+}
+
+fn main() {
+    let par = Par::rayon(0);
+    let spec = FlatPlateRecords::default();
+    let opts = TrainingOptions {
+        neurons: Choice::Fixed(1000),
+        regularization: Choice::Fixed(1e-2),
+        ..TrainingOptions::default()
+    };
+    let model = train(
+        &spec.section(),
+        &spec.generate().unwrap(),
+        &opts,
+        Control::none(),
+        par,
+    )
+    .unwrap();
+    let st = Structure {
+        mass: 22740.0,
+        inertia: 2.47e6,
+        heave_frequency: 0.100,
+        pitch_frequency: 0.278,
+        damping_ratio: 0.01,
+        heave_damping_ratio: None,
+        pitch_damping_ratio: None,
+    };
+    let modal = st.modal("structure").unwrap();
+    let dir = data_dir();
+    export(&model, &st, &dir);
+    println!(
+        "# flutter bench: flat plate, 1000 neurons per motion type, zeta 1% ({} threads)",
+        par.degree()
+    );
+    let mut best = f64::INFINITY;
+    let mut result = None;
+    for _ in 0..3 {
+        let t = Instant::now();
+        let r = time_domain_search(
+            &model,
+            &modal,
+            &SearchOptions::default(),
+            Control::none(),
+            par,
+        )
+        .unwrap();
+        best = best.min(t.elapsed().as_secs_f64());
+        result = Some(r);
+    }
+    let r = result.unwrap();
+    println!(
+        "rust whole search (best of 3): {best:.3} s, {} simulations, U_cr {:.3} m/s, f {:.5} Hz",
+        r.iterations.len(),
+        r.critical_wind_speed.unwrap_or(f64::NAN),
+        r.flutter_frequency.unwrap_or(f64::NAN)
+    );
+    let u = 78.0;
+    let t = Instant::now();
+    let full = simulate(
+        &model,
+        &modal,
+        u,
+        &SimulationOptions {
+            early_stop: false,
+            ..SimulationOptions::default()
+        },
+    );
+    println!(
+        "rust one full simulation at {u} m/s ({} steps): {:.3} s, growth {:.5}/s",
+        full.steps,
+        t.elapsed().as_secs_f64(),
+        full.growth_rate
+    );
+    let script =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/flutter_reference.py");
+    match std::process::Command::new(python())
+        .arg(script)
+        .arg(&dir)
+        .args(["--wind-speed", &u.to_string()])
+        .output()
+    {
+        Ok(out) if out.status.success() => {
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let secs = v["seconds"].as_f64().unwrap();
+            println!(
+                "numpy one simulation at {u} m/s ({} steps, {} force evaluations): {secs:.3} s, growth {:.5}/s",
+                v["steps"],
+                v["evaluations"],
+                v["growth_rate"].as_f64().unwrap_or(f64::NAN)
+            );
+            println!(
+                "rust whole search / numpy one simulation = {:.3} (target <= 0.5)",
+                best / secs
+            );
+        }
+        Ok(out) => println!(
+            "numpy reference failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ),
+        Err(e) => println!("numpy reference skipped: {e}"),
+    }
+}

@@ -1,0 +1,232 @@
+//! Critical-speed search on the time-domain growth rate.
+//!
+//! A coarse scan of the bracket (its speeds simulated in parallel) finds the lowest sign
+//! change of the growth rate sigma(U); the Illinois variant of regula falsi then closes
+//! in on it (superlinear on smooth sigma, never worse than bisection), each new point kept
+//! at least tolerance/2 inside the bracket so that the bracket itself shrinks to the
+//! tolerance.
+
+use super::frequency::{FlutterResult, Iteration};
+use super::structure::Modal;
+use super::time_domain::{Simulation, SimulationOptions, simulate};
+use crate::aero::AeroError;
+use crate::aero::model::SectionModel;
+use crate::control::Control;
+use faer::Par;
+use rayon::prelude::*;
+
+/// Options of a search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    /// Wind-speed bracket (m/s); default from the model's reduced velocities and f_a.
+    pub range: Option<[f64; 2]>,
+    /// Tolerance on U_cr (m/s), default 0.05.
+    pub tolerance: f64,
+    /// Speeds of the initial scan (>= 2), default 6.
+    pub scan_points: usize,
+    /// The simulations' options.
+    pub simulation: SimulationOptions,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            range: None,
+            tolerance: 0.05,
+            scan_points: 6,
+            simulation: SimulationOptions::default(),
+        }
+    }
+}
+
+/// The default bracket: wind speeds at which motion at the pitch frequency has a reduced
+/// velocity inside both motion models' trained range (flutter frequencies lie at or below
+/// f_a, so the flutter point's own v_r is inside or above; above is reported).
+pub fn default_range(model: &SectionModel, s: &Modal) -> [f64; 2] {
+    let lo = model.heave.domain.reduced_velocity[0].max(model.pitch.domain.reduced_velocity[0]);
+    let hi = model.heave.domain.reduced_velocity[1].min(model.pitch.domain.reduced_velocity[1]);
+    let f_a = s.omega_a / (2.0 * std::f64::consts::PI);
+    [
+        lo * f_a * model.section.width,
+        hi * f_a * model.section.width,
+    ]
+}
+
+fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
+    let [lo, hi] = range;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {
+        return Err(AeroError::invalid(
+            "wind_speed_range",
+            "must be two finite wind speeds > 0",
+        ));
+    }
+    if hi <= lo {
+        return Err(AeroError::invalid(
+            "wind_speed_range",
+            format!("[{lo}, {hi}] is not increasing"),
+        ));
+    }
+    Ok(range)
+}
+
+/// Validates search options (`tolerance`, `wind_speed_range`).
+pub fn check_options(opts: &SearchOptions) -> Result<(), AeroError> {
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(AeroError::invalid(
+            "tolerance",
+            "must be a finite number > 0 (m/s)",
+        ));
+    }
+    if let Some(r) = opts.range {
+        check_range(r)?;
+    }
+    if opts.scan_points < 2 {
+        return Err(AeroError::invalid("scan_points", "must be >= 2"));
+    }
+    Ok(())
+}
+
+fn signed(sim: &Simulation) -> f64 {
+    // A run that left the domain is unstable even if its short envelope fit says otherwise.
+    if sim.left_domain {
+        sim.growth_rate.abs().max(1e-9)
+    } else {
+        sim.growth_rate
+    }
+}
+
+fn iteration(sim: &Simulation) -> Iteration {
+    Iteration {
+        wind_speed: sim.wind_speed,
+        growth_rate: signed(sim),
+        frequency: sim.frequency,
+        stable: sim.stable(),
+    }
+}
+
+/// Finds the critical wind speed of `model` on structure `s` in the time domain.
+pub fn time_domain_search(
+    model: &SectionModel,
+    s: &Modal,
+    opts: &SearchOptions,
+    control: Control<'_>,
+    par: Par,
+) -> Result<FlutterResult, AeroError> {
+    check_options(opts)?;
+    let [lo, hi] = match opts.range {
+        Some(r) => r,
+        None => check_range(default_range(model, s))?,
+    };
+    let cancelled = |_| AeroError::Cancelled;
+    let expected = opts.scan_points as f64 + 8.0;
+    let mut sims: Vec<Simulation> = Vec::new();
+    let speeds: Vec<f64> = (0..opts.scan_points)
+        .map(|i| lo + (hi - lo) * i as f64 / (opts.scan_points - 1) as f64)
+        .collect();
+    control.checkpoint().map_err(cancelled)?;
+    let run = |u: &f64| simulate(model, s, *u, &opts.simulation);
+    let scan: Vec<Simulation> = if par.degree() > 1 {
+        speeds.par_iter().map(run).collect()
+    } else {
+        speeds.iter().map(run).collect()
+    };
+    sims.extend(&scan);
+    control.report(sims.len() as f64 / expected);
+    let mut warnings = Vec::new();
+    let first_unstable = scan.iter().position(|r| signed(r) > 0.0);
+    let result = match first_unstable {
+        None => {
+            warnings.push(format!(
+                "no flutter between {lo:.2} and {hi:.2} m/s: every simulated speed was stable"
+            ));
+            None
+        }
+        Some(0) => {
+            warnings.push(format!(
+                "unstable already at the lower bound {lo:.2} m/s: flutter at or below it (lower the range)"
+            ));
+            None
+        }
+        Some(i) => {
+            let (mut a, mut fa) = (scan[i - 1].wind_speed, signed(&scan[i - 1]));
+            let (mut b, mut fb) = (scan[i].wind_speed, signed(&scan[i]));
+            let mut side = 0i8;
+            let tol = opts.tolerance;
+            for _ in 0..60 {
+                if b - a <= tol {
+                    break;
+                }
+                control.checkpoint().map_err(cancelled)?;
+                let mut x = b - fb * (b - a) / (fb - fa);
+                x = x.clamp(a + tol / 2.0, b - tol / 2.0);
+                if !x.is_finite() {
+                    x = 0.5 * (a + b);
+                }
+                let sim = simulate(model, s, x, &opts.simulation);
+                let fx = signed(&sim);
+                sims.push(sim);
+                control.report((sims.len() as f64 / expected).min(0.99));
+                if fx > 0.0 {
+                    (b, fb) = (x, fx);
+                    if side == 1 {
+                        fa /= 2.0;
+                    }
+                    side = 1;
+                } else {
+                    (a, fa) = (x, fx);
+                    if side == -1 {
+                        fb /= 2.0;
+                    }
+                    side = -1;
+                }
+            }
+            Some(0.5 * (a + b))
+        }
+    };
+    for sim in &sims {
+        if sim.left_domain {
+            warnings.push(format!(
+                "at {:.2} m/s the motion grew beyond the trained amplitudes: counted unstable",
+                sim.wind_speed
+            ));
+        }
+        if sim.unconverged_steps > 0 {
+            warnings.push(format!(
+                "at {:.2} m/s the force iteration did not converge in {} steps",
+                sim.wind_speed, sim.unconverged_steps
+            ));
+        }
+    }
+    let nearest = result.and_then(|u| {
+        sims.iter()
+            .filter(|r| r.frequency.is_some())
+            .min_by(|p, q| {
+                (p.wind_speed - u)
+                    .abs()
+                    .total_cmp(&(q.wind_speed - u).abs())
+            })
+    });
+    let frequency = nearest.and_then(|r| r.frequency);
+    let reduced_velocity = result
+        .zip(frequency)
+        .map(|(u, f)| u / (f * model.section.width));
+    if let Some(v) = reduced_velocity {
+        let d = &model.pitch.domain.reduced_velocity;
+        if v < d[0] || v > d[1] {
+            warnings.push(format!(
+                "the flutter reduced velocity {v:.2} lies outside the trained range [{:.2}, {:.2}]",
+                d[0], d[1]
+            ));
+        }
+    }
+    let mut iterations: Vec<Iteration> = sims.iter().map(iteration).collect();
+    iterations.sort_by(|p, q| p.wind_speed.total_cmp(&q.wind_speed));
+    control.report(1.0);
+    Ok(FlutterResult {
+        critical_wind_speed: result,
+        flutter_frequency: frequency,
+        reduced_velocity,
+        iterations,
+        warnings,
+    })
+}

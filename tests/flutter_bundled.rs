@@ -1,0 +1,130 @@
+//! Flutter of the bundled flat-plate model: time domain (the paper's method) and the
+//! frequency domain from its extracted derivatives, against the Theodorsen oracle.
+
+use aeroelm::aero::derivatives::extract;
+use aeroelm::aero::model::SectionModel;
+use aeroelm::control::Control;
+use aeroelm::dynamics::frequency::frequency_domain;
+use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::structure::Structure;
+use aeroelm::dynamics::time_domain::SimulationOptions;
+use aeroelm::store::{StoredModel, format};
+use faer::Par;
+use std::sync::OnceLock;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+fn bundled() -> &'static SectionModel {
+    static MODEL: OnceLock<SectionModel> = OnceLock::new();
+    MODEL.get_or_init(|| {
+        let bytes = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/flat-plate.aeroelm"
+        ))
+        .unwrap();
+        format::decode::<StoredModel>(&bytes).unwrap().model
+    })
+}
+
+fn structure(zeta: f64) -> Structure {
+    Structure {
+        mass: 22740.0,
+        inertia: 2.47e6,
+        heave_frequency: 0.100,
+        pitch_frequency: 0.278,
+        damping_ratio: zeta,
+        heave_damping_ratio: None,
+        pitch_damping_ratio: None,
+    }
+}
+
+#[test]
+fn time_domain_search_meets_the_oracle_within_1_percent() {
+    let s = structure(0.01).modal("structure").unwrap();
+    let t = Instant::now();
+    let r = time_domain_search(
+        bundled(),
+        &s,
+        &SearchOptions::default(),
+        Control::none(),
+        Par::rayon(2),
+    )
+    .unwrap();
+    let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+    eprintln!(
+        "time domain: U_cr {u:.3} f {f:.5} in {:.2} s, {} simulations, warnings {:?}",
+        t.elapsed().as_secs_f64(),
+        r.iterations.len(),
+        r.warnings
+    );
+    assert!((u - 79.078).abs() / 79.078 < 0.01, "U_cr {u}");
+    assert!((f - 0.19027).abs() / 0.19027 < 0.01, "f_cr {f}");
+}
+
+#[test]
+fn frequency_domain_from_extracted_derivatives_within_1_percent() {
+    let m = bundled();
+    let v_r: Vec<f64> = (0..=60).map(|i| 2.0 + 0.25 * i as f64).collect();
+    let ex = extract(m, &v_r, None, None).unwrap();
+    let s = structure(0.01).modal("structure").unwrap();
+    let r = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
+    let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+    eprintln!("frequency domain (ELM derivatives): U_cr {u:.3} f {f:.5}");
+    assert!((u - 79.078).abs() / 79.078 < 0.01, "U_cr {u}");
+    assert!((f - 0.19027).abs() / 0.19027 < 0.01, "f_cr {f}");
+}
+
+#[test]
+fn halving_dt_moves_the_critical_speed_by_less_than_0_2_percent() {
+    let s = structure(0.01).modal("structure").unwrap();
+    let base = SearchOptions {
+        range: Some([70.0, 90.0]),
+        tolerance: 0.02,
+        ..SearchOptions::default()
+    };
+    let dt0 = 1.0 / 0.278 / 100.0;
+    let mut out = Vec::new();
+    for dt in [dt0, dt0 / 2.0] {
+        let o = SearchOptions {
+            simulation: SimulationOptions {
+                dt: Some(dt),
+                ..SimulationOptions::default()
+            },
+            ..base
+        };
+        out.push(
+            time_domain_search(bundled(), &s, &o, Control::none(), Par::rayon(2))
+                .unwrap()
+                .critical_wind_speed
+                .unwrap(),
+        );
+    }
+    eprintln!("dt: {out:?}");
+    assert!((out[0] - out[1]).abs() / out[1] < 0.002, "{out:?}");
+}
+
+#[test]
+fn no_flutter_in_a_low_bracket_and_cancellation() {
+    let s = structure(0.01).modal("structure").unwrap();
+    let o = SearchOptions {
+        range: Some([20.0, 50.0]),
+        ..SearchOptions::default()
+    };
+    let r = time_domain_search(bundled(), &s, &o, Control::none(), Par::rayon(2)).unwrap();
+    assert!(r.critical_wind_speed.is_none());
+    assert!(
+        r.warnings.iter().any(|w| w.contains("no flutter")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(r.iterations.iter().all(|i| i.stable));
+    let flag = AtomicBool::new(true);
+    let e = time_domain_search(
+        bundled(),
+        &s,
+        &SearchOptions::default(),
+        Control::none().with_cancel(&flag),
+        Par::Seq,
+    );
+    assert_eq!(e.unwrap_err(), aeroelm::aero::AeroError::Cancelled);
+}
