@@ -48,6 +48,25 @@ fn spec(n_vr: usize, amps: usize, points: usize, cycles: usize) -> FlatPlateReco
     }
 }
 
+fn run_numpy(dir: &Path, path: &str) -> Option<serde_json::Value> {
+    let script =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/elm_reference.py");
+    let out = std::process::Command::new(python())
+        .arg(script)
+        .arg(dir)
+        .args(["--path", path, "--lam", "1e-3"])
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        eprintln!(
+            "numpy reference failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return None;
+    }
+    serde_json::from_slice(&out.stdout).ok()
+}
+
 fn bench_fit(par: Par) {
     let spec = spec(32, 3, 50, 10);
     let recs = records(&spec);

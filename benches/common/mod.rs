@@ -49,22 +49,3 @@ pub fn peak_rss_mib() -> f64 {
 pub fn python() -> String {
     std::env::var("AEROELM_PYTHON").unwrap_or_else(|_| "python3".into())
 }
-
-fn run_numpy(dir: &Path, path: &str) -> Option<serde_json::Value> {
-    let script =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/elm_reference.py");
-    let out = std::process::Command::new(python())
-        .arg(script)
-        .arg(dir)
-        .args(["--path", path, "--lam", "1e-3"])
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        eprintln!(
-            "numpy reference failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        return None;
-    }
-    serde_json::from_slice(&out.stdout).ok()
-}
