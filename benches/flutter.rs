@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 mod common;
-use common::{data_dir, python, write_npy};
+use common::{data_dir, peak_rss_mib, python, write_npy};
 
 fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
     for (name, mm) in [("heave", &model.heave), ("pitch", &model.pitch)] {
