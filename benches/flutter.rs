@@ -136,6 +136,10 @@ fn main() {
         t.elapsed().as_secs_f64(),
         full.growth_rate
     );
+    println!(
+        "rust peak RSS of the bench process: {:.0} MiB",
+        peak_rss_mib()
+    );
     let script =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scripts/reference/flutter_reference.py");
     match std::process::Command::new(python())
