@@ -128,3 +128,14 @@ fn no_flutter_in_a_low_bracket_and_cancellation() {
     );
     assert_eq!(e.unwrap_err(), aeroelm::aero::AeroError::Cancelled);
 }
+
+#[test]
+fn stable_below_and_unstable_above_the_critical_speed() {
+    use aeroelm::dynamics::time_domain::simulate;
+    let s = structure(0.01).modal("structure").unwrap();
+    let below = simulate(bundled(), &s, 74.0, &SimulationOptions::default());
+    let above = simulate(bundled(), &s, 84.0, &SimulationOptions::default());
+    assert!(below.stable() && below.growth_rate < 0.0, "{below:?}");
+    assert!(!above.stable() && above.growth_rate > 0.0, "{above:?}");
+    assert_eq!(below.unconverged_steps + above.unconverged_steps, 0);
+}

@@ -54,3 +54,80 @@ fn frequency_domain_matches_the_oracle_table_within_0_1_percent() {
         assert!((f - f_cr).abs() / f_cr < 1e-3, "zeta {zeta}: {f} vs {f_cr}");
     }
 }
+
+#[test]
+fn invalid_structures_and_tables_are_rejected_with_the_field() {
+    use aeroelm::aero::AeroError;
+    let path = |e: AeroError| match e {
+        AeroError::Invalid { path, .. } => path,
+        other => panic!("{other:?}"),
+    };
+    let cases: [(fn(&mut Structure), &str); 7] = [
+        (|s| s.mass = 0.0, "structure/mass"),
+        (|s| s.inertia = -1.0, "structure/inertia"),
+        (
+            |s| s.heave_frequency = f64::NAN,
+            "structure/heave_frequency",
+        ),
+        (
+            |s| s.pitch_frequency = f64::INFINITY,
+            "structure/pitch_frequency",
+        ),
+        (|s| s.damping_ratio = 1.0, "structure/damping_ratio"),
+        (
+            |s| s.heave_damping_ratio = Some(-0.01),
+            "structure/heave_damping_ratio",
+        ),
+        (
+            |s| s.pitch_damping_ratio = Some(f64::NAN),
+            "structure/pitch_damping_ratio",
+        ),
+    ];
+    for (mutate, want) in cases {
+        let mut s = structure(0.01);
+        mutate(&mut s);
+        assert_eq!(path(s.modal("structure").unwrap_err()), want);
+    }
+    let s = structure(0.01).modal("structure").unwrap();
+    let mut t = theodorsen_table();
+    t.reduced_velocity[5] = t.reduced_velocity[4];
+    assert_eq!(
+        path(frequency_domain(&t, &section(), &s, None).unwrap_err()),
+        "derivatives/reduced_velocity/5"
+    );
+    let mut t = theodorsen_table();
+    t.A2.pop();
+    assert_eq!(
+        path(frequency_domain(&t, &section(), &s, None).unwrap_err()),
+        "derivatives/A2"
+    );
+    let mut t = theodorsen_table();
+    t.H3[7] = f64::NAN;
+    assert_eq!(
+        path(frequency_domain(&t, &section(), &s, None).unwrap_err()),
+        "derivatives/H3/7"
+    );
+    let mut short = DerivativeTable::default();
+    for v in [5.0, 6.0, 7.0] {
+        short.push(v, &flat_plate_derivatives(v));
+    }
+    assert_eq!(
+        path(frequency_domain(&short, &section(), &s, None).unwrap_err()),
+        "derivatives/reduced_velocity"
+    );
+}
+
+#[test]
+fn a_table_that_stops_below_the_flutter_point_reports_no_flutter() {
+    // The flutter point (v_r 13.4) lies beyond this table: no extrapolation, an explanation.
+    let mut t = DerivativeTable::default();
+    for i in 0..=80 {
+        let v = 2.0 + 0.1 * i as f64;
+        t.push(v, &flat_plate_derivatives(v));
+    }
+    let s = structure(0.01).modal("structure").unwrap();
+    let r = frequency_domain(&t, &section(), &s, None).unwrap();
+    assert!(r.critical_wind_speed.is_none());
+    assert!(r.warnings[0].contains("no flutter"), "{:?}", r.warnings);
+    assert!(r.iterations.iter().all(|i| i.stable));
+}
