@@ -8,10 +8,8 @@
 use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::model::{TrainingOptions, train};
-use aeroelm::aero::theodorsen::flat_plate_derivatives;
 use aeroelm::control::Control;
 use faer::Par;
-use std::f64::consts::PI;
 fn main() {
     let a: Vec<f64> = std::env::args()
         .skip(1)
@@ -79,17 +77,7 @@ fn main() {
     }
     let v_r: Vec<f64> = (0..=104).map(|i| 2.5 + 0.125 * i as f64).collect();
     let ex = extract(&m, &v_r, None, None).unwrap();
-    let mut errs = Vec::new();
-    for (i, &v) in v_r.iter().enumerate() {
-        let kk = 2.0 * PI / v;
-        let got = ex.table.row(i).transfer_functions(kk);
-        let want = flat_plate_derivatives(v).transfer_functions(kk);
-        errs.extend(
-            got.iter()
-                .zip(&want)
-                .map(|(g, w)| (g - w).norm() / w.norm()),
-        );
-    }
+    let mut errs: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
     errs.sort_by(f64::total_cmp);
     let hold = FlatPlateRecords {
         wind_speed: 55.0,

@@ -1,42 +1,17 @@
 //! Flutter of the bundled flat-plate model: time domain (the paper's method) and the
 //! frequency domain from its extracted derivatives, against the Theodorsen oracle.
 
+mod common;
+use common::{bundled, structure};
+
 use aeroelm::aero::derivatives::extract;
-use aeroelm::aero::model::SectionModel;
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
-use aeroelm::dynamics::structure::Structure;
 use aeroelm::dynamics::time_domain::SimulationOptions;
-use aeroelm::store::{StoredModel, format};
 use faer::Par;
-use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
-
-fn bundled() -> &'static SectionModel {
-    static MODEL: OnceLock<SectionModel> = OnceLock::new();
-    MODEL.get_or_init(|| {
-        let bytes = std::fs::read(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/models/flat-plate.aeroelm"
-        ))
-        .unwrap();
-        format::decode::<StoredModel>(&bytes).unwrap().model
-    })
-}
-
-fn structure(zeta: f64) -> Structure {
-    Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.100,
-        pitch_frequency: 0.278,
-        damping_ratio: zeta,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
-}
 
 #[test]
 fn time_domain_search_meets_the_oracle_within_1_percent() {

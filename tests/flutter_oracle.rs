@@ -1,30 +1,12 @@
 //! Flutter of the flat plate (Theodorsen) against the reference table.
 
+mod common;
+use common::{section, structure};
+
 use aeroelm::aero::derivatives::DerivativeTable;
-use aeroelm::aero::records::Section;
 use aeroelm::aero::theodorsen::flat_plate_derivatives;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::structure::Structure;
-
-fn section() -> Section {
-    Section {
-        width: 31.0,
-        air_density: 1.2,
-        description: None,
-    }
-}
-
-fn structure(zeta: f64) -> Structure {
-    Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.100,
-        pitch_frequency: 0.278,
-        damping_ratio: zeta,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
-}
 
 fn theodorsen_table() -> DerivativeTable {
     let mut t = DerivativeTable::default();
@@ -62,7 +44,8 @@ fn invalid_structures_and_tables_are_rejected_with_the_field() {
         AeroError::Invalid { path, .. } => path,
         other => panic!("{other:?}"),
     };
-    let cases: [(fn(&mut Structure), &str); 7] = [
+    type Mutation = fn(&mut Structure);
+    let cases: [(Mutation, &str); 7] = [
         (|s| s.mass = 0.0, "structure/mass"),
         (|s| s.inertia = -1.0, "structure/inertia"),
         (

@@ -1,5 +1,8 @@
 //! Record validation: every fault names the record, the field and the reason.
 
+mod common;
+use common::section;
+
 use aeroelm::aero::AeroError;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::model::{TrainingOptions, train};
@@ -7,14 +10,6 @@ use aeroelm::aero::records::{RecordInput, Sampling, Section};
 use aeroelm::control::Control;
 use faer::Par;
 use std::f64::consts::PI;
-
-fn section() -> Section {
-    Section {
-        width: 31.0,
-        air_density: 1.2,
-        description: None,
-    }
-}
 
 fn record() -> RecordInput {
     let spec = FlatPlateRecords {

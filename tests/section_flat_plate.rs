@@ -2,28 +2,17 @@
 //! default model (trained with default selection on the default data set) and a small
 //! model trained here.
 
+mod common;
+use common::bundled;
+
 use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::metrics::{CompareOptions, compare};
-use aeroelm::aero::model::{Choice, PredictionInput, SectionModel, TrainingOptions, train};
-use aeroelm::aero::theodorsen::flat_plate_derivatives;
+use aeroelm::aero::model::{Choice, PredictionInput, TrainingOptions, train};
 use aeroelm::aero::wagner::wagner_forces;
 use aeroelm::control::Control;
-use aeroelm::store::{StoredModel, format};
 use faer::Par;
 use std::f64::consts::PI;
-use std::sync::OnceLock;
-
-fn bundled() -> &'static SectionModel {
-    static MODEL: OnceLock<SectionModel> = OnceLock::new();
-    MODEL.get_or_init(|| {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm");
-        let bytes = std::fs::read(path).expect("bundled model present");
-        format::decode::<StoredModel>(&bytes)
-            .expect("bundled model decodes")
-            .model
-    })
-}
 
 #[test]
 fn bundled_model_derivatives_match_theodorsen_transfer_functions() {
@@ -34,17 +23,7 @@ fn bundled_model_derivatives_match_theodorsen_transfer_functions() {
     let v_r: Vec<f64> = (0..=104).map(|i| 2.5 + 0.125 * i as f64).collect();
     let ex = extract(m, &v_r, None, None).unwrap();
     assert!(ex.warnings.is_empty(), "{:?}", ex.warnings);
-    let mut errs = Vec::new();
-    for (i, &v) in v_r.iter().enumerate() {
-        let kk = 2.0 * PI / v;
-        let got = ex.table.row(i).transfer_functions(kk);
-        let want = flat_plate_derivatives(v).transfer_functions(kk);
-        errs.extend(
-            got.iter()
-                .zip(&want)
-                .map(|(g, w)| (g - w).norm() / w.norm()),
-        );
-    }
+    let mut errs: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
     errs.sort_by(f64::total_cmp);
     let (median, max) = (errs[errs.len() / 2], *errs.last().unwrap());
     eprintln!("transfer functions: median {median:.4}, max {max:.4}");

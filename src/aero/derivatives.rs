@@ -82,6 +82,23 @@ impl DerivativeTable {
     }
 }
 
+impl DerivativeTable {
+    /// Relative errors of the four transfer functions (see
+    /// [`Derivatives::transfer_functions`]) against the flat plate (Theodorsen), row by row:
+    /// how far a model of a flat plate is from the oracle.
+    pub fn flat_plate_errors(&self) -> Vec<[f64; 4]> {
+        (0..self.len())
+            .map(|i| {
+                let v = self.reduced_velocity[i];
+                let kk = 2.0 * PI / v;
+                let got = self.row(i).transfer_functions(kk);
+                let want = super::theodorsen::flat_plate_derivatives(v).transfer_functions(kk);
+                std::array::from_fn(|k| (got[k] - want[k]).norm() / want[k].norm())
+            })
+            .collect()
+    }
+}
+
 /// R^2 of each least-squares fit, per reduced velocity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct FitQuality {

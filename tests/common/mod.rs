@@ -1,0 +1,43 @@
+//! Shared fixtures of the integration tests: the bundled model and the reference case.
+
+#![allow(dead_code)] // each test binary uses a different subset
+
+use aeroelm::aero::model::SectionModel;
+use aeroelm::aero::records::Section;
+use aeroelm::dynamics::structure::Structure;
+use aeroelm::store::{StoredModel, format};
+use std::sync::OnceLock;
+
+/// The bundled flat-plate model, decoded once per test binary.
+pub fn bundled() -> &'static SectionModel {
+    static MODEL: OnceLock<SectionModel> = OnceLock::new();
+    MODEL.get_or_init(|| {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm");
+        let bytes = std::fs::read(path).expect("bundled model present");
+        format::decode::<StoredModel>(&bytes)
+            .expect("bundled model decodes")
+            .model
+    })
+}
+
+/// The reference section: B = 31 m, rho = 1.2.
+pub fn section() -> Section {
+    Section {
+        width: 31.0,
+        air_density: 1.2,
+        description: None,
+    }
+}
+
+/// The reference structure with viscous damping `zeta` on both modes.
+pub fn structure(zeta: f64) -> Structure {
+    Structure {
+        mass: 22740.0,
+        inertia: 2.47e6,
+        heave_frequency: 0.100,
+        pitch_frequency: 0.278,
+        damping_ratio: zeta,
+        heave_damping_ratio: None,
+        pitch_damping_ratio: None,
+    }
+}
