@@ -1,7 +1,8 @@
 //! The `aeroelm` binary: thin command-line front end over the library.
 
 use aeroelm::bundled;
-use aeroelm::store::format;
+use aeroelm::store::ModelStore;
+use aeroelm::store::fs::{self, FsStore};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,22 +33,16 @@ fn main() -> ExitCode {
     match cli.command {
         Some(Command::BuildDefaultModels { models }) => {
             let stored = bundled::build_flat_plate();
-            let bytes = match format::encode(&stored) {
-                Ok(b) => b,
+            match FsStore::open(&models).and_then(|s| s.put(&stored)) {
+                Ok(()) => {
+                    println!("wrote {}/{}.{}", models.display(), stored.id, fs::EXTENSION);
+                    ExitCode::SUCCESS
+                }
                 Err(e) => {
                     eprintln!("error: {e}");
-                    return ExitCode::FAILURE;
+                    ExitCode::FAILURE
                 }
-            };
-            let path = models.join(format!("{}.aeroelm", stored.id));
-            if let Err(e) =
-                std::fs::create_dir_all(&models).and_then(|_| std::fs::write(&path, &bytes))
-            {
-                eprintln!("error: writing {}: {e}", path.display());
-                return ExitCode::FAILURE;
             }
-            println!("wrote {} ({} bytes)", path.display(), bytes.len());
-            ExitCode::SUCCESS
         }
         None => {
             eprintln!("the server arrives with the service issue; see `aeroelm --help`");

@@ -1,6 +1,10 @@
 //! Model persistence: the file format (pure) and the stores behind a small trait.
+//!
+//! The filesystem store is the embedded default; replicas behind a gateway share a volume
+//! today and could share an object store later by implementing [`ModelStore`].
 
 pub mod format;
+pub mod fs;
 
 use crate::aero::model::SectionModel;
 use serde::{Deserialize, Serialize};
@@ -16,4 +20,54 @@ pub struct StoredModel {
     pub created_at: String,
     /// The section model.
     pub model: SectionModel,
+}
+
+/// Model ids: `^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$` (so an id is always a safe file name:
+/// no separators, no leading dot, no `..` on its own).
+pub fn valid_id(id: &str) -> bool {
+    let b = id.as_bytes();
+    !b.is_empty()
+        && b.len() <= 64
+        && b[0].is_ascii_alphanumeric()
+        && b.iter()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_' | b'-'))
+}
+
+/// A store failure.
+#[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
+pub enum StoreError {
+    /// The id does not match the id pattern.
+    #[error("invalid model id {0:?}")]
+    InvalidId(String),
+    /// The backing storage failed.
+    #[error("storage: {0}")]
+    Io(String),
+}
+
+/// A file the store could not load, and why.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Skipped {
+    /// File (or location) name.
+    pub file: String,
+    /// Reason.
+    pub reason: String,
+}
+
+/// What loading found.
+#[derive(Debug, Default)]
+pub struct LoadReport {
+    /// Models that loaded.
+    pub models: Vec<StoredModel>,
+    /// Files that did not, with reasons.
+    pub skipped: Vec<Skipped>,
+}
+
+/// Where models live.
+pub trait ModelStore: Send + Sync {
+    /// Every readable model; unreadable entries are reported, never fatal.
+    fn load_all(&self) -> LoadReport;
+    /// Writes (or atomically replaces) a model.
+    fn put(&self, model: &StoredModel) -> Result<(), StoreError>;
+    /// Removes a model; false when it was absent.
+    fn delete(&self, id: &str) -> Result<bool, StoreError>;
 }

@@ -1,0 +1,122 @@
+//! The filesystem model store: atomic replacement, damaged files skipped with a reason,
+//! temporary files never loaded, ids that cannot escape the folder.
+
+mod common;
+use aeroelm::store::fs::FsStore;
+use aeroelm::store::{ModelStore, StoreError, StoredModel, valid_id};
+use common::bundled;
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("aeroelm-store-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn stored(id: &str, version: u64) -> StoredModel {
+    StoredModel {
+        id: id.into(),
+        version,
+        created_at: "2026-12-13T00:00:00Z".into(),
+        model: bundled().clone(),
+    }
+}
+
+#[test]
+fn put_load_replace_delete() {
+    let dir = scratch("cycle");
+    let store = FsStore::open(&dir).unwrap();
+    store.put(&stored("deck-a", 1)).unwrap();
+    store.put(&stored("deck-b", 1)).unwrap();
+    store.put(&stored("deck-a", 2)).unwrap();
+    let report = store.load_all();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let mut got: Vec<(String, u64)> = report
+        .models
+        .iter()
+        .map(|m| (m.id.clone(), m.version))
+        .collect();
+    got.sort();
+    assert_eq!(got, vec![("deck-a".into(), 2), ("deck-b".into(), 1)]);
+    assert_eq!(report.models[0].model, *bundled());
+    assert!(store.delete("deck-b").unwrap());
+    assert!(!store.delete("deck-b").unwrap());
+    assert_eq!(store.load_all().models.len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn damaged_and_temporary_files_are_skipped_never_fatal() {
+    let dir = scratch("damage");
+    let store = FsStore::open(&dir).unwrap();
+    store.put(&stored("good", 1)).unwrap();
+    let good = std::fs::read(dir.join("good.aeroelm")).unwrap();
+    std::fs::write(dir.join("truncated.aeroelm"), &good[..good.len() / 2]).unwrap();
+    let mut flipped = good.clone();
+    let k = flipped.len() - 100;
+    flipped[k] ^= 0xff;
+    std::fs::write(dir.join("corrupt.aeroelm"), &flipped).unwrap();
+    std::fs::write(dir.join("garbage.aeroelm"), b"not a model").unwrap();
+    std::fs::write(dir.join("renamed.aeroelm"), &good).unwrap();
+    std::fs::write(dir.join(".good.123.0.tmp"), &good).unwrap();
+    std::fs::write(dir.join("notes.txt"), b"ignored").unwrap();
+    let report = store.load_all();
+    assert_eq!(report.models.len(), 1);
+    assert_eq!(report.models[0].id, "good");
+    let mut reasons: Vec<(String, String)> = report
+        .skipped
+        .iter()
+        .map(|s| (s.file.clone(), s.reason.clone()))
+        .collect();
+    reasons.sort();
+    assert_eq!(reasons.len(), 4, "{reasons:?}");
+    assert!(
+        reasons[0].0 == "corrupt.aeroelm" && reasons[0].1.contains("checksum"),
+        "{reasons:?}"
+    );
+    assert!(
+        reasons[1].1.contains("magic") || reasons[1].1.contains("truncated"),
+        "{reasons:?}"
+    );
+    assert!(
+        reasons[2].0 == "renamed.aeroelm" && reasons[2].1.contains("holds model"),
+        "{reasons:?}"
+    );
+    assert!(
+        reasons[3].0 == "truncated.aeroelm" && reasons[3].1.contains("truncated"),
+        "{reasons:?}"
+    );
+    assert!(
+        !dir.join(".good.123.0.tmp").exists(),
+        "stale temporary files are cleaned up"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ids_cannot_escape_the_folder() {
+    for bad in [
+        "",
+        "..",
+        "../x",
+        "a/b",
+        "a%2Fb",
+        "a\0b",
+        ".hidden",
+        "-x",
+        &"x".repeat(65),
+        &"y".repeat(300),
+    ] {
+        assert!(!valid_id(bad), "{bad:?}");
+    }
+    for good in ["a", "flat-plate", "Deck_2.v3", &"z".repeat(64)] {
+        assert!(valid_id(good), "{good:?}");
+    }
+    let dir = scratch("ids");
+    let store = FsStore::open(&dir).unwrap();
+    assert_eq!(
+        store.put(&stored("../evil", 1)),
+        Err(StoreError::InvalidId("../evil".into()))
+    );
+    assert!(store.delete("../evil").is_err());
+    let _ = std::fs::remove_dir_all(&dir);
+}
