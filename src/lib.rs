@@ -9,4 +9,5 @@ pub mod bundled;
 pub mod control;
 pub mod dynamics;
 pub mod elm;
+pub mod http;
 pub mod store;

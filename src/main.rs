@@ -20,6 +20,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Serves the HTTP API (the default when no subcommand is given).
+    Serve(ServeArgs),
     /// Regenerates the bundled models (flat plate) into the models folder.
     BuildDefaultModels {
         /// Models folder.
@@ -28,9 +30,124 @@ enum Command {
     },
 }
 
+#[derive(clap::Args, Clone)]
+struct ServeArgs {
+    /// Listen address.
+    #[arg(long, env = "AEROELM_ADDR", default_value = "0.0.0.0:8080")]
+    addr: String,
+    /// Models folder.
+    #[arg(long, env = "AEROELM_MODELS", default_value = "./models")]
+    models: PathBuf,
+    /// Bearer token required for train, delete and job cancellation.
+    #[arg(long, env = "AEROELM_TOKEN", hide_env_values = true)]
+    token: Option<String>,
+    /// Largest request body in bytes.
+    #[arg(long, env = "AEROELM_BODY_LIMIT", default_value_t = 128 << 20)]
+    body_limit: usize,
+    /// Heavy jobs (training, flutter) at once; default: the number of cores.
+    #[arg(long, env = "AEROELM_WORKERS")]
+    workers: Option<usize>,
+}
+
+impl Default for ServeArgs {
+    fn default() -> Self {
+        // The same defaults as the flags, environment included.
+        match Cli::try_parse_from(["aeroelm", "serve"]).map(|c| c.command) {
+            Ok(Some(Command::Serve(a))) => a,
+            _ => unreachable!("`serve` parses with its defaults"),
+        }
+    }
+}
+
+fn init_logging() {
+    use std::io::IsTerminal;
+    let filter =
+        tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into());
+    let builder = tracing_subscriber::fmt().with_env_filter(filter);
+    if std::io::stdout().is_terminal() {
+        builder.init();
+    } else {
+        builder.json().init();
+    }
+}
+
+fn serve(args: ServeArgs) -> ExitCode {
+    init_logging();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let workers = args.workers.unwrap_or(cores).max(1);
+    let config = aeroelm::http::Config {
+        token: args.token.filter(|t| !t.is_empty()),
+        body_limit: args.body_limit,
+        workers,
+        queue: 4 * workers,
+        // Leave a core for predictions while a job runs (2 cores here: 1 thread per job).
+        job_threads: (cores / workers).max(1).min(cores.saturating_sub(1).max(1)),
+    };
+    let store = match FsStore::open(&args.models) {
+        Ok(s) => std::sync::Arc::new(s),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let rt = match tokio::runtime::Runtime::new() {
+        Ok(rt) => rt,
+        Err(e) => {
+            eprintln!("error: starting the runtime: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    rt.block_on(async move {
+        let listener = match tokio::net::TcpListener::bind(&args.addr).await {
+            Ok(l) => l,
+            Err(e) => {
+                eprintln!("error: binding {}: {e}", args.addr);
+                return ExitCode::FAILURE;
+            }
+        };
+        let state = aeroelm::http::AppState::new(store, config);
+        tracing::info!(addr = %args.addr, models = %args.models.display(), "listening");
+        let loader = state.clone();
+        tokio::spawn(async move { loader.load().await });
+        let app = aeroelm::http::router(state.clone());
+        let shutdown = async move {
+            shutdown_signal().await;
+            tracing::info!("draining");
+            state.drain();
+        };
+        match axum::serve(listener, app)
+            .with_graceful_shutdown(shutdown)
+            .await
+        {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        }
+    })
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        if let Ok(mut s) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+        {
+            s.recv().await;
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! { _ = ctrl_c => {}, _ = term => {} }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Some(Command::Serve(args)) => serve(args),
         Some(Command::BuildDefaultModels { models }) => {
             let stored = bundled::build_flat_plate();
             match FsStore::open(&models).and_then(|s| s.put(&stored)) {
@@ -44,9 +161,6 @@ fn main() -> ExitCode {
                 }
             }
         }
-        None => {
-            eprintln!("the server arrives with the service issue; see `aeroelm --help`");
-            ExitCode::FAILURE
-        }
+        None => serve(ServeArgs::default()),
     }
 }

@@ -1,0 +1,173 @@
+//! The one place where failures become HTTP responses: RFC 9457 problem details
+//! (`application/problem+json`), 4xx for every fault of the request, 5xx only for the
+//! server's own.
+
+use crate::aero::AeroError;
+use crate::elm::ElmError;
+use crate::store::StoreError;
+use axum::Json;
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+
+/// One field-level fault.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct FieldError {
+    /// JSON pointer into the request body (`/records/3/dt`).
+    pub pointer: String,
+    /// What is wrong.
+    pub detail: String,
+}
+
+/// A problem response.
+#[derive(Debug, Clone, Serialize)]
+pub struct Problem {
+    /// Problem type URI (a stable tag).
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Short title.
+    pub title: String,
+    /// HTTP status.
+    pub status: u16,
+    /// Human-readable detail naming the field.
+    pub detail: String,
+    /// Field errors.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<FieldError>,
+    #[serde(skip)]
+    retry_after: Option<u64>,
+}
+
+impl Problem {
+    /// A problem with a status, a type tag and a detail.
+    pub fn new(status: StatusCode, kind: &str, detail: impl Into<String>) -> Self {
+        Self {
+            kind: format!("urn:aeroelm:problem:{kind}"),
+            title: status.canonical_reason().unwrap_or("error").to_string(),
+            status: status.as_u16(),
+            detail: detail.into(),
+            errors: Vec::new(),
+            retry_after: None,
+        }
+    }
+
+    /// 422 naming one field.
+    pub fn invalid(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
+        let (pointer, detail) = (pointer.into(), detail.into());
+        let mut p = Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "invalid-value",
+            format!("{pointer}: {detail}"),
+        );
+        p.errors.push(FieldError { pointer, detail });
+        p
+    }
+
+    /// 404 for an unknown model or job.
+    pub fn not_found(what: &str, id: &str) -> Self {
+        Self::new(
+            StatusCode::NOT_FOUND,
+            "not-found",
+            format!("no {what} {id:?}"),
+        )
+    }
+
+    /// 503 with Retry-After (seconds).
+    pub fn busy(detail: impl Into<String>, retry_after: u64) -> Self {
+        let mut p = Self::new(StatusCode::SERVICE_UNAVAILABLE, "busy", detail);
+        p.retry_after = Some(retry_after);
+        p
+    }
+
+    /// 500: a fault of the server, logged.
+    pub fn internal(detail: impl Into<String>) -> Self {
+        let detail = detail.into();
+        tracing::error!(%detail, "internal error");
+        Self::new(StatusCode::INTERNAL_SERVER_ERROR, "internal", detail)
+    }
+}
+
+impl IntoResponse for Problem {
+    fn into_response(self) -> Response {
+        let status = StatusCode::from_u16(self.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+        let retry = self.retry_after;
+        let mut resp = (status, Json(self)).into_response();
+        resp.headers_mut().insert(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/problem+json"),
+        );
+        if let Some(s) = retry {
+            resp.headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(s));
+        }
+        resp
+    }
+}
+
+/// Domain paths are slash-separated from the request root; a pointer adds the leading
+/// slash (and `prefix`, for domain calls made on a sub-object of the body).
+fn pointer(prefix: &str, path: &str) -> String {
+    if path.is_empty() {
+        prefix.to_string()
+    } else {
+        format!("{prefix}/{path}")
+    }
+}
+
+impl Problem {
+    /// Maps a domain error raised on the body object at `prefix` (e.g. `""` or `/training`).
+    pub fn from_aero(e: AeroError, prefix: &str) -> Self {
+        match e {
+            AeroError::Invalid { path, reason } => Self::invalid(pointer(prefix, &path), reason),
+            AeroError::Engine { context, source } => Self::from_elm(source, &context),
+            AeroError::Cancelled => {
+                Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
+            }
+        }
+    }
+
+    /// Maps an engine error; `context` says which part of the model it concerns.
+    pub fn from_elm(e: ElmError, context: &str) -> Self {
+        let field = |what: &str| match what {
+            "neurons" => "/training/neurons".to_string(),
+            "regularization" => "/training/regularization".to_string(),
+            "neuron_grid" => "/training/neuron_grid".to_string(),
+            "regularization_grid" => "/training/regularization_grid".to_string(),
+            "folds" => "/training/folds".to_string(),
+            other => format!("/training/{other}"),
+        };
+        match e {
+            ElmError::OutOfRange { what, value, range } => {
+                Self::invalid(field(what), format!("{value} is out of range: {range}"))
+            }
+            ElmError::TooFewGroups { folds, groups } => Self::invalid(
+                "/training/folds",
+                format!(
+                    "{folds} folds need at least {folds} distinct reduced velocities per motion ({context} has {groups})"
+                ),
+            ),
+            ElmError::Empty { what } => Self::invalid(field(what), "must not be empty"),
+            ElmError::Cancelled => {
+                Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
+            }
+            ElmError::Numerical(m) => Self::internal(format!("{context}: {m}")),
+            other @ (ElmError::NonFinite { .. } | ElmError::Shape { .. }) => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid-value",
+                format!("{context}: {other}"),
+            ),
+        }
+    }
+
+    /// Maps a store error.
+    pub fn from_store(e: StoreError) -> Self {
+        match e {
+            StoreError::InvalidId(id) => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid-id",
+                format!("model id {id:?} must match ^[A-Za-z0-9][A-Za-z0-9._-]{{0,63}}$"),
+            ),
+            StoreError::Io(m) => Self::internal(m),
+        }
+    }
+}

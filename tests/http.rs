@@ -1,0 +1,374 @@
+//! The HTTP API over a real listener (127.0.0.1:0): each route, problem bodies, auth,
+//! restart with the store intact.
+
+mod common;
+use aeroelm::http::{AppState, Config, router};
+use aeroelm::store::fs::FsStore;
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+struct Server {
+    base: String,
+    dir: PathBuf,
+    _rt: tokio::runtime::Runtime,
+}
+
+fn config(token: Option<&str>, body_limit: usize) -> Config {
+    Config {
+        token: token.map(String::from),
+        body_limit,
+        workers: 2,
+        queue: 8,
+        job_threads: 1,
+    }
+}
+
+fn start(dir: &PathBuf, cfg: Config) -> Server {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .unwrap();
+    let store = Arc::new(FsStore::open(dir).unwrap());
+    let base = rt.block_on(async {
+        let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let addr = listener.local_addr().unwrap();
+        let state = AppState::new(store, cfg);
+        state.load().await;
+        tokio::spawn(async move { axum::serve(listener, router(state)).await.unwrap() });
+        format!("http://{addr}")
+    });
+    Server {
+        base,
+        dir: dir.clone(),
+        _rt: rt,
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("aeroelm-http-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm"),
+        d.join("flat-plate.aeroelm"),
+    )
+    .unwrap();
+    d
+}
+
+fn agent() -> ureq::Agent {
+    ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .build()
+        .into()
+}
+
+impl Server {
+    fn call(
+        &self,
+        method: &str,
+        path: &str,
+        body: Option<&str>,
+        headers: &[(&str, &str)],
+    ) -> (u16, String, String) {
+        let url = format!("{}{path}", self.base);
+        let a = agent();
+        let mut resp = match (method, body) {
+            ("GET", _) => {
+                let mut r = a.get(&url);
+                for (k, v) in headers {
+                    r = r.header(*k, *v);
+                }
+                r.call()
+            }
+            ("DELETE", _) => {
+                let mut r = a.delete(&url);
+                for (k, v) in headers {
+                    r = r.header(*k, *v);
+                }
+                r.call()
+            }
+            (_, b) => {
+                let mut r = a.post(&url);
+                for (k, v) in headers {
+                    r = r.header(*k, *v);
+                }
+                r.send(b.unwrap_or(""))
+            }
+        }
+        .unwrap();
+        let ct = resp
+            .headers()
+            .get("content-type")
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_string();
+        let status = resp.status().as_u16();
+        (
+            status,
+            ct,
+            resp.body_mut().read_to_string().unwrap_or_default(),
+        )
+    }
+
+    fn json(&self, method: &str, path: &str, body: &Value) -> (u16, Value) {
+        let (s, _, text) = self.call(
+            method,
+            path,
+            Some(&body.to_string()),
+            &[("content-type", "application/json")],
+        );
+        (s, serde_json::from_str(&text).unwrap_or(Value::Null))
+    }
+}
+
+fn structure() -> Value {
+    json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1, "pitch_frequency": 0.278, "damping_ratio": 0.01})
+}
+
+#[test]
+fn reads_and_analyses_on_the_bundled_model() {
+    let dir = scratch("reads");
+    let s = start(&dir, config(None, 1 << 20));
+    assert_eq!(s.call("GET", "/health/live", None, &[]).0, 200);
+    assert_eq!(s.call("GET", "/health/ready", None, &[]).0, 200);
+    let (st, list) = s.json("GET", "/models", &Value::Null);
+    assert_eq!(st, 200);
+    assert_eq!(list["models"][0]["id"], "flat-plate");
+    assert!(
+        list["models"][0]["components"]["cm_a"]["neurons"]
+            .as_u64()
+            .unwrap()
+            >= 10
+    );
+
+    // Prediction equals the domain's, bit for bit.
+    let heave: Vec<f64> = (0..64).map(|i| 0.5 * (i as f64 * 0.3).sin()).collect();
+    let (st, p) = s.json(
+        "POST",
+        "/models/flat-plate/predict",
+        &json!({"wind_speed": 40.0, "dt": 0.2, "heave": heave}),
+    );
+    assert_eq!(st, 200, "{p}");
+    let direct = common::bundled()
+        .predict(
+            &aeroelm::aero::model::PredictionInput {
+                wind_speed: 40.0,
+                dt: 0.2,
+                heave: Some(heave),
+                pitch: None,
+            },
+            faer::Par::Seq,
+        )
+        .unwrap();
+    let lift: Vec<f64> = serde_json::from_value(p["lift"].clone()).unwrap();
+    assert_eq!(lift, direct.lift);
+    assert!(
+        p["components"]["cl_a"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v == 0.0)
+    );
+
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/derivatives",
+        &json!({"reduced_velocities": [4.0, 8.0]}),
+    );
+    assert_eq!(st, 200);
+    assert_eq!(d["H1"].as_array().unwrap().len(), 2);
+    let (st, ct, csv) = s.call(
+        "POST",
+        "/models/flat-plate/derivatives",
+        Some(r#"{"reduced_velocities": [4.0, 8.0]}"#),
+        &[("content-type", "application/json"), ("accept", "text/csv")],
+    );
+    assert_eq!((st, ct.as_str()), (200, "text/csv"));
+    assert!(
+        csv.starts_with("reduced_velocity,H1,H2,H3,H4,A1,A2,A3,A4\n") && csv.lines().count() == 3
+    );
+
+    let (st, f) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"structure": structure()}),
+    );
+    assert_eq!(st, 200, "{f}");
+    let u = f["critical_wind_speed"].as_f64().unwrap();
+    assert!((u - 79.078).abs() / 79.078 < 0.01, "{u}");
+    assert_eq!(f["method"], "time-domain");
+
+    // The table form of /flutter on the Theodorsen table from the reference route.
+    let v: Vec<f64> = (0..=150).map(|i| 2.0 + 0.1 * i as f64).collect();
+    let (_, table) = s.json(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        &json!({"reduced_velocities": v}),
+    );
+    let mut t = table.clone();
+    t.as_object_mut().unwrap().remove("warnings");
+    let (st, f) = s.json(
+        "POST",
+        "/flutter",
+        &json!({"section": {"width": 31.0, "air_density": 1.2}, "structure": structure(), "derivatives": t}),
+    );
+    assert_eq!(st, 200, "{f}");
+    assert!((f["critical_wind_speed"].as_f64().unwrap() - 79.078).abs() < 0.08);
+    assert_eq!(f["method"], "frequency-domain");
+
+    let x: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).sin()).collect();
+    let (st, m) = s.json(
+        "POST",
+        "/compare",
+        &json!({"reference": x, "candidate": x, "dt": 0.05}),
+    );
+    assert_eq!(st, 200);
+    assert_eq!(m["rms"], 1.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn train_retrain_delete_and_restart_with_the_store_intact() {
+    let dir = scratch("train");
+    let s = start(&dir, config(Some("s3cret"), 64 << 20));
+    let spec = json!({"reduced_velocities": [3.0, 5.0, 7.0, 9.0, 11.0, 13.0, 15.0],
+                     "heave_amplitudes": [0.31, 0.93], "pitch_amplitudes": [0.02, 0.05], "cycles": 2});
+    let (st, mut body) = s.json("POST", "/reference/flat-plate/records", &spec);
+    assert_eq!(st, 200, "{body}");
+    body["training"] = json!({"neurons": 80, "regularization": 0.01, "seed": 3});
+    let text = body.to_string();
+    let auth = [
+        ("content-type", "application/json"),
+        ("authorization", "Bearer s3cret"),
+    ];
+    let (st, _, p) = s.call(
+        "POST",
+        "/models/deck-1/train",
+        Some(&text),
+        &[("content-type", "application/json")],
+    );
+    assert_eq!(st, 401, "{p}");
+    let (st, _, p) = s.call(
+        "POST",
+        "/models/deck-1/train",
+        Some(&text),
+        &[
+            ("content-type", "application/json"),
+            ("authorization", "Bearer wrong"),
+        ],
+    );
+    assert_eq!(st, 401, "{p}");
+    let (st, _, p) = s.call("POST", "/models/deck-1/train", Some(&text), &auth);
+    assert_eq!(st, 201, "{p}");
+    let v: Value = serde_json::from_str(&p).unwrap();
+    assert_eq!(v["version"], 1);
+    assert_eq!(v["components"]["cl_h"]["neurons"], 80);
+    let (st, _, p) = s.call("POST", "/models/deck-1/train", Some(&text), &auth);
+    assert_eq!(st, 201);
+    assert_eq!(serde_json::from_str::<Value>(&p).unwrap()["version"], 2);
+    let pred = json!({"wind_speed": 30.0, "dt": 0.3, "pitch": (0..40).map(|i| 0.03 * (i as f64 * 0.4).sin()).collect::<Vec<_>>()});
+    let (st, before) = s.json("POST", "/models/deck-1/predict", &pred);
+    assert_eq!(st, 200);
+    drop(s);
+
+    // Restart on the same folder: both models back, the prediction unchanged.
+    let s = start(&dir, config(Some("s3cret"), 64 << 20));
+    let (_, list) = s.json("GET", "/models", &Value::Null);
+    assert_eq!(list["models"].as_array().unwrap().len(), 2);
+    let (_, after) = s.json("POST", "/models/deck-1/predict", &pred);
+    assert_eq!(before, after);
+    let (st, _, _) = s.call("DELETE", "/models/deck-1", None, &[]);
+    assert_eq!(st, 401);
+    let (st, _, _) = s.call(
+        "DELETE",
+        "/models/deck-1",
+        None,
+        &[("authorization", "Bearer s3cret")],
+    );
+    assert_eq!(st, 204);
+    assert_eq!(s.call("GET", "/models/deck-1", None, &[]).0, 404);
+    assert!(!s.dir.join("deck-1.aeroelm").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn faults_of_the_request_are_problem_details() {
+    let dir = scratch("faults");
+    let s = start(&dir, config(None, 4096));
+    let problem = |st: u16, ct: &str, body: &str, want: u16| {
+        assert_eq!(st, want, "{body}");
+        assert_eq!(ct, "application/problem+json", "{body}");
+        serde_json::from_str::<Value>(body).unwrap()
+    };
+    let json_ct = [("content-type", "application/json")];
+    let (st, ct, b) = s.call("GET", "/models/nope", None, &[]);
+    problem(st, &ct, &b, 404);
+    let (st, ct, b) = s.call("POST", "/models/flat-plate/predict", Some("{"), &json_ct);
+    problem(st, &ct, &b, 400);
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/flat-plate/predict",
+        Some("{}"),
+        &[("content-type", "text/plain")],
+    );
+    problem(st, &ct, &b, 415);
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/flat-plate/predict",
+        Some(r#"{"wind_speed": -1, "dt": 0.1, "heave": []}"#),
+        &json_ct,
+    );
+    let p = problem(st, &ct, &b, 422);
+    assert_eq!(p["errors"][0]["pointer"], "/wind_speed");
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/flat-plate/predict",
+        Some(r#"{"wind_speed": 1e999, "dt": 0.1}"#),
+        &json_ct,
+    );
+    assert!(st == 400 || st == 422, "{st} {b}");
+    problem(st, &ct, &b, st);
+    let big = format!(
+        "{{\"reference\": [{}], \"candidate\": [], \"dt\": 0.1}}",
+        vec!["1.0"; 2000].join(",")
+    );
+    let (st, ct, b) = s.call("POST", "/compare", Some(&big), &json_ct);
+    problem(st, &ct, &b, 413);
+    let (st, ct, b) = s.call(
+        "POST",
+        "/compare",
+        Some(r#"{"reference": [1,2,3], "candidate": [1,2], "dt": 0.1}"#),
+        &json_ct,
+    );
+    problem(st, &ct, &b, 422);
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&json!({"structure": {"mass": -1.0, "inertia": 1.0, "heave_frequency": 0.1, "pitch_frequency": 0.2, "damping_ratio": 0.0}}).to_string()),
+        &json_ct,
+    );
+    let p = problem(st, &ct, &b, 422);
+    assert_eq!(p["errors"][0]["pointer"], "/structure/mass");
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&json!({"structure": structure(), "wind_speed_range": [90.0, 70.0]}).to_string()),
+        &json_ct,
+    );
+    let p = problem(st, &ct, &b, 422);
+    assert_eq!(p["errors"][0]["pointer"], "/wind_speed_range");
+    let (st, ct, b) = s.call(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        Some(r#"{"reduced_velocities": [0]}"#),
+        &json_ct,
+    );
+    let p = problem(st, &ct, &b, 422);
+    assert_eq!(p["errors"][0]["pointer"], "/reduced_velocities/0");
+    let (st, ct, b) = s.call("GET", "/models/..%2Fetc", None, &[]);
+    problem(st, &ct, &b, 422);
+    let _ = std::fs::remove_dir_all(&dir);
+}
