@@ -227,6 +227,18 @@ fn reads_and_analyses_on_the_bundled_model() {
     );
     assert_eq!(st, 200);
     assert_eq!(m["rms"], 1.0);
+
+    let (st, ct, text) = s.call("GET", "/metrics", None, &[]);
+    assert_eq!(st, 200);
+    assert!(ct.starts_with("text/plain"));
+    assert!(
+        text.contains("aeroelm_requests_total{route=\"/models/{id}/predict\",status=\"200\"} 1"),
+        "{text}"
+    );
+    assert!(text.contains("aeroelm_models_loaded 1"));
+    let (st, ct, spec) = s.call("GET", "/openapi.yaml", None, &[]);
+    assert_eq!(st, 200);
+    assert!(ct.contains("yaml") && spec.starts_with("openapi: 3."));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -370,5 +382,70 @@ fn faults_of_the_request_are_problem_details() {
     assert_eq!(p["errors"][0]["pointer"], "/reduced_velocities/0");
     let (st, ct, b) = s.call("GET", "/models/..%2Fetc", None, &[]);
     problem(st, &ct, &b, 422);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn async_jobs_can_be_polled_and_cancelled() {
+    let dir = scratch("jobs");
+    let s = start(&dir, config(None, 64 << 20));
+    let spec = json!({"reduced_velocities": [3.0, 5.0, 7.0, 9.0, 11.0, 13.0], "cycles": 2});
+    let (_, mut body) = s.json("POST", "/reference/flat-plate/records", &spec);
+    body["training"] = json!({"neurons": 60, "regularization": 0.01});
+    let async_json = [
+        ("content-type", "application/json"),
+        ("prefer", "respond-async"),
+    ];
+    let (st, _, text) = s.call(
+        "POST",
+        "/models/deck-2/train",
+        Some(&body.to_string()),
+        &async_json,
+    );
+    assert_eq!(st, 202, "{text}");
+    let job: Value = serde_json::from_str(&text).unwrap();
+    let id = job["id"].as_str().unwrap().to_string();
+    assert_eq!(job["kind"], "train");
+    let mut view = Value::Null;
+    for _ in 0..600 {
+        view = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1;
+        if view["status"] == "succeeded" || view["status"] == "failed" {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert_eq!(view["status"], "succeeded", "{view}");
+    assert_eq!(view["progress"], 1.0);
+    assert_eq!(view["result"]["id"], "deck-2");
+    assert_eq!(s.call("GET", "/models/deck-2", None, &[]).0, 200);
+
+    // A flutter search cancelled at once ends cancelled (or, if it won the race, succeeded).
+    let req = json!({"structure": structure()}).to_string();
+    let (st, _, text) = s.call(
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&req),
+        &async_json,
+    );
+    assert_eq!(st, 202, "{text}");
+    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert_eq!(s.call("DELETE", &format!("/jobs/{id}"), None, &[]).0, 200);
+    for _ in 0..600 {
+        view = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1;
+        if view["status"] != "running" && view["status"] != "queued" {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(
+        view["status"] == "cancelled" || view["status"] == "succeeded",
+        "{view}"
+    );
+    let (_, list) = s.json("GET", "/jobs", &Value::Null);
+    assert_eq!(list["jobs"].as_array().unwrap().len(), 2);
+    assert_eq!(s.call("GET", "/jobs/job-999", None, &[]).0, 404);
     let _ = std::fs::remove_dir_all(&dir);
 }

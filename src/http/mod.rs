@@ -3,6 +3,8 @@
 
 pub mod dto;
 pub mod error;
+pub mod jobs;
+pub mod metrics;
 
 use crate::aero::derivatives::{DerivativeTable, extract};
 use crate::aero::flat_plate::FlatPlateRecords;
@@ -22,6 +24,7 @@ use axum::{Json, Router};
 use dto::*;
 use error::Problem;
 use faer::Par;
+use jobs::{Job, Jobs};
 use serde::de::DeserializeOwned;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -57,6 +60,8 @@ pub struct AppState {
     waiting: AtomicUsize,
     /// Serialises writes of one store (version numbers must not race).
     writes: tokio::sync::Mutex<()>,
+    jobs: Jobs,
+    metrics: metrics::Metrics,
 }
 
 impl AppState {
@@ -71,6 +76,8 @@ impl AppState {
             skipped: RwLock::new(Vec::new()),
             waiting: AtomicUsize::new(0),
             writes: tokio::sync::Mutex::new(()),
+            jobs: Jobs::default(),
+            metrics: metrics::Metrics::default(),
         })
     }
 
@@ -125,10 +132,12 @@ impl AppState {
         }
     }
 
-    /// Runs heavy blocking work under the worker semaphore with a bounded queue.
+    /// Runs heavy blocking work under the worker semaphore with a bounded queue; with a
+    /// job, its cancellation flag and progress are wired into the work's [`Control`].
     async fn heavy<T: Send + 'static>(
         &self,
-        work: impl FnOnce(Par) -> Result<T, Problem> + Send + 'static,
+        job: Option<Arc<Job>>,
+        work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
     ) -> Result<T, Problem> {
         let permit = match self.heavy.try_acquire() {
             Ok(p) => p,
@@ -146,9 +155,76 @@ impl AppState {
             }
         };
         let par = Par::rayon(self.config.job_threads.max(1));
-        let out = tokio::task::spawn_blocking(move || work(par)).await;
+        let out = tokio::task::spawn_blocking(move || match job {
+            Some(job) => {
+                job.start();
+                let progress = |f: f64| job.set_progress(f);
+                work(
+                    par,
+                    Control::none()
+                        .with_cancel(&job.cancel)
+                        .with_progress(&progress),
+                )
+            }
+            None => work(par, Control::none()),
+        })
+        .await;
         drop(permit);
         out.map_err(|e| Problem::internal(format!("worker failed: {e}")))?
+    }
+
+    /// Whether a new job could wait for a worker now.
+    fn has_capacity(&self) -> bool {
+        self.heavy.available_permits() > 0
+            || self.waiting.load(Ordering::SeqCst) < self.config.queue
+    }
+
+    /// Runs `work` as a job when the request says `Prefer: respond-async` (202 + Location),
+    /// else waits for it (`status` + body).
+    async fn maybe_async<T: serde::Serialize + Send + 'static, F>(
+        self: &Arc<Self>,
+        headers: &HeaderMap,
+        kind: &'static str,
+        status: StatusCode,
+        work: impl FnOnce(Arc<Self>, Option<Arc<Job>>) -> F + Send + 'static,
+    ) -> Result<Response, Problem>
+    where
+        F: std::future::Future<Output = Result<T, Problem>> + Send + 'static,
+    {
+        let prefer_async = headers
+            .get_all("prefer")
+            .iter()
+            .filter_map(|v| v.to_str().ok())
+            .any(|v| {
+                v.split(',')
+                    .any(|p| p.trim().eq_ignore_ascii_case("respond-async"))
+            });
+        if !prefer_async {
+            let out = work(self.clone(), None).await?;
+            return Ok((status, Json(out)).into_response());
+        }
+        if !self.has_capacity() {
+            return Err(Problem::busy(
+                "all workers are busy and the queue is full",
+                5,
+            ));
+        }
+        let job = self.jobs.create(kind);
+        let view = job.view();
+        let (st, j) = (self.clone(), job.clone());
+        tokio::spawn(async move {
+            let out = work(st, Some(j.clone())).await;
+            j.finish(out.and_then(|v| {
+                serde_json::to_value(v).map_err(|e| Problem::internal(e.to_string()))
+            }));
+        });
+        let location = format!("/jobs/{}", job.id);
+        Ok((
+            StatusCode::ACCEPTED,
+            [(header::LOCATION, location)],
+            Json(view),
+        )
+            .into_response())
     }
 }
 
@@ -229,6 +305,9 @@ fn id_checked(id: &str) -> Result<(), Problem> {
     }
 }
 
+/// The repository's OpenAPI description, served at `/openapi.yaml`.
+pub const OPENAPI: &str = include_str!("../../openapi.yaml");
+
 /// The router.
 pub fn router(state: Arc<AppState>) -> Router {
     let limit = state.config.body_limit;
@@ -242,10 +321,18 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/models/{id}/derivatives", post(derivatives))
         .route("/models/{id}/flutter", post(model_flutter))
         .route("/flutter", post(flutter))
+        .route("/jobs", get(list_jobs))
+        .route("/jobs/{id}", get(get_job).delete(cancel_job))
         .route("/compare", post(compare_series))
         .route("/reference/flat-plate/records", post(flat_plate_records))
         .route("/reference/flat-plate/derivatives", post(flat_plate_table))
+        .route("/metrics", get(render_metrics))
+        .route(
+            "/openapi.yaml",
+            get(|| async { ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI) }),
+        )
         .fallback(|| async { Problem::new(StatusCode::NOT_FOUND, "not-found", "no such route") })
+        .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(axum::extract::DefaultBodyLimit::max(limit))
         .with_state(state)
 }
@@ -310,13 +397,28 @@ async fn train_model(
     Path(id): Path<String>,
     headers: HeaderMap,
     Body(req): Body<TrainRequest>,
-) -> Result<(StatusCode, Json<ModelSummary>), Problem> {
+) -> Result<Response, Problem> {
     st.authorize(&headers)?;
     id_checked(&id)?;
+    st.maybe_async(
+        &headers,
+        "train",
+        StatusCode::CREATED,
+        move |st, job| async move { train_and_store(st, id, req, job).await },
+    )
+    .await
+}
+
+async fn train_and_store(
+    st: Arc<AppState>,
+    id: String,
+    req: TrainRequest,
+    job: Option<Arc<Job>>,
+) -> Result<ModelSummary, Problem> {
     let opts = req.training.options();
     let model = st
-        .heavy(move |par| {
-            train(&req.section, &req.records, &opts, Control::none(), par)
+        .heavy(job, move |par, ctl| {
+            train(&req.section, &req.records, &opts, ctl, par)
                 .map_err(|e| Problem::from_aero(e, ""))
         })
         .await?;
@@ -345,7 +447,7 @@ async fn train_model(
         .write()
         .expect("lock")
         .insert(id, Arc::new(stored));
-    Ok((StatusCode::CREATED, Json(summary)))
+    Ok(summary)
 }
 
 /// Predictions above this many samples leave the async threads.
@@ -433,9 +535,10 @@ async fn derivatives(
 
 async fn run_flutter(
     st: &Arc<AppState>,
+    headers: &HeaderMap,
     m: Arc<StoredModel>,
     req: FlutterRequest,
-) -> Result<Json<FlutterResponse>, Problem> {
+) -> Result<Response, Problem> {
     let s = req
         .structure
         .modal("structure")
@@ -447,10 +550,32 @@ async fn run_flutter(
     };
     crate::dynamics::search::check_options(&opts).map_err(|e| Problem::from_aero(e, ""))?;
     let method = req.method;
-    st.heavy(move |par| {
-        let t = Instant::now();
+    st.maybe_async(
+        headers,
+        "flutter",
+        StatusCode::OK,
+        move |st, job| async move {
+            st.heavy(job, move |par, ctl| {
+                flutter_work(&m, &s, &opts, method, ctl, par)
+            })
+            .await
+        },
+    )
+    .await
+}
+
+fn flutter_work(
+    m: &StoredModel,
+    s: &crate::dynamics::structure::Modal,
+    opts: &SearchOptions,
+    method: Method,
+    ctl: Control<'_>,
+    par: Par,
+) -> Result<FlutterResponse, Problem> {
+    let t = Instant::now();
+    {
         let result = match method {
-            Method::TimeDomain => time_domain_search(&m.model, &s, &opts, Control::none(), par),
+            Method::TimeDomain => time_domain_search(&m.model, s, opts, ctl, par),
             Method::FrequencyDomain => {
                 let [lo, hi] = m.model.pitch.domain.reduced_velocity;
                 let n = 60;
@@ -458,24 +583,24 @@ async fn run_flutter(
                     .map(|i| lo + (hi - lo) * i as f64 / n as f64)
                     .collect();
                 extract(&m.model, &grid, None, None)
-                    .and_then(|ex| frequency_domain(&ex.table, &m.model.section, &s, opts.range))
+                    .and_then(|ex| frequency_domain(&ex.table, &m.model.section, s, opts.range))
             }
         }
         .map_err(|e| Problem::from_aero(e, ""))?;
-        Ok(Json(FlutterResponse {
+        Ok(FlutterResponse {
             result,
             method,
             seconds: t.elapsed().as_secs_f64(),
-        }))
-    })
-    .await
+        })
+    }
 }
 
 async fn model_flutter(
     State(st): State<Arc<AppState>>,
     Path(id): Path<String>,
+    headers: HeaderMap,
     Body(req): Body<FlutterRequest>,
-) -> Result<Json<FlutterResponse>, Problem> {
+) -> Result<Response, Problem> {
     id_checked(&id)?;
     if req.model.is_some() || req.derivatives.is_some() || req.section.is_some() {
         return Err(Problem::invalid(
@@ -484,18 +609,19 @@ async fn model_flutter(
         ));
     }
     let m = st.model(&id)?;
-    run_flutter(&st, m, req).await
+    run_flutter(&st, &headers, m, req).await
 }
 
 async fn flutter(
     State(st): State<Arc<AppState>>,
+    headers: HeaderMap,
     Body(req): Body<FlutterRequest>,
-) -> Result<Json<FlutterResponse>, Problem> {
+) -> Result<Response, Problem> {
     match (&req.model, &req.derivatives) {
         (Some(id), None) => {
             id_checked(id).map_err(|_| Problem::invalid("/model", "is not a valid model id"))?;
             let m = st.model(id)?;
-            run_flutter(&st, m, req).await
+            run_flutter(&st, &headers, m, req).await
         }
         (None, Some(table)) => {
             let section = req
@@ -521,7 +647,8 @@ async fn flutter(
                 result,
                 method: Method::FrequencyDomain,
                 seconds: t.elapsed().as_secs_f64(),
-            }))
+            })
+            .into_response())
         }
         (Some(_), Some(_)) => Err(Problem::invalid(
             "/derivatives",
@@ -584,4 +711,64 @@ async fn flat_plate_table(
             warnings: Vec::new(),
         },
     ))
+}
+
+async fn list_jobs(State(st): State<Arc<AppState>>) -> Json<serde_json::Value> {
+    Json(serde_json::json!({ "jobs": st.jobs.list() }))
+}
+
+async fn get_job(
+    State(st): State<Arc<AppState>>,
+    Path(id): Path<String>,
+) -> Result<Json<jobs::JobView>, Problem> {
+    st.jobs
+        .get(&id)
+        .map(|j| Json(j.view()))
+        .ok_or_else(|| Problem::not_found("job", &id))
+}
+
+async fn cancel_job(
+    State(st): State<Arc<AppState>>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+) -> Result<Json<jobs::JobView>, Problem> {
+    st.authorize(&headers)?;
+    let job = st
+        .jobs
+        .get(&id)
+        .ok_or_else(|| Problem::not_found("job", &id))?;
+    job.cancel.store(true, Ordering::Relaxed);
+    Ok(Json(job.view()))
+}
+
+/// Counts every request under its matched route template.
+async fn track(
+    State(st): State<Arc<AppState>>,
+    req: Request,
+    next: axum::middleware::Next,
+) -> Response {
+    let route = req
+        .extensions()
+        .get::<axum::extract::MatchedPath>()
+        .map_or("unmatched", |m| m.as_str())
+        .to_string();
+    let start = Instant::now();
+    let resp = next.run(req).await;
+    st.metrics.record(
+        &route,
+        resp.status().as_u16(),
+        start.elapsed().as_secs_f64(),
+    );
+    resp
+}
+
+async fn render_metrics(State(st): State<Arc<AppState>>) -> Response {
+    let (queued, running) = st.jobs.counts();
+    let queued = queued.max(st.waiting.load(Ordering::SeqCst));
+    let models = st.models.read().expect("lock").len();
+    (
+        [(header::CONTENT_TYPE, "text/plain; version=0.0.4")],
+        st.metrics.render(queued, running, models),
+    )
+        .into_response()
 }

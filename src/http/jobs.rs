@@ -1,0 +1,184 @@
+//! Background jobs for long work (training, flutter searches): `Prefer: respond-async`
+//! turns a request into a job that can be polled and cancelled.
+
+use super::error::Problem;
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::{HashMap, VecDeque};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// Finished jobs kept for polling.
+const KEEP: usize = 200;
+
+/// A job's state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Waiting for a worker.
+    Queued,
+    /// Running.
+    Running,
+    /// Finished with a result.
+    Succeeded,
+    /// Finished with an error.
+    Failed,
+    /// Stopped through DELETE.
+    Cancelled,
+}
+
+/// One job.
+pub struct Job {
+    /// Id.
+    pub id: String,
+    /// "train" or "flutter".
+    pub kind: &'static str,
+    /// RFC 3339 creation time.
+    pub created_at: String,
+    state: Mutex<(Status, Option<Value>, Option<Value>)>,
+    progress: AtomicU64,
+    /// Set by DELETE; polled by the computation.
+    pub cancel: AtomicBool,
+}
+
+/// The job as the API shows it.
+#[derive(Debug, Clone, Serialize)]
+pub struct JobView {
+    id: String,
+    kind: &'static str,
+    status: Status,
+    progress: f64,
+    created_at: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    result: Option<Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<Value>,
+}
+
+impl Job {
+    /// Reports progress in [0, 1].
+    pub fn set_progress(&self, f: f64) {
+        self.progress
+            .store(f.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+    }
+
+    /// Marks the job running.
+    pub fn start(&self) {
+        let mut s = self.state.lock().expect("lock");
+        if s.0 == Status::Queued {
+            s.0 = Status::Running;
+        }
+    }
+
+    /// Records the outcome.
+    pub fn finish(&self, outcome: Result<Value, Problem>) {
+        let mut s = self.state.lock().expect("lock");
+        match outcome {
+            Ok(v) => {
+                *s = (Status::Succeeded, Some(v), None);
+                self.set_progress(1.0);
+            }
+            Err(_) if self.cancel.load(Ordering::Relaxed) => s.0 = Status::Cancelled,
+            Err(p) => *s = (Status::Failed, None, serde_json::to_value(&p).ok()),
+        }
+    }
+
+    /// The API view.
+    pub fn view(&self) -> JobView {
+        let s = self.state.lock().expect("lock");
+        JobView {
+            id: self.id.clone(),
+            kind: self.kind,
+            status: s.0,
+            progress: f64::from_bits(self.progress.load(Ordering::Relaxed)),
+            created_at: self.created_at.clone(),
+            result: s.1.clone(),
+            error: s.2.clone(),
+        }
+    }
+
+    /// True once finished.
+    pub fn done(&self) -> bool {
+        !matches!(
+            self.state.lock().expect("lock").0,
+            Status::Queued | Status::Running
+        )
+    }
+}
+
+/// Jobs by id, their creation order, and the id counter.
+#[derive(Default)]
+struct Table {
+    by_id: HashMap<String, Arc<Job>>,
+    order: VecDeque<String>,
+    counter: u64,
+}
+
+/// All jobs of the process.
+#[derive(Default)]
+pub struct Jobs {
+    inner: Mutex<Table>,
+}
+
+impl Jobs {
+    /// A new queued job.
+    pub fn create(&self, kind: &'static str) -> Arc<Job> {
+        let mut g = self.inner.lock().expect("lock");
+        g.counter += 1;
+        let id = format!("job-{}-{}", g.counter, std::process::id());
+        let job = Arc::new(Job {
+            id: id.clone(),
+            kind,
+            created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+            state: Mutex::new((Status::Queued, None, None)),
+            progress: AtomicU64::new(0),
+            cancel: AtomicBool::new(false),
+        });
+        g.by_id.insert(id.clone(), job.clone());
+        g.order.push_back(id);
+        // Forget the oldest finished jobs beyond the limit.
+        while g.order.len() > KEEP {
+            let Some(pos) = g
+                .order
+                .iter()
+                .position(|j| g.by_id.get(j).is_none_or(|x| x.done()))
+            else {
+                break;
+            };
+            if let Some(old) = g.order.remove(pos) {
+                g.by_id.remove(&old);
+            }
+        }
+        job
+    }
+
+    /// A job by id.
+    pub fn get(&self, id: &str) -> Option<Arc<Job>> {
+        self.inner.lock().expect("lock").by_id.get(id).cloned()
+    }
+
+    /// Recent jobs, newest first.
+    pub fn list(&self) -> Vec<JobView> {
+        let g = self.inner.lock().expect("lock");
+        g.order
+            .iter()
+            .rev()
+            .filter_map(|id| g.by_id.get(id))
+            .map(|j| j.view())
+            .collect()
+    }
+
+    /// Jobs queued or running.
+    pub fn counts(&self) -> (usize, usize) {
+        let g = self.inner.lock().expect("lock");
+        let mut c = (0, 0);
+        for j in g.by_id.values() {
+            match j.view().status {
+                Status::Queued => c.0 += 1,
+                Status::Running => c.1 += 1,
+                _ => {}
+            }
+        }
+        c
+    }
+}
