@@ -22,6 +22,13 @@ struct Cli {
 enum Command {
     /// Serves the HTTP API (the default when no subcommand is given).
     Serve(ServeArgs),
+    /// Exits 0 when GET /health/live answers 200 (the container's HEALTHCHECK; the slim
+    /// runtime image has no curl).
+    Healthcheck {
+        /// Address of the server.
+        #[arg(long, default_value = "127.0.0.1:8080")]
+        addr: String,
+    },
     /// Regenerates the bundled models (flat plate) into the models folder.
     BuildDefaultModels {
         /// Models folder.
@@ -144,10 +151,27 @@ async fn shutdown_signal() {
     tokio::select! { _ = ctrl_c => {}, _ = term => {} }
 }
 
+fn healthcheck(addr: &str) -> ExitCode {
+    use std::io::{Read, Write};
+    let probe = || -> std::io::Result<bool> {
+        let mut s = std::net::TcpStream::connect(addr)?;
+        s.set_read_timeout(Some(std::time::Duration::from_secs(2)))?;
+        s.write_all(b"GET /health/live HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n")?;
+        let mut head = [0u8; 12];
+        s.read_exact(&mut head)?;
+        Ok(head.starts_with(b"HTTP/1.1 200"))
+    };
+    match probe() {
+        Ok(true) => ExitCode::SUCCESS,
+        _ => ExitCode::FAILURE,
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Serve(args)) => serve(args),
+        Some(Command::Healthcheck { addr }) => healthcheck(&addr),
         Some(Command::BuildDefaultModels { models }) => {
             let stored = bundled::build_flat_plate();
             match FsStore::open(&models).and_then(|s| s.put(&stored)) {
