@@ -449,3 +449,65 @@ fn async_jobs_can_be_polled_and_cancelled() {
     assert_eq!(s.call("GET", "/jobs/job-999", None, &[]).0, 404);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn csv_train_bodies() {
+    use aeroelm::aero::flat_plate::FlatPlateRecords;
+    let dir = scratch("csv");
+    let s = start(&dir, config(None, 64 << 20));
+    let spec = FlatPlateRecords {
+        reduced_velocities: vec![3.0, 5.0, 7.0, 9.0, 11.0, 13.0],
+        cycles: 2,
+        ..FlatPlateRecords::default()
+    };
+    let mut csv = String::from("record,motion,wind_speed,time,displacement,lift,moment\n");
+    for (k, r) in spec.generate().unwrap().iter().enumerate() {
+        for i in 0..r.displacement.len() {
+            csv.push_str(&format!(
+                "r{k},{},{},{},{},{},{}\n",
+                r.motion,
+                r.wind_speed,
+                i as f64 * r.dt,
+                r.displacement[i],
+                r.lift.as_ref().unwrap()[i],
+                r.moment.as_ref().unwrap()[i]
+            ));
+        }
+    }
+    let csv_ct = [("content-type", "text/csv")];
+    let (st, _, b) = s.call(
+        "POST",
+        "/models/csv-deck/train?width=31&air_density=1.2&neurons=50&regularization=0.01",
+        Some(&csv),
+        &csv_ct,
+    );
+    assert_eq!(st, 201, "{b}");
+    let v: Value = serde_json::from_str(&b).unwrap();
+    assert_eq!(v["components"]["cm_a"]["neurons"], 50);
+    assert_eq!(v["rows"]["heave"], 6 * 3 * 40);
+    let (st, ct, b) = s.call(
+        "POST",
+        "/models/csv-deck/train?width=31",
+        Some(&csv),
+        &csv_ct,
+    );
+    assert_eq!((st, ct.as_str()), (422, "application/problem+json"), "{b}");
+    assert!(b.contains("/query/air_density"));
+    let broken = csv.replacen("displacement", "displ", 1);
+    let (st, _, b) = s.call(
+        "POST",
+        "/models/csv-deck/train?width=31&air_density=1.2",
+        Some(&broken),
+        &csv_ct,
+    );
+    assert_eq!(st, 422, "{b}");
+    assert!(b.contains("displacement"), "{b}");
+    let (st, _, _) = s.call(
+        "POST",
+        "/models/csv-deck/train?width=31&air_density=1.2",
+        Some(&csv),
+        &[("content-type", "text/plain")],
+    );
+    assert_eq!(st, 415);
+    let _ = std::fs::remove_dir_all(&dir);
+}

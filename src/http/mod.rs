@@ -1,6 +1,7 @@
 //! The HTTP edge: axum routes over the domain. Only this module knows JSON, status codes
 //! and axum; [`error::Problem`] is the one place where failures become responses.
 
+pub mod csv;
 pub mod dto;
 pub mod error;
 pub mod jobs;
@@ -395,11 +396,37 @@ async fn delete_model(
 async fn train_model(
     State(st): State<Arc<AppState>>,
     Path(id): Path<String>,
+    axum::extract::Query(query): axum::extract::Query<HashMap<String, String>>,
     headers: HeaderMap,
-    Body(req): Body<TrainRequest>,
+    request: Request,
 ) -> Result<Response, Problem> {
     st.authorize(&headers)?;
     id_checked(&id)?;
+    let is_csv = headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.trim_start().to_ascii_lowercase().starts_with("text/csv"));
+    let req = if is_csv {
+        let bytes = axum::body::to_bytes(request.into_body(), st.config.body_limit)
+            .await
+            .map_err(|_| {
+                Problem::new(
+                    StatusCode::PAYLOAD_TOO_LARGE,
+                    "too-large",
+                    "request body exceeds the configured limit",
+                )
+            })?;
+        let text = std::str::from_utf8(&bytes).map_err(|_| {
+            Problem::new(
+                StatusCode::BAD_REQUEST,
+                "malformed",
+                "CSV body is not UTF-8",
+            )
+        })?;
+        csv::parse(text, &query)?
+    } else {
+        Body::<TrainRequest>::from_request(request, &()).await?.0
+    };
     st.maybe_async(
         &headers,
         "train",
