@@ -30,7 +30,7 @@ paths:
     get:
       summary: This description
       responses:
-        "200": { description: OpenAPI YAML, content: { application/yaml: { schema: { type: string } } } }
+        "200": { description: OpenAPI YAML, content: { application/yaml: { schema: {} } } }
   /models:
     get:
       summary: All models

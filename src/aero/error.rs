@@ -60,3 +60,24 @@ pub fn finite_all(path: &str, v: &[f64]) -> Result<(), AeroError> {
         None => Ok(()),
     }
 }
+
+/// Largest chord width accepted (m): beyond every bridge deck, and well inside the range
+/// where forces (0.5 rho U^2 B^2) stay finite in f64.
+pub const MAX_WIDTH: f64 = 1.0e3;
+/// Largest air density accepted (kg/m^3).
+pub const MAX_AIR_DENSITY: f64 = 1.0e2;
+/// Largest wind speed accepted (m/s).
+pub const MAX_WIND_SPEED: f64 = 1.0e3;
+
+/// Checks that `v` is finite, > 0 and <= `max` (a sanity bound that keeps every derived
+/// force finite).
+pub fn positive_at_most(path: &str, v: f64, max: f64) -> Result<f64, AeroError> {
+    let v = positive(path, v)?;
+    if v > max {
+        return Err(AeroError::invalid(
+            path,
+            format!("{v} exceeds the largest accepted value {max}"),
+        ));
+    }
+    Ok(v)
+}

@@ -1,7 +1,7 @@
 //! Generator of flat-plate forced-oscillation records (Theodorsen forces, steady state).
 //! It makes the bundled default model and the tests' data.
 
-use super::error::{AeroError, positive};
+use super::error::{AeroError, MAX_WIND_SPEED, positive_at_most};
 use super::records::{RecordInput, Section};
 use super::theodorsen::flat_plate_derivatives;
 use serde::{Deserialize, Serialize};
@@ -78,16 +78,20 @@ impl FlatPlateRecords {
 
     /// Checks the options.
     pub fn validate(&self) -> Result<(), AeroError> {
-        positive("width", self.width)?;
-        positive("air_density", self.air_density)?;
-        positive("wind_speed", self.wind_speed)?;
-        for (name, list) in [
-            ("reduced_velocities", &self.reduced_velocities),
-            ("heave_amplitudes", &self.heave_amplitudes),
-            ("pitch_amplitudes", &self.pitch_amplitudes),
+        self.section().validate("")?;
+        positive_at_most("wind_speed", self.wind_speed, MAX_WIND_SPEED)?;
+        // Amplitudes up to one chord width and a quarter turn; v_r up to 1000.
+        for (name, list, max) in [
+            ("reduced_velocities", &self.reduced_velocities, 1e3),
+            ("heave_amplitudes", &self.heave_amplitudes, self.width),
+            (
+                "pitch_amplitudes",
+                &self.pitch_amplitudes,
+                std::f64::consts::FRAC_PI_2,
+            ),
         ] {
             for (i, &v) in list.iter().enumerate() {
-                positive(&format!("{name}/{i}"), v)?;
+                positive_at_most(&format!("{name}/{i}"), v, max)?;
             }
         }
         if self.reduced_velocities.is_empty() {

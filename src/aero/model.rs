@@ -3,7 +3,7 @@
 //! arbitrary motion histories.
 
 use super::calculus::{derivative, dominant_frequency};
-use super::error::{AeroError, finite_all, positive};
+use super::error::{AeroError, MAX_WIND_SPEED, finite_all, positive, positive_at_most};
 use super::records::{MIN_SAMPLES, Motion, Record, RecordInput, Sampling, Section};
 use crate::control::Control;
 use crate::elm::{
@@ -436,7 +436,7 @@ impl SectionModel {
 
     /// Forces for arbitrary histories h(t), a(t) at wind speed U.
     pub fn predict(&self, input: &PredictionInput, par: Par) -> Result<Prediction, AeroError> {
-        let u = positive("wind_speed", input.wind_speed)?;
+        let u = positive_at_most("wind_speed", input.wind_speed, MAX_WIND_SPEED)?;
         let dt = positive("dt", input.dt)?;
         let n = match (&input.heave, &input.pitch) {
             (None, None) => return Err(AeroError::invalid("heave", "give heave, pitch or both")),

@@ -2,7 +2,9 @@
 //! valid form, estimation of missing derivatives, and the paper's sampling options.
 
 use super::calculus::{derivative, dominant_frequency};
-use super::error::{AeroError, finite_all, positive};
+use super::error::{
+    AeroError, MAX_AIR_DENSITY, MAX_WIDTH, MAX_WIND_SPEED, finite_all, positive, positive_at_most,
+};
 use serde::{Deserialize, Serialize};
 
 /// A deck cross-section.
@@ -19,10 +21,17 @@ pub struct Section {
 }
 
 impl Section {
-    /// Checks B and rho (`path` prefixes the field names in errors).
+    /// Checks B and rho (`path` prefixes the field names in errors; empty: none).
     pub fn validate(&self, path: &str) -> Result<(), AeroError> {
-        positive(&format!("{path}/width"), self.width)?;
-        positive(&format!("{path}/air_density"), self.air_density)?;
+        let field = |name: &str| {
+            if path.is_empty() {
+                name.to_string()
+            } else {
+                format!("{path}/{name}")
+            }
+        };
+        positive_at_most(&field("width"), self.width, MAX_WIDTH)?;
+        positive_at_most(&field("air_density"), self.air_density, MAX_AIR_DENSITY)?;
         Ok(())
     }
 
@@ -148,7 +157,7 @@ impl RecordInput {
                 ));
             }
         };
-        let u = positive(&p("wind_speed"), self.wind_speed)?;
+        let u = positive_at_most(&p("wind_speed"), self.wind_speed, MAX_WIND_SPEED)?;
         let dt = positive(&p("dt"), self.dt)?;
         let n = self.displacement.len();
         if n < MIN_SAMPLES {
