@@ -511,3 +511,66 @@ fn csv_train_bodies() {
     assert_eq!(st, 415);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn heavy_work_beyond_workers_and_queue_gets_503_with_retry_after() {
+    let dir = scratch("busy");
+    let s = start(
+        &dir,
+        Config {
+            token: None,
+            body_limit: 1 << 20,
+            workers: 1,
+            queue: 0,
+            job_threads: 1,
+        },
+    );
+    let req = json!({"structure": structure(), "tolerance": 0.001}).to_string();
+    let async_json = [
+        ("content-type", "application/json"),
+        ("prefer", "respond-async"),
+    ];
+    let (st, _, text) = s.call(
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&req),
+        &async_json,
+    );
+    assert_eq!(st, 202, "{text}");
+    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let mut status = Value::Null;
+    for _ in 0..200 {
+        status = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1["status"].clone();
+        if status != "queued" {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // The search takes ~0.5 s at this tolerance; it is running when polled.
+    assert_eq!(status, "running");
+    let url = format!("{}/models/flat-plate/flutter", s.base);
+    let resp = agent()
+        .post(&url)
+        .header("content-type", "application/json")
+        .send(&req)
+        .unwrap();
+    assert_eq!(resp.status().as_u16(), 503);
+    assert_eq!(resp.headers().get("retry-after").unwrap(), "5");
+    assert_eq!(
+        resp.headers().get("content-type").unwrap(),
+        "application/problem+json"
+    );
+    // Predictions never wait for a worker.
+    let heave: Vec<f64> = (0..64).map(|i| 0.5 * (i as f64 * 0.3).sin()).collect();
+    let (st, _) = s.json(
+        "POST",
+        "/models/flat-plate/predict",
+        &json!({"wind_speed": 40.0, "dt": 0.2, "heave": heave}),
+    );
+    assert_eq!(st, 200);
+    assert_eq!(s.call("DELETE", &format!("/jobs/{id}"), None, &[]).0, 200);
+    let _ = std::fs::remove_dir_all(&dir);
+}
