@@ -54,6 +54,10 @@ struct ServeArgs {
     /// Heavy jobs (training, flutter) at once; default: the number of cores.
     #[arg(long, env = "AEROELM_WORKERS")]
     workers: Option<usize>,
+    /// Seconds between SIGTERM (readiness turns 503) and closing the listener, so that a
+    /// gateway stops routing here before connections are refused.
+    #[arg(long, env = "AEROELM_DRAIN_SECONDS", default_value_t = 5.0)]
+    drain_seconds: f64,
 }
 
 impl Default for ServeArgs {
@@ -117,10 +121,15 @@ fn serve(args: ServeArgs) -> ExitCode {
         let loader = state.clone();
         tokio::spawn(async move { loader.load().await });
         let app = aeroelm::http::router(state.clone());
+        let grace = std::time::Duration::from_secs_f64(args.drain_seconds.clamp(0.0, 3600.0));
         let shutdown = async move {
             shutdown_signal().await;
-            tracing::info!("draining");
+            tracing::info!(
+                seconds = grace.as_secs_f64(),
+                "draining: readiness 503, then closing the listener"
+            );
             state.drain();
+            tokio::time::sleep(grace).await;
         };
         match axum::serve(listener, app)
             .with_graceful_shutdown(shutdown)
