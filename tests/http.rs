@@ -113,6 +113,33 @@ impl Server {
         )
     }
 
+    /// POSTs with `Prefer: respond-async`, expects 202 and returns the job id.
+    fn start_job(&self, path: &str, body: &str) -> String {
+        let headers = [
+            ("content-type", "application/json"),
+            ("prefer", "respond-async"),
+        ];
+        let (st, _, text) = self.call("POST", path, Some(body), &headers);
+        assert_eq!(st, 202, "{text}");
+        serde_json::from_str::<Value>(&text).unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    }
+
+    /// Polls a job every `ms` until `done(status)` or `tries` run out; the last view.
+    fn poll_job(&self, id: &str, tries: usize, ms: u64, done: impl Fn(&Value) -> bool) -> Value {
+        let mut view = Value::Null;
+        for _ in 0..tries {
+            view = self.json("GET", &format!("/jobs/{id}"), &Value::Null).1;
+            if done(&view["status"]) {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(ms));
+        }
+        view
+    }
+
     fn json(&self, method: &str, path: &str, body: &Value) -> (u16, Value) {
         let (s, _, text) = self.call(
             method,
@@ -392,28 +419,9 @@ fn async_jobs_can_be_polled_and_cancelled() {
     let spec = json!({"reduced_velocities": [3.0, 5.0, 7.0, 9.0, 11.0, 13.0], "cycles": 2});
     let (_, mut body) = s.json("POST", "/reference/flat-plate/records", &spec);
     body["training"] = json!({"neurons": 60, "regularization": 0.01});
-    let async_json = [
-        ("content-type", "application/json"),
-        ("prefer", "respond-async"),
-    ];
-    let (st, _, text) = s.call(
-        "POST",
-        "/models/deck-2/train",
-        Some(&body.to_string()),
-        &async_json,
-    );
-    assert_eq!(st, 202, "{text}");
-    let job: Value = serde_json::from_str(&text).unwrap();
-    let id = job["id"].as_str().unwrap().to_string();
-    assert_eq!(job["kind"], "train");
-    let mut view = Value::Null;
-    for _ in 0..600 {
-        view = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1;
-        if view["status"] == "succeeded" || view["status"] == "failed" {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    let id = s.start_job("/models/deck-2/train", &body.to_string());
+    let view = s.poll_job(&id, 600, 50, |st| st == "succeeded" || st == "failed");
+    assert_eq!(view["kind"], "train");
     assert_eq!(view["status"], "succeeded", "{view}");
     assert_eq!(view["progress"], 1.0);
     assert_eq!(view["result"]["id"], "deck-2");
@@ -421,25 +429,9 @@ fn async_jobs_can_be_polled_and_cancelled() {
 
     // A flutter search cancelled at once ends cancelled (or, if it won the race, succeeded).
     let req = json!({"structure": structure()}).to_string();
-    let (st, _, text) = s.call(
-        "POST",
-        "/models/flat-plate/flutter",
-        Some(&req),
-        &async_json,
-    );
-    assert_eq!(st, 202, "{text}");
-    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let id = s.start_job("/models/flat-plate/flutter", &req);
     assert_eq!(s.call("DELETE", &format!("/jobs/{id}"), None, &[]).0, 200);
-    for _ in 0..600 {
-        view = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1;
-        if view["status"] != "running" && view["status"] != "queued" {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let view = s.poll_job(&id, 600, 20, |st| st != "running" && st != "queued");
     assert!(
         view["status"] == "cancelled" || view["status"] == "succeeded",
         "{view}"
@@ -526,29 +518,8 @@ fn heavy_work_beyond_workers_and_queue_gets_503_with_retry_after() {
         },
     );
     let req = json!({"structure": structure(), "tolerance": 0.001}).to_string();
-    let async_json = [
-        ("content-type", "application/json"),
-        ("prefer", "respond-async"),
-    ];
-    let (st, _, text) = s.call(
-        "POST",
-        "/models/flat-plate/flutter",
-        Some(&req),
-        &async_json,
-    );
-    assert_eq!(st, 202, "{text}");
-    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
-    let mut status = Value::Null;
-    for _ in 0..200 {
-        status = s.json("GET", &format!("/jobs/{id}"), &Value::Null).1["status"].clone();
-        if status != "queued" {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+    let id = s.start_job("/models/flat-plate/flutter", &req);
+    let status = s.poll_job(&id, 200, 5, |st| st != "queued")["status"].clone();
     // The search takes ~0.5 s at this tolerance; it is running when polled.
     assert_eq!(status, "running");
     let url = format!("{}/models/flat-plate/flutter", s.base);
