@@ -79,15 +79,7 @@ fn main() {
     let ex = extract(&m, &v_r, None, None).unwrap();
     let mut errs: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
     errs.sort_by(f64::total_cmp);
-    let hold = FlatPlateRecords {
-        wind_speed: 55.0,
-        reduced_velocities: vec![2.625, 4.375, 7.125, 10.875, 13.625, 15.375],
-        heave_amplitudes: vec![31.0 * 0.0133, 31.0 * 0.0267],
-        pitch_amplitudes: vec![1.33f64.to_radians(), 2.67f64.to_radians()],
-        points_per_cycle: 40,
-        cycles: 4,
-        ..FlatPlateRecords::default()
-    };
+    let hold = FlatPlateRecords::held_out();
     let mut worst = [0.0f64; 2];
     for r in hold.generate().unwrap() {
         let input = aeroelm::aero::model::PredictionInput {

@@ -49,15 +49,7 @@ fn bundled_model_predicts_held_out_harmonic_records() {
     // force (measured: lift 3.8%, moment 4.0%). Per record the worst is larger where the
     // force is small, pitch at 1.33 degrees and v_r 2.6: measured 11.9%, asserted <= 15%.
     let m = bundled();
-    let spec = FlatPlateRecords {
-        wind_speed: 55.0,
-        reduced_velocities: vec![2.625, 4.375, 7.125, 10.875, 13.625, 15.375],
-        heave_amplitudes: vec![31.0 * 0.0133, 31.0 * 0.0267],
-        pitch_amplitudes: vec![1.33f64.to_radians(), 2.67f64.to_radians()],
-        points_per_cycle: 40,
-        cycles: 4,
-        ..FlatPlateRecords::default()
-    };
+    let spec = FlatPlateRecords::held_out();
     let mut worst: f64 = 0.0;
     let mut total = [(0.0, 0.0); 2];
     for r in spec.generate().unwrap() {

@@ -67,6 +67,21 @@ impl Default for FlatPlateRecords {
 pub const MAX_GENERATED_SAMPLES: usize = 1_000_000;
 
 impl FlatPlateRecords {
+    /// Held-out records for a model trained on the default set: reduced velocities and
+    /// amplitudes between its training values, another wind speed (55 m/s) and sampling
+    /// (40 points per cycle, 4 cycles).
+    pub fn held_out() -> Self {
+        Self {
+            wind_speed: 55.0,
+            reduced_velocities: vec![2.625, 4.375, 7.125, 10.875, 13.625, 15.375],
+            heave_amplitudes: vec![31.0 * 0.0133, 31.0 * 0.0267],
+            pitch_amplitudes: vec![1.33f64.to_radians(), 2.67f64.to_radians()],
+            points_per_cycle: 40,
+            cycles: 4,
+            ..Self::default()
+        }
+    }
+
     /// The section of the records.
     pub fn section(&self) -> Section {
         Section {
