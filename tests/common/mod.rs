@@ -2,6 +2,8 @@
 
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod server;
+
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::records::Section;
 use aeroelm::dynamics::structure::Structure;
