@@ -3,8 +3,8 @@
 //! arbitrary motion histories.
 
 use super::calculus::{derivative, dominant_frequency};
-use super::error::{AeroError, MAX_WIND_SPEED, finite_all, positive, positive_at_most};
-use super::records::{MIN_SAMPLES, Motion, Record, RecordInput, Sampling, Section};
+use super::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
+use super::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion, Record, RecordInput, Sampling, Section};
 use crate::control::Control;
 use crate::elm::{
     self, Dataset, Elm, ElmError, FitParams, Scratch, SelectionParams, SelectionReport,
@@ -437,7 +437,13 @@ impl SectionModel {
     /// Forces for arbitrary histories h(t), a(t) at wind speed U.
     pub fn predict(&self, input: &PredictionInput, par: Par) -> Result<Prediction, AeroError> {
         let u = positive_at_most("wind_speed", input.wind_speed, MAX_WIND_SPEED)?;
-        let dt = positive("dt", input.dt)?;
+        let dt = positive_at_most("dt", input.dt, MAX_DT)?;
+        if dt < MIN_DT {
+            return Err(AeroError::invalid(
+                "dt",
+                format!("{dt} s is below the smallest accepted interval {MIN_DT} s"),
+            ));
+        }
         let n = match (&input.heave, &input.pitch) {
             (None, None) => return Err(AeroError::invalid("heave", "give heave, pitch or both")),
             (Some(h), Some(a)) if h.len() != a.len() => {

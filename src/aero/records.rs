@@ -113,6 +113,11 @@ pub struct RecordInput {
     pub frequency: Option<f64>,
 }
 
+/// Largest sampling interval accepted (s).
+pub const MAX_DT: f64 = 1.0e3;
+/// Smallest sampling interval accepted (s).
+pub const MIN_DT: f64 = 1.0e-9;
+
 /// Fewest samples a record may have: the derivative stencils need 7, and a frequency
 /// estimate from fewer than ~2 cycles of 8 points is meaningless.
 pub const MIN_SAMPLES: usize = 16;
@@ -158,7 +163,13 @@ impl RecordInput {
             }
         };
         let u = positive_at_most(&p("wind_speed"), self.wind_speed, MAX_WIND_SPEED)?;
-        let dt = positive(&p("dt"), self.dt)?;
+        let dt = positive_at_most(&p("dt"), self.dt, MAX_DT)?;
+        if dt < MIN_DT {
+            return Err(AeroError::invalid(
+                p("dt"),
+                format!("{dt} s is below the smallest accepted interval {MIN_DT} s"),
+            ));
+        }
         let n = self.displacement.len();
         if n < MIN_SAMPLES {
             return Err(AeroError::invalid(
@@ -218,19 +229,32 @@ impl RecordInput {
                 ));
             }
         };
+        // Estimated derivatives and frequency are checked too: extreme (if individually
+        // valid) values can still overflow or underflow them.
+        let derived = |name: &str, v: Vec<f64>| -> Result<Vec<f64>, AeroError> {
+            finite_all(&p(name), &v).map_err(|_| {
+                AeroError::invalid(
+                    p(name),
+                    format!(
+                        "estimated {name} is not finite: dt is too small for this displacement"
+                    ),
+                )
+            })?;
+            Ok(v)
+        };
         let velocity = match &self.velocity {
             Some(v) => {
                 same_len("velocity", v)?;
                 v.clone()
             }
-            None => derivative(&self.displacement, dt, 1),
+            None => derived("velocity", derivative(&self.displacement, dt, 1))?,
         };
         let acceleration = match &self.acceleration {
             Some(v) => {
                 same_len("acceleration", v)?;
                 v.clone()
             }
-            None => derivative(&self.displacement, dt, 2),
+            None => derived("acceleration", derivative(&self.displacement, dt, 2))?,
         };
         let frequency = match self.frequency {
             Some(f) => {
