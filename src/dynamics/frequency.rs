@@ -189,6 +189,24 @@ fn modes(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> V
     roots
 }
 
+/// Checks a wind-speed bracket: two finite speeds > 0, increasing.
+pub fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
+    let [lo, hi] = range;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {
+        return Err(AeroError::invalid(
+            "wind_speed_range",
+            "must be two finite wind speeds > 0",
+        ));
+    }
+    if hi <= lo {
+        return Err(AeroError::invalid(
+            "wind_speed_range",
+            format!("[{lo}, {hi}] is not increasing"),
+        ));
+    }
+    Ok(range)
+}
+
 /// Points of the scan over v_r.
 const SCAN: usize = 600;
 
@@ -202,6 +220,9 @@ pub fn frequency_domain(
 ) -> Result<FlutterResult, AeroError> {
     let curves = DerivativeCurves::new(table, "derivatives")?;
     section.validate("section")?;
+    if let Some(r) = range {
+        check_range(r)?;
+    }
     let [u_lo, u_hi] = range.unwrap_or([0.0, f64::INFINITY]);
     let [v0, v1] = curves.range();
     let omega_a = structure.omega_a;

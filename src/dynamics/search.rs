@@ -6,7 +6,7 @@
 //! at least tolerance/2 inside the bracket so that the bracket itself shrinks to the
 //! tolerance.
 
-use super::frequency::{FlutterResult, Iteration};
+use super::frequency::{FlutterResult, Iteration, check_range};
 use super::structure::Modal;
 use super::time_domain::{Simulation, SimulationOptions, simulate};
 use crate::aero::AeroError;
@@ -50,23 +50,6 @@ pub fn default_range(model: &SectionModel, s: &Modal) -> [f64; 2] {
         lo * f_a * model.section.width,
         hi * f_a * model.section.width,
     ]
-}
-
-fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
-    let [lo, hi] = range;
-    if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {
-        return Err(AeroError::invalid(
-            "wind_speed_range",
-            "must be two finite wind speeds > 0",
-        ));
-    }
-    if hi <= lo {
-        return Err(AeroError::invalid(
-            "wind_speed_range",
-            format!("[{lo}, {hi}] is not increasing"),
-        ));
-    }
-    Ok(range)
 }
 
 /// Validates search options (`tolerance`, `wind_speed_range`).

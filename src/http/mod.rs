@@ -659,14 +659,6 @@ async fn flutter(
                 .structure
                 .modal("structure")
                 .map_err(|e| Problem::from_aero(e, ""))?;
-            if let Some(r) = req.wind_speed_range
-                && !(r[0].is_finite() && r[1].is_finite() && r[0] > 0.0 && r[1] > r[0])
-            {
-                return Err(Problem::invalid(
-                    "/wind_speed_range",
-                    "must be two increasing wind speeds > 0",
-                ));
-            }
             let t = Instant::now();
             let result = frequency_domain(table, &section, &s, req.wind_speed_range)
                 .map_err(|e| Problem::from_aero(e, ""))?;
