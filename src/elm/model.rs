@@ -194,14 +194,6 @@ impl Prepared {
     pub fn new(data: &Dataset<'_>) -> Self {
         let input_scaling = Standardizer::fit(data.inputs());
         let target_scaling = Standardizer::fit(data.targets());
-        Self::with_scaling(data, input_scaling, target_scaling)
-    }
-
-    pub fn with_scaling(
-        data: &Dataset<'_>,
-        input_scaling: Standardizer,
-        target_scaling: Standardizer,
-    ) -> Self {
         let mut x = Mat::zeros(data.rows(), data.inputs().ncols());
         let mut y = Mat::zeros(data.rows(), data.targets().ncols());
         input_scaling.apply(data.inputs(), x.as_mut());

@@ -30,16 +30,6 @@ impl Standardizer {
         Self { mean, scale }
     }
 
-    /// Number of columns.
-    pub fn len(&self) -> usize {
-        self.mean.len()
-    }
-
-    /// True when there are no columns.
-    pub fn is_empty(&self) -> bool {
-        self.mean.is_empty()
-    }
-
     /// Writes the standardised `src` into `dst` (same shape).
     pub fn apply(&self, src: MatRef<'_, f64>, mut dst: MatMut<'_, f64>) {
         for (j, (m, s)) in self.mean.iter().zip(&self.scale).enumerate() {

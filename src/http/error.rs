@@ -128,14 +128,8 @@ impl Problem {
 
     /// Maps an engine error; `context` says which part of the model it concerns.
     pub fn from_elm(e: ElmError, context: &str) -> Self {
-        let field = |what: &str| match what {
-            "neurons" => "/training/neurons".to_string(),
-            "regularization" => "/training/regularization".to_string(),
-            "neuron_grid" => "/training/neuron_grid".to_string(),
-            "regularization_grid" => "/training/regularization_grid".to_string(),
-            "folds" => "/training/folds".to_string(),
-            other => format!("/training/{other}"),
-        };
+        // Engine parameters all come from the request's `training` object.
+        let field = |what: &str| format!("/training/{what}");
         match e {
             ElmError::OutOfRange { what, value, range } => {
                 Self::invalid(field(what), format!("{value} is out of range: {range}"))
