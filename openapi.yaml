@@ -8,7 +8,9 @@ info:
     flutter derivatives and flutter. SI units, radians, Scanlan signs (h and lift positive
     downward, pitch and moment positive nose-up). Errors are RFC 9457 problem details.
     Train, model deletion and job cancellation need `Authorization: Bearer <token>` when
-    the server has a token.
+    the server has a token. Synchronous analyses are bounded by the server's analysis
+    timeout (504 past it, the work is cancelled); `Prefer: respond-async` runs
+    trainings and flutter searches as jobs, which are not bounded. A wrong method on a route is 405 with Allow.
 paths:
   /health/live:
     get:
@@ -103,6 +105,7 @@ paths:
         "413": { $ref: "#/components/responses/Problem" }
         "415": { $ref: "#/components/responses/Problem" }
         "422": { $ref: "#/components/responses/Problem" }
+        "504": { $ref: "#/components/responses/Problem" }
   /models/{id}/derivatives:
     parameters: [{ $ref: "#/components/parameters/ModelId" }]
     post:
@@ -126,8 +129,10 @@ paths:
             text/csv: { schema: { type: string } }
         "400": { $ref: "#/components/responses/Problem" }
         "404": { $ref: "#/components/responses/Problem" }
+        "413": { $ref: "#/components/responses/Problem" }
         "415": { $ref: "#/components/responses/Problem" }
         "422": { $ref: "#/components/responses/Problem" }
+        "504": { $ref: "#/components/responses/Problem" }
   /models/{id}/flutter:
     parameters:
       - { $ref: "#/components/parameters/ModelId" }
@@ -146,6 +151,7 @@ paths:
         "415": { $ref: "#/components/responses/Problem" }
         "422": { $ref: "#/components/responses/Problem" }
         "503": { $ref: "#/components/responses/Problem" }
+        "504": { $ref: "#/components/responses/Problem" }
   /flutter:
     parameters: [{ $ref: "#/components/parameters/Prefer" }]
     post:
@@ -162,6 +168,7 @@ paths:
         "415": { $ref: "#/components/responses/Problem" }
         "422": { $ref: "#/components/responses/Problem" }
         "503": { $ref: "#/components/responses/Problem" }
+        "504": { $ref: "#/components/responses/Problem" }
   /compare:
     post:
       summary: Kavrakov-Kareem-Morgenthal comparison metrics of two time histories
@@ -183,6 +190,7 @@ paths:
         "413": { $ref: "#/components/responses/Problem" }
         "415": { $ref: "#/components/responses/Problem" }
         "422": { $ref: "#/components/responses/Problem" }
+        "504": { $ref: "#/components/responses/Problem" }
   /reference/flat-plate/records:
     post:
       summary: Generated flat-plate (Theodorsen) records, a train body ready to POST

@@ -76,7 +76,7 @@ fn main() {
         }
     }
     let v_r: Vec<f64> = (0..=104).map(|i| 2.5 + 0.125 * i as f64).collect();
-    let ex = extract(&m, &v_r, None, None).unwrap();
+    let ex = extract(&m, &v_r, None, None, Control::none()).unwrap();
     let mut errs: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
     errs.sort_by(f64::total_cmp);
     let hold = FlatPlateRecords::held_out();
@@ -121,7 +121,7 @@ fn main() {
     .modal("s")
     .unwrap();
     let vg: Vec<f64> = (0..=60).map(|i| 2.0 + 0.25 * i as f64).collect();
-    let table = extract(&m, &vg, None, None).unwrap().table;
+    let table = extract(&m, &vg, None, None, Control::none()).unwrap().table;
     let fd = aeroelm::dynamics::frequency::frequency_domain(&table, &m.section, &st, None).unwrap();
     println!("FD U_cr {:?} (oracle 79.078)", fd.critical_wind_speed);
     println!(

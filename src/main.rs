@@ -58,6 +58,16 @@ struct ServeArgs {
     /// gateway stops routing here before connections are refused.
     #[arg(long, env = "AEROELM_DRAIN_SECONDS", default_value_t = 5.0)]
     drain_seconds: f64,
+    /// Longest a synchronous analysis (predict, derivatives, flutter, compare) may take
+    /// before it is cancelled and answered 504; e.g. `90s`, `5m`. Jobs are not bounded.
+    #[arg(long, env = "AEROELM_ANALYSIS_TIMEOUT", default_value = "120s",
+          value_parser = humantime::parse_duration)]
+    analysis_timeout: std::time::Duration,
+    /// Browser origin allowed by CORS (repeat the flag, or comma-separate in the
+    /// environment); none: CORS is off.
+    #[arg(long = "cors-origin", env = "AEROELM_CORS_ORIGINS", value_delimiter = ',',
+          value_parser = aeroelm::http::cors_origin)]
+    cors_origins: Vec<axum::http::HeaderValue>,
 }
 
 impl Default for ServeArgs {
@@ -93,6 +103,8 @@ fn serve(args: ServeArgs) -> ExitCode {
         queue: 4 * workers,
         // Leave a core for predictions while a job runs (2 cores here: 1 thread per job).
         job_threads: (cores / workers).max(1).min(cores.saturating_sub(1).max(1)),
+        analysis_timeout: args.analysis_timeout,
+        cors_origins: args.cors_origins,
     };
     let store = match FsStore::open(&args.models) {
         Ok(s) => std::sync::Arc::new(s),

@@ -40,7 +40,7 @@ fn time_domain_search_meets_the_oracle_within_1_percent() {
 fn frequency_domain_from_extracted_derivatives_within_1_percent() {
     let m = bundled();
     let v_r: Vec<f64> = (0..=60).map(|i| 2.0 + 0.25 * i as f64).collect();
-    let ex = extract(m, &v_r, None, None).unwrap();
+    let ex = extract(m, &v_r, None, None, Control::none()).unwrap();
     let s = structure(0.01).modal("structure").unwrap();
     let r = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());

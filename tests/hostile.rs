@@ -72,6 +72,8 @@ fn cases() -> Vec<Case> {
         ("GET", p("/models/unknown"), p(""), J, 404, "unknown"),
         ("DELETE", p("/models/unknown"), p(""), J, 404, "unknown"),
         ("GET", p("/jobs/nope"), p(""), J, 404, "nope"),
+        ("GET", p("/models/flat-plate/predict"), p(""), J, 405, "Allow"),
+        ("GET", p("/no/such/route"), p(""), J, 404, "no such route"),
         ("DELETE", p("/jobs/nope"), p(""), J, 404, "nope"),
         ("POST", p("/models/unknown/predict"), json!({"wind_speed": 40.0, "dt": 0.1, "heave": x16}).to_string(), J, 404, "unknown"),
         ("POST", p("/models/flat-plate/predict"), json!({"wind_speed": 40.0, "dt": 0.1}).to_string(), J, 422, "heave"),

@@ -365,11 +365,9 @@ fn heavy_work_beyond_workers_and_queue_gets_503_with_retry_after() {
     let s = start(
         &dir,
         Config {
-            token: None,
-            body_limit: 1 << 20,
             workers: 1,
             queue: 0,
-            job_threads: 1,
+            ..config(None, 1 << 20)
         },
     );
     let req = json!({"structure": structure(), "tolerance": 0.001}).to_string();
@@ -398,5 +396,113 @@ fn heavy_work_beyond_workers_and_queue_gets_503_with_retry_after() {
     );
     assert_eq!(st, 200);
     assert_eq!(s.call("DELETE", &format!("/jobs/{id}"), None, &[]).0, 200);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn synchronous_analyses_time_out_with_504_and_jobs_do_not() {
+    let dir = scratch("timeout");
+    let s = start(
+        &dir,
+        Config {
+            analysis_timeout: std::time::Duration::from_millis(1),
+            workers: 1,
+            ..config(None, 8 << 20)
+        },
+    );
+    let flutter = json!({"structure": structure()});
+    let v_r: Vec<f64> = (0..400).map(|i| 2.0 + 0.03 * i as f64).collect();
+    for (path, body, hint) in [
+        (
+            "/models/flat-plate/flutter",
+            flutter.clone(),
+            "respond-async",
+        ),
+        (
+            "/models/flat-plate/derivatives",
+            json!({ "reduced_velocities": v_r }),
+            "smaller requests",
+        ),
+    ] {
+        let (st, ct, text) = s.call(
+            "POST",
+            path,
+            Some(&body.to_string()),
+            &[("content-type", "application/json")],
+        );
+        assert_eq!(st, 504, "{path}: {text}");
+        assert_eq!(ct, "application/problem+json");
+        let p: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(p["type"], "urn:aeroelm:problem:timeout");
+        assert!(p["detail"].as_str().unwrap().contains(hint), "{p}");
+    }
+    // The abandoned search was cancelled and freed the one worker: a job gets it and runs
+    // to the end, unbounded by the analysis timeout.
+    let id = s.start_job("/models/flat-plate/flutter", &flutter.to_string());
+    let view = s.poll_job(&id, 600, 20, |st| st != "running" && st != "queued");
+    assert_eq!(view["status"], "succeeded", "{view}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cors_is_off_unless_origins_are_configured() {
+    use aeroelm::http::cors_origin;
+    let dir = scratch("cors");
+    let origin = "https://design.example";
+    let preflight = [
+        ("origin", origin),
+        ("access-control-request-method", "POST"),
+        (
+            "access-control-request-headers",
+            "content-type,authorization",
+        ),
+    ];
+    let off = start(&dir, config(None, 1 << 20));
+    let r = off.request("OPTIONS", "/models/flat-plate/predict", None, &preflight);
+    assert!(r.header("access-control-allow-origin").is_none());
+    let r = off.request("GET", "/models", None, &[("origin", origin)]);
+    assert_eq!(r.status, 200);
+    assert!(r.header("access-control-allow-origin").is_none());
+
+    let cfg = Config {
+        cors_origins: vec![cors_origin(origin).unwrap()],
+        ..config(None, 1 << 20)
+    };
+    let on = start(&dir, cfg);
+    let r = on.request("OPTIONS", "/models/flat-plate/predict", None, &preflight);
+    assert_eq!(r.status, 200);
+    assert_eq!(r.header("access-control-allow-origin"), Some(origin));
+    assert!(
+        r.header("access-control-allow-methods")
+            .unwrap()
+            .contains("POST")
+    );
+    let allowed = r.header("access-control-allow-headers").unwrap();
+    assert!(
+        allowed.contains("authorization") && allowed.contains("prefer"),
+        "{allowed}"
+    );
+    let r = on.request("GET", "/models", None, &[("origin", origin)]);
+    assert_eq!(r.header("access-control-allow-origin"), Some(origin));
+    assert!(
+        r.header("access-control-expose-headers")
+            .unwrap()
+            .contains("location")
+    );
+    let other = [("origin", "https://elsewhere.example")];
+    let r = on.request("GET", "/models", None, &other);
+    assert_eq!(r.status, 200);
+    assert!(r.header("access-control-allow-origin").is_none());
+
+    for bad in [
+        "*",
+        "design.example",
+        "https://design.example/",
+        "https://a.example/x",
+        "ftp://a",
+    ] {
+        assert!(cors_origin(bad).is_err(), "{bad}");
+    }
+    assert!(cors_origin("http://localhost:5173").is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }

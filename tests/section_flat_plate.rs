@@ -21,7 +21,7 @@ fn bundled_model_derivatives_match_theodorsen_transfer_functions() {
     let m = bundled();
     // Steps of 0.125: on and between the training reduced velocities.
     let v_r: Vec<f64> = (0..=104).map(|i| 2.5 + 0.125 * i as f64).collect();
-    let ex = extract(m, &v_r, None, None).unwrap();
+    let ex = extract(m, &v_r, None, None, Control::none()).unwrap();
     assert!(ex.warnings.is_empty(), "{:?}", ex.warnings);
     let mut errs: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
     errs.sort_by(f64::total_cmp);

@@ -5,6 +5,7 @@ use super::error::{AeroError, positive};
 use super::model::SectionModel;
 use super::records::Motion;
 use super::theodorsen::Derivatives;
+use crate::control::Control;
 use crate::elm::Scratch;
 use faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -145,12 +146,14 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
 }
 
 /// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
-/// of each motion's trained range.
+/// of each motion's trained range. `ctl` is polled (and told the progress) between
+/// reduced velocities.
 pub fn extract(
     model: &SectionModel,
     reduced_velocities: &[f64],
     heave_amplitude: Option<f64>,
     pitch_amplitude: Option<f64>,
+    ctl: Control<'_>,
 ) -> Result<Extraction, AeroError> {
     if reduced_velocities.is_empty() {
         return Err(AeroError::invalid(
@@ -178,7 +181,9 @@ pub fn extract(
     let mut q = FitQuality::default();
     let mut warnings = Vec::new();
     let mut scratch = Scratch::default();
-    for &v_r in reduced_velocities {
+    for (i, &v_r) in reduced_velocities.iter().enumerate() {
+        ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
+        ctl.report(i as f64 / reduced_velocities.len() as f64);
         for m in Motion::ALL {
             let d = &model.motion(m).domain;
             if v_r < d.reduced_velocity[0] || v_r > d.reduced_velocity[1] {

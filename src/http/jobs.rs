@@ -38,7 +38,7 @@ pub struct Job {
     state: Mutex<(Status, Option<Value>, Option<Value>)>,
     progress: AtomicU64,
     /// Set by DELETE; polled by the computation.
-    pub cancel: AtomicBool,
+    pub cancel: Arc<AtomicBool>,
 }
 
 /// The job as the API shows it.
@@ -132,7 +132,7 @@ impl Jobs {
             created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
             state: Mutex::new((Status::Queued, None, None)),
             progress: AtomicU64::new(0),
-            cancel: AtomicBool::new(false),
+            cancel: Arc::new(AtomicBool::new(false)),
         });
         g.by_id.insert(id.clone(), job.clone());
         g.order.push_back(id);

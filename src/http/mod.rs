@@ -18,7 +18,7 @@ use crate::dynamics::search::{SearchOptions, time_domain_search};
 use crate::store::{ModelStore, Skipped, StoredModel, valid_id};
 use axum::extract::rejection::JsonRejection;
 use axum::extract::{FromRequest, Path, Request, State};
-use axum::http::{HeaderMap, StatusCode, header};
+use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Json, Router};
@@ -30,7 +30,7 @@ use serde::de::DeserializeOwned;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, RwLock};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use subtle::ConstantTimeEq;
 use tokio::sync::Semaphore;
 
@@ -48,6 +48,44 @@ pub struct Config {
     /// Threads one heavy job's dense algebra may use. Bounded so that predictions keep
     /// their latency while a training runs.
     pub job_threads: usize,
+    /// Longest a synchronous analysis (large predictions, derivatives, flutter, compare) may
+    /// take, queueing included; beyond it 504 and the work is cancelled. Jobs
+    /// (`Prefer: respond-async`) and synchronous trainings are not bounded.
+    pub analysis_timeout: Duration,
+    /// Browser origins allowed by CORS (see [`cors_origin`]); empty: no CORS headers at
+    /// all, so browsers keep the same-origin policy (the default).
+    pub cors_origins: Vec<HeaderValue>,
+}
+
+/// Parses one CORS origin of the allow-list: `http(s)://host[:port]`, exactly as a browser
+/// sends it in `Origin` (no path, no trailing slash). There is no wildcard: the API takes
+/// bearer tokens, and an open origin list is a decision to make origin by origin.
+pub fn cors_origin(s: &str) -> Result<HeaderValue, String> {
+    let rest = s
+        .strip_prefix("https://")
+        .or_else(|| s.strip_prefix("http://"))
+        .ok_or_else(|| format!("CORS origin {s:?} must start with http:// or https://"))?;
+    if rest.is_empty() || rest.contains(['/', '*', ' ', ',']) {
+        return Err(format!(
+            "CORS origin {s:?} must be scheme://host[:port] with no path or wildcard"
+        ));
+    }
+    HeaderValue::from_str(s).map_err(|_| format!("CORS origin {s:?} is not a valid header value"))
+}
+
+fn cors(origins: &[HeaderValue]) -> tower_http::cors::CorsLayer {
+    use axum::http::{HeaderName, Method};
+    tower_http::cors::CorsLayer::new()
+        .allow_origin(tower_http::cors::AllowOrigin::list(origins.iter().cloned()))
+        .allow_methods([Method::GET, Method::POST, Method::DELETE])
+        .allow_headers([
+            header::AUTHORIZATION,
+            header::CONTENT_TYPE,
+            header::ACCEPT,
+            HeaderName::from_static("prefer"),
+        ])
+        .expose_headers([header::LOCATION, header::RETRY_AFTER])
+        .max_age(Duration::from_secs(600))
 }
 
 /// Shared state of the server.
@@ -57,7 +95,7 @@ pub struct AppState {
     config: Config,
     ready: AtomicBool,
     skipped: RwLock<Vec<Skipped>>,
-    heavy: Semaphore,
+    heavy: Arc<Semaphore>,
     waiting: AtomicUsize,
     /// Serialises writes of one store (version numbers must not race).
     writes: tokio::sync::Mutex<()>,
@@ -71,7 +109,7 @@ impl AppState {
         Arc::new(Self {
             models: RwLock::new(HashMap::new()),
             store,
-            heavy: Semaphore::new(config.workers.max(1)),
+            heavy: Arc::new(Semaphore::new(config.workers.max(1))),
             config,
             ready: AtomicBool::new(false),
             skipped: RwLock::new(Vec::new()),
@@ -133,14 +171,47 @@ impl AppState {
         }
     }
 
-    /// Runs heavy blocking work under the worker semaphore with a bounded queue; with a
-    /// job, its cancellation flag and progress are wired into the work's [`Control`].
+    /// Runs heavy blocking work under the worker semaphore with a bounded queue. A job's
+    /// cancellation flag and progress are wired into the work's [`Control`]. Without a job
+    /// the work is cancelled when the request ends early and, for an analysis (`bounded`),
+    /// bounded by the analysis timeout (see [`AppState::timed`]); a synchronous training
+    /// may take as long as it takes.
     async fn heavy<T: Send + 'static>(
         &self,
         job: Option<Arc<Job>>,
+        bounded: bool,
         work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
     ) -> Result<T, Problem> {
-        let permit = match self.heavy.try_acquire() {
+        match job {
+            Some(job) => {
+                let cancel = job.cancel.clone();
+                self.run_heavy(&cancel, move |par, ctl| {
+                    job.start();
+                    let progress = |f: f64| job.set_progress(f);
+                    work(par, ctl.with_progress(&progress))
+                })
+                .await
+            }
+            None => {
+                let cancel = Arc::new(AtomicBool::new(false));
+                let flag = cancel.clone();
+                self.timed(
+                    cancel,
+                    bounded.then_some(self.config.analysis_timeout),
+                    "send `Prefer: respond-async` to run it as a job",
+                    async move { self.run_heavy(&flag, work).await },
+                )
+                .await
+            }
+        }
+    }
+
+    async fn run_heavy<T: Send + 'static>(
+        &self,
+        cancel: &Arc<AtomicBool>,
+        work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
+    ) -> Result<T, Problem> {
+        let permit = match self.heavy.clone().try_acquire_owned() {
             Ok(p) => p,
             Err(_) => {
                 if self.waiting.fetch_add(1, Ordering::SeqCst) >= self.config.queue {
@@ -150,28 +221,76 @@ impl AppState {
                         5,
                     ));
                 }
-                let p = self.heavy.acquire().await;
-                self.waiting.fetch_sub(1, Ordering::SeqCst);
-                p.map_err(|_| Problem::internal("worker pool closed"))?
+                // The count must fall even when the wait is abandoned (timeout, client gone).
+                let _waiting = Waiting(&self.waiting);
+                self.heavy
+                    .clone()
+                    .acquire_owned()
+                    .await
+                    .map_err(|_| Problem::internal("worker pool closed"))?
             }
         };
         let par = Par::rayon(self.config.job_threads.max(1));
-        let out = tokio::task::spawn_blocking(move || match job {
-            Some(job) => {
-                job.start();
-                let progress = |f: f64| job.set_progress(f);
-                work(
-                    par,
-                    Control::none()
-                        .with_cancel(&job.cancel)
-                        .with_progress(&progress),
-                )
-            }
-            None => work(par, Control::none()),
+        let cancel = cancel.clone();
+        tokio::task::spawn_blocking(move || {
+            // The permit lives as long as the work, not the request: an abandoned request's
+            // work still occupies its worker until it reaches a cancellation checkpoint.
+            let _permit = permit;
+            work(par, Control::none().with_cancel(&cancel))
         })
-        .await;
-        drop(permit);
-        out.map_err(|e| Problem::internal(format!("worker failed: {e}")))?
+        .await
+        .map_err(|e| Problem::internal(format!("worker failed: {e}")))?
+    }
+
+    /// Bounds synchronous work by `limit` (504 past it, `hint` says what to do instead).
+    /// When the request ends early, by the timeout or because the client went away,
+    /// `cancel` is set so that the work stops at its next checkpoint instead of running on
+    /// unobserved.
+    async fn timed<T>(
+        &self,
+        cancel: Arc<AtomicBool>,
+        limit: Option<Duration>,
+        hint: &str,
+        work: impl std::future::Future<Output = Result<T, Problem>>,
+    ) -> Result<T, Problem> {
+        // Setting the flag after the work has finished is harmless: nothing reads it then.
+        let _cancel = CancelOnDrop(cancel);
+        let Some(limit) = limit else {
+            return work.await;
+        };
+        match tokio::time::timeout(limit, work).await {
+            Ok(r) => r,
+            Err(_) => Err(Problem::new(
+                StatusCode::GATEWAY_TIMEOUT,
+                "timeout",
+                format!(
+                    "the analysis did not finish within the server's limit of {} s; {hint}",
+                    limit.as_secs_f64()
+                ),
+            )),
+        }
+    }
+
+    /// A synchronous analysis in the blocking pool under the analysis timeout; its
+    /// [`Control`] is cancelled when the request ends early.
+    async fn analysis<T: Send + 'static>(
+        &self,
+        work: impl FnOnce(Control<'_>) -> Result<T, Problem> + Send + 'static,
+    ) -> Result<T, Problem> {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let flag = cancel.clone();
+        let limit = Some(self.config.analysis_timeout);
+        self.timed(
+            cancel,
+            limit,
+            "split it into smaller requests",
+            async move {
+                tokio::task::spawn_blocking(move || work(Control::none().with_cancel(&flag)))
+                    .await
+                    .map_err(|e| Problem::internal(format!("worker failed: {e}")))?
+            },
+        )
+        .await
     }
 
     /// Whether a new job could wait for a worker now.
@@ -226,6 +345,24 @@ impl AppState {
             Json(view),
         )
             .into_response())
+    }
+}
+
+/// Counts one request waiting for a worker while it exists.
+struct Waiting<'a>(&'a AtomicUsize);
+
+impl Drop for Waiting<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Sets a cancellation flag when dropped.
+struct CancelOnDrop(Arc<AtomicBool>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
     }
 }
 
@@ -312,7 +449,8 @@ pub const OPENAPI: &str = include_str!("../../openapi.yaml");
 /// The router.
 pub fn router(state: Arc<AppState>) -> Router {
     let limit = state.config.body_limit;
-    Router::new()
+    let origins = state.config.cors_origins.clone();
+    let routes = Router::new()
         .route("/health/live", get(|| async { StatusCode::OK }))
         .route("/health/ready", get(ready))
         .route("/models", get(list_models))
@@ -333,6 +471,20 @@ pub fn router(state: Arc<AppState>) -> Router {
             get(|| async { ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI) }),
         )
         .fallback(|| async { Problem::new(StatusCode::NOT_FOUND, "not-found", "no such route") })
+        .method_not_allowed_fallback(|| async {
+            Problem::new(
+                StatusCode::METHOD_NOT_ALLOWED,
+                "method-not-allowed",
+                "this route does not take that method (see the Allow header)",
+            )
+        });
+    // Inside `track`, so that preflight requests are counted too.
+    let routes = if origins.is_empty() {
+        routes
+    } else {
+        routes.layer(cors(&origins))
+    };
+    routes
         .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(axum::extract::DefaultBodyLimit::max(limit))
         .with_state(state)
@@ -444,7 +596,7 @@ async fn train_and_store(
 ) -> Result<ModelSummary, Problem> {
     let opts = req.training.options();
     let model = st
-        .heavy(job, move |par, ctl| {
+        .heavy(job, false, move |par, ctl| {
             train(&req.section, &req.records, &opts, ctl, par)
                 .map_err(|e| Problem::from_aero(e, ""))
         })
@@ -497,12 +649,11 @@ async fn predict(
             .predict(&req, Par::Seq)
             .map_err(|e| Problem::from_aero(e, ""))
     };
+    // The prediction itself has no checkpoints; its cost is bounded by the body limit.
     let p = if n <= INLINE_SAMPLES {
         run()?
     } else {
-        tokio::task::spawn_blocking(run)
-            .await
-            .map_err(|e| Problem::internal(e.to_string()))??
+        st.analysis(move |_| run()).await?
     };
     Ok(Json(p).into_response())
 }
@@ -543,13 +694,18 @@ async fn derivatives(
 ) -> Result<Response, Problem> {
     id_checked(&id)?;
     let m = st.model(&id)?;
-    let ex = extract(
-        &m.model,
-        &req.reduced_velocities,
-        req.heave_amplitude,
-        req.pitch_amplitude,
-    )
-    .map_err(|e| Problem::from_aero(e, ""))?;
+    let ex = st
+        .analysis(move |ctl| {
+            extract(
+                &m.model,
+                &req.reduced_velocities,
+                req.heave_amplitude,
+                req.pitch_amplitude,
+                ctl,
+            )
+            .map_err(|e| Problem::from_aero(e, ""))
+        })
+        .await?;
     Ok(table_response(
         &headers,
         DerivativesResponse {
@@ -582,7 +738,7 @@ async fn run_flutter(
         "flutter",
         StatusCode::OK,
         move |st, job| async move {
-            st.heavy(job, move |par, ctl| {
+            st.heavy(job, true, move |par, ctl| {
                 flutter_work(&m, &s, &opts, method, ctl, par)
             })
             .await
@@ -609,7 +765,7 @@ fn flutter_work(
                 let grid: Vec<f64> = (0..=n)
                     .map(|i| lo + (hi - lo) * i as f64 / n as f64)
                     .collect();
-                extract(&m.model, &grid, None, None)
+                extract(&m.model, &grid, None, None, ctl)
                     .and_then(|ex| frequency_domain(&ex.table, &m.model.section, s, opts.range))
             }
         }
@@ -644,10 +800,11 @@ async fn flutter(
     headers: HeaderMap,
     Body(req): Body<FlutterRequest>,
 ) -> Result<Response, Problem> {
-    match (&req.model, &req.derivatives) {
+    let mut req = req;
+    match (req.model.clone(), req.derivatives.take()) {
         (Some(id), None) => {
-            id_checked(id).map_err(|_| Problem::invalid("/model", "is not a valid model id"))?;
-            let m = st.model(id)?;
+            id_checked(&id).map_err(|_| Problem::invalid("/model", "is not a valid model id"))?;
+            let m = st.model(&id)?;
             run_flutter(&st, &headers, m, req).await
         }
         (None, Some(table)) => {
@@ -660,8 +817,12 @@ async fn flutter(
                 .modal("structure")
                 .map_err(|e| Problem::from_aero(e, ""))?;
             let t = Instant::now();
-            let result = frequency_domain(table, &section, &s, req.wind_speed_range)
-                .map_err(|e| Problem::from_aero(e, ""))?;
+            let result = st
+                .analysis(move |_| {
+                    frequency_domain(&table, &section, &s, req.wind_speed_range)
+                        .map_err(|e| Problem::from_aero(e, ""))
+                })
+                .await?;
             Ok(Json(FlutterResponse {
                 result,
                 method: Method::FrequencyDomain,
@@ -681,17 +842,20 @@ async fn flutter(
 }
 
 async fn compare_series(
+    State(st): State<Arc<AppState>>,
     Body(req): Body<CompareRequest>,
 ) -> Result<Json<crate::aero::metrics::Metrics>, Problem> {
     let opts = CompareOptions {
         phase_time_scale: req.phase_time_scale,
         band: None,
     };
-    let m =
-        tokio::task::spawn_blocking(move || compare(&req.reference, &req.candidate, req.dt, &opts))
-            .await
-            .map_err(|e| Problem::internal(e.to_string()))?
-            .map_err(|e| Problem::from_aero(e, ""))?;
+    // No checkpoints inside; the cost is bounded by the body limit and the DTW cap.
+    let m = st
+        .analysis(move |_| {
+            compare(&req.reference, &req.candidate, req.dt, &opts)
+                .map_err(|e| Problem::from_aero(e, ""))
+        })
+        .await?;
     Ok(Json(m))
 }
 
@@ -760,7 +924,9 @@ async fn cancel_job(
     Ok(Json(job.view()))
 }
 
-/// Counts every request under its matched route template.
+/// Counts every request under its matched route template and writes one access-log
+/// line. The line holds method, path, status and duration only: never headers (the bearer
+/// token), the query or the body (record data belongs to the design office that sent it).
 async fn track(
     State(st): State<Arc<AppState>>,
     req: Request,
@@ -771,13 +937,14 @@ async fn track(
         .get::<axum::extract::MatchedPath>()
         .map_or("unmatched", |m| m.as_str())
         .to_string();
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
     let start = Instant::now();
     let resp = next.run(req).await;
-    st.metrics.record(
-        &route,
-        resp.status().as_u16(),
-        start.elapsed().as_secs_f64(),
-    );
+    let seconds = start.elapsed().as_secs_f64();
+    let status = resp.status().as_u16();
+    st.metrics.record(&route, status, seconds);
+    tracing::info!(%method, %path, %route, status, ms = seconds * 1e3, "request");
     resp
 }
 
@@ -790,4 +957,62 @@ async fn render_metrics(State(st): State<Arc<AppState>>) -> Response {
         st.metrics.render(queued, running, models),
     )
         .into_response()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::store::{LoadReport, StoreError};
+
+    struct NoStore;
+
+    impl ModelStore for NoStore {
+        fn load_all(&self) -> LoadReport {
+            LoadReport::default()
+        }
+        fn put(&self, _: &StoredModel) -> Result<(), StoreError> {
+            Ok(())
+        }
+        fn delete(&self, _: &str) -> Result<bool, StoreError> {
+            Ok(false)
+        }
+    }
+
+    #[tokio::test]
+    async fn a_timed_out_analysis_is_cancelled_and_frees_its_worker() {
+        let config = Config {
+            token: None,
+            body_limit: 1 << 10,
+            workers: 1,
+            queue: 1,
+            job_threads: 1,
+            analysis_timeout: Duration::from_millis(20),
+            cors_origins: Vec::new(),
+        };
+        let st = AppState::new(Arc::new(NoStore), config);
+        // Timed out while queued: the queue count falls back.
+        let held = st.heavy.clone().acquire_owned().await.unwrap();
+        let out = st.heavy(None, true, |_, _| Ok(())).await;
+        assert_eq!(out.unwrap_err().status, 504);
+        assert_eq!(st.waiting.load(Ordering::SeqCst), 0);
+        drop(held);
+        // Timed out while running: the work is cancelled and gives its worker back.
+        let stopped = Arc::new(AtomicBool::new(false));
+        let seen = stopped.clone();
+        let out = st
+            .heavy(None, true, move |_, ctl| {
+                // Work that only ends through its cancellation checkpoint.
+                while ctl.checkpoint().is_ok() {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                seen.store(true, Ordering::SeqCst);
+                Ok(())
+            })
+            .await;
+        assert_eq!(out.unwrap_err().status, 504);
+        let permit = tokio::time::timeout(Duration::from_secs(5), st.heavy.acquire()).await;
+        assert!(permit.is_ok(), "the worker was not released");
+        assert!(stopped.load(Ordering::SeqCst));
+        assert_eq!(st.waiting.load(Ordering::SeqCst), 0);
+    }
 }

@@ -2,6 +2,7 @@
 
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod process;
 pub mod server;
 
 use aeroelm::aero::model::SectionModel;
@@ -14,8 +15,7 @@ use std::sync::OnceLock;
 pub fn bundled() -> &'static SectionModel {
     static MODEL: OnceLock<SectionModel> = OnceLock::new();
     MODEL.get_or_init(|| {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm");
-        let bytes = std::fs::read(path).expect("bundled model present");
+        let bytes = std::fs::read(BUNDLED_FILE).expect("bundled model present");
         format::decode::<StoredModel>(&bytes)
             .expect("bundled model decodes")
             .model
@@ -43,3 +43,14 @@ pub fn structure(zeta: f64) -> Structure {
         pitch_damping_ratio: None,
     }
 }
+
+/// A fresh folder under the temporary directory (removed first if present).
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("aeroelm-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The repository's bundled model file.
+pub const BUNDLED_FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm");

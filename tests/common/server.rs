@@ -8,11 +8,44 @@ use std::sync::Arc;
 
 /// A running server.
 pub struct Server {
-    /// `http://127.0.0.1:PORT`.
-    pub base: String,
+    /// Requests to it.
+    pub client: Client,
     /// Its models folder.
     pub dir: PathBuf,
     _rt: tokio::runtime::Runtime,
+}
+
+impl std::ops::Deref for Server {
+    type Target = Client;
+    fn deref(&self) -> &Client {
+        &self.client
+    }
+}
+
+/// A response: status, headers (names lower case) and body.
+pub struct Reply {
+    /// HTTP status.
+    pub status: u16,
+    /// Headers in arrival order.
+    pub headers: Vec<(String, String)>,
+    /// Body as text.
+    pub body: String,
+}
+
+impl Reply {
+    /// The first value of header `name` (lower case).
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+/// A blocking client of one server.
+pub struct Client {
+    /// `http://127.0.0.1:PORT`.
+    pub base: String,
 }
 
 /// A configuration for tests.
@@ -23,6 +56,8 @@ pub fn config(token: Option<&str>, body_limit: usize) -> Config {
         workers: 2,
         queue: 8,
         job_threads: 1,
+        analysis_timeout: std::time::Duration::from_secs(120),
+        cors_origins: Vec::new(),
     }
 }
 
@@ -43,7 +78,7 @@ pub fn start(dir: &PathBuf, cfg: Config) -> Server {
         format!("http://{addr}")
     });
     Server {
-        base,
+        client: Client { base },
         dir: dir.clone(),
         _rt: rt,
     }
@@ -51,14 +86,8 @@ pub fn start(dir: &PathBuf, cfg: Config) -> Server {
 
 /// A fresh models folder holding a copy of the bundled model.
 pub fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("aeroelm-http-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/models/flat-plate.aeroelm"),
-        d.join("flat-plate.aeroelm"),
-    )
-    .unwrap();
+    let d = super::fresh_dir(&format!("http-{name}"));
+    std::fs::copy(super::BUNDLED_FILE, d.join("flat-plate.aeroelm")).unwrap();
     d
 }
 
@@ -70,7 +99,7 @@ pub fn agent() -> ureq::Agent {
         .into()
 }
 
-impl Server {
+impl Client {
     /// A request; returns status, content type and body.
     pub fn call(
         &self,
@@ -79,44 +108,54 @@ impl Server {
         body: Option<&str>,
         headers: &[(&str, &str)],
     ) -> (u16, String, String) {
+        let r = self.request(method, path, body, headers);
+        let ct = r.header("content-type").unwrap_or_default().to_string();
+        (r.status, ct, r.body)
+    }
+
+    /// A request (GET, OPTIONS, DELETE or POST), with the response's headers.
+    pub fn request(
+        &self,
+        method: &str,
+        path: &str,
+        body: Option<&str>,
+        headers: &[(&str, &str)],
+    ) -> Reply {
         let url = format!("{}{path}", self.base);
         let a = agent();
-        let mut resp = match (method, body) {
-            ("GET", _) => {
-                let mut r = a.get(&url);
+        macro_rules! without_body {
+            ($builder:expr) => {{
+                let mut r = $builder;
                 for (k, v) in headers {
                     r = r.header(*k, *v);
                 }
                 r.call()
-            }
-            ("DELETE", _) => {
-                let mut r = a.delete(&url);
-                for (k, v) in headers {
-                    r = r.header(*k, *v);
-                }
-                r.call()
-            }
-            (_, b) => {
+            }};
+        }
+        let mut resp = match method {
+            "GET" => without_body!(a.get(&url)),
+            "OPTIONS" => without_body!(a.options(&url)),
+            "DELETE" => without_body!(a.delete(&url)),
+            "POST" => {
                 let mut r = a.post(&url);
                 for (k, v) in headers {
                     r = r.header(*k, *v);
                 }
-                r.send(b.unwrap_or(""))
+                r.send(body.unwrap_or(""))
             }
+            m => panic!("unsupported method {m}"),
         }
         .unwrap();
-        let ct = resp
+        let headers = resp
             .headers()
-            .get("content-type")
-            .and_then(|v| v.to_str().ok())
-            .unwrap_or("")
-            .to_string();
-        let status = resp.status().as_u16();
-        (
-            status,
-            ct,
-            resp.body_mut().read_to_string().unwrap_or_default(),
-        )
+            .iter()
+            .map(|(k, v)| (k.as_str().to_string(), v.to_str().unwrap_or("").to_string()))
+            .collect();
+        Reply {
+            status: resp.status().as_u16(),
+            headers,
+            body: resp.body_mut().read_to_string().unwrap_or_default(),
+        }
     }
 
     /// POSTs with `Prefer: respond-async`, expects 202 and returns the job id.
