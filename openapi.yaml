@@ -94,10 +94,10 @@ paths:
               type: object
               required: [wind_speed, dt]
               properties:
-                wind_speed: { type: number, description: "U (m/s), > 0" }
-                dt: { type: number, description: "Sampling interval (s), > 0" }
-                heave: { type: array, items: { type: number }, description: "h(t) (m); at least 16 samples" }
-                pitch: { type: array, items: { type: number }, description: "a(t) (rad); same length as heave" }
+                wind_speed: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "U (m/s)" }
+                dt: { type: number, minimum: 1.0e-9, maximum: 1000, description: "Sampling interval (s)" }
+                heave: { type: array, items: { type: number }, minItems: 16, description: "h(t) (m)" }
+                pitch: { type: array, items: { type: number }, minItems: 16, description: "a(t) (rad); same length as heave" }
       responses:
         "200": { description: Forces, content: { application/json: { schema: { $ref: "#/components/schemas/Prediction" } } } }
         "400": { $ref: "#/components/responses/Problem" }
@@ -118,9 +118,9 @@ paths:
               type: object
               required: [reduced_velocities]
               properties:
-                reduced_velocities: { type: array, items: { type: number }, minItems: 1 }
-                heave_amplitude: { type: number, description: "m; default: middle of the trained range" }
-                pitch_amplitude: { type: number, description: "rad; default: middle of the trained range" }
+                reduced_velocities: { type: array, items: { type: number, minimum: 0.01, maximum: 1000 }, minItems: 1 }
+                heave_amplitude: { type: number, description: "m, in [1e-6 B, B]; default: middle of the trained range" }
+                pitch_amplitude: { type: number, minimum: 1.0e-6, maximum: 0.5, description: "rad; default: middle of the trained range" }
       responses:
         "200":
           description: "Derivative table (JSON, or CSV with Accept: text/csv)"
@@ -225,7 +225,7 @@ paths:
               type: object
               required: [reduced_velocities]
               properties:
-                reduced_velocities: { type: array, items: { type: number }, minItems: 1 }
+                reduced_velocities: { type: array, items: { type: number, minimum: 0.01, maximum: 1000 }, minItems: 1 }
       responses:
         "200":
           description: Derivative table
@@ -316,8 +316,8 @@ components:
       type: object
       required: [width, air_density]
       properties:
-        width: { type: number, description: "Chord width B (m), > 0" }
-        air_density: { type: number, description: "rho (kg/m^3), > 0" }
+        width: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "Chord width B (m)" }
+        air_density: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 100, description: "rho (kg/m^3)" }
         description: { type: string, nullable: true }
     Record:
       type: object
@@ -325,8 +325,8 @@ components:
       description: "Exactly one force pair: lift + moment (N/m, N m/m) or cl + cm."
       properties:
         motion: { type: string, enum: [heave, pitch] }
-        wind_speed: { type: number }
-        dt: { type: number }
+        wind_speed: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "U (m/s)" }
+        dt: { type: number, minimum: 1.0e-9, maximum: 1000, description: "Sampling interval (s)" }
         displacement: { type: array, items: { type: number }, minItems: 16 }
         velocity: { type: array, items: { type: number } }
         acceleration: { type: array, items: { type: number } }
@@ -426,10 +426,10 @@ components:
       type: object
       required: [mass, inertia, heave_frequency, pitch_frequency, damping_ratio]
       properties:
-        mass: { type: number, description: "kg/m" }
-        inertia: { type: number, description: "kg m^2/m" }
-        heave_frequency: { type: number, description: Hz }
-        pitch_frequency: { type: number, description: Hz }
+        mass: { type: number, minimum: 0, exclusiveMinimum: true, description: "kg/m" }
+        inertia: { type: number, minimum: 0, exclusiveMinimum: true, description: "kg m^2/m" }
+        heave_frequency: { type: number, minimum: 0, exclusiveMinimum: true, description: Hz }
+        pitch_frequency: { type: number, minimum: 0, exclusiveMinimum: true, description: Hz }
         damping_ratio: { type: number, minimum: 0, exclusiveMaximum: true, maximum: 1 }
         heave_damping_ratio: { type: number, nullable: true }
         pitch_damping_ratio: { type: number, nullable: true }

@@ -85,6 +85,10 @@ fn cases() -> Vec<Case> {
         ("POST", p("/models/flat-plate/derivatives"), json!({"reduced_velocities": [-3.0, 5.0]}).to_string(), J, 422, "reduced_velocities/0"),
         ("POST", p("/models/flat-plate/derivatives"), json!({"reduced_velocities": []}).to_string(), J, 422, "reduced_velocities"),
         ("POST", p("/models/flat-plate/derivatives"), json!({"reduced_velocities": [5.0], "pitch_amplitude": -1.0}).to_string(), J, 422, "pitch_amplitude"),
+        // Found by schemathesis: denormal values gave NaN (null) derivatives.
+        ("POST", p("/models/flat-plate/derivatives"), json!({"reduced_velocities": [5e-324]}).to_string(), J, 422, "reduced_velocities/0"),
+        ("POST", p("/models/flat-plate/derivatives"), json!({"reduced_velocities": [5.0], "heave_amplitude": 5e-324}).to_string(), J, 422, "heave_amplitude"),
+        ("POST", p("/reference/flat-plate/derivatives"), json!({"reduced_velocities": [5e-324]}).to_string(), J, 422, "reduced_velocities/0"),
         ("POST", p("/models/flat-plate/flutter"), json!({}).to_string(), J, 422, "structure"),
         ("POST", p("/models/flat-plate/flutter"), json!({"structure": {"mass": 1.0}}).to_string(), J, 422, "structure"),
         ("POST", p("/models/flat-plate/flutter"), json!({"structure": {"mass": -22740.0, "inertia": 2.47e6, "heave_frequency": 0.1, "pitch_frequency": 0.278, "damping_ratio": 0.01}}).to_string(), J, 422, "structure/mass"),

@@ -1,7 +1,7 @@
 //! Scanlan derivatives from a section model: predict forces for harmonic motion at each
 //! reduced velocity and fit Scanlan's linear model by least squares.
 
-use super::error::{AeroError, positive};
+use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
 use super::model::SectionModel;
 use super::records::Motion;
 use super::theodorsen::Derivatives;
@@ -84,6 +84,26 @@ impl DerivativeTable {
 }
 
 impl DerivativeTable {
+    /// Theodorsen's flat-plate derivatives at each reduced velocity.
+    pub fn flat_plate(reduced_velocities: &[f64]) -> Result<Self, AeroError> {
+        if reduced_velocities.is_empty() {
+            return Err(AeroError::invalid(
+                "reduced_velocities",
+                "must not be empty",
+            ));
+        }
+        let mut table = Self::default();
+        for (i, &v) in reduced_velocities.iter().enumerate() {
+            within(
+                &format!("reduced_velocities/{i}"),
+                v,
+                REDUCED_VELOCITY_RANGE,
+            )?;
+            table.push(v, &super::theodorsen::flat_plate_derivatives(v));
+        }
+        Ok(table)
+    }
+
     /// Relative errors of the four transfer functions (see
     /// [`Derivatives::transfer_functions`]) against the flat plate (Theodorsen), row by row:
     /// how far a model of a flat plate is from the oracle.
@@ -162,21 +182,28 @@ pub fn extract(
         ));
     }
     for (i, &v) in reduced_velocities.iter().enumerate() {
-        positive(&format!("reduced_velocities/{i}"), v)?;
+        within(
+            &format!("reduced_velocities/{i}"),
+            v,
+            REDUCED_VELOCITY_RANGE,
+        )?;
     }
+    let b = model.section.width;
     let mid = |m: Motion| {
         let a = model.motion(m).domain.amplitude;
         0.5 * (a[0] + a[1])
     };
+    // Sanity bounds (the trained range only warns): below 1e-6 the motion is lost in the
+    // model's rounding and the fit's normal equations underflow (found by schemathesis:
+    // 5e-324 gave NaN); above, h/B > 1 or 30 degrees of pitch is no longer small motion.
     let h0 = match heave_amplitude {
-        Some(a) => positive("heave_amplitude", a)?,
+        Some(a) => within("heave_amplitude", a, [1e-6 * b, b])?,
         None => mid(Motion::Heave),
     };
     let a0 = match pitch_amplitude {
-        Some(a) => positive("pitch_amplitude", a)?,
+        Some(a) => within("pitch_amplitude", a, [1e-6, 0.5])?,
         None => mid(Motion::Pitch),
     };
-    let b = model.section.width;
     let mut table = DerivativeTable::default();
     let mut q = FitQuality::default();
     let mut warnings = Vec::new();
@@ -233,6 +260,15 @@ pub fn extract(
             }
         }
         table.push(v_r, &out);
+    }
+    // Inside the bounds above this cannot happen for a sound model; never send a NaN on.
+    for (name, column) in table.columns() {
+        if let Some(i) = column.iter().position(|v| !v.is_finite()) {
+            return Err(AeroError::invalid(
+                format!("reduced_velocities/{i}"),
+                format!("the model's {name} is not finite here"),
+            ));
+        }
     }
     Ok(Extraction {
         table,

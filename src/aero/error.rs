@@ -81,3 +81,22 @@ pub fn positive_at_most(path: &str, v: f64, max: f64) -> Result<f64, AeroError> 
     }
     Ok(v)
 }
+
+/// Reduced velocities accepted, U/(fB): K = 2 pi / v_r from 0.006 to 630, beyond every
+/// forced-oscillation test, and where harmonic motion and its fit stay finite.
+pub const REDUCED_VELOCITY_RANGE: [f64; 2] = [1.0e-2, 1.0e3];
+
+/// Checks that `v` is finite and in `[range[0], range[1]]`.
+pub fn within(path: &str, v: f64, range: [f64; 2]) -> Result<f64, AeroError> {
+    if v.is_finite() && v >= range[0] && v <= range[1] {
+        Ok(v)
+    } else {
+        Err(AeroError::invalid(
+            path,
+            format!(
+                "must be a number in [{:e}, {:e}], got {v}",
+                range[0], range[1]
+            ),
+        ))
+    }
+}

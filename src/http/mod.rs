@@ -11,7 +11,6 @@ use crate::aero::derivatives::{DerivativeTable, extract};
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::metrics::{CompareOptions, compare};
 use crate::aero::model::{PredictionInput, train};
-use crate::aero::theodorsen::flat_plate_derivatives;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::search::{SearchOptions, time_domain_search};
@@ -873,19 +872,8 @@ async fn flat_plate_table(
     headers: HeaderMap,
     Body(req): Body<FlatPlateDerivativesRequest>,
 ) -> Result<Response, Problem> {
-    if req.reduced_velocities.is_empty() {
-        return Err(Problem::invalid("/reduced_velocities", "must not be empty"));
-    }
-    let mut table = DerivativeTable::default();
-    for (i, &v) in req.reduced_velocities.iter().enumerate() {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(Problem::invalid(
-                format!("/reduced_velocities/{i}"),
-                "must be a finite number > 0",
-            ));
-        }
-        table.push(v, &flat_plate_derivatives(v));
-    }
+    let table = DerivativeTable::flat_plate(&req.reduced_velocities)
+        .map_err(|e| Problem::from_aero(e, ""))?;
     Ok(table_response(
         &headers,
         DerivativesResponse {
