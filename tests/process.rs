@@ -8,7 +8,7 @@ use common::process::{spawn, status};
 use common::{BUNDLED_FILE, fresh_dir};
 use serde_json::{Value, json};
 use std::process::Command;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 fn sigterm(p: &common::process::Process) {
     let ok = Command::new("kill")
@@ -24,26 +24,56 @@ fn sigterm_drains_then_exits_cleanly() {
     let models = ws.join("models");
     std::fs::create_dir_all(&models).unwrap();
     std::fs::copy(BUNDLED_FILE, models.join("flat-plate.aeroelm")).unwrap();
-    let mut p = spawn(&models, &["--drain-seconds", "1"], &ws.join("log"));
-    sigterm(&p);
-    let mut saw_503 = false;
-    for _ in 0..40 {
-        match status(&p.addr, "/health/ready") {
-            Some(503) => {
-                saw_503 = true;
-                break;
+    let p = spawn(&models, &["--drain-seconds", "1"], &ws.join("log"));
+    // An in-flight request that outlasts the 1 s drain: a synchronous training (~2.5 s).
+    let spec = json!({"reduced_velocities": (0..24).map(|i| 2.0 + 0.5 * i as f64).collect::<Vec<_>>(),
+                      "points_per_cycle": 40, "cycles": 4});
+    let (st, mut body) = p.json("POST", "/reference/flat-plate/records", &spec);
+    assert_eq!(st, 200);
+    body["training"] = json!({"neurons": 2000, "regularization": 1e-3});
+    let text = body.to_string();
+    let in_flight = std::thread::scope(|scope| {
+        let request = scope.spawn(|| {
+            let start = Instant::now();
+            let (st, _, out) = p.call(
+                "POST",
+                "/models/in-flight/train",
+                Some(&text),
+                &[("content-type", "application/json")],
+            );
+            (st, out, start.elapsed())
+        });
+        std::thread::sleep(Duration::from_millis(300));
+        sigterm(&p);
+        let mut saw_503 = false;
+        for _ in 0..40 {
+            match status(&p.addr, "/health/ready") {
+                Some(503) => {
+                    saw_503 = true;
+                    break;
+                }
+                _ => std::thread::sleep(Duration::from_millis(10)),
             }
-            _ => std::thread::sleep(Duration::from_millis(10)),
         }
-    }
-    assert!(saw_503, "readiness must report 503 while draining");
-    assert_eq!(
-        status(&p.addr, "/health/live"),
-        Some(200),
-        "still serving during the drain"
+        assert!(saw_503, "readiness must report 503 while draining");
+        assert_eq!(
+            status(&p.addr, "/health/live"),
+            Some(200),
+            "still serving during the drain"
+        );
+        request.join().unwrap()
+    });
+    let (st, out, took) = in_flight;
+    eprintln!("in-flight training answered {st} after {took:?}");
+    assert_eq!(st, 201, "the in-flight training must finish: {out}");
+    assert!(
+        took > Duration::from_secs(1),
+        "not in flight across the drain: {took:?}"
     );
+    let mut p = p;
     let code = p.child.wait().unwrap();
     assert!(code.success(), "{code:?}");
+    assert!(models.join("in-flight.aeroelm").exists());
     let _ = std::fs::remove_dir_all(&ws);
 }
 
