@@ -10,7 +10,7 @@ pub mod metrics;
 use crate::aero::derivatives::{DerivativeTable, extract};
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::metrics::{CompareOptions, compare};
-use crate::aero::model::{PredictionInput, train};
+use crate::aero::model::{PredictionInput, SectionModel, train};
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::search::{SearchOptions, time_domain_search};
@@ -532,16 +532,30 @@ async fn delete_model(
 ) -> Result<StatusCode, Problem> {
     st.authorize(&headers)?;
     id_checked(&id)?;
-    let _w = st.writes.lock().await;
     st.model(&id)?;
-    let store = st.store.clone();
-    let sid = id.clone();
-    tokio::task::spawn_blocking(move || store.delete(&sid))
+    to_completion(async move {
+        let _w = st.writes.lock().await;
+        st.model(&id)?;
+        let store = st.store.clone();
+        let sid = id.clone();
+        tokio::task::spawn_blocking(move || store.delete(&sid))
+            .await
+            .map_err(|e| Problem::internal(e.to_string()))?
+            .map_err(Problem::from_store)?;
+        st.models.write().expect("lock").remove(&id);
+        Ok(StatusCode::NO_CONTENT)
+    })
+    .await
+}
+
+/// Runs a store mutation to its end on its own task, even when the request is dropped
+/// midway (client gone): the file on disk and the map in memory must agree.
+async fn to_completion<T: Send + 'static>(
+    work: impl std::future::Future<Output = Result<T, Problem>> + Send + 'static,
+) -> Result<T, Problem> {
+    tokio::spawn(work)
         .await
-        .map_err(|e| Problem::internal(e.to_string()))?
-        .map_err(Problem::from_store)?;
-    st.models.write().expect("lock").remove(&id);
-    Ok(StatusCode::NO_CONTENT)
+        .map_err(|e| Problem::internal(format!("store task failed: {e}")))?
 }
 
 async fn train_model(
@@ -600,6 +614,15 @@ async fn train_and_store(
                 .map_err(|e| Problem::from_aero(e, ""))
         })
         .await?;
+    to_completion(commit(st, id, model)).await
+}
+
+/// Stores a trained model as the next version of `id`, then swaps it in.
+async fn commit(
+    st: Arc<AppState>,
+    id: String,
+    model: SectionModel,
+) -> Result<ModelSummary, Problem> {
     let _w = st.writes.lock().await;
     let version = st
         .models
