@@ -104,6 +104,7 @@ fn bench_fit(par: Par) {
                     &Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap(),
                     &p,
                     choice,
+                    Control::none(),
                     par,
                 )
                 .unwrap()
@@ -161,7 +162,14 @@ fn bench_select(par: Par) {
     elm::fit(&data, &p, par).unwrap();
     let fit_auto = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    elm::fit_with(&data, &p, PathChoice::Force(SolvePath::Qr), par).unwrap();
+    elm::fit_with(
+        &data,
+        &p,
+        PathChoice::Force(SolvePath::Qr),
+        Control::none(),
+        par,
+    )
+    .unwrap();
     let fit_qr = t.elapsed().as_secs_f64();
     let sp = SelectionParams {
         neuron_grid: vec![200, 400, 600, 800, 1000],

@@ -3,9 +3,8 @@
 //! The domain stays free of threads and channels: the caller hands in a flag it may set
 //! and a callback it wants progress on; the computation polls the flag between units of
 //! work: one simulation of a flutter search, one reduced velocity of an extraction, one
-//! (fold, count) of a selection, one motion's fit of a fixed-size training. A single fit
-//! is not interruptible (its SVD is one faer call): measured, a 3000-neuron fit on 28,800
-//! rows on one thread stopped ~7 s after its client went away.
+//! (fold, count) of a selection, one row block of a fit (at most 256 MiB of H). A fit's
+//! final SVD or Cholesky solve is one faer call and runs to its end.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

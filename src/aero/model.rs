@@ -252,8 +252,8 @@ pub fn train(
                     regularization: l,
                     seed: options.seed,
                 };
-                ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
-                (elm::fit(&data, &p, par).map_err(engine(context))?, None)
+                let fit = elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par);
+                (fit.map_err(engine(context))?, None)
             }
             (n, l) => {
                 let mut p = SelectionParams::default_for(x.nrows(), options.seed);

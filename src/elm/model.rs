@@ -7,6 +7,7 @@ use super::factor::GRAM_SAFETY;
 use super::factor::{GramAccumulator, QrAccumulator, Svd, block_rows, gram_is_safe, gram_solve};
 use super::hidden::HiddenLayer;
 use super::scaling::Standardizer;
+use crate::control::Control;
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use serde::{Deserialize, Serialize};
@@ -230,44 +231,64 @@ impl Prepared {
     }
 
     /// The R factor of [H_n | Y] over the listed rows (TSQR, blocked).
-    pub fn qr_factor(&self, layer: &HiddenLayer, n: usize, rows: &[usize], par: Par) -> Mat<f64> {
+    /// `ctl` is polled before each row block.
+    pub fn qr_factor(
+        &self,
+        layer: &HiddenLayer,
+        n: usize,
+        rows: &[usize],
+        ctl: Control<'_>,
+        par: Par,
+    ) -> Result<Mat<f64>, ElmError> {
         let w = n + self.targets();
         let mut acc = QrAccumulator::new(w, block_rows(w).min(rows.len().max(1)), par);
         for chunk in rows.chunks(acc.block_capacity()) {
+            ctl.checkpoint().map_err(|_| ElmError::Cancelled)?;
             self.fill(layer, n, chunk, acc.block_mut(chunk.len()), par);
             acc.absorb(chunk.len());
         }
-        acc.finish()
+        Ok(acc.finish())
     }
 
     /// The Gram matrix of [H_n | Y] over the listed rows (lower triangle).
-    pub fn gram(&self, layer: &HiddenLayer, n: usize, rows: &[usize], par: Par) -> Mat<f64> {
+    /// `ctl` is polled before each row block.
+    pub fn gram(
+        &self,
+        layer: &HiddenLayer,
+        n: usize,
+        rows: &[usize],
+        ctl: Control<'_>,
+        par: Par,
+    ) -> Result<Mat<f64>, ElmError> {
         let w = n + self.targets();
         let mut acc = GramAccumulator::new(w, block_rows(w).min(rows.len().max(1)), par);
         for chunk in rows.chunks(acc.block_capacity()) {
+            ctl.checkpoint().map_err(|_| ElmError::Cancelled)?;
             self.fill(layer, n, chunk, acc.block_mut(chunk.len()), par);
             acc.absorb(chunk.len());
         }
-        acc.finish()
+        Ok(acc.finish())
     }
 }
 
 /// Fits an ELM with the given hyper-parameters, choosing the solve path automatically.
 pub fn fit(data: &Dataset<'_>, params: &FitParams, par: Par) -> Result<Elm, ElmError> {
-    fit_with(data, params, PathChoice::Auto, par)
+    fit_with(data, params, PathChoice::Auto, Control::none(), par)
 }
 
-/// [`fit`] with an explicit path choice.
+/// [`fit`] with an explicit path choice and a cancellation flag, polled between row
+/// blocks (the final SVD or Cholesky solve is one uninterruptible call).
 pub fn fit_with(
     data: &Dataset<'_>,
     params: &FitParams,
     choice: PathChoice,
+    ctl: Control<'_>,
     par: Par,
 ) -> Result<Elm, ElmError> {
     params.check()?;
     let prep = Prepared::new(data);
     let rows: Vec<usize> = (0..data.rows()).collect();
-    fit_prepared(&prep, &rows, params, choice, par)
+    fit_prepared(&prep, &rows, params, choice, ctl, par)
 }
 
 /// Fit on a subset of the prepared rows (the scaling stays that of the whole set).
@@ -276,6 +297,7 @@ pub(crate) fn fit_prepared(
     rows: &[usize],
     params: &FitParams,
     choice: PathChoice,
+    ctl: Control<'_>,
     par: Par,
 ) -> Result<Elm, ElmError> {
     let n = params.neurons;
@@ -289,7 +311,7 @@ pub(crate) fn fit_prepared(
     };
     let (beta, rank) = match path {
         SolvePath::Gram => {
-            let g = prep.gram(&layer, n, rows, par);
+            let g = prep.gram(&layer, n, rows, ctl, par)?;
             // Lower triangle: rows n.. of columns ..n hold Y^T H.
             let b = g.as_ref().submatrix(n, 0, t, n).transpose().to_owned();
             match gram_solve(g.as_ref().submatrix(0, 0, n, n), b.as_ref(), lambda, par) {
@@ -297,13 +319,14 @@ pub(crate) fn fit_prepared(
                 // Rounding made H^T H + lambda^2 I indefinite: only possible when forced
                 // or at the edge of the safe region; the QR path is always valid.
                 Err(_) if choice == PathChoice::Auto => {
-                    return fit_prepared(prep, rows, params, PathChoice::Force(SolvePath::Qr), par);
+                    let qr = PathChoice::Force(SolvePath::Qr);
+                    return fit_prepared(prep, rows, params, qr, ctl, par);
                 }
                 Err(e) => return Err(e),
             }
         }
         SolvePath::Qr => {
-            let r = prep.qr_factor(&layer, n, rows, par);
+            let r = prep.qr_factor(&layer, n, rows, ctl, par)?;
             let svd = Svd::of(r.as_ref().submatrix(0, 0, n, n), rows.len(), par)?;
             let mut beta = Mat::<f64>::zeros(n, t);
             for j in 0..t {
@@ -422,7 +445,14 @@ pub(crate) mod tests {
                 regularization: lambda,
                 seed: 3,
             };
-            let elm = fit_with(&data, &p, PathChoice::Force(SolvePath::Qr), Par::Seq).unwrap();
+            let elm = fit_with(
+                &data,
+                &p,
+                PathChoice::Force(SolvePath::Qr),
+                Control::none(),
+                Par::Seq,
+            )
+            .unwrap();
             let norm = elm.beta.iter().map(|b| b * b).sum::<f64>().sqrt();
             assert!(
                 norm < last,
@@ -543,6 +573,24 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn a_set_cancellation_flag_stops_a_fit_on_either_path() {
+        let x = harmonic_inputs(300);
+        let y = nonlinear_targets(x.as_ref());
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap();
+        let p = FitParams {
+            neurons: 40,
+            regularization: 0.1,
+            seed: 1,
+        };
+        let flag = std::sync::atomic::AtomicBool::new(true);
+        for path in [SolvePath::Qr, SolvePath::Gram] {
+            let ctl = Control::none().with_cancel(&flag);
+            let r = fit_with(&data, &p, PathChoice::Force(path), ctl, Par::Seq);
+            assert!(matches!(r, Err(ElmError::Cancelled)), "{path:?}");
+        }
+    }
+
+    #[test]
     fn same_seed_same_model() {
         let x = harmonic_inputs(200);
         let y = nonlinear_targets(x.as_ref());
@@ -600,7 +648,14 @@ pub(crate) mod tests {
                 fit(&data, &below, Par::rayon(2)).unwrap().fits[0].path,
                 SolvePath::Qr
             );
-            let q = fit_with(&data, &p, PathChoice::Force(SolvePath::Qr), Par::rayon(2)).unwrap();
+            let q = fit_with(
+                &data,
+                &p,
+                PathChoice::Force(SolvePath::Qr),
+                Control::none(),
+                Par::rayon(2),
+            )
+            .unwrap();
             let pa = auto.predict(x.as_ref(), Par::Seq).unwrap();
             let pq = q.predict(x.as_ref(), Par::Seq).unwrap();
             for j in 0..2 {

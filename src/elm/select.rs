@@ -205,8 +205,7 @@ pub fn select(
     // Progress budget: fold factors 45%, combinations 10%, sweeps 40%, final 5%.
     let mut fold_r: Vec<Option<Mat<f64>>> = Vec::with_capacity(k_folds);
     for (k, rows) in rows_of.iter().enumerate() {
-        control.checkpoint().map_err(|_| ElmError::Cancelled)?;
-        fold_r.push(Some(prep.qr_factor(&layer, n_max, rows, par)));
+        fold_r.push(Some(prep.qr_factor(&layer, n_max, rows, control, par)?));
         control.report(0.45 * (k + 1) as f64 / k_folds as f64);
     }
     // suffix[k] = R of folds k..K; kept only while needed.
@@ -527,6 +526,7 @@ mod tests {
                         &train,
                         &fp,
                         PathChoice::Force(SolvePath::Qr),
+                        Control::none(),
                         Par::Seq,
                     )
                     .unwrap();
@@ -559,8 +559,8 @@ mod tests {
                 regularization: g.regularization,
                 seed: p.seed,
             };
-            let m =
-                fit_prepared(&prep, &all, &fp, PathChoice::Force(SolvePath::Qr), Par::Seq).unwrap();
+            let qr = PathChoice::Force(SolvePath::Qr);
+            let m = fit_prepared(&prep, &all, &fp, qr, Control::none(), Par::Seq).unwrap();
             let direct = m.predict(x.as_ref(), Par::Seq).unwrap();
             for i in 0..600 {
                 let d = (pred[(i, j)] - direct[(i, j)]).abs();
