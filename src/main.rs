@@ -63,6 +63,11 @@ struct ServeArgs {
     #[arg(long, env = "AEROELM_ANALYSIS_TIMEOUT", default_value = "120s",
           value_parser = humantime::parse_duration)]
     analysis_timeout: std::time::Duration,
+    /// Longest pause between two pieces of a request body before the request gets 408
+    /// (slow or stalled uploads); e.g. `30s`.
+    #[arg(long, env = "AEROELM_BODY_TIMEOUT", default_value = "30s",
+          value_parser = humantime::parse_duration)]
+    body_timeout: std::time::Duration,
     /// Browser origin allowed by CORS (repeat the flag, or comma-separate in the
     /// environment); none: CORS is off.
     #[arg(long = "cors-origin", env = "AEROELM_CORS_ORIGINS", value_delimiter = ',',
@@ -104,6 +109,7 @@ fn serve(args: ServeArgs) -> ExitCode {
         // Leave a core for predictions while a job runs (2 cores here: 1 thread per job).
         job_threads: (cores / workers).max(1).min(cores.saturating_sub(1).max(1)),
         analysis_timeout: args.analysis_timeout,
+        body_timeout: args.body_timeout,
         cors_origins: args.cors_origins,
     };
     let store = match FsStore::open(&args.models) {

@@ -506,3 +506,56 @@ fn cors_is_off_unless_origins_are_configured() {
     assert!(cors_origin("http://localhost:5173").is_ok());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Sends the head of a POST promising `promised` body bytes and only `sent` of them, then
+/// waits for the answer; returns it whole.
+fn stalled_upload(base: &str, path: &str, content_type: &str, sent: usize) -> String {
+    use std::io::{Read, Write};
+    let addr = base.trim_start_matches("http://");
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(std::time::Duration::from_secs(10)))
+        .unwrap();
+    write!(
+        s,
+        "POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: {content_type}\r\nContent-Length: 100000\r\n\r\n{}",
+        "1".repeat(sent)
+    )
+    .unwrap();
+    let mut answer = String::new();
+    let _ = s.read_to_string(&mut answer);
+    answer
+}
+
+#[test]
+fn a_stalled_body_gets_408_and_an_oversized_csv_413() {
+    let dir = scratch("stalled");
+    let s = start(
+        &dir,
+        Config {
+            body_timeout: std::time::Duration::from_millis(300),
+            ..config(None, 4 << 10)
+        },
+    );
+    for (path, ct) in [
+        ("/models/flat-plate/predict", "application/json"),
+        ("/models/deck/train", "text/csv"),
+    ] {
+        let t = std::time::Instant::now();
+        let answer = stalled_upload(&s.base, path, ct, 10);
+        assert!(answer.starts_with("HTTP/1.1 408"), "{path}: {answer}");
+        assert!(
+            answer.contains("urn:aeroelm:problem:body-timeout"),
+            "{answer}"
+        );
+        assert!(t.elapsed() < std::time::Duration::from_secs(5), "{path}");
+    }
+    let big = "t,h,l,m\n".to_string() + &"0.1,0.2,0.3,0.4\n".repeat(1000);
+    let (st, ct, _) = s.call(
+        "POST",
+        "/models/deck/train?motion=heave&wind_speed=10",
+        Some(&big),
+        &[("content-type", "text/csv")],
+    );
+    assert_eq!((st, ct.as_str()), (413, "application/problem+json"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -51,6 +51,9 @@ pub struct Config {
     /// take, queueing included; beyond it 504 and the work is cancelled. Jobs
     /// (`Prefer: respond-async`) and synchronous trainings are not bounded.
     pub analysis_timeout: Duration,
+    /// Longest pause between two pieces of a request body before the request is answered
+    /// 408 (a client trickling its body would otherwise hold a connection and memory).
+    pub body_timeout: Duration,
     /// Browser origins allowed by CORS (see [`cors_origin`]); empty: no CORS headers at
     /// all, so browsers keep the same-origin policy (the default).
     pub cors_origins: Vec<HeaderValue>,
@@ -401,10 +404,42 @@ fn serde_path_to_pointer(path: &str) -> String {
     out
 }
 
+/// A failed body read: too large (413), too slow (408), else cut off or broken (400).
+fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
+    let mut cause = Some(err);
+    while let Some(e) = cause {
+        if e.is::<http_body_util::LengthLimitError>() {
+            return Problem::new(
+                StatusCode::PAYLOAD_TOO_LARGE,
+                "too-large",
+                "request body exceeds the configured limit",
+            );
+        }
+        if e.is::<tower_http::timeout::TimeoutError>() {
+            return Problem::new(
+                StatusCode::REQUEST_TIMEOUT,
+                "body-timeout",
+                "the request body stalled longer than the server's body timeout",
+            );
+        }
+        cause = e.source();
+    }
+    Problem::new(
+        StatusCode::BAD_REQUEST,
+        "malformed",
+        format!("reading the request body failed: {err}"),
+    )
+}
+
 fn rejection(rej: JsonRejection) -> Problem {
     let status = rej.status();
     let text = rej.body_text();
     match rej {
+        // axum has already told a length-limit failure apart (413, below); its error box
+        // hides the LengthLimitError from a downcast.
+        JsonRejection::BytesRejection(e) if status != StatusCode::PAYLOAD_TOO_LARGE => {
+            body_read_problem(&e)
+        }
         JsonRejection::JsonDataError(_) => {
             // axum reports "<prefix>: <serde path>: <message>".
             let tail = text.split_once(": ").map_or(text.as_str(), |(_, t)| t);
@@ -486,6 +521,9 @@ pub fn router(state: Arc<AppState>) -> Router {
     routes
         .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(axum::extract::DefaultBodyLimit::max(limit))
+        .layer(tower_http::timeout::RequestBodyTimeoutLayer::new(
+            state.config.body_timeout,
+        ))
         .with_state(state)
 }
 
@@ -574,13 +612,7 @@ async fn train_model(
     let req = if is_csv {
         let bytes = axum::body::to_bytes(request.into_body(), st.config.body_limit)
             .await
-            .map_err(|_| {
-                Problem::new(
-                    StatusCode::PAYLOAD_TOO_LARGE,
-                    "too-large",
-                    "request body exceeds the configured limit",
-                )
-            })?;
+            .map_err(|e| body_read_problem(&e))?;
         let text = std::str::from_utf8(&bytes).map_err(|_| {
             Problem::new(
                 StatusCode::BAD_REQUEST,
@@ -998,6 +1030,7 @@ mod tests {
             queue: 1,
             job_threads: 1,
             analysis_timeout: Duration::from_millis(20),
+            body_timeout: Duration::from_secs(1),
             cors_origins: Vec::new(),
         };
         let st = AppState::new(Arc::new(NoStore), config);

@@ -57,6 +57,7 @@ pub fn config(token: Option<&str>, body_limit: usize) -> Config {
         queue: 8,
         job_threads: 1,
         analysis_timeout: std::time::Duration::from_secs(120),
+        body_timeout: std::time::Duration::from_secs(30),
         cors_origins: Vec::new(),
     }
 }
