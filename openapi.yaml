@@ -11,7 +11,7 @@ info:
     the server has a token. Synchronous analyses are bounded by the server's analysis
     timeout (504 past it, the work is cancelled); `Prefer: respond-async` runs
     trainings and flutter searches as jobs, which are not bounded. A wrong method on a route is 405 with Allow;
-    a request body that stalls longer than the server's body timeout is 408.
+    a request body that stalls longer than the server's client timeout is 408.
 paths:
   /health/live:
     get:

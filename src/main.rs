@@ -63,11 +63,11 @@ struct ServeArgs {
     #[arg(long, env = "AEROELM_ANALYSIS_TIMEOUT", default_value = "120s",
           value_parser = humantime::parse_duration)]
     analysis_timeout: std::time::Duration,
-    /// Longest pause between two pieces of a request body before the request gets 408
-    /// (slow or stalled uploads); e.g. `30s`.
-    #[arg(long, env = "AEROELM_BODY_TIMEOUT", default_value = "30s",
+    /// Longest a client may take to send a request head (then it is disconnected) or pause
+    /// within a body (then 408); e.g. `30s`.
+    #[arg(long, env = "AEROELM_CLIENT_TIMEOUT", default_value = "30s",
           value_parser = humantime::parse_duration)]
-    body_timeout: std::time::Duration,
+    client_timeout: std::time::Duration,
     /// Browser origin allowed by CORS (repeat the flag, or comma-separate in the
     /// environment); none: CORS is off.
     #[arg(long = "cors-origin", env = "AEROELM_CORS_ORIGINS", value_delimiter = ',',
@@ -109,7 +109,7 @@ fn serve(args: ServeArgs) -> ExitCode {
         // Leave a core for predictions while a job runs (2 cores here: 1 thread per job).
         job_threads: (cores / workers).max(1).min(cores.saturating_sub(1).max(1)),
         analysis_timeout: args.analysis_timeout,
-        body_timeout: args.body_timeout,
+        client_timeout: args.client_timeout,
         cors_origins: args.cors_origins,
     };
     let store = match FsStore::open(&args.models) {
@@ -134,6 +134,7 @@ fn serve(args: ServeArgs) -> ExitCode {
                 return ExitCode::FAILURE;
             }
         };
+        let head_timeout = config.client_timeout;
         let state = aeroelm::http::AppState::new(store, config);
         tracing::info!(addr = %args.addr, models = %args.models.display(), "listening");
         let loader = state.clone();
@@ -149,16 +150,8 @@ fn serve(args: ServeArgs) -> ExitCode {
             state.drain();
             tokio::time::sleep(grace).await;
         };
-        match axum::serve(listener, app)
-            .with_graceful_shutdown(shutdown)
-            .await
-        {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        }
+        aeroelm::http::serve(listener, app, head_timeout, shutdown).await;
+        ExitCode::SUCCESS
     })
 }
 

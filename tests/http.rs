@@ -527,12 +527,12 @@ fn stalled_upload(base: &str, path: &str, content_type: &str, sent: usize) -> St
 }
 
 #[test]
-fn a_stalled_body_gets_408_and_an_oversized_csv_413() {
+fn stalled_clients_are_cut_off_and_an_oversized_csv_gets_413() {
     let dir = scratch("stalled");
     let s = start(
         &dir,
         Config {
-            body_timeout: std::time::Duration::from_millis(300),
+            client_timeout: std::time::Duration::from_millis(300),
             ..config(None, 4 << 10)
         },
     );
@@ -548,6 +548,28 @@ fn a_stalled_body_gets_408_and_an_oversized_csv_413() {
             "{answer}"
         );
         assert!(t.elapsed() < std::time::Duration::from_secs(5), "{path}");
+    }
+    // Half a request head: the connection is closed once the same limit has passed.
+    {
+        use std::io::{Read, Write};
+        let t = std::time::Instant::now();
+        let mut c = std::net::TcpStream::connect(s.base.trim_start_matches("http://")).unwrap();
+        c.set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        c.write_all(b"GET /models HTTP/1.1\r\nHost: x\r\n").unwrap();
+        let mut rest = Vec::new();
+        let _ = c.read_to_end(&mut rest);
+        let took = t.elapsed();
+        assert!(
+            took >= std::time::Duration::from_millis(250)
+                && took < std::time::Duration::from_secs(5),
+            "{took:?}"
+        );
+        let text = String::from_utf8_lossy(&rest);
+        assert!(
+            text.is_empty() || text.starts_with("HTTP/1.1 408"),
+            "{text}"
+        );
     }
     let big = "t,h,l,m\n".to_string() + &"0.1,0.2,0.3,0.4\n".repeat(1000);
     let (st, ct, _) = s.call(

@@ -6,6 +6,9 @@ pub mod dto;
 pub mod error;
 pub mod jobs;
 pub mod metrics;
+mod serve;
+
+pub use serve::serve;
 
 use crate::aero::derivatives::{DerivativeTable, extract};
 use crate::aero::flat_plate::FlatPlateRecords;
@@ -51,9 +54,10 @@ pub struct Config {
     /// take, queueing included; beyond it 504 and the work is cancelled. Jobs
     /// (`Prefer: respond-async`) and synchronous trainings are not bounded.
     pub analysis_timeout: Duration,
-    /// Longest pause between two pieces of a request body before the request is answered
-    /// 408 (a client trickling its body would otherwise hold a connection and memory).
-    pub body_timeout: Duration,
+    /// Longest a client may take to send a request head (then it is disconnected, see
+    /// [`serve`]) or pause between two pieces of a body (then 408): a slow or stalled
+    /// client would otherwise hold a connection, and memory, indefinitely.
+    pub client_timeout: Duration,
     /// Browser origins allowed by CORS (see [`cors_origin`]); empty: no CORS headers at
     /// all, so browsers keep the same-origin policy (the default).
     pub cors_origins: Vec<HeaderValue>,
@@ -419,7 +423,7 @@ fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
             return Problem::new(
                 StatusCode::REQUEST_TIMEOUT,
                 "body-timeout",
-                "the request body stalled longer than the server's body timeout",
+                "the request body stalled longer than the server's client timeout",
             );
         }
         cause = e.source();
@@ -522,7 +526,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(axum::extract::DefaultBodyLimit::max(limit))
         .layer(tower_http::timeout::RequestBodyTimeoutLayer::new(
-            state.config.body_timeout,
+            state.config.client_timeout,
         ))
         .with_state(state)
 }
@@ -1030,7 +1034,7 @@ mod tests {
             queue: 1,
             job_threads: 1,
             analysis_timeout: Duration::from_millis(20),
-            body_timeout: Duration::from_secs(1),
+            client_timeout: Duration::from_secs(1),
             cors_origins: Vec::new(),
         };
         let st = AppState::new(Arc::new(NoStore), config);

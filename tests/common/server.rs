@@ -57,7 +57,7 @@ pub fn config(token: Option<&str>, body_limit: usize) -> Config {
         queue: 8,
         job_threads: 1,
         analysis_timeout: std::time::Duration::from_secs(120),
-        body_timeout: std::time::Duration::from_secs(30),
+        client_timeout: std::time::Duration::from_secs(30),
         cors_origins: Vec::new(),
     }
 }
@@ -73,9 +73,16 @@ pub fn start(dir: &PathBuf, cfg: Config) -> Server {
     let base = rt.block_on(async {
         let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
         let addr = listener.local_addr().unwrap();
+        let head_timeout = cfg.client_timeout;
         let state = AppState::new(store, cfg);
         state.load().await;
-        tokio::spawn(async move { axum::serve(listener, router(state)).await.unwrap() });
+        let app = router(state);
+        tokio::spawn(aeroelm::http::serve(
+            listener,
+            app,
+            head_timeout,
+            std::future::pending(),
+        ));
         format!("http://{addr}")
     });
     Server {
