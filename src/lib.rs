@@ -2,7 +2,19 @@
 //! bridge decks, Scanlan flutter derivatives and flutter prediction.
 //!
 //! Map of the crate (domain first; only `http` knows about JSON status codes and axum):
-//! * [`elm`]: the learning engine, pure numerics.
+//! * [`elm`]: the learning engine, pure numerics (hidden layer, streaming QR/Gram,
+//!   Tikhonov-SVD solve, grouped K-fold selection).
+//! * [`aero`]: section models — records, features, the four component ELMs, prediction,
+//!   Scanlan derivatives, and the flat-plate oracles (Theodorsen, Wagner).
+//! * [`dynamics`]: the 2-DOF structure, time-domain flutter (Newmark with ELM forces) and
+//!   its critical-speed search, frequency-domain flutter from derivative tables.
+//! * [`control`]: cancellation and progress handed into the long computations above.
+//! * [`store`]: model files (own header + bincode 2) and the folder store — the only I/O.
+//! * [`http`]: the service edge — axum routes, problem details, jobs, metrics, the
+//!   accept loop; the only module that knows JSON and status codes.
+//! * [`bundled`]: how the bundled flat-plate model is built.
+//!
+//! The binary (`src/main.rs`) only parses flags and wires these together.
 
 pub mod aero;
 pub mod bundled;
