@@ -3,7 +3,7 @@
 //! * [`hidden`]: the seeded random layer; [`activation`]: the sigmoid.
 //! * [`factor`]: streaming QR / Gram summaries of [H | Y] and the Tikhonov solves.
 //! * [`model`]: one fit with fixed hyper-parameters, the trained [`Elm`], prediction.
-//! * [`select`]: grouped K-fold selection of neurons x lambda from one factorisation
+//! * [`select`](mod@select): grouped K-fold selection of neurons x lambda from one factorisation
 //!   per fold.
 
 pub mod activation;

@@ -8,7 +8,7 @@
 //! built from prefix and suffix products (3K - 4 small 2w x w QRs instead of K(K - 1)).
 //! For every count n the leading n x n block of R_{-k} is the R of H's first n columns
 //! and its SVD gives the whole lambda sweep; the validation error comes from the held-out
-//! fold's own factor: ||H_k b - y_k||^2 = ||R_k[:n,:n] b - c_k[:n]||^2 + sum_{i>=n} R_k[i, y]^2,
+//! fold's own factor: ||H_k b - y_k||^2 = `||R_k[:n,:n] b - c_k[:n]||^2` + sum_{i>=n} R_k[i, y]^2,
 //! the second term read off the factor without subtracting large squares. The final
 //! model reuses the full-data factor (the last prefix), so it costs one more SVD.
 //!
