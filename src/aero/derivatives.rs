@@ -86,19 +86,9 @@ impl DerivativeTable {
 impl DerivativeTable {
     /// Theodorsen's flat-plate derivatives at each reduced velocity.
     pub fn flat_plate(reduced_velocities: &[f64]) -> Result<Self, AeroError> {
-        if reduced_velocities.is_empty() {
-            return Err(AeroError::invalid(
-                "reduced_velocities",
-                "must not be empty",
-            ));
-        }
+        check_reduced_velocities(reduced_velocities)?;
         let mut table = Self::default();
-        for (i, &v) in reduced_velocities.iter().enumerate() {
-            within(
-                &format!("reduced_velocities/{i}"),
-                v,
-                REDUCED_VELOCITY_RANGE,
-            )?;
+        for &v in reduced_velocities {
             table.push(v, &super::theodorsen::flat_plate_derivatives(v));
         }
         Ok(table)
@@ -165,16 +155,8 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
     (x[(1, 0)], x[(2, 0)], r2v)
 }
 
-/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
-/// of each motion's trained range. `ctl` is polled (and told the progress) between
-/// reduced velocities.
-pub fn extract(
-    model: &SectionModel,
-    reduced_velocities: &[f64],
-    heave_amplitude: Option<f64>,
-    pitch_amplitude: Option<f64>,
-    ctl: Control<'_>,
-) -> Result<Extraction, AeroError> {
+/// A request's list of reduced velocities: not empty, each in [`REDUCED_VELOCITY_RANGE`].
+fn check_reduced_velocities(reduced_velocities: &[f64]) -> Result<(), AeroError> {
     if reduced_velocities.is_empty() {
         return Err(AeroError::invalid(
             "reduced_velocities",
@@ -188,6 +170,20 @@ pub fn extract(
             REDUCED_VELOCITY_RANGE,
         )?;
     }
+    Ok(())
+}
+
+/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
+/// of each motion's trained range. `ctl` is polled (and told the progress) between
+/// reduced velocities.
+pub fn extract(
+    model: &SectionModel,
+    reduced_velocities: &[f64],
+    heave_amplitude: Option<f64>,
+    pitch_amplitude: Option<f64>,
+    ctl: Control<'_>,
+) -> Result<Extraction, AeroError> {
+    check_reduced_velocities(reduced_velocities)?;
     let b = model.section.width;
     let mid = |m: Motion| {
         let a = model.motion(m).domain.amplitude;

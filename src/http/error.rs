@@ -72,6 +72,15 @@ impl Problem {
         )
     }
 
+    /// 413: the body is over the configured limit.
+    pub fn too_large() -> Self {
+        Self::new(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "too-large",
+            "request body exceeds the configured limit",
+        )
+    }
+
     /// 503 with Retry-After (seconds).
     pub fn busy(detail: impl Into<String>, retry_after: u64) -> Self {
         let mut p = Self::new(StatusCode::SERVICE_UNAVAILABLE, "busy", detail);

@@ -199,13 +199,10 @@ impl AppState {
                 .await
             }
             None => {
-                let cancel = Arc::new(AtomicBool::new(false));
-                let flag = cancel.clone();
                 self.timed(
-                    cancel,
                     bounded.then_some(self.config.analysis_timeout),
                     "send `Prefer: respond-async` to run it as a job",
-                    async move { self.run_heavy(&flag, work).await },
+                    |flag| async move { self.run_heavy(&flag, work).await },
                 )
                 .await
             }
@@ -249,16 +246,20 @@ impl AppState {
     }
 
     /// Bounds synchronous work by `limit` (504 past it, `hint` says what to do instead).
-    /// When the request ends early, by the timeout or because the client went away,
-    /// `cancel` is set so that the work stops at its next checkpoint instead of running on
-    /// unobserved.
-    async fn timed<T>(
+    /// `work` gets a cancellation flag; when the request ends early, by the timeout or
+    /// because the client went away, the flag is set so that the work stops at its next
+    /// checkpoint instead of running on unobserved.
+    async fn timed<T, F>(
         &self,
-        cancel: Arc<AtomicBool>,
         limit: Option<Duration>,
         hint: &str,
-        work: impl std::future::Future<Output = Result<T, Problem>>,
-    ) -> Result<T, Problem> {
+        work: impl FnOnce(Arc<AtomicBool>) -> F,
+    ) -> Result<T, Problem>
+    where
+        F: std::future::Future<Output = Result<T, Problem>>,
+    {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let work = work(cancel.clone());
         // Setting the flag after the work has finished is harmless: nothing reads it then.
         let _cancel = CancelOnDrop(cancel);
         let Some(limit) = limit else {
@@ -283,19 +284,12 @@ impl AppState {
         &self,
         work: impl FnOnce(Control<'_>) -> Result<T, Problem> + Send + 'static,
     ) -> Result<T, Problem> {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let flag = cancel.clone();
         let limit = Some(self.config.analysis_timeout);
-        self.timed(
-            cancel,
-            limit,
-            "split it into smaller requests",
-            async move {
-                tokio::task::spawn_blocking(move || work(Control::none().with_cancel(&flag)))
-                    .await
-                    .map_err(|e| Problem::internal(format!("worker failed: {e}")))?
-            },
-        )
+        self.timed(limit, "split it into smaller requests", |flag| async move {
+            tokio::task::spawn_blocking(move || work(Control::none().with_cancel(&flag)))
+                .await
+                .map_err(|e| Problem::internal(format!("worker failed: {e}")))?
+        })
         .await
     }
 
@@ -413,11 +407,7 @@ fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
     let mut cause = Some(err);
     while let Some(e) = cause {
         if e.is::<http_body_util::LengthLimitError>() {
-            return Problem::new(
-                StatusCode::PAYLOAD_TOO_LARGE,
-                "too-large",
-                "request body exceeds the configured limit",
-            );
+            return Problem::too_large();
         }
         if e.is::<tower_http::timeout::TimeoutError>() {
             return Problem::new(
@@ -462,11 +452,7 @@ fn rejection(rej: JsonRejection) -> Problem {
             "unsupported-media-type",
             "expected Content-Type: application/json",
         ),
-        _ if status == StatusCode::PAYLOAD_TOO_LARGE => Problem::new(
-            status,
-            "too-large",
-            "request body exceeds the configured limit",
-        ),
+        _ if status == StatusCode::PAYLOAD_TOO_LARGE => Problem::too_large(),
         _ => Problem::new(StatusCode::BAD_REQUEST, "malformed", text),
     }
 }
@@ -856,9 +842,8 @@ async fn model_flutter(
 async fn flutter(
     State(st): State<Arc<AppState>>,
     headers: HeaderMap,
-    Body(req): Body<FlutterRequest>,
+    Body(mut req): Body<FlutterRequest>,
 ) -> Result<Response, Problem> {
-    let mut req = req;
     match (req.model.clone(), req.derivatives.take()) {
         (Some(id), None) => {
             id_checked(&id).map_err(|_| Problem::invalid("/model", "is not a valid model id"))?;
