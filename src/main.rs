@@ -58,8 +58,9 @@ struct ServeArgs {
     /// gateway stops routing here before connections are refused.
     #[arg(long, env = "AEROELM_DRAIN_SECONDS", default_value_t = 5.0)]
     drain_seconds: f64,
-    /// Longest a synchronous analysis (predict, derivatives, flutter, compare) may take
-    /// before it is cancelled and answered 504; e.g. `90s`, `5m`. Jobs are not bounded.
+    /// Longest a synchronous analysis (large predictions, derivatives, flutter, compare) may
+    /// take before it is cancelled and answered 504; e.g. `90s`, `5m`. Jobs and trainings
+    /// are not bounded.
     #[arg(long, env = "AEROELM_ANALYSIS_TIMEOUT", default_value = "120s",
           value_parser = humantime::parse_duration)]
     analysis_timeout: std::time::Duration,
