@@ -507,8 +507,8 @@ fn cors_is_off_unless_origins_are_configured() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Sends the head of a POST promising `promised` body bytes and only `sent` of them, then
-/// waits for the answer; returns it whole.
+/// Sends the head of a POST promising 2,000 body bytes (under the tests' 4 KiB limit) and
+/// only `sent` of them, then waits for the answer; returns it whole.
 fn stalled_upload(base: &str, path: &str, content_type: &str, sent: usize) -> String {
     use std::io::{Read, Write};
     let addr = base.trim_start_matches("http://");
@@ -517,7 +517,7 @@ fn stalled_upload(base: &str, path: &str, content_type: &str, sent: usize) -> St
         .unwrap();
     write!(
         s,
-        "POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: {content_type}\r\nContent-Length: 100000\r\n\r\n{}",
+        "POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: {content_type}\r\nContent-Length: 2000\r\n\r\n{}",
         "1".repeat(sent)
     )
     .unwrap();
@@ -579,5 +579,19 @@ fn stalled_clients_are_cut_off_and_an_oversized_csv_gets_413() {
         &[("content-type", "text/csv")],
     );
     assert_eq!((st, ct.as_str()), (413, "application/problem+json"));
+    // A client that asks `Expect: 100-continue` gets the 413 without sending its body.
+    {
+        use std::io::{Read, Write};
+        let mut c = std::net::TcpStream::connect(s.base.trim_start_matches("http://")).unwrap();
+        c.set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        c.write_all(
+            b"POST /compare HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 10000000\r\nExpect: 100-continue\r\n\r\n",
+        )
+        .unwrap();
+        let mut head = [0u8; 12];
+        c.read_exact(&mut head).unwrap();
+        assert_eq!(&head, b"HTTP/1.1 413");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

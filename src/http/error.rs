@@ -81,6 +81,20 @@ impl Problem {
         )
     }
 
+    /// 408: the body paused longer than the client timeout.
+    pub fn body_timeout() -> Self {
+        Self::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "body-timeout",
+            "the request body stalled longer than the server's client timeout",
+        )
+    }
+
+    /// 400: the request cannot be read at all (syntax, encoding, a broken body).
+    pub fn malformed(detail: impl Into<String>) -> Self {
+        Self::new(StatusCode::BAD_REQUEST, "malformed", detail)
+    }
+
     /// 503 with Retry-After (seconds).
     pub fn busy(detail: impl Into<String>, retry_after: u64) -> Self {
         let mut p = Self::new(StatusCode::SERVICE_UNAVAILABLE, "busy", detail);

@@ -5,6 +5,7 @@ pub mod csv;
 pub mod dto;
 pub mod error;
 pub mod jobs;
+mod limit;
 pub mod metrics;
 mod serve;
 
@@ -402,29 +403,6 @@ fn serde_path_to_pointer(path: &str) -> String {
     out
 }
 
-/// A failed body read: too large (413), too slow (408), else cut off or broken (400).
-fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
-    let mut cause = Some(err);
-    while let Some(e) = cause {
-        if e.is::<http_body_util::LengthLimitError>() {
-            return Problem::too_large();
-        }
-        if e.is::<tower_http::timeout::TimeoutError>() {
-            return Problem::new(
-                StatusCode::REQUEST_TIMEOUT,
-                "body-timeout",
-                "the request body stalled longer than the server's client timeout",
-            );
-        }
-        cause = e.source();
-    }
-    Problem::new(
-        StatusCode::BAD_REQUEST,
-        "malformed",
-        format!("reading the request body failed: {err}"),
-    )
-}
-
 fn rejection(rej: JsonRejection) -> Problem {
     let status = rej.status();
     let text = rej.body_text();
@@ -432,7 +410,7 @@ fn rejection(rej: JsonRejection) -> Problem {
         // axum has already told a length-limit failure apart (413, below); its error box
         // hides the LengthLimitError from a downcast.
         JsonRejection::BytesRejection(e) if status != StatusCode::PAYLOAD_TOO_LARGE => {
-            body_read_problem(&e)
+            limit::body_read_problem(&e)
         }
         JsonRejection::JsonDataError(_) => {
             // axum reports "<prefix>: <serde path>: <message>".
@@ -509,8 +487,12 @@ pub fn router(state: Arc<AppState>) -> Router {
         routes.layer(cors(&origins))
     };
     routes
-        .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(axum::extract::DefaultBodyLimit::max(limit))
+        .layer(axum::middleware::from_fn_with_state(
+            limit,
+            limit::read_body,
+        ))
+        .layer(axum::middleware::from_fn_with_state(state.clone(), track))
         .layer(tower_http::timeout::RequestBodyTimeoutLayer::new(
             state.config.client_timeout,
         ))
@@ -602,7 +584,7 @@ async fn train_model(
     let req = if is_csv {
         let bytes = axum::body::to_bytes(request.into_body(), st.config.body_limit)
             .await
-            .map_err(|e| body_read_problem(&e))?;
+            .map_err(|e| limit::body_read_problem(&e))?;
         let text = std::str::from_utf8(&bytes).map_err(|_| {
             Problem::new(
                 StatusCode::BAD_REQUEST,
