@@ -1,489 +1,1862 @@
-openapi: 3.0.3
+openapi: 3.1.0
 info:
   title: aeroelm
+  description: 'Extreme-learning-machine models of the self-excited aerodynamic loads of bridge decks: training from forced-oscillation records, forces under arbitrary motion, Scanlan flutter derivatives and flutter. SI units, radians, Scanlan signs (h and lift positive downward, pitch and moment positive nose-up). Errors are RFC 9457 problem details. Train, model deletion and job cancellation need `Authorization: Bearer <token>` when the server has a token. Synchronous analyses are bounded by the server''s analysis timeout (504 past it, the work is cancelled); `Prefer: respond-async` runs trainings and flutter searches as jobs, which are not bounded. A wrong method on a route is 405 with Allow; a request body that stalls longer than the server''s client timeout is 408; one over the body limit is 413 (answered at once to `Expect: 100-continue`).'
+  license:
+    name: MIT
+    identifier: MIT
   version: 0.1.0
-  description: >
-    Extreme-learning-machine models of the self-excited aerodynamic loads of bridge decks:
-    training from forced-oscillation records, forces under arbitrary motion, Scanlan
-    flutter derivatives and flutter. SI units, radians, Scanlan signs (h and lift positive
-    downward, pitch and moment positive nose-up). Errors are RFC 9457 problem details.
-    Train, model deletion and job cancellation need `Authorization: Bearer <token>` when
-    the server has a token. Synchronous analyses are bounded by the server's analysis
-    timeout (504 past it, the work is cancelled); `Prefer: respond-async` runs
-    trainings and flutter searches as jobs, which are not bounded. A wrong method on a route is 405 with Allow;
-    a request body that stalls longer than the server's client timeout is 408.
 paths:
-  /health/live:
-    get:
-      summary: Liveness
+  /compare:
+    post:
+      tags:
+      - analysis
+      summary: Kavrakov-Kareem-Morgenthal comparison metrics of two time histories.
+      operationId: compare
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/CompareRequest'
+        required: true
       responses:
-        "200": { description: The process is alive. }
-  /health/ready:
-    get:
-      summary: Readiness (503 before the store is loaded and while draining)
-      responses:
-        "200": { description: Ready, content: { application/json: { schema: { $ref: "#/components/schemas/Readiness" } } } }
-        "503": { description: Not ready, content: { application/json: { schema: { $ref: "#/components/schemas/Readiness" } } } }
-  /metrics:
-    get:
-      summary: Prometheus metrics
-      responses:
-        "200": { description: Exposition text, content: { text/plain: { schema: { type: string } } } }
-  /openapi.yaml:
-    get:
-      summary: This description
-      responses:
-        "200": { description: OpenAPI YAML, content: { application/yaml: { schema: {} } } }
-  /models:
-    get:
-      summary: All models
-      responses:
-        "200":
-          description: Model summaries
+        '200':
+          description: Metrics
           content:
             application/json:
               schema:
-                type: object
-                required: [models]
-                properties:
-                  models: { type: array, items: { $ref: "#/components/schemas/ModelSummary" } }
-  /models/{id}:
-    parameters: [{ $ref: "#/components/parameters/ModelId" }]
-    get:
-      summary: One model
-      responses:
-        "200": { description: Summary, content: { application/json: { schema: { $ref: "#/components/schemas/ModelSummary" } } } }
-        "404": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-    delete:
-      summary: Delete a model
-      security: [{ bearer: [] }, {}]
-      responses:
-        "204": { description: Deleted }
-        "401": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-  /models/{id}/train:
-    parameters:
-      - { $ref: "#/components/parameters/ModelId" }
-      - { $ref: "#/components/parameters/Prefer" }
-    post:
-      summary: Train (or retrain, as version + 1) a section model
-      security: [{ bearer: [] }, {}]
-      requestBody:
-        required: true
-        content:
-          application/json: { schema: { $ref: "#/components/schemas/TrainRequest" } }
-      responses:
-        "201": { description: Trained, content: { application/json: { schema: { $ref: "#/components/schemas/ModelSummary" } } } }
-        "202": { $ref: "#/components/responses/Accepted" }
-        "400": { $ref: "#/components/responses/Problem" }
-        "401": { $ref: "#/components/responses/Problem" }
-        "413": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "503": { $ref: "#/components/responses/Problem" }
-  /models/{id}/predict:
-    parameters: [{ $ref: "#/components/parameters/ModelId" }]
-    post:
-      summary: Forces for motion histories
-      requestBody:
-        required: true
-        content:
-          application/json:
-            schema:
-              type: object
-              required: [wind_speed, dt]
-              properties:
-                wind_speed: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "U (m/s)" }
-                dt: { type: number, minimum: 1.0e-9, maximum: 1000, description: "Sampling interval (s)" }
-                heave: { type: array, items: { type: number }, minItems: 16, description: "h(t) (m)" }
-                pitch: { type: array, items: { type: number }, minItems: 16, description: "a(t) (rad); same length as heave" }
-      responses:
-        "200": { description: Forces, content: { application/json: { schema: { $ref: "#/components/schemas/Prediction" } } } }
-        "400": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
-        "413": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "504": { $ref: "#/components/responses/Problem" }
-  /models/{id}/derivatives:
-    parameters: [{ $ref: "#/components/parameters/ModelId" }]
-    post:
-      summary: Scanlan flutter derivatives extracted from the model
-      requestBody:
-        required: true
-        content:
-          application/json:
-            schema:
-              type: object
-              required: [reduced_velocities]
-              properties:
-                reduced_velocities: { type: array, items: { type: number, minimum: 0.01, maximum: 1000 }, minItems: 1 }
-                heave_amplitude: { type: number, description: "m, in [1e-6 B, B]; default: middle of the trained range" }
-                pitch_amplitude: { type: number, minimum: 1.0e-6, maximum: 0.5, description: "rad; default: middle of the trained range" }
-      responses:
-        "200":
-          description: "Derivative table (JSON, or CSV with Accept: text/csv)"
-          content:
-            application/json: { schema: { $ref: "#/components/schemas/DerivativesResponse" } }
-            text/csv: { schema: { type: string } }
-        "400": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
-        "413": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "504": { $ref: "#/components/responses/Problem" }
-  /models/{id}/flutter:
-    parameters:
-      - { $ref: "#/components/parameters/ModelId" }
-      - { $ref: "#/components/parameters/Prefer" }
-    post:
-      summary: Critical flutter wind speed of the model on a structure
-      requestBody:
-        required: true
-        content:
-          application/json: { schema: { $ref: "#/components/schemas/FlutterRequest" } }
-      responses:
-        "200": { description: Result, content: { application/json: { schema: { $ref: "#/components/schemas/FlutterResponse" } } } }
-        "202": { $ref: "#/components/responses/Accepted" }
-        "400": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "503": { $ref: "#/components/responses/Problem" }
-        "504": { $ref: "#/components/responses/Problem" }
+                $ref: '#/components/schemas/Metrics'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
   /flutter:
-    parameters: [{ $ref: "#/components/parameters/Prefer" }]
     post:
-      summary: Flutter on a stored model (`model`) or on a user's derivative table (`section` + `derivatives`)
+      tags:
+      - flutter
+      summary: |-
+        Flutter on a stored model (`model`) or on a derivative table (`section` +
+        `derivatives`, frequency domain).
+      operationId: flutter
+      parameters:
+      - name: Prefer
+        in: header
+        description: '`respond-async` runs a model''s search as a job (202 + Location: /jobs/{id})'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
       requestBody:
-        required: true
-        content:
-          application/json: { schema: { $ref: "#/components/schemas/FlutterRequest" } }
-      responses:
-        "200": { description: Result, content: { application/json: { schema: { $ref: "#/components/schemas/FlutterResponse" } } } }
-        "202": { $ref: "#/components/responses/Accepted" }
-        "400": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "503": { $ref: "#/components/responses/Problem" }
-        "504": { $ref: "#/components/responses/Problem" }
-  /compare:
-    post:
-      summary: Kavrakov-Kareem-Morgenthal comparison metrics of two time histories
-      requestBody:
-        required: true
         content:
           application/json:
             schema:
-              type: object
-              required: [reference, candidate, dt]
-              properties:
-                reference: { type: array, items: { type: number } }
-                candidate: { type: array, items: { type: number } }
-                dt: { type: number }
-                phase_time_scale: { type: number }
-      responses:
-        "200": { description: Metrics, content: { application/json: { schema: { $ref: "#/components/schemas/Metrics" } } } }
-        "400": { $ref: "#/components/responses/Problem" }
-        "413": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-        "504": { $ref: "#/components/responses/Problem" }
-  /reference/flat-plate/records:
-    post:
-      summary: Generated flat-plate (Theodorsen) records, a train body ready to POST
-      requestBody:
+              $ref: '#/components/schemas/FlutterRequest'
         required: true
-        content:
-          application/json:
-            schema:
-              type: object
-              properties:
-                width: { type: number }
-                air_density: { type: number }
-                wind_speed: { type: number }
-                reduced_velocities: { type: array, items: { type: number } }
-                heave_amplitudes: { type: array, items: { type: number } }
-                pitch_amplitudes: { type: array, items: { type: number } }
-                points_per_cycle: { type: integer }
-                cycles: { type: integer }
       responses:
-        "200": { description: Train body, content: { application/json: { schema: { $ref: "#/components/schemas/TrainRequest" } } } }
-        "400": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
-  /reference/flat-plate/derivatives:
-    post:
-      summary: Theodorsen flat-plate derivatives
-      requestBody:
-        required: true
-        content:
-          application/json:
-            schema:
-              type: object
-              required: [reduced_velocities]
-              properties:
-                reduced_velocities: { type: array, items: { type: number, minimum: 0.01, maximum: 1000 }, minItems: 1 }
-      responses:
-        "200":
-          description: Derivative table
+        '200':
+          description: Result
           content:
-            application/json: { schema: { $ref: "#/components/schemas/DerivativesResponse" } }
-            text/csv: { schema: { type: string } }
-        "400": { $ref: "#/components/responses/Problem" }
-        "415": { $ref: "#/components/responses/Problem" }
-        "422": { $ref: "#/components/responses/Problem" }
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FlutterResponse'
+        '202':
+          description: Running as a job
+          headers:
+            Location:
+              schema:
+                type: string
+              description: /jobs/{id}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
+  /health/live:
+    get:
+      tags:
+      - health
+      summary: Liveness.
+      operationId: live
+      responses:
+        '200':
+          description: The process is alive
+  /health/ready:
+    get:
+      tags:
+      - health
+      summary: 'Readiness: 503 before the store is loaded and while draining.'
+      operationId: ready
+      responses:
+        '200':
+          description: Ready
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Readiness'
+        '503':
+          description: Not ready
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Readiness'
   /jobs:
     get:
-      summary: Recent jobs, newest first
+      tags:
+      - jobs
+      summary: Recent jobs, newest first.
+      operationId: list_jobs
       responses:
-        "200":
+        '200':
           description: Jobs
           content:
             application/json:
               schema:
-                type: object
-                required: [jobs]
-                properties:
-                  jobs: { type: array, items: { $ref: "#/components/schemas/Job" } }
-  /jobs/{job}:
-    parameters:
-      - { name: job, in: path, required: true, schema: { type: string } }
+                $ref: '#/components/schemas/JobList'
+  /jobs/{id}:
     get:
-      summary: One job
+      tags:
+      - jobs
+      summary: One job.
+      operationId: get_job
+      parameters:
+      - name: id
+        in: path
+        description: Job id
+        required: true
+        schema:
+          type: string
       responses:
-        "200": { description: Job, content: { application/json: { schema: { $ref: "#/components/schemas/Job" } } } }
-        "404": { $ref: "#/components/responses/Problem" }
+        '200':
+          description: Job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '404':
+          $ref: '#/components/responses/Problem'
     delete:
-      summary: Cancel a job
-      security: [{ bearer: [] }, {}]
+      tags:
+      - jobs
+      summary: Cancel a job (needs the bearer token when the server has one).
+      operationId: cancel_job
+      parameters:
+      - name: id
+        in: path
+        description: Job id
+        required: true
+        schema:
+          type: string
       responses:
-        "200": { description: Cancellation requested, content: { application/json: { schema: { $ref: "#/components/schemas/Job" } } } }
-        "401": { $ref: "#/components/responses/Problem" }
-        "404": { $ref: "#/components/responses/Problem" }
+        '200':
+          description: Cancellation requested
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '401':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+      security:
+      - bearer: []
+      - {}
+  /metrics:
+    get:
+      tags:
+      - health
+      summary: Prometheus metrics.
+      operationId: metrics
+      responses:
+        '200':
+          description: Exposition text
+          content:
+            text/plain:
+              schema:
+                type: string
+  /models:
+    get:
+      tags:
+      - models
+      summary: All models.
+      operationId: list_models
+      responses:
+        '200':
+          description: Model summaries, by id
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelList'
+  /models/{id}:
+    get:
+      tags:
+      - models
+      summary: One model.
+      operationId: get_model
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      responses:
+        '200':
+          description: Summary
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelSummary'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+    delete:
+      tags:
+      - models
+      summary: Delete a model (needs the bearer token when the server has one).
+      operationId: delete_model
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      responses:
+        '204':
+          description: Deleted
+        '401':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+      security:
+      - bearer: []
+      - {}
+  /models/{id}/derivatives:
+    post:
+      tags:
+      - analysis
+      summary: Scanlan's flutter derivatives H1*..A4* extracted from the model.
+      operationId: model_derivatives
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/DerivativesRequest'
+        required: true
+      responses:
+        '200':
+          description: 'Derivative table (JSON, or CSV with Accept: text/csv)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/DerivativesResponse'
+            text/csv:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
+  /models/{id}/flutter:
+    post:
+      tags:
+      - flutter
+      summary: Critical flutter wind speed of the model on a 2-DOF structure.
+      operationId: model_flutter
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: Prefer
+        in: header
+        description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ModelFlutterRequest'
+        required: true
+      responses:
+        '200':
+          description: Result
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FlutterResponse'
+        '202':
+          description: Running as a job
+          headers:
+            Location:
+              schema:
+                type: string
+              description: /jobs/{id}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
+  /models/{id}/predict:
+    post:
+      tags:
+      - analysis
+      summary: Forces for motion histories.
+      operationId: predict
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/PredictionRequest'
+        required: true
+      responses:
+        '200':
+          description: Forces
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Prediction'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
+  /models/{id}/train:
+    post:
+      tags:
+      - models
+      summary: |-
+        Train (or retrain, as version + 1) a section model from a JSON body, or from a CSV
+        body (one row per sample) with the section and options as query parameters.
+      operationId: train_model
+      parameters:
+      - name: id
+        in: path
+        description: Model id
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: Prefer
+        in: header
+        description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
+      - name: width
+        in: query
+        description: Chord width B (m); required with a CSV body.
+        required: false
+        schema:
+          type: number
+          format: double
+      - name: air_density
+        in: query
+        description: Air density rho (kg/m^3); required with a CSV body.
+        required: false
+        schema:
+          type: number
+          format: double
+      - name: neurons
+        in: query
+        description: Hidden neurons (1..=5000) or `auto`.
+        required: false
+        schema:
+          type: string
+      - name: regularization
+        in: query
+        description: Tikhonov lambda (>= 0) or `auto`.
+        required: false
+        schema:
+          type: string
+      - name: seed
+        in: query
+        description: Seed of the hidden layer.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 0
+      - name: folds
+        in: query
+        description: Cross-validation folds.
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: points_per_cycle
+        in: query
+        description: Points per cycle N_tp to keep.
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: cycles
+        in: query
+        description: Cycles N_c to keep.
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: skip_cycles
+        in: query
+        description: Cycles to skip at the start.
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/TrainRequest'
+          text/csv:
+            schema:
+              type: string
+            example: |
+              record,motion,wind_speed,time,displacement,lift,moment
+              r1,heave,40,0,0,0,0
+        required: true
+      responses:
+        '201':
+          description: Trained
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelSummary'
+        '202':
+          description: Running as a job
+          headers:
+            Location:
+              schema:
+                type: string
+              description: /jobs/{id}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '401':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
+      security:
+      - bearer: []
+      - {}
+  /openapi.yaml:
+    get:
+      tags:
+      - health
+      summary: This contract (generated from the code).
+      operationId: openapi
+      responses:
+        '200':
+          description: OpenAPI YAML
+          content:
+            application/yaml:
+              schema:
+                type: string
+  /reference/flat-plate/derivatives:
+    post:
+      tags:
+      - reference
+      summary: Theodorsen's flat-plate derivatives.
+      operationId: flat_plate_derivatives
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/FlatPlateDerivativesRequest'
+        required: true
+      responses:
+        '200':
+          description: 'Derivative table (JSON, or CSV with Accept: text/csv)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/DerivativesResponse'
+            text/csv:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+  /reference/flat-plate/records:
+    post:
+      tags:
+      - reference
+      summary: 'Generated flat-plate (Theodorsen) records: a train body ready to POST.'
+      operationId: flat_plate_records
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/FlatPlateRecordsRequest'
+        required: true
+      responses:
+        '200':
+          description: Train body
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GeneratedRecords'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
 components:
-  securitySchemes:
-    bearer: { type: http, scheme: bearer }
-  parameters:
-    ModelId:
-      name: id
-      in: path
-      required: true
-      schema: { type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$" }
-    Prefer:
-      name: Prefer
-      in: header
-      required: false
-      description: "`respond-async` runs the request as a job (202 + Location: /jobs/{job})."
-      schema: { type: string }
+  schemas:
+    AutoOr_f64:
+      oneOf:
+      - type: number
+        format: double
+      - $ref: '#/components/schemas/AutoWord'
+        description: 'The word "auto": chosen by cross-validation.'
+      description: '`int | "auto"` and `number | "auto"`.'
+    AutoOr_u64:
+      oneOf:
+      - type: integer
+        format: int64
+        minimum: 0
+      - $ref: '#/components/schemas/AutoWord'
+        description: 'The word "auto": chosen by cross-validation.'
+      description: '`int | "auto"` and `number | "auto"`.'
+    AutoWord:
+      type: string
+      description: The only accepted word.
+      enum:
+      - auto
+    CompareRequest:
+      type: object
+      description: '`POST /compare`.'
+      required:
+      - reference
+      - candidate
+      - dt
+      properties:
+        candidate:
+          type: array
+          items:
+            type: number
+          minItems: 16
+        dt:
+          type: number
+          description: Sampling interval dt (s)
+          maximum: 1000
+          minimum: 1e-9
+        phase_time_scale:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'T_phase (s) of the phase metric; default: the reference''s dominant period.'
+        reference:
+          type: array
+          items:
+            type: number
+          minItems: 16
+      additionalProperties: false
+    ComponentHistories:
+      type: object
+      description: The four components.
+      required:
+      - cl_h
+      - cm_h
+      - cl_a
+      - cm_a
+      properties:
+        cl_a:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_L from pitch.
+        cl_h:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_L from heave.
+        cm_a:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_M from pitch.
+        cm_h:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_M from heave.
+    ComponentSummaries:
+      type: object
+      description: The four components.
+      required:
+      - cl_h
+      - cm_h
+      - cl_a
+      - cm_a
+      properties:
+        cl_a:
+          $ref: '#/components/schemas/ComponentSummary'
+          description: C_L from pitch.
+        cl_h:
+          $ref: '#/components/schemas/ComponentSummary'
+          description: C_L from heave.
+        cm_a:
+          $ref: '#/components/schemas/ComponentSummary'
+          description: C_M from pitch.
+        cm_h:
+          $ref: '#/components/schemas/ComponentSummary'
+          description: C_M from heave.
+    ComponentSummary:
+      type: object
+      description: One component (target) of a motion model.
+      required:
+      - neurons
+      - regularization
+      properties:
+        neurons:
+          type: integer
+          description: Hidden neurons.
+          minimum: 0
+        regularization:
+          type: number
+          format: double
+          description: Tikhonov lambda.
+        validation_mse:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Mean validation MSE of the standardised target (absent when not cross-validated).
+    DerivativeTable:
+      type: object
+      description: Scanlan's derivatives against reduced velocity (K = 2 pi / v_r).
+      required:
+      - reduced_velocity
+      - H1
+      - H2
+      - H3
+      - H4
+      - A1
+      - A2
+      - A3
+      - A4
+      properties:
+        A1:
+          type: array
+          items:
+            type: number
+            format: double
+          description: A1*.
+        A2:
+          type: array
+          items:
+            type: number
+            format: double
+          description: A2*.
+        A3:
+          type: array
+          items:
+            type: number
+            format: double
+          description: A3*.
+        A4:
+          type: array
+          items:
+            type: number
+            format: double
+          description: A4*.
+        H1:
+          type: array
+          items:
+            type: number
+            format: double
+          description: H1*.
+        H2:
+          type: array
+          items:
+            type: number
+            format: double
+          description: H2*.
+        H3:
+          type: array
+          items:
+            type: number
+            format: double
+          description: H3*.
+        H4:
+          type: array
+          items:
+            type: number
+            format: double
+          description: H4*.
+        reduced_velocity:
+          type: array
+          items:
+            type: number
+            format: double
+          description: v_r = U / (f B).
+      additionalProperties: false
+    DerivativesRequest:
+      type: object
+      description: '`POST /models/{id}/derivatives`.'
+      required:
+      - reduced_velocities
+      properties:
+        heave_amplitude:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Heave amplitude (m), in [1e-6 B, B]; default: middle of the trained range.'
+        pitch_amplitude:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Pitch amplitude (rad), in [1e-6, 0.5]; default: middle of the trained range.'
+        reduced_velocities:
+          type: array
+          items:
+            type: number
+            description: Reduced velocity v_r = U / (f B)
+            maximum: 1000
+            minimum: 0.01
+          minItems: 1
+      additionalProperties: false
+    DerivativesResponse:
+      allOf:
+      - $ref: '#/components/schemas/DerivativeTable'
+        description: The table, flattened into the response.
+      - type: object
+        required:
+        - warnings
+        properties:
+          fit_r2:
+            oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/FitR2'
+              description: Fit quality (extracted tables only).
+          warnings:
+            type: array
+            items:
+              type: string
+            description: Warnings.
+      description: 'A derivative table with its fit quality and warnings (JSON; CSV on `Accept: text/csv`).'
+    FieldError:
+      type: object
+      description: One field-level fault.
+      required:
+      - pointer
+      - detail
+      properties:
+        detail:
+          type: string
+          description: What is wrong.
+        pointer:
+          type: string
+          description: JSON pointer into the request body (`/records/3/dt`).
+    FitR2:
+      type: object
+      description: R^2 of each least-squares fit, per reduced velocity.
+      required:
+      - lift_heave
+      - moment_heave
+      - lift_pitch
+      - moment_pitch
+      properties:
+        lift_heave:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_Lh fit (H1, H4).
+        lift_pitch:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_La fit (H2, H3).
+        moment_heave:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_Mh fit (A1, A4).
+        moment_pitch:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_Ma fit (A2, A3).
+    FlatPlateDerivativesRequest:
+      type: object
+      description: '`POST /reference/flat-plate/derivatives`.'
+      required:
+      - reduced_velocities
+      properties:
+        reduced_velocities:
+          type: array
+          items:
+            type: number
+            description: Reduced velocity v_r = U / (f B)
+            maximum: 1000
+            minimum: 0.01
+          minItems: 1
+      additionalProperties: false
+    FlatPlateRecordsRequest:
+      type: object
+      description: |-
+        `POST /reference/flat-plate/records`: every field optional (defaults: the bundled
+        model's training set).
+      properties:
+        air_density:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: rho (kg/m^3).
+        cycles:
+          type:
+          - integer
+          - 'null'
+          description: Cycles per record.
+          minimum: 0
+        heave_amplitudes:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Heave amplitudes (m).
+        pitch_amplitudes:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Pitch amplitudes (rad).
+        points_per_cycle:
+          type:
+          - integer
+          - 'null'
+          description: Samples per cycle.
+          minimum: 0
+        reduced_velocities:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Reduced velocities v_r = U / (f B).
+        width:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: B (m).
+        wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: U (m/s) of every record.
+      additionalProperties: false
+    FlutterRequest:
+      oneOf:
+      - $ref: '#/components/schemas/StoredModelFlutterRequest'
+        description: On a stored model.
+      - $ref: '#/components/schemas/TableFlutterRequest'
+        description: 'On a derivative table (boxed: it holds the whole table).'
+      description: |-
+        `POST /flutter`: a stored model (`model`) or a derivative table (`section` +
+        `derivatives`). The form is told by its fields; fields of the other form are refused.
+    FlutterResponse:
+      type: object
+      description: A flutter answer.
+      required:
+      - iterations
+      - warnings
+      - method
+      - seconds
+      properties:
+        critical_wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: U_cr (m/s); null when there is no flutter in the range.
+        flutter_frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Flutter frequency (Hz).
+        iterations:
+          type: array
+          items:
+            $ref: '#/components/schemas/IterationDto'
+          description: The evaluated points.
+        method:
+          $ref: '#/components/schemas/Method'
+          description: Method used.
+        reduced_velocity:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: v_r = U_cr / (f_cr B).
+        seconds:
+          type: number
+          format: double
+          description: Wall time (s).
+        warnings:
+          type: array
+          items:
+            type: string
+          description: Explanations (no flutter in range, extrapolation, ...).
+    GeneratedRecords:
+      type: object
+      description: A train body without options, as the record generator answers it.
+      required:
+      - section
+      - records
+      properties:
+        records:
+          type: array
+          items:
+            $ref: '#/components/schemas/Record'
+          description: The records.
+        section:
+          $ref: '#/components/schemas/Section'
+          description: The section.
+    IterationDto:
+      type: object
+      description: One evaluated wind speed of a flutter search.
+      required:
+      - wind_speed
+      - growth_rate
+      - stable
+      properties:
+        frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Its frequency (Hz), when measured.
+        growth_rate:
+          type: number
+          format: double
+          description: Growth rate sigma (1/s) of the least stable mode.
+        stable:
+          type: boolean
+          description: sigma < 0.
+        wind_speed:
+          type: number
+          format: double
+          description: U (m/s).
+    JobList:
+      type: object
+      description: '`GET /jobs`.'
+      required:
+      - jobs
+      properties:
+        jobs:
+          type: array
+          items:
+            $ref: '#/components/schemas/JobView'
+          description: Recent jobs, newest first.
+    JobView:
+      type: object
+      description: The job as the API shows it.
+      required:
+      - id
+      - kind
+      - status
+      - progress
+      - created_at
+      properties:
+        created_at:
+          type: string
+          format: date-time
+          description: RFC 3339.
+        error:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Problem'
+            description: Why it failed (failed jobs).
+        id:
+          type: string
+          description: Id (`/jobs/{id}`).
+        kind:
+          $ref: '#/components/schemas/Kind'
+        progress:
+          type: number
+          format: double
+          description: Fraction done, in [0, 1].
+          maximum: 1
+          minimum: 0
+        result:
+          type:
+          - object
+          - 'null'
+          description: The answer the synchronous request would have given (succeeded jobs).
+        status:
+          $ref: '#/components/schemas/Status'
+    Kind:
+      type: string
+      description: What a job does.
+      enum:
+      - train
+      - flutter
+    Method:
+      type: string
+      description: Flutter method.
+      enum:
+      - time-domain
+      - frequency-domain
+    Metrics:
+      type: object
+      description: 'Kavrakov-Kareem-Morgenthal comparison metrics, each in [0, 1] (1: identical).'
+      required:
+      - rms
+      - peak
+      - phase
+      - correlation
+      - r2
+      - wavelet
+      - magnitude
+      properties:
+        correlation:
+          type: number
+          format: double
+          description: Pearson correlation.
+        magnitude:
+          type: number
+          format: double
+          description: Magnitude after DTW alignment.
+        peak:
+          type: number
+          format: double
+          description: exp(-|max|x1| - max|x2|| / max|x1|).
+        phase:
+          type: number
+          format: double
+          description: exp(-|tau*| / T_phase).
+        r2:
+          type: number
+          format: double
+          description: max(1 - SSE / SST, 0).
+        rms:
+          type: number
+          format: double
+          description: exp(-|rms1 - rms2| / rms1).
+        wavelet:
+          type: number
+          format: double
+          description: Morlet wavelet metric.
+    ModelFlutterRequest:
+      type: object
+      description: '`POST /models/{id}/flutter`: the model is the one in the path.'
+      required:
+      - structure
+      properties:
+        method:
+          $ref: '#/components/schemas/Method'
+          description: Method (default time-domain).
+        structure:
+          $ref: '#/components/schemas/Structure'
+          description: The structure.
+        tolerance:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Tolerance on U_cr (m/s) of the time-domain search.
+        wind_speed_range:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Wind-speed bracket [lo, hi] (m/s); default from the structure and the model.
+      additionalProperties: false
+    ModelList:
+      type: object
+      description: '`GET /models`.'
+      required:
+      - models
+      properties:
+        models:
+          type: array
+          items:
+            $ref: '#/components/schemas/ModelSummary'
+          description: Summaries, by id.
+    ModelSummary:
+      type: object
+      description: The model summary of the API.
+      required:
+      - id
+      - version
+      - created_at
+      - section
+      - components
+      - rows
+      - domain
+      - training_seconds
+      - seed
+      properties:
+        components:
+          $ref: '#/components/schemas/ComponentSummaries'
+          description: The four components.
+        created_at:
+          type: string
+          format: date-time
+          description: RFC 3339 time of training.
+        domain:
+          $ref: '#/components/schemas/TrainingDomain'
+          description: Training domain.
+        id:
+          type: string
+          description: Id.
+        rows:
+          $ref: '#/components/schemas/Rows'
+          description: Training rows per motion.
+        section:
+          $ref: '#/components/schemas/Section'
+          description: Section.
+        seed:
+          type: integer
+          format: int64
+          description: Seed.
+          minimum: 0
+        selection:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Selections'
+            description: Selection grids and choices per motion (absent when nothing was cross-validated).
+        training_seconds:
+          type: number
+          format: double
+          description: Training wall time (s).
+        version:
+          type: integer
+          format: int64
+          description: 'Version: 1 for a new id, +1 on every retraining.'
+          minimum: 0
+    Prediction:
+      type: object
+      description: Forces predicted for a motion history.
+      required:
+      - cl
+      - cm
+      - lift
+      - moment
+      - components
+      - warnings
+      properties:
+        cl:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_L = C_Lh + C_La.
+        cm:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_M = C_Mh + C_Ma.
+        components:
+          $ref: '#/components/schemas/ComponentHistories'
+          description: The components.
+        lift:
+          type: array
+          items:
+            type: number
+            format: double
+          description: L (N/m), positive downward.
+        moment:
+          type: array
+          items:
+            type: number
+            format: double
+          description: M (N m/m), nose-up.
+        warnings:
+          type: array
+          items:
+            type: string
+          description: Where the motion leaves the training domain.
+    PredictionRequest:
+      type: object
+      description: '`POST /models/{id}/predict`: motion histories (absent = zero).'
+      required:
+      - wind_speed
+      - dt
+      properties:
+        dt:
+          type: number
+          description: Sampling interval dt (s)
+          maximum: 1000
+          minimum: 1e-9
+        heave:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+          minItems: 16
+        pitch:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+          minItems: 16
+        wind_speed:
+          type: number
+          description: Wind speed U (m/s)
+          maximum: 1000
+          exclusiveMinimum: 0
+      additionalProperties: false
+    Problem:
+      type: object
+      description: A problem response (RFC 9457 problem details, `application/problem+json`).
+      required:
+      - type
+      - title
+      - status
+      - detail
+      properties:
+        detail:
+          type: string
+          description: Human-readable detail naming the field.
+        errors:
+          type: array
+          items:
+            $ref: '#/components/schemas/FieldError'
+          description: Field errors.
+        status:
+          type: integer
+          format: int32
+          description: HTTP status.
+          minimum: 0
+        title:
+          type: string
+          description: Short title.
+        type:
+          type: string
+          description: Problem type URI (a stable tag).
+    Readiness:
+      type: object
+      description: '`GET /health/ready`.'
+      required:
+      - ready
+      - models
+      - skipped
+      properties:
+        models:
+          type: integer
+          description: Models in memory.
+          minimum: 0
+        ready:
+          type: boolean
+          description: Loaded and not draining.
+        skipped:
+          type: array
+          items:
+            $ref: '#/components/schemas/SkippedFile'
+          description: Files skipped at load, with reasons.
+    Record:
+      type: object
+      description: |-
+        One forced-oscillation record. Exactly one force pair: `lift` + `moment` (N/m,
+        N m/m) or `cl` + `cm`; velocity, acceleration and frequency are estimated when absent.
+      required:
+      - motion
+      - wind_speed
+      - dt
+      - displacement
+      properties:
+        acceleration:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Acceleration; estimated when absent.
+        cl:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Lift coefficient L / (0.5 rho U^2 B), with `cm`.
+        cm:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Moment coefficient M / (0.5 rho U^2 B^2), with `cl`.
+        displacement:
+          type: array
+          items:
+            type: number
+          minItems: 16
+        dt:
+          type: number
+          description: Sampling interval dt (s)
+          maximum: 1000
+          minimum: 1e-9
+        frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Oscillation frequency (Hz); estimated from the displacement spectrum when absent.
+        lift:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Lift (N/m), with `moment`.
+        moment:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Moment (N m/m), with `lift`.
+        motion:
+          type: string
+          description: '`heave` or `pitch`.'
+          pattern: ^(heave|pitch)$
+        velocity:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Velocity; estimated when absent.
+        wind_speed:
+          type: number
+          description: Wind speed U (m/s)
+          maximum: 1000
+          exclusiveMinimum: 0
+      additionalProperties: false
+    Rows:
+      type: object
+      description: Training rows per motion.
+      required:
+      - heave
+      - pitch
+      properties:
+        heave:
+          type: integer
+          description: Heave rows.
+          minimum: 0
+        pitch:
+          type: integer
+          description: Pitch rows.
+          minimum: 0
+    Section:
+      type: object
+      description: A deck cross-section.
+      required:
+      - width
+      - air_density
+      properties:
+        air_density:
+          type: number
+          description: Air density rho (kg/m^3)
+          maximum: 100
+          exclusiveMinimum: 0
+        description:
+          type:
+          - string
+          - 'null'
+          description: Free text.
+        width:
+          type: number
+          description: Chord width B (m)
+          maximum: 1000
+          exclusiveMinimum: 0
+      additionalProperties: false
+    Selection:
+      type: object
+      description: What a motion model's selection measured.
+      required:
+      - neuron_grid
+      - regularization_grid
+      - folds
+      - tolerance
+      - targets
+      properties:
+        folds:
+          type: integer
+          description: Folds (whole reduced velocities held out).
+          minimum: 0
+        neuron_grid:
+          type: array
+          items:
+            type: integer
+            minimum: 0
+          description: Neuron counts tried.
+        regularization_grid:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Lambdas tried.
+        targets:
+          type: array
+          items:
+            $ref: '#/components/schemas/TargetGridDto'
+          description: 'Per target: C_L, C_M.'
+        tolerance:
+          type: number
+          format: double
+          description: Equivalence tolerance of the selection rule.
+    Selections:
+      type: object
+      description: Selections per motion (a motion whose hyper-parameters were fixed has none).
+      properties:
+        heave:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Selection'
+            description: Heave model.
+        pitch:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Selection'
+            description: Pitch model.
+    SkippedFile:
+      type: object
+      description: A model file the store could not load.
+      required:
+      - file
+      - reason
+      properties:
+        file:
+          type: string
+          description: File (or location) name.
+        reason:
+          type: string
+          description: Why.
+    Status:
+      type: string
+      description: A job's status as the API shows it.
+      enum:
+      - queued
+      - running
+      - succeeded
+      - failed
+      - cancelled
+    StoredModelFlutterRequest:
+      type: object
+      description: '`POST /flutter` on a stored model.'
+      required:
+      - model
+      - structure
+      properties:
+        method:
+          $ref: '#/components/schemas/Method'
+          description: Method (default time-domain).
+        model:
+          type: string
+          description: The stored model's id.
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+        structure:
+          $ref: '#/components/schemas/Structure'
+          description: The structure.
+        tolerance:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Tolerance on U_cr (m/s) of the time-domain search.
+        wind_speed_range:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Wind-speed bracket [lo, hi] (m/s).
+      additionalProperties: false
+    Structure:
+      type: object
+      description: Sectional properties of the 2-DOF structure, per unit span.
+      required:
+      - mass
+      - inertia
+      - heave_frequency
+      - pitch_frequency
+      - damping_ratio
+      properties:
+        damping_ratio:
+          type: number
+          format: double
+          description: Damping ratio of both modes (viscous), in [0, 1).
+          minimum: 0
+          exclusiveMaximum: 1
+        heave_damping_ratio:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Heave damping ratio, overriding `damping_ratio`.
+          minimum: 0
+          exclusiveMaximum: 1
+        heave_frequency:
+          type: number
+          format: double
+          description: Heave natural frequency f_h (Hz).
+          exclusiveMinimum: 0
+        inertia:
+          type: number
+          format: double
+          description: Mass moment of inertia I (kg m^2/m).
+          exclusiveMinimum: 0
+        mass:
+          type: number
+          format: double
+          description: Mass m (kg/m).
+          exclusiveMinimum: 0
+        pitch_damping_ratio:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Pitch damping ratio, overriding `damping_ratio`.
+          minimum: 0
+          exclusiveMaximum: 1
+        pitch_frequency:
+          type: number
+          format: double
+          description: Pitch natural frequency f_a (Hz).
+          exclusiveMinimum: 0
+      additionalProperties: false
+    TableFlutterRequest:
+      type: object
+      description: '`POST /flutter` on a derivative table (always frequency domain).'
+      required:
+      - section
+      - derivatives
+      - structure
+      properties:
+        derivatives:
+          $ref: '#/components/schemas/DerivativeTable'
+          description: The derivative table (at least 4 rows, increasing v_r).
+        section:
+          $ref: '#/components/schemas/Section'
+          description: The section the table belongs to.
+        structure:
+          $ref: '#/components/schemas/Structure'
+          description: The structure.
+        wind_speed_range:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Wind-speed bracket [lo, hi] (m/s).
+      additionalProperties: false
+    TargetGridDto:
+      type: object
+      description: |-
+        One target's selection grid: validation MSE of the standardised target, mean and
+        standard deviation over folds, `[neuron][lambda]`.
+      required:
+      - mean_mse
+      - std_mse
+      - neurons
+      - regularization
+      - validation_mse
+      properties:
+        mean_mse:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: Mean over folds.
+        neurons:
+          type: integer
+          description: Chosen neuron count.
+          minimum: 0
+        regularization:
+          type: number
+          format: double
+          description: Chosen lambda.
+        std_mse:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: Standard deviation over folds (population).
+        validation_mse:
+          type: number
+          format: double
+          description: Mean validation MSE of the chosen cell.
+    TrainRequest:
+      type: object
+      description: '`POST /models/{id}/train` (JSON).'
+      required:
+      - section
+      - records
+      properties:
+        records:
+          type: array
+          items:
+            $ref: '#/components/schemas/Record'
+          description: The records.
+        section:
+          $ref: '#/components/schemas/Section'
+          description: The section.
+        training:
+          $ref: '#/components/schemas/Training'
+          description: Options.
+      additionalProperties: false
+    Training:
+      type: object
+      description: '`training` of a train request; every field optional.'
+      properties:
+        cycles:
+          type:
+          - integer
+          - 'null'
+          description: Cycles N_c to keep.
+          minimum: 0
+        folds:
+          type:
+          - integer
+          - 'null'
+          description: Cross-validation folds (default 5).
+          minimum: 0
+        neuron_grid:
+          type:
+          - array
+          - 'null'
+          items:
+            type: integer
+            minimum: 0
+          description: Neuron counts to try.
+        neurons:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/AutoOr_u64'
+            description: Hidden neurons (1..=5000) or "auto".
+        points_per_cycle:
+          type:
+          - integer
+          - 'null'
+          description: Points per cycle N_tp to keep.
+          minimum: 0
+        regularization:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/AutoOr_f64'
+            description: Tikhonov lambda (>= 0) or "auto".
+        regularization_grid:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Lambdas to try.
+        seed:
+          type:
+          - integer
+          - 'null'
+          format: int64
+          description: Seed of the hidden layer (default 0).
+          minimum: 0
+        skip_cycles:
+          type:
+          - integer
+          - 'null'
+          description: Cycles to skip at the start.
+          minimum: 0
+      additionalProperties: false
+    TrainingDomain:
+      type: object
+      description: What the model may be asked without extrapolating.
+      required:
+      - reduced_velocity
+      - heave_amplitude
+      - pitch_amplitude
+      properties:
+        heave_amplitude:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Heave amplitudes (m), [lo, hi].
+        pitch_amplitude:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Pitch amplitudes (rad), [lo, hi].
+        reduced_velocity:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Reduced velocities both motions were trained on, [lo, hi].
   responses:
     Problem:
       description: Problem details (RFC 9457)
       content:
-        application/problem+json: { schema: { $ref: "#/components/schemas/Problem" } }
-    Accepted:
-      description: Running as a job
-      headers:
-        Location: { schema: { type: string }, description: "/jobs/{job}" }
-      content:
-        application/json: { schema: { $ref: "#/components/schemas/Job" } }
-  schemas:
-    Problem:
-      type: object
-      required: [type, title, status, detail]
-      properties:
-        type: { type: string }
-        title: { type: string }
-        status: { type: integer }
-        detail: { type: string }
-        errors:
-          type: array
-          items:
-            type: object
-            required: [pointer, detail]
-            properties:
-              pointer: { type: string, description: JSON pointer into the request body }
-              detail: { type: string }
-    Readiness:
-      type: object
-      properties:
-        ready: { type: boolean }
-        models: { type: integer }
-        skipped: { type: array, items: { type: object, properties: { file: { type: string }, reason: { type: string } } } }
-    Section:
-      type: object
-      required: [width, air_density]
-      properties:
-        width: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "Chord width B (m)" }
-        air_density: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 100, description: "rho (kg/m^3)" }
-        description: { type: string, nullable: true }
-    Record:
-      type: object
-      required: [motion, wind_speed, dt, displacement]
-      description: "Exactly one force pair: lift + moment (N/m, N m/m) or cl + cm."
-      properties:
-        motion: { type: string, enum: [heave, pitch] }
-        wind_speed: { type: number, minimum: 0, exclusiveMinimum: true, maximum: 1000, description: "U (m/s)" }
-        dt: { type: number, minimum: 1.0e-9, maximum: 1000, description: "Sampling interval (s)" }
-        displacement: { type: array, items: { type: number }, minItems: 16 }
-        velocity: { type: array, items: { type: number } }
-        acceleration: { type: array, items: { type: number } }
-        lift: { type: array, items: { type: number } }
-        moment: { type: array, items: { type: number } }
-        cl: { type: array, items: { type: number } }
-        cm: { type: array, items: { type: number } }
-        frequency: { type: number }
-    Training:
-      type: object
-      properties:
-        neurons: { oneOf: [{ type: integer, minimum: 1, maximum: 5000 }, { type: string, enum: [auto] }] }
-        regularization: { oneOf: [{ type: number, minimum: 0 }, { type: string, enum: [auto] }] }
-        seed: { type: integer, minimum: 0 }
-        folds: { type: integer, minimum: 2 }
-        neuron_grid: { type: array, items: { type: integer } }
-        regularization_grid: { type: array, items: { type: number } }
-        points_per_cycle: { type: integer }
-        cycles: { type: integer }
-        skip_cycles: { type: integer }
-    TrainRequest:
-      type: object
-      required: [section, records]
-      properties:
-        section: { $ref: "#/components/schemas/Section" }
-        records: { type: array, items: { $ref: "#/components/schemas/Record" } }
-        training: { $ref: "#/components/schemas/Training" }
-    Component:
-      type: object
-      required: [neurons, regularization]
-      properties:
-        neurons: { type: integer }
-        regularization: { type: number }
-        validation_mse: { type: number }
-    ModelSummary:
-      type: object
-      required: [id, version, created_at, section, components, rows, domain, training_seconds, seed]
-      properties:
-        id: { type: string }
-        version: { type: integer }
-        created_at: { type: string, format: date-time }
-        section: { $ref: "#/components/schemas/Section" }
-        components:
-          type: object
-          properties:
-            cl_h: { $ref: "#/components/schemas/Component" }
-            cm_h: { $ref: "#/components/schemas/Component" }
-            cl_a: { $ref: "#/components/schemas/Component" }
-            cm_a: { $ref: "#/components/schemas/Component" }
-        selection: { type: object, description: "Per motion: grids, mean/std validation MSE, choices" }
-        rows: { type: object, properties: { heave: { type: integer }, pitch: { type: integer } } }
-        domain:
-          type: object
-          properties:
-            reduced_velocity: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
-            heave_amplitude: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
-            pitch_amplitude: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
-        training_seconds: { type: number }
-        seed: { type: integer }
-    Prediction:
-      type: object
-      required: [cl, cm, lift, moment, components, warnings]
-      properties:
-        cl: { type: array, items: { type: number } }
-        cm: { type: array, items: { type: number } }
-        lift: { type: array, items: { type: number } }
-        moment: { type: array, items: { type: number } }
-        components:
-          type: object
-          properties:
-            cl_h: { type: array, items: { type: number } }
-            cm_h: { type: array, items: { type: number } }
-            cl_a: { type: array, items: { type: number } }
-            cm_a: { type: array, items: { type: number } }
-        warnings: { type: array, items: { type: string } }
-    DerivativeTable:
-      type: object
-      required: [reduced_velocity, H1, H2, H3, H4, A1, A2, A3, A4]
-      properties:
-        reduced_velocity: { type: array, items: { type: number } }
-        H1: { type: array, items: { type: number } }
-        H2: { type: array, items: { type: number } }
-        H3: { type: array, items: { type: number } }
-        H4: { type: array, items: { type: number } }
-        A1: { type: array, items: { type: number } }
-        A2: { type: array, items: { type: number } }
-        A3: { type: array, items: { type: number } }
-        A4: { type: array, items: { type: number } }
-    DerivativesResponse:
-      allOf:
-        - { $ref: "#/components/schemas/DerivativeTable" }
-        - type: object
-          properties:
-            fit_r2: { type: object }
-            warnings: { type: array, items: { type: string } }
-    Structure:
-      type: object
-      required: [mass, inertia, heave_frequency, pitch_frequency, damping_ratio]
-      properties:
-        mass: { type: number, minimum: 0, exclusiveMinimum: true, description: "kg/m" }
-        inertia: { type: number, minimum: 0, exclusiveMinimum: true, description: "kg m^2/m" }
-        heave_frequency: { type: number, minimum: 0, exclusiveMinimum: true, description: Hz }
-        pitch_frequency: { type: number, minimum: 0, exclusiveMinimum: true, description: Hz }
-        damping_ratio: { type: number, minimum: 0, exclusiveMaximum: true, maximum: 1 }
-        heave_damping_ratio: { type: number, nullable: true }
-        pitch_damping_ratio: { type: number, nullable: true }
-    FlutterRequest:
-      type: object
-      required: [structure]
-      properties:
-        model: { type: string, description: "Stored model (POST /flutter only)" }
-        structure: { $ref: "#/components/schemas/Structure" }
-        method: { type: string, enum: [time-domain, frequency-domain] }
-        wind_speed_range: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
-        tolerance: { type: number }
-        section: { $ref: "#/components/schemas/Section" }
-        derivatives: { $ref: "#/components/schemas/DerivativeTable" }
-    FlutterResponse:
-      type: object
-      required: [critical_wind_speed, method, iterations, warnings, seconds]
-      properties:
-        critical_wind_speed: { type: number, nullable: true }
-        flutter_frequency: { type: number, nullable: true }
-        reduced_velocity: { type: number, nullable: true }
-        method: { type: string, enum: [time-domain, frequency-domain] }
-        iterations:
-          type: array
-          items:
-            type: object
-            required: [wind_speed, growth_rate, stable]
-            properties:
-              wind_speed: { type: number }
-              growth_rate: { type: number }
-              frequency: { type: number, nullable: true }
-              stable: { type: boolean }
-        warnings: { type: array, items: { type: string } }
-        seconds: { type: number }
-    Metrics:
-      type: object
-      required: [rms, peak, phase, correlation, r2, wavelet, magnitude]
-      properties:
-        rms: { type: number }
-        peak: { type: number }
-        phase: { type: number }
-        correlation: { type: number }
-        r2: { type: number }
-        wavelet: { type: number }
-        magnitude: { type: number }
-    Job:
-      type: object
-      required: [id, kind, status, progress, created_at]
-      properties:
-        id: { type: string }
-        kind: { type: string, enum: [train, flutter] }
-        status: { type: string, enum: [queued, running, succeeded, failed, cancelled] }
-        progress: { type: number, minimum: 0, maximum: 1 }
-        created_at: { type: string, format: date-time }
-        result: { type: object }
-        error: { $ref: "#/components/schemas/Problem" }
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+tags:
+- name: health
+  description: Liveness, readiness, metrics, this contract
+- name: models
+  description: Stored section models
+- name: analysis
+  description: Forces, derivatives, comparison metrics
+- name: flutter
+  description: Critical flutter wind speed
+- name: jobs
+  description: Background jobs
+- name: reference
+  description: The flat plate (Theodorsen)

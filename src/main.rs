@@ -29,6 +29,8 @@ enum Command {
         #[arg(long, default_value = "127.0.0.1:8080")]
         addr: String,
     },
+    /// Prints the OpenAPI contract (YAML) generated from the code: `openapi.yaml`.
+    Openapi,
     /// Regenerates the bundled models (flat plate) into the models folder.
     BuildDefaultModels {
         /// Models folder.
@@ -193,6 +195,10 @@ fn main() -> ExitCode {
     match cli.command {
         Some(Command::Serve(args)) => serve(args),
         Some(Command::Healthcheck { addr }) => healthcheck(&addr),
+        Some(Command::Openapi) => {
+            print!("{}", aeroelm::http::openapi::yaml());
+            ExitCode::SUCCESS
+        }
         Some(Command::BuildDefaultModels { models }) => {
             let stored = bundled::build_flat_plate();
             match FsStore::open(&models).and_then(|s| s.put(&stored)) {

@@ -3,15 +3,11 @@
 //! 2 x 2000 cases per run (proptest's default shrinking on failure).
 
 use aeroelm::aero::records::{RecordInput, Section};
-use aeroelm::http::csv;
+use aeroelm::http::csv::{self, CsvQuery};
 use proptest::prelude::*;
-use std::collections::HashMap;
 
-fn query() -> HashMap<String, String> {
-    HashMap::from([
-        ("width".into(), "31".into()),
-        ("air_density".into(), "1.2".into()),
-    ])
+fn query() -> CsvQuery {
+    CsvQuery::parse(Some("width=31&air_density=1.2")).unwrap()
 }
 
 fn number() -> impl Strategy<Value = f64> {
@@ -41,7 +37,7 @@ proptest! {
             text.push_str(l);
             text.push('\n');
         }
-        if let Ok(req) = csv::parse(&text, &query()) {
+        if let Ok(req) = csv::parse(text.as_bytes(), &query()) {
             for r in &req.records {
                 prop_assert!(r.displacement.iter().all(|v| v.is_finite()));
                 prop_assert!(r.wind_speed.is_finite());

@@ -15,6 +15,10 @@ use std::f64::consts::PI;
 const POINTS_PER_CYCLE: usize = 64;
 const CYCLES: usize = 4;
 
+/// Pitch amplitudes accepted by [`extract`] (rad): below, the motion is lost in the
+/// model's rounding; above (about 30 degrees), it is no longer small motion.
+pub const PITCH_AMPLITUDE_RANGE: [f64; 2] = [1e-6, 0.5];
+
 /// Derivatives versus reduced velocity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[allow(non_snake_case, missing_docs)]
@@ -197,7 +201,7 @@ pub fn extract(
         None => mid(Motion::Heave),
     };
     let a0 = match pitch_amplitude {
-        Some(a) => within("pitch_amplitude", a, [1e-6, 0.5])?,
+        Some(a) => within("pitch_amplitude", a, PITCH_AMPLITUDE_RANGE)?,
         None => mid(Motion::Pitch),
     };
     let mut table = DerivativeTable::default();

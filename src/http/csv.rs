@@ -1,35 +1,92 @@
-//! The CSV form of a train request: one row per sample, rows of a record contiguous.
+//! The CSV edge: train bodies in (through the `csv` crate: quoting, header-named
+//! columns, errors with line and column), derivative tables out.
 //!
-//! Header (any order): `record,motion,wind_speed,time,displacement` plus either
-//! `lift,moment` or `cl,cm`, optionally `velocity,acceleration`. `time` must advance
-//! uniformly within a record (its step is the record's dt). Section and training options
-//! come as query parameters (`width`, `air_density`, `neurons`, `regularization`, `seed`,
-//! `folds`).
+//! Train body header (any order): `record,motion,wind_speed,time,displacement` plus
+//! either `lift,moment` or `cl,cm`, optionally `velocity,acceleration`. One row per
+//! sample, the rows of a record contiguous; `time` advances uniformly within a record (its
+//! step is the record's dt). Section and training options come as query parameters
+//! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
 
-use super::dto::{AutoOr, AutoWord, TrainRequest, TrainingDto};
+use super::dto::{AutoOr, AutoWord, RecordDto, SectionDto, TrainRequest, TrainingDto};
 use super::error::Problem;
-use crate::aero::records::{RecordInput, Section};
-use std::collections::HashMap;
+use crate::aero::derivatives::DerivativeTable;
+use serde::Deserialize;
+use utoipa::IntoParams;
 
-fn bad(line: usize, detail: impl Into<String>) -> Problem {
-    Problem::invalid("", format!("CSV line {line}: {}", detail.into()))
+/// Query parameters of a CSV train body.
+#[derive(Debug, Clone, Default, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct CsvQuery {
+    /// Chord width B (m); required with a CSV body.
+    pub width: Option<f64>,
+    /// Air density rho (kg/m^3); required with a CSV body.
+    pub air_density: Option<f64>,
+    /// Hidden neurons (1..=5000) or `auto`.
+    pub neurons: Option<String>,
+    /// Tikhonov lambda (>= 0) or `auto`.
+    pub regularization: Option<String>,
+    /// Seed of the hidden layer.
+    pub seed: Option<u64>,
+    /// Cross-validation folds.
+    pub folds: Option<usize>,
+    /// Points per cycle N_tp to keep.
+    pub points_per_cycle: Option<usize>,
+    /// Cycles N_c to keep.
+    pub cycles: Option<usize>,
+    /// Cycles to skip at the start.
+    pub skip_cycles: Option<usize>,
 }
 
-fn query_number(q: &HashMap<String, String>, name: &str) -> Result<Option<f64>, Problem> {
-    q.get(name)
-        .map(|v| {
-            v.parse::<f64>().map_err(|_| {
-                Problem::invalid(format!("/query/{name}"), format!("{v:?} is not a number"))
-            })
+impl CsvQuery {
+    /// Parses a raw query string; a bad or unknown parameter is named (`/query/<name>`).
+    pub fn parse(raw: Option<&str>) -> Result<Self, Problem> {
+        let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(
+            raw.unwrap_or("").as_bytes(),
+        ));
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let name = e.path().to_string();
+            let msg = e.into_inner().to_string();
+            let name = if name == "." {
+                // An unknown parameter: serde names it in the message.
+                msg.split('`').nth(1).unwrap_or("").to_string()
+            } else {
+                name
+            };
+            Problem::invalid(format!("/query/{name}"), msg)
         })
-        .transpose()
+    }
+
+    /// True when no parameter was given.
+    pub fn is_empty(&self) -> bool {
+        let Self {
+            width,
+            air_density,
+            neurons,
+            regularization,
+            seed,
+            folds,
+            points_per_cycle,
+            cycles,
+            skip_cycles,
+        } = self;
+        width.is_none()
+            && air_density.is_none()
+            && neurons.is_none()
+            && regularization.is_none()
+            && seed.is_none()
+            && folds.is_none()
+            && points_per_cycle.is_none()
+            && cycles.is_none()
+            && skip_cycles.is_none()
+    }
 }
 
 fn auto_or<T: std::str::FromStr>(
-    q: &HashMap<String, String>,
+    v: &Option<String>,
     name: &str,
 ) -> Result<Option<AutoOr<T>>, Problem> {
-    match q.get(name).map(String::as_str) {
+    match v.as_deref() {
         None => Ok(None),
         Some("auto") => Ok(Some(AutoOr::Word(AutoWord::Auto))),
         Some(v) => v.parse::<T>().map(|x| Some(AutoOr::Value(x))).map_err(|_| {
@@ -41,148 +98,181 @@ fn auto_or<T: std::str::FromStr>(
     }
 }
 
+fn bad(line: u64, detail: impl std::fmt::Display) -> Problem {
+    Problem::invalid("", format!("CSV line {line}: {detail}"))
+}
+
+/// The columns of a train body, by position.
+struct Columns {
+    record: usize,
+    motion: usize,
+    wind_speed: usize,
+    time: usize,
+    displacement: usize,
+    velocity: Option<usize>,
+    acceleration: Option<usize>,
+    /// (lift or cl, moment or cm, true for lift/moment).
+    forces: (usize, usize, bool),
+}
+
+impl Columns {
+    fn of(header: &csv::StringRecord) -> Result<Self, Problem> {
+        let find = |name: &str| header.iter().position(|c| c == name);
+        let need = |name: &str| {
+            find(name).ok_or_else(|| bad(1, format!("header lacks the column {name:?}")))
+        };
+        let forces = match (find("lift"), find("moment"), find("cl"), find("cm")) {
+            (Some(l), Some(m), None, None) => (l, m, true),
+            (None, None, Some(l), Some(m)) => (l, m, false),
+            _ => return Err(bad(1, "header needs either lift,moment or cl,cm")),
+        };
+        Ok(Self {
+            record: need("record")?,
+            motion: need("motion")?,
+            wind_speed: need("wind_speed")?,
+            time: need("time")?,
+            displacement: need("displacement")?,
+            velocity: find("velocity"),
+            acceleration: find("acceleration"),
+            forces,
+        })
+    }
+}
+
+/// One record being collected.
+struct Pending {
+    name: String,
+    time: Vec<f64>,
+    rec: RecordDto,
+}
+
 /// Parses a CSV train body with its query parameters.
-pub fn parse(text: &str, query: &HashMap<String, String>) -> Result<TrainRequest, Problem> {
-    let width = query_number(query, "width")?
+pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
+    let width = query
+        .width
         .ok_or_else(|| Problem::invalid("/query/width", "required for CSV bodies"))?;
-    let air_density = query_number(query, "air_density")?
+    let air_density = query
+        .air_density
         .ok_or_else(|| Problem::invalid("/query/air_density", "required for CSV bodies"))?;
-    let parse_int = |name: &str| -> Result<Option<u64>, Problem> {
-        query
-            .get(name)
-            .map(|v| {
-                v.parse::<u64>().map_err(|_| {
-                    Problem::invalid(
-                        format!("/query/{name}"),
-                        format!("{v:?} is not an integer >= 0"),
-                    )
-                })
-            })
-            .transpose()
-    };
     let training = TrainingDto {
-        neurons: auto_or::<usize>(query, "neurons")?,
-        regularization: auto_or::<f64>(query, "regularization")?,
-        seed: parse_int("seed")?,
-        folds: parse_int("folds")?.map(|f| f as usize),
+        neurons: auto_or::<usize>(&query.neurons, "neurons")?,
+        regularization: auto_or::<f64>(&query.regularization, "regularization")?,
+        seed: query.seed,
+        folds: query.folds,
+        points_per_cycle: query.points_per_cycle,
+        cycles: query.cycles,
+        skip_cycles: query.skip_cycles,
         ..TrainingDto::default()
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| bad(1, "empty body: expected a header line"))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |name: &str| cols.iter().position(|c| *c == name);
-    let need =
-        |name: &str| find(name).ok_or_else(|| bad(1, format!("header lacks the column {name:?}")));
-    let (c_rec, c_mot, c_u, c_t, c_x) = (
-        need("record")?,
-        need("motion")?,
-        need("wind_speed")?,
-        need("time")?,
-        need("displacement")?,
-    );
-    let forces = match (find("lift"), find("moment"), find("cl"), find("cm")) {
-        (Some(l), Some(m), None, None) => (l, m, true),
-        (None, None, Some(l), Some(m)) => (l, m, false),
-        _ => return Err(bad(1, "header needs either lift,moment or cl,cm")),
-    };
-    let (c_v, c_a) = (find("velocity"), find("acceleration"));
-    struct Acc {
-        name: String,
-        motion: String,
-        u: f64,
-        t: Vec<f64>,
-        rec: RecordInput,
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(body);
+    let header = reader.headers().map_err(|e| bad(1, e))?.clone();
+    if header.iter().all(str::is_empty) {
+        return Err(bad(1, "empty body: expected a header line"));
     }
-    let mut out: Vec<Acc> = Vec::new();
-    for (i, line) in lines {
-        let n = i + 1;
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        if f.len() != cols.len() {
-            return Err(bad(
-                n,
-                format!("has {} fields, the header {}", f.len(), cols.len()),
-            ));
+    let cols = Columns::of(&header)?;
+    let mut out: Vec<Pending> = Vec::new();
+    let mut row = csv::StringRecord::new();
+    loop {
+        match reader.read_record(&mut row) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let line = e.position().map_or(0, csv::Position::line);
+                return Err(match e.kind() {
+                    csv::ErrorKind::UnequalLengths {
+                        expected_len, len, ..
+                    } => bad(line, format!("has {len} fields, the header {expected_len}")),
+                    _ => bad(line, e),
+                });
+            }
         }
+        let line = row.position().map_or(0, csv::Position::line);
         let num = |c: usize| -> Result<f64, Problem> {
-            f[c].parse::<f64>()
+            row[c]
+                .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(n, format!("{}: {:?} is not a finite number", cols[c], f[c])))
+                .ok_or_else(|| {
+                    bad(
+                        line,
+                        format!(
+                            "column {} ({}): {:?} is not a finite number",
+                            c + 1,
+                            &header[c],
+                            &row[c]
+                        ),
+                    )
+                })
         };
-        let name = f[c_rec].to_string();
-        if out.last().is_none_or(|a| a.name != name) {
-            if out.iter().any(|a| a.name == name) {
+        let name = &row[cols.record];
+        let (motion, u) = (&row[cols.motion], num(cols.wind_speed)?);
+        if out.last().is_none_or(|p| p.name != name) {
+            if out.iter().any(|p| p.name == name) {
                 return Err(bad(
-                    n,
+                    line,
                     format!(
                         "record {name:?} resumes after other rows: rows of a record must be contiguous"
                     ),
                 ));
             }
-            let u = num(c_u)?;
-            out.push(Acc {
-                name: name.clone(),
-                motion: f[c_mot].to_string(),
-                u,
-                t: Vec::new(),
-                rec: RecordInput {
-                    motion: f[c_mot].to_string(),
+            out.push(Pending {
+                name: name.to_string(),
+                time: Vec::new(),
+                rec: RecordDto {
+                    motion: motion.to_string(),
                     wind_speed: u,
-                    velocity: c_v.map(|_| Vec::new()),
-                    acceleration: c_a.map(|_| Vec::new()),
-                    ..RecordInput::default()
+                    dt: 0.0,
+                    displacement: Vec::new(),
+                    velocity: cols.velocity.map(|_| Vec::new()),
+                    acceleration: cols.acceleration.map(|_| Vec::new()),
+                    lift: None,
+                    moment: None,
+                    cl: None,
+                    cm: None,
+                    frequency: None,
                 },
             });
         }
-        let acc = out.last_mut().expect("just pushed");
-        if f[c_mot] != acc.motion || num(c_u)? != acc.u {
+        let p = out.last_mut().expect("just pushed");
+        if motion != p.rec.motion || u != p.rec.wind_speed {
             return Err(bad(
-                n,
+                line,
                 format!("motion and wind_speed must be constant within record {name:?}"),
             ));
         }
-        acc.t.push(num(c_t)?);
-        acc.rec.displacement.push(num(c_x)?);
-        if let (Some(c), Some(v)) = (c_v, acc.rec.velocity.as_mut()) {
+        p.time.push(num(cols.time)?);
+        p.rec.displacement.push(num(cols.displacement)?);
+        if let (Some(c), Some(v)) = (cols.velocity, p.rec.velocity.as_mut()) {
             v.push(num(c)?);
         }
-        if let (Some(c), Some(v)) = (c_a, acc.rec.acceleration.as_mut()) {
+        if let (Some(c), Some(v)) = (cols.acceleration, p.rec.acceleration.as_mut()) {
             v.push(num(c)?);
         }
-        let (l, m) = (num(forces.0)?, num(forces.1)?);
-        let (lv, mv) = if forces.2 {
-            (&mut acc.rec.lift, &mut acc.rec.moment)
+        let (l, m, dimensional) = cols.forces;
+        let (l, m) = (num(l)?, num(m)?);
+        let (lv, mv) = if dimensional {
+            (&mut p.rec.lift, &mut p.rec.moment)
         } else {
-            (&mut acc.rec.cl, &mut acc.rec.cm)
+            (&mut p.rec.cl, &mut p.rec.cm)
         };
         lv.get_or_insert_with(Vec::new).push(l);
         mv.get_or_insert_with(Vec::new).push(m);
     }
     let mut records = Vec::with_capacity(out.len());
-    for (k, a) in out.into_iter().enumerate() {
-        let mut rec = a.rec;
-        if a.t.len() >= 2 {
-            let dt = (a.t[a.t.len() - 1] - a.t[0]) / (a.t.len() - 1) as f64;
-            let uniform =
-                a.t.windows(2)
-                    .all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-6 * dt.abs().max(f64::MIN_POSITIVE));
-            if !uniform || dt <= 0.0 {
-                return Err(Problem::invalid(
-                    format!("/records/{k}/dt"),
-                    format!("time of record {:?} must advance in equal steps", a.name),
-                ));
-            }
-            rec.dt = dt;
-        }
+    for (k, p) in out.into_iter().enumerate() {
+        let mut rec = p.rec;
+        rec.dt = uniform_step(&p.time).ok_or_else(|| {
+            Problem::invalid(
+                format!("/records/{k}/dt"),
+                format!("time of record {:?} must advance in equal steps", p.name),
+            )
+        })?;
         records.push(rec);
     }
     Ok(TrainRequest {
-        section: Section {
+        section: SectionDto {
             width,
             air_density,
             description: None,
@@ -190,4 +280,36 @@ pub fn parse(text: &str, query: &HashMap<String, String>) -> Result<TrainRequest
         records,
         training,
     })
+}
+
+/// The common step of uniformly advancing times (one sample: 0, left to validation).
+fn uniform_step(t: &[f64]) -> Option<f64> {
+    if t.len() < 2 {
+        return Some(0.0);
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let uniform = t
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-6 * dt.abs().max(f64::MIN_POSITIVE));
+    (uniform && dt > 0.0).then_some(dt)
+}
+
+/// A derivative table as CSV: a header line, then one row per reduced velocity (numbers
+/// only, so nothing needs quoting).
+pub fn table(t: &DerivativeTable) -> String {
+    let mut out = String::from("reduced_velocity");
+    for (name, _) in t.columns() {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push('\n');
+    for i in 0..t.len() {
+        let row: Vec<String> = std::iter::once(t.reduced_velocity[i])
+            .chain(t.columns().iter().map(|(_, c)| c[i]))
+            .map(|v| format!("{v:.10e}"))
+            .collect();
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
 }

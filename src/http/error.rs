@@ -9,9 +9,10 @@ use axum::Json;
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
+use utoipa::ToSchema;
 
 /// One field-level fault.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, PartialEq, ToSchema)]
 pub struct FieldError {
     /// JSON pointer into the request body (`/records/3/dt`).
     pub pointer: String,
@@ -19,8 +20,8 @@ pub struct FieldError {
     pub detail: String,
 }
 
-/// A problem response.
-#[derive(Debug, Clone, Serialize)]
+/// A problem response (RFC 9457 problem details, `application/problem+json`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct Problem {
     /// Problem type URI (a stable tag).
     #[serde(rename = "type")]
@@ -35,6 +36,7 @@ pub struct Problem {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub errors: Vec<FieldError>,
     #[serde(skip)]
+    #[schema(ignore)]
     retry_after: Option<u64>,
 }
 
@@ -127,30 +129,34 @@ impl IntoResponse for Problem {
     }
 }
 
-/// Domain paths are slash-separated from the request root; a pointer adds the leading
-/// slash (and `prefix`, for domain calls made on a sub-object of the body).
-fn pointer(prefix: &str, path: &str) -> String {
-    if path.is_empty() {
-        prefix.to_string()
-    } else {
-        format!("{prefix}/{path}")
+/// Domain paths are slash-separated from the request root (`records/3/dt`); a JSON
+/// pointer adds the leading slash.
+impl From<AeroError> for Problem {
+    fn from(e: AeroError) -> Self {
+        match e {
+            AeroError::Invalid { path, reason } if path.is_empty() => Self::invalid("", reason),
+            AeroError::Invalid { path, reason } => Self::invalid(format!("/{path}"), reason),
+            AeroError::Engine { context, source } => Self::from_elm(source, &context),
+            AeroError::Cancelled => Self::cancelled(),
+        }
+    }
+}
+
+impl From<StoreError> for Problem {
+    fn from(e: StoreError) -> Self {
+        Self::from_store(e)
+    }
+}
+
+impl From<tokio::task::JoinError> for Problem {
+    fn from(e: tokio::task::JoinError) -> Self {
+        Self::internal(format!("worker failed: {e}"))
     }
 }
 
 impl Problem {
-    /// Maps a domain error raised on the body object at `prefix` (e.g. `""` or `/training`).
-    pub fn from_aero(e: AeroError, prefix: &str) -> Self {
-        match e {
-            AeroError::Invalid { path, reason } => Self::invalid(pointer(prefix, &path), reason),
-            AeroError::Engine { context, source } => Self::from_elm(source, &context),
-            AeroError::Cancelled => {
-                Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
-            }
-        }
-    }
-
     /// Maps an engine error; `context` says which part of the model it concerns.
-    pub fn from_elm(e: ElmError, context: &str) -> Self {
+    fn from_elm(e: ElmError, context: &str) -> Self {
         // Engine parameters all come from the request's `training` object.
         let field = |what: &str| format!("/training/{what}");
         match e {
@@ -164,9 +170,7 @@ impl Problem {
                 ),
             ),
             ElmError::Empty { what } => Self::invalid(field(what), "must not be empty"),
-            ElmError::Cancelled => {
-                Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
-            }
+            ElmError::Cancelled => Self::cancelled(),
             ElmError::Numerical(m) => Self::internal(format!("{context}: {m}")),
             other @ (ElmError::NonFinite { .. } | ElmError::Shape { .. }) => Self::new(
                 StatusCode::UNPROCESSABLE_ENTITY,
@@ -176,8 +180,11 @@ impl Problem {
         }
     }
 
-    /// Maps a store error.
-    pub fn from_store(e: StoreError) -> Self {
+    fn cancelled() -> Self {
+        Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
+    }
+
+    fn from_store(e: StoreError) -> Self {
         match e {
             StoreError::InvalidId(id) => Self::new(
                 StatusCode::UNPROCESSABLE_ENTITY,
@@ -186,5 +193,26 @@ impl Problem {
             ),
             StoreError::Io(m) => Self::internal(m),
         }
+    }
+}
+
+/// The reusable response of every documented failure: a [`Problem`] as
+/// `application/problem+json`.
+pub struct ProblemResponse;
+
+impl<'s> utoipa::ToResponse<'s> for ProblemResponse {
+    fn response() -> (
+        &'s str,
+        utoipa::openapi::RefOr<utoipa::openapi::response::Response>,
+    ) {
+        use utoipa::openapi::{ContentBuilder, Ref, ResponseBuilder};
+        let content = ContentBuilder::new()
+            .schema(Some(Ref::from_schema_name("Problem")))
+            .build();
+        let response = ResponseBuilder::new()
+            .description("Problem details (RFC 9457)")
+            .content("application/problem+json", content)
+            .build();
+        ("Problem", response.into())
     }
 }

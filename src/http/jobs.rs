@@ -7,12 +7,13 @@ use serde_json::Value;
 use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
+use utoipa::ToSchema;
 
 /// Finished jobs kept for polling.
 const KEEP: usize = 200;
 
-/// A job's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// A job's status as the API shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Waiting for a worker.
@@ -27,32 +28,79 @@ pub enum Status {
     Cancelled,
 }
 
+/// What a job does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// A training.
+    Train,
+    /// A flutter search.
+    Flutter,
+}
+
+/// A job's state: the outcome lives in the variant that has one.
+#[derive(Debug)]
+enum State {
+    Queued,
+    Running,
+    Succeeded(Value),
+    Failed(Problem),
+    Cancelled,
+}
+
+impl State {
+    fn status(&self) -> Status {
+        match self {
+            State::Queued => Status::Queued,
+            State::Running => Status::Running,
+            State::Succeeded(_) => Status::Succeeded,
+            State::Failed(_) => Status::Failed,
+            State::Cancelled => Status::Cancelled,
+        }
+    }
+}
+
 /// One job.
 pub struct Job {
     /// Id.
     pub id: String,
-    /// "train" or "flutter".
-    pub kind: &'static str,
+    /// What it does.
+    pub kind: Kind,
     /// RFC 3339 creation time.
     pub created_at: String,
-    state: Mutex<(Status, Option<Value>, Option<Value>)>,
+    state: Mutex<State>,
     progress: AtomicU64,
     /// Set by DELETE; polled by the computation.
     pub cancel: Arc<AtomicBool>,
 }
 
 /// The job as the API shows it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct JobView {
+    /// Id (`/jobs/{id}`).
     id: String,
-    kind: &'static str,
+    kind: Kind,
     status: Status,
+    /// Fraction done, in [0, 1].
+    #[schema(minimum = 0, maximum = 1)]
     progress: f64,
+    /// RFC 3339.
+    #[schema(format = DateTime)]
     created_at: String,
+    /// The answer the synchronous request would have given (succeeded jobs).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
     result: Option<Value>,
+    /// Why it failed (failed jobs).
     #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<Value>,
+    error: Option<Problem>,
+}
+
+/// `GET /jobs`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct JobList {
+    /// Recent jobs, newest first.
+    pub jobs: Vec<JobView>,
 }
 
 impl Job {
@@ -65,44 +113,51 @@ impl Job {
     /// Marks the job running.
     pub fn start(&self) {
         let mut s = self.state.lock().expect("lock");
-        if s.0 == Status::Queued {
-            s.0 = Status::Running;
+        if matches!(*s, State::Queued) {
+            *s = State::Running;
         }
     }
 
     /// Records the outcome.
     pub fn finish(&self, outcome: Result<Value, Problem>) {
         let mut s = self.state.lock().expect("lock");
-        match outcome {
+        *s = match outcome {
             Ok(v) => {
-                *s = (Status::Succeeded, Some(v), None);
                 self.set_progress(1.0);
+                State::Succeeded(v)
             }
-            Err(_) if self.cancel.load(Ordering::Relaxed) => s.0 = Status::Cancelled,
-            Err(p) => *s = (Status::Failed, None, serde_json::to_value(&p).ok()),
-        }
+            Err(_) if self.cancel.load(Ordering::Relaxed) => State::Cancelled,
+            Err(p) => State::Failed(p),
+        };
+    }
+
+    /// The status alone (no copy of a result).
+    pub fn status(&self) -> Status {
+        self.state.lock().expect("lock").status()
     }
 
     /// The API view.
     pub fn view(&self) -> JobView {
         let s = self.state.lock().expect("lock");
+        let (result, error) = match &*s {
+            State::Succeeded(v) => (Some(v.clone()), None),
+            State::Failed(p) => (None, Some(p.clone())),
+            _ => (None, None),
+        };
         JobView {
             id: self.id.clone(),
             kind: self.kind,
-            status: s.0,
+            status: s.status(),
             progress: f64::from_bits(self.progress.load(Ordering::Relaxed)),
             created_at: self.created_at.clone(),
-            result: s.1.clone(),
-            error: s.2.clone(),
+            result,
+            error,
         }
     }
 
     /// True once finished.
     pub fn done(&self) -> bool {
-        !matches!(
-            self.state.lock().expect("lock").0,
-            Status::Queued | Status::Running
-        )
+        !matches!(self.status(), Status::Queued | Status::Running)
     }
 }
 
@@ -122,7 +177,7 @@ pub struct Jobs {
 
 impl Jobs {
     /// A new queued job.
-    pub fn create(&self, kind: &'static str) -> Arc<Job> {
+    pub fn create(&self, kind: Kind) -> Arc<Job> {
         let mut g = self.inner.lock().expect("lock");
         g.counter += 1;
         let id = format!("job-{}-{}", g.counter, std::process::id());
@@ -130,7 +185,7 @@ impl Jobs {
             id: id.clone(),
             kind,
             created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
-            state: Mutex::new((Status::Queued, None, None)),
+            state: Mutex::new(State::Queued),
             progress: AtomicU64::new(0),
             cancel: Arc::new(AtomicBool::new(false)),
         });
@@ -168,12 +223,12 @@ impl Jobs {
             .collect()
     }
 
-    /// Jobs queued or running.
+    /// Jobs queued and running (reads statuses only: a scrape copies no results).
     pub fn counts(&self) -> (usize, usize) {
         let g = self.inner.lock().expect("lock");
         let mut c = (0, 0);
         for j in g.by_id.values() {
-            match j.view().status {
+            match j.status() {
                 Status::Queued => c.0 += 1,
                 Status::Running => c.1 += 1,
                 _ => {}

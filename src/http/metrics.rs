@@ -2,9 +2,14 @@
 //! jobs queued and running, models loaded. Hand-written exposition: four metric families
 //! do not need a registry crate.
 
+use super::state::AppState;
+use axum::extract::{MatchedPath, Request, State};
+use axum::middleware::Next;
+use axum::response::Response;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 /// Upper bounds (s) of the latency buckets.
 const BUCKETS: [f64; 12] = [
@@ -95,4 +100,25 @@ impl Metrics {
         }
         out
     }
+}
+
+/// Middleware: counts every request under its matched route template and writes one
+/// access-log line. The line holds method, path, status and duration only: never headers
+/// (the bearer token), the query or the body (record data belongs to the design office
+/// that sent it).
+pub async fn track(State(st): State<Arc<AppState>>, req: Request, next: Next) -> Response {
+    let route = req
+        .extensions()
+        .get::<MatchedPath>()
+        .map_or("unmatched", |m| m.as_str())
+        .to_string();
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
+    let start = Instant::now();
+    let resp = next.run(req).await;
+    let seconds = start.elapsed().as_secs_f64();
+    let status = resp.status().as_u16();
+    st.metrics.record(&route, status, seconds);
+    tracing::info!(%method, %path, %route, status, ms = seconds * 1e3, "request");
+    resp
 }

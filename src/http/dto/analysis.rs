@@ -1,0 +1,262 @@
+//! Predictions, derivative tables and comparisons on the wire.
+
+use super::bounds;
+use crate::aero::derivatives::{DerivativeTable, FitQuality};
+use crate::aero::metrics::Metrics;
+use crate::aero::model::{Components, Prediction, PredictionInput};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// `POST /models/{id}/predict`: motion histories (absent = zero).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PredictionRequest {
+    /// Wind speed U (m/s).
+    #[schema(schema_with = bounds::wind_speed)]
+    pub wind_speed: f64,
+    /// Sampling interval (s).
+    #[schema(schema_with = bounds::dt)]
+    pub dt: f64,
+    /// h(t) (m), positive downward.
+    #[serde(default)]
+    #[schema(schema_with = bounds::optional_history)]
+    pub heave: Option<Vec<f64>>,
+    /// a(t) (rad), nose-up; same length as heave.
+    #[serde(default)]
+    #[schema(schema_with = bounds::optional_history)]
+    pub pitch: Option<Vec<f64>>,
+}
+
+impl From<PredictionRequest> for PredictionInput {
+    fn from(r: PredictionRequest) -> Self {
+        PredictionInput {
+            wind_speed: r.wind_speed,
+            dt: r.dt,
+            heave: r.heave,
+            pitch: r.pitch,
+        }
+    }
+}
+
+/// The four components.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ComponentHistories {
+    /// C_L from heave.
+    pub cl_h: Vec<f64>,
+    /// C_M from heave.
+    pub cm_h: Vec<f64>,
+    /// C_L from pitch.
+    pub cl_a: Vec<f64>,
+    /// C_M from pitch.
+    pub cm_a: Vec<f64>,
+}
+
+/// Forces predicted for a motion history.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = Prediction)]
+pub struct PredictionDto {
+    /// C_L = C_Lh + C_La.
+    pub cl: Vec<f64>,
+    /// C_M = C_Mh + C_Ma.
+    pub cm: Vec<f64>,
+    /// L (N/m), positive downward.
+    pub lift: Vec<f64>,
+    /// M (N m/m), nose-up.
+    pub moment: Vec<f64>,
+    /// The components.
+    pub components: ComponentHistories,
+    /// Where the motion leaves the training domain.
+    pub warnings: Vec<String>,
+}
+
+impl From<Prediction> for PredictionDto {
+    fn from(p: Prediction) -> Self {
+        let Components {
+            cl_h,
+            cm_h,
+            cl_a,
+            cm_a,
+        } = p.components;
+        Self {
+            cl: p.cl,
+            cm: p.cm,
+            lift: p.lift,
+            moment: p.moment,
+            components: ComponentHistories {
+                cl_h,
+                cm_h,
+                cl_a,
+                cm_a,
+            },
+            warnings: p.warnings,
+        }
+    }
+}
+
+/// `POST /models/{id}/derivatives`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DerivativesRequest {
+    /// Reduced velocities v_r = U / (f B).
+    #[schema(schema_with = bounds::reduced_velocities)]
+    pub reduced_velocities: Vec<f64>,
+    /// Heave amplitude (m), in [1e-6 B, B]; default: middle of the trained range.
+    pub heave_amplitude: Option<f64>,
+    /// Pitch amplitude (rad), in [1e-6, 0.5]; default: middle of the trained range.
+    pub pitch_amplitude: Option<f64>,
+}
+
+/// `POST /reference/flat-plate/derivatives`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FlatPlateDerivativesRequest {
+    /// Reduced velocities v_r = U / (f B).
+    #[schema(schema_with = bounds::reduced_velocities)]
+    pub reduced_velocities: Vec<f64>,
+}
+
+/// Scanlan's derivatives against reduced velocity (K = 2 pi / v_r).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = DerivativeTable)]
+#[allow(non_snake_case)]
+pub struct DerivativeTableDto {
+    /// v_r = U / (f B).
+    pub reduced_velocity: Vec<f64>,
+    /// H1*.
+    pub H1: Vec<f64>,
+    /// H2*.
+    pub H2: Vec<f64>,
+    /// H3*.
+    pub H3: Vec<f64>,
+    /// H4*.
+    pub H4: Vec<f64>,
+    /// A1*.
+    pub A1: Vec<f64>,
+    /// A2*.
+    pub A2: Vec<f64>,
+    /// A3*.
+    pub A3: Vec<f64>,
+    /// A4*.
+    pub A4: Vec<f64>,
+}
+
+impl From<DerivativeTableDto> for DerivativeTable {
+    fn from(t: DerivativeTableDto) -> Self {
+        DerivativeTable {
+            reduced_velocity: t.reduced_velocity,
+            H1: t.H1,
+            H2: t.H2,
+            H3: t.H3,
+            H4: t.H4,
+            A1: t.A1,
+            A2: t.A2,
+            A3: t.A3,
+            A4: t.A4,
+        }
+    }
+}
+
+impl From<DerivativeTable> for DerivativeTableDto {
+    fn from(t: DerivativeTable) -> Self {
+        DerivativeTableDto {
+            reduced_velocity: t.reduced_velocity,
+            H1: t.H1,
+            H2: t.H2,
+            H3: t.H3,
+            H4: t.H4,
+            A1: t.A1,
+            A2: t.A2,
+            A3: t.A3,
+            A4: t.A4,
+        }
+    }
+}
+
+/// R^2 of each least-squares fit, per reduced velocity.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct FitR2 {
+    /// C_Lh fit (H1, H4).
+    pub lift_heave: Vec<f64>,
+    /// C_Mh fit (A1, A4).
+    pub moment_heave: Vec<f64>,
+    /// C_La fit (H2, H3).
+    pub lift_pitch: Vec<f64>,
+    /// C_Ma fit (A2, A3).
+    pub moment_pitch: Vec<f64>,
+}
+
+impl From<FitQuality> for FitR2 {
+    fn from(q: FitQuality) -> Self {
+        Self {
+            lift_heave: q.lift_heave,
+            moment_heave: q.moment_heave,
+            lift_pitch: q.lift_pitch,
+            moment_pitch: q.moment_pitch,
+        }
+    }
+}
+
+/// A derivative table with its fit quality and warnings (JSON; CSV on `Accept: text/csv`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct DerivativesResponse {
+    /// The table, flattened into the response.
+    #[serde(flatten)]
+    pub table: DerivativeTableDto,
+    /// Fit quality (extracted tables only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit_r2: Option<FitR2>,
+    /// Warnings.
+    pub warnings: Vec<String>,
+}
+
+/// `POST /compare`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CompareRequest {
+    /// Reference series (16 to 10,000 samples).
+    #[schema(schema_with = bounds::history)]
+    pub reference: Vec<f64>,
+    /// Candidate series, same length.
+    #[schema(schema_with = bounds::history)]
+    pub candidate: Vec<f64>,
+    /// Sampling interval (s).
+    #[schema(schema_with = bounds::dt)]
+    pub dt: f64,
+    /// T_phase (s) of the phase metric; default: the reference's dominant period.
+    pub phase_time_scale: Option<f64>,
+}
+
+/// Kavrakov-Kareem-Morgenthal comparison metrics, each in [0, 1] (1: identical).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = Metrics)]
+pub struct MetricsDto {
+    /// exp(-|rms1 - rms2| / rms1).
+    pub rms: f64,
+    /// exp(-|max|x1| - max|x2|| / max|x1|).
+    pub peak: f64,
+    /// exp(-|tau*| / T_phase).
+    pub phase: f64,
+    /// Pearson correlation.
+    pub correlation: f64,
+    /// max(1 - SSE / SST, 0).
+    pub r2: f64,
+    /// Morlet wavelet metric.
+    pub wavelet: f64,
+    /// Magnitude after DTW alignment.
+    pub magnitude: f64,
+}
+
+impl From<Metrics> for MetricsDto {
+    fn from(m: Metrics) -> Self {
+        Self {
+            rms: m.rms,
+            peak: m.peak,
+            phase: m.phase,
+            correlation: m.correlation,
+            r2: m.r2,
+            wavelet: m.wavelet,
+            magnitude: m.magnitude,
+        }
+    }
+}

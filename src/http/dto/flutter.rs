@@ -1,0 +1,246 @@
+//! Flutter requests (three forms, each its own type) and the answer.
+
+use super::analysis::DerivativeTableDto;
+use super::records::SectionDto;
+use crate::dynamics::frequency::{FlutterResult, Iteration};
+use crate::dynamics::structure::Structure;
+use crate::http::error::Problem;
+use crate::http::extract::parse_value;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use utoipa::ToSchema;
+
+/// Sectional properties of the 2-DOF structure, per unit span.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Structure)]
+pub struct StructureDto {
+    /// Mass m (kg/m).
+    #[schema(exclusive_minimum = 0)]
+    pub mass: f64,
+    /// Mass moment of inertia I (kg m^2/m).
+    #[schema(exclusive_minimum = 0)]
+    pub inertia: f64,
+    /// Heave natural frequency f_h (Hz).
+    #[schema(exclusive_minimum = 0)]
+    pub heave_frequency: f64,
+    /// Pitch natural frequency f_a (Hz).
+    #[schema(exclusive_minimum = 0)]
+    pub pitch_frequency: f64,
+    /// Damping ratio of both modes (viscous), in [0, 1).
+    #[schema(minimum = 0, exclusive_maximum = 1)]
+    pub damping_ratio: f64,
+    /// Heave damping ratio, overriding `damping_ratio`.
+    #[serde(default)]
+    #[schema(minimum = 0, exclusive_maximum = 1)]
+    pub heave_damping_ratio: Option<f64>,
+    /// Pitch damping ratio, overriding `damping_ratio`.
+    #[serde(default)]
+    #[schema(minimum = 0, exclusive_maximum = 1)]
+    pub pitch_damping_ratio: Option<f64>,
+}
+
+impl From<StructureDto> for Structure {
+    fn from(s: StructureDto) -> Self {
+        Structure {
+            mass: s.mass,
+            inertia: s.inertia,
+            heave_frequency: s.heave_frequency,
+            pitch_frequency: s.pitch_frequency,
+            damping_ratio: s.damping_ratio,
+            heave_damping_ratio: s.heave_damping_ratio,
+            pitch_damping_ratio: s.pitch_damping_ratio,
+        }
+    }
+}
+
+/// Flutter method.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, Default, PartialEq, Eq, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's time-domain simulation with the model's forces.
+    #[default]
+    TimeDomain,
+    /// Frequency domain from the derivatives the model extracts.
+    FrequencyDomain,
+}
+
+/// `POST /models/{id}/flutter`: the model is the one in the path.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFlutterRequest {
+    /// The structure.
+    pub structure: StructureDto,
+    /// Method (default time-domain).
+    #[serde(default)]
+    pub method: Method,
+    /// Wind-speed bracket [lo, hi] (m/s); default from the structure and the model.
+    pub wind_speed_range: Option<[f64; 2]>,
+    /// Tolerance on U_cr (m/s) of the time-domain search.
+    pub tolerance: Option<f64>,
+}
+
+/// `POST /flutter` on a stored model.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StoredModelFlutterRequest {
+    /// The stored model's id.
+    #[schema(pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")]
+    pub model: String,
+    /// The structure.
+    pub structure: StructureDto,
+    /// Method (default time-domain).
+    #[serde(default)]
+    pub method: Method,
+    /// Wind-speed bracket [lo, hi] (m/s).
+    pub wind_speed_range: Option<[f64; 2]>,
+    /// Tolerance on U_cr (m/s) of the time-domain search.
+    pub tolerance: Option<f64>,
+}
+
+impl StoredModelFlutterRequest {
+    /// The id and the request as if the model were in the path.
+    pub fn split(self) -> (String, ModelFlutterRequest) {
+        (
+            self.model,
+            ModelFlutterRequest {
+                structure: self.structure,
+                method: self.method,
+                wind_speed_range: self.wind_speed_range,
+                tolerance: self.tolerance,
+            },
+        )
+    }
+}
+
+/// `POST /flutter` on a derivative table (always frequency domain).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TableFlutterRequest {
+    /// The section the table belongs to.
+    pub section: SectionDto,
+    /// The derivative table (at least 4 rows, increasing v_r).
+    pub derivatives: DerivativeTableDto,
+    /// The structure.
+    pub structure: StructureDto,
+    /// Wind-speed bracket [lo, hi] (m/s).
+    pub wind_speed_range: Option<[f64; 2]>,
+}
+
+/// `POST /flutter`: a stored model (`model`) or a derivative table (`section` +
+/// `derivatives`). The form is told by its fields; fields of the other form are refused.
+#[derive(Debug, Clone, ToSchema)]
+#[serde(untagged)]
+pub enum FlutterRequest {
+    /// On a stored model.
+    Model(StoredModelFlutterRequest),
+    /// On a derivative table (boxed: it holds the whole table).
+    Table(Box<TableFlutterRequest>),
+}
+
+impl FlutterRequest {
+    /// Tells the form by its fields and parses it; a field of the other form is refused
+    /// by name (422), never ignored.
+    pub fn parse(body: Value) -> Result<Self, Problem> {
+        let Value::Object(map) = &body else {
+            return Err(Problem::invalid("", "must be a JSON object"));
+        };
+        let has = |k: &str| map.contains_key(k);
+        if has("derivatives") || has("section") {
+            if has("model") {
+                return Err(Problem::invalid(
+                    "/model",
+                    "give either model or section + derivatives, not both",
+                ));
+            }
+            if let Some(k) = ["method", "tolerance"].into_iter().find(|k| has(k)) {
+                return Err(Problem::invalid(
+                    format!("/{k}"),
+                    "does not apply to a derivative table: its flutter is always found in the frequency domain",
+                ));
+            }
+            return parse_value(body).map(|t| FlutterRequest::Table(Box::new(t)));
+        }
+        if !has("model") {
+            return Err(Problem::invalid(
+                "/model",
+                "give a model id, or a section and a derivative table",
+            ));
+        }
+        parse_value(body).map(FlutterRequest::Model)
+    }
+}
+
+/// Refuses the fields of `POST /flutter`'s other forms on `POST /models/{id}/flutter`
+/// by name, then parses the request.
+pub fn parse_model_flutter(body: Value) -> Result<ModelFlutterRequest, Problem> {
+    if let Value::Object(map) = &body
+        && let Some(k) = ["model", "section", "derivatives"]
+            .into_iter()
+            .find(|k| map.contains_key(*k))
+    {
+        return Err(Problem::invalid(
+            format!("/{k}"),
+            "not allowed here: the model is the one in the path",
+        ));
+    }
+    parse_value(body)
+}
+
+/// One evaluated wind speed of a flutter search.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct IterationDto {
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// Growth rate sigma (1/s) of the least stable mode.
+    pub growth_rate: f64,
+    /// Its frequency (Hz), when measured.
+    pub frequency: Option<f64>,
+    /// sigma < 0.
+    pub stable: bool,
+}
+
+impl From<Iteration> for IterationDto {
+    fn from(i: Iteration) -> Self {
+        Self {
+            wind_speed: i.wind_speed,
+            growth_rate: i.growth_rate,
+            frequency: i.frequency,
+            stable: i.stable,
+        }
+    }
+}
+
+/// A flutter answer.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct FlutterResponse {
+    /// U_cr (m/s); null when there is no flutter in the range.
+    pub critical_wind_speed: Option<f64>,
+    /// Flutter frequency (Hz).
+    pub flutter_frequency: Option<f64>,
+    /// v_r = U_cr / (f_cr B).
+    pub reduced_velocity: Option<f64>,
+    /// The evaluated points.
+    pub iterations: Vec<IterationDto>,
+    /// Explanations (no flutter in range, extrapolation, ...).
+    pub warnings: Vec<String>,
+    /// Method used.
+    pub method: Method,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+impl FlutterResponse {
+    /// The answer for a domain result.
+    pub fn new(r: FlutterResult, method: Method, seconds: f64) -> Self {
+        Self {
+            critical_wind_speed: r.critical_wind_speed,
+            flutter_frequency: r.flutter_frequency,
+            reduced_velocity: r.reduced_velocity,
+            iterations: r.iterations.into_iter().map(IterationDto::from).collect(),
+            warnings: r.warnings,
+            method,
+            seconds,
+        }
+    }
+}

@@ -1,0 +1,14 @@
+//! Wire types: the JSON bodies of the API, with their OpenAPI schemas, and their
+//! conversions to and from the domain's types. The domain carries no wire rules; a field
+//! renamed here changes the contract, not the computation.
+
+pub mod analysis;
+pub mod bounds;
+pub mod flutter;
+pub mod models;
+pub mod records;
+
+pub use analysis::*;
+pub use flutter::*;
+pub use models::*;
+pub use records::*;

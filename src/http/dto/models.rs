@@ -1,0 +1,230 @@
+//! Model summaries, listings and readiness.
+
+use super::records::SectionDto;
+use crate::aero::model::MotionModel;
+use crate::elm::select::{SelectionReport, TargetGrid};
+use crate::store::{Skipped, StoredModel};
+use serde::Serialize;
+use utoipa::ToSchema;
+
+/// One component (target) of a motion model.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ComponentSummary {
+    /// Hidden neurons.
+    pub neurons: usize,
+    /// Tikhonov lambda.
+    pub regularization: f64,
+    /// Mean validation MSE of the standardised target (absent when not cross-validated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub validation_mse: Option<f64>,
+}
+
+/// The four components.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ComponentSummaries {
+    /// C_L from heave.
+    pub cl_h: ComponentSummary,
+    /// C_M from heave.
+    pub cm_h: ComponentSummary,
+    /// C_L from pitch.
+    pub cl_a: ComponentSummary,
+    /// C_M from pitch.
+    pub cm_a: ComponentSummary,
+}
+
+/// One target's selection grid: validation MSE of the standardised target, mean and
+/// standard deviation over folds, `[neuron][lambda]`.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct TargetGridDto {
+    /// Mean over folds.
+    pub mean_mse: Vec<Vec<f64>>,
+    /// Standard deviation over folds (population).
+    pub std_mse: Vec<Vec<f64>>,
+    /// Chosen neuron count.
+    pub neurons: usize,
+    /// Chosen lambda.
+    pub regularization: f64,
+    /// Mean validation MSE of the chosen cell.
+    pub validation_mse: f64,
+}
+
+/// What a motion model's selection measured.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Selection {
+    /// Neuron counts tried.
+    pub neuron_grid: Vec<usize>,
+    /// Lambdas tried.
+    pub regularization_grid: Vec<f64>,
+    /// Folds (whole reduced velocities held out).
+    pub folds: usize,
+    /// Equivalence tolerance of the selection rule.
+    pub tolerance: f64,
+    /// Per target: C_L, C_M.
+    pub targets: Vec<TargetGridDto>,
+}
+
+impl From<&TargetGrid> for TargetGridDto {
+    fn from(t: &TargetGrid) -> Self {
+        Self {
+            mean_mse: t.mean_mse.clone(),
+            std_mse: t.std_mse.clone(),
+            neurons: t.neurons,
+            regularization: t.regularization,
+            validation_mse: t.validation_mse,
+        }
+    }
+}
+
+impl From<&SelectionReport> for Selection {
+    fn from(s: &SelectionReport) -> Self {
+        Self {
+            neuron_grid: s.neuron_grid.clone(),
+            regularization_grid: s.regularization_grid.clone(),
+            folds: s.folds,
+            tolerance: s.tolerance,
+            targets: s.targets.iter().map(TargetGridDto::from).collect(),
+        }
+    }
+}
+
+/// Selections per motion (a motion whose hyper-parameters were fixed has none).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Selections {
+    /// Heave model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heave: Option<Selection>,
+    /// Pitch model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch: Option<Selection>,
+}
+
+/// Training rows per motion.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Rows {
+    /// Heave rows.
+    pub heave: usize,
+    /// Pitch rows.
+    pub pitch: usize,
+}
+
+/// What the model may be asked without extrapolating.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct TrainingDomain {
+    /// Reduced velocities both motions were trained on, [lo, hi].
+    pub reduced_velocity: [f64; 2],
+    /// Heave amplitudes (m), [lo, hi].
+    pub heave_amplitude: [f64; 2],
+    /// Pitch amplitudes (rad), [lo, hi].
+    pub pitch_amplitude: [f64; 2],
+}
+
+/// The model summary of the API.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ModelSummary {
+    /// Id.
+    pub id: String,
+    /// Version: 1 for a new id, +1 on every retraining.
+    pub version: u64,
+    /// RFC 3339 time of training.
+    #[schema(format = DateTime)]
+    pub created_at: String,
+    /// Section.
+    pub section: SectionDto,
+    /// The four components.
+    pub components: ComponentSummaries,
+    /// Selection grids and choices per motion (absent when nothing was cross-validated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub selection: Option<Selections>,
+    /// Training rows per motion.
+    pub rows: Rows,
+    /// Training domain.
+    pub domain: TrainingDomain,
+    /// Training wall time (s).
+    pub training_seconds: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+fn component(mm: &MotionModel, j: usize) -> ComponentSummary {
+    let fit = &mm.elm.fits[j];
+    ComponentSummary {
+        neurons: fit.neurons,
+        regularization: fit.regularization,
+        validation_mse: mm.selection.as_ref().map(|s| s.targets[j].validation_mse),
+    }
+}
+
+impl ModelSummary {
+    /// Summarises a stored model.
+    pub fn of(m: &StoredModel) -> Self {
+        let sm = &m.model;
+        let (h, p) = (&sm.heave, &sm.pitch);
+        let selection = (h.selection.is_some() || p.selection.is_some()).then(|| Selections {
+            heave: h.selection.as_ref().map(Selection::from),
+            pitch: p.selection.as_ref().map(Selection::from),
+        });
+        Self {
+            id: m.id.clone(),
+            version: m.version,
+            created_at: m.created_at.clone(),
+            section: SectionDto::from(&sm.section),
+            components: ComponentSummaries {
+                cl_h: component(h, 0),
+                cm_h: component(h, 1),
+                cl_a: component(p, 0),
+                cm_a: component(p, 1),
+            },
+            selection,
+            rows: Rows {
+                heave: h.rows,
+                pitch: p.rows,
+            },
+            domain: TrainingDomain {
+                reduced_velocity: [
+                    h.domain.reduced_velocity[0].max(p.domain.reduced_velocity[0]),
+                    h.domain.reduced_velocity[1].min(p.domain.reduced_velocity[1]),
+                ],
+                heave_amplitude: h.domain.amplitude,
+                pitch_amplitude: p.domain.amplitude,
+            },
+            training_seconds: sm.training_seconds,
+            seed: sm.seed,
+        }
+    }
+}
+
+/// `GET /models`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ModelList {
+    /// Summaries, by id.
+    pub models: Vec<ModelSummary>,
+}
+
+/// A model file the store could not load.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SkippedFile {
+    /// File (or location) name.
+    pub file: String,
+    /// Why.
+    pub reason: String,
+}
+
+impl From<Skipped> for SkippedFile {
+    fn from(s: Skipped) -> Self {
+        Self {
+            file: s.file,
+            reason: s.reason,
+        }
+    }
+}
+
+/// `GET /health/ready`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Readiness {
+    /// Loaded and not draining.
+    pub ready: bool,
+    /// Models in memory.
+    pub models: usize,
+    /// Files skipped at load, with reasons.
+    pub skipped: Vec<SkippedFile>,
+}

@@ -1,0 +1,257 @@
+//! Wire forms of sections, records and train requests, and their conversions into the
+//! domain's unchecked forms (the domain validates those).
+
+use super::bounds;
+use crate::aero::flat_plate::FlatPlateRecords;
+use crate::aero::model::{Choice, TrainingOptions};
+use crate::aero::records::{RecordInput, Sampling, Section};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// A deck cross-section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Section)]
+pub struct SectionDto {
+    /// Chord width B (m).
+    #[schema(schema_with = bounds::width)]
+    pub width: f64,
+    /// Air density rho (kg/m^3).
+    #[schema(schema_with = bounds::air_density)]
+    pub air_density: f64,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+}
+
+impl From<SectionDto> for Section {
+    fn from(s: SectionDto) -> Self {
+        Section {
+            width: s.width,
+            air_density: s.air_density,
+            description: s.description,
+        }
+    }
+}
+
+impl From<&Section> for SectionDto {
+    fn from(s: &Section) -> Self {
+        SectionDto {
+            width: s.width,
+            air_density: s.air_density,
+            description: s.description.clone(),
+        }
+    }
+}
+
+/// One forced-oscillation record. Exactly one force pair: `lift` + `moment` (N/m,
+/// N m/m) or `cl` + `cm`; velocity, acceleration and frequency are estimated when absent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Record)]
+pub struct RecordDto {
+    /// `heave` or `pitch`.
+    #[schema(pattern = "^(heave|pitch)$")]
+    pub motion: String,
+    /// Wind speed U (m/s).
+    #[schema(schema_with = bounds::wind_speed)]
+    pub wind_speed: f64,
+    /// Sampling interval (s).
+    #[schema(schema_with = bounds::dt)]
+    pub dt: f64,
+    /// Displacement (m for heave, rad for pitch).
+    #[schema(schema_with = bounds::history)]
+    pub displacement: Vec<f64>,
+    /// Velocity; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
+    /// Acceleration; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<Vec<f64>>,
+    /// Lift (N/m), with `moment`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lift: Option<Vec<f64>>,
+    /// Moment (N m/m), with `lift`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<Vec<f64>>,
+    /// Lift coefficient L / (0.5 rho U^2 B), with `cm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cl: Option<Vec<f64>>,
+    /// Moment coefficient M / (0.5 rho U^2 B^2), with `cl`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cm: Option<Vec<f64>>,
+    /// Oscillation frequency (Hz); estimated from the displacement spectrum when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+}
+
+impl From<RecordDto> for RecordInput {
+    fn from(r: RecordDto) -> Self {
+        RecordInput {
+            motion: r.motion,
+            wind_speed: r.wind_speed,
+            dt: r.dt,
+            displacement: r.displacement,
+            velocity: r.velocity,
+            acceleration: r.acceleration,
+            lift: r.lift,
+            moment: r.moment,
+            cl: r.cl,
+            cm: r.cm,
+            frequency: r.frequency,
+        }
+    }
+}
+
+impl From<RecordInput> for RecordDto {
+    fn from(r: RecordInput) -> Self {
+        RecordDto {
+            motion: r.motion,
+            wind_speed: r.wind_speed,
+            dt: r.dt,
+            displacement: r.displacement,
+            velocity: r.velocity,
+            acceleration: r.acceleration,
+            lift: r.lift,
+            moment: r.moment,
+            cl: r.cl,
+            cm: r.cm,
+            frequency: r.frequency,
+        }
+    }
+}
+
+/// `int | "auto"` and `number | "auto"`.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(untagged)]
+pub enum AutoOr<T> {
+    /// A fixed value.
+    Value(T),
+    /// The word "auto": chosen by cross-validation.
+    Word(AutoWord),
+}
+
+/// The only accepted word.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum AutoWord {
+    /// Cross-validated.
+    Auto,
+}
+
+impl<T> AutoOr<T> {
+    fn choice(self) -> Choice<T> {
+        match self {
+            AutoOr::Value(v) => Choice::Fixed(v),
+            AutoOr::Word(AutoWord::Auto) => Choice::Auto,
+        }
+    }
+}
+
+/// `training` of a train request; every field optional.
+#[derive(Debug, Clone, Deserialize, Default, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Training)]
+pub struct TrainingDto {
+    /// Hidden neurons (1..=5000) or "auto".
+    #[schema(value_type = Option<AutoOr<u64>>)]
+    pub neurons: Option<AutoOr<usize>>,
+    /// Tikhonov lambda (>= 0) or "auto".
+    #[schema(value_type = Option<AutoOr<f64>>)]
+    pub regularization: Option<AutoOr<f64>>,
+    /// Seed of the hidden layer (default 0).
+    pub seed: Option<u64>,
+    /// Cross-validation folds (default 5).
+    pub folds: Option<usize>,
+    /// Neuron counts to try.
+    pub neuron_grid: Option<Vec<usize>>,
+    /// Lambdas to try.
+    pub regularization_grid: Option<Vec<f64>>,
+    /// Points per cycle N_tp to keep.
+    pub points_per_cycle: Option<usize>,
+    /// Cycles N_c to keep.
+    pub cycles: Option<usize>,
+    /// Cycles to skip at the start.
+    pub skip_cycles: Option<usize>,
+}
+
+impl TrainingDto {
+    /// The domain options.
+    pub fn options(&self) -> TrainingOptions {
+        let d = TrainingOptions::default();
+        TrainingOptions {
+            neurons: self.neurons.map_or(d.neurons, AutoOr::choice),
+            regularization: self.regularization.map_or(d.regularization, AutoOr::choice),
+            seed: self.seed.unwrap_or(d.seed),
+            folds: self.folds.unwrap_or(d.folds),
+            neuron_grid: self.neuron_grid.clone(),
+            regularization_grid: self.regularization_grid.clone(),
+            sampling: Sampling {
+                points_per_cycle: self.points_per_cycle,
+                cycles: self.cycles,
+                skip_cycles: self.skip_cycles,
+            },
+        }
+    }
+}
+
+/// `POST /models/{id}/train` (JSON).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrainRequest {
+    /// The section.
+    pub section: SectionDto,
+    /// The records.
+    pub records: Vec<RecordDto>,
+    /// Options.
+    #[serde(default)]
+    pub training: TrainingDto,
+}
+
+/// A train body without options, as the record generator answers it.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct GeneratedRecords {
+    /// The section.
+    pub section: SectionDto,
+    /// The records.
+    pub records: Vec<RecordDto>,
+}
+
+/// `POST /reference/flat-plate/records`: every field optional (defaults: the bundled
+/// model's training set).
+#[derive(Debug, Clone, Deserialize, Default, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FlatPlateRecordsRequest {
+    /// B (m).
+    pub width: Option<f64>,
+    /// rho (kg/m^3).
+    pub air_density: Option<f64>,
+    /// U (m/s) of every record.
+    pub wind_speed: Option<f64>,
+    /// Reduced velocities v_r = U / (f B).
+    pub reduced_velocities: Option<Vec<f64>>,
+    /// Heave amplitudes (m).
+    pub heave_amplitudes: Option<Vec<f64>>,
+    /// Pitch amplitudes (rad).
+    pub pitch_amplitudes: Option<Vec<f64>>,
+    /// Samples per cycle.
+    pub points_per_cycle: Option<usize>,
+    /// Cycles per record.
+    pub cycles: Option<usize>,
+}
+
+impl From<FlatPlateRecordsRequest> for FlatPlateRecords {
+    fn from(r: FlatPlateRecordsRequest) -> Self {
+        let d = FlatPlateRecords::default();
+        FlatPlateRecords {
+            width: r.width.unwrap_or(d.width),
+            air_density: r.air_density.unwrap_or(d.air_density),
+            wind_speed: r.wind_speed.unwrap_or(d.wind_speed),
+            reduced_velocities: r.reduced_velocities.unwrap_or(d.reduced_velocities),
+            heave_amplitudes: r.heave_amplitudes.unwrap_or(d.heave_amplitudes),
+            pitch_amplitudes: r.pitch_amplitudes.unwrap_or(d.pitch_amplitudes),
+            points_per_cycle: r.points_per_cycle.unwrap_or(d.points_per_cycle),
+            cycles: r.cycles.unwrap_or(d.cycles),
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! Analyses on a stored model: forces for motion histories and flutter derivatives; and
+//! the comparison metrics of two histories.
+
+use crate::aero::derivatives::extract;
+use crate::aero::metrics::{CompareOptions, compare};
+use crate::aero::model::PredictionInput;
+use crate::http::csv;
+use crate::http::dto::{
+    CompareRequest, DerivativesRequest, DerivativesResponse, MetricsDto, PredictionDto,
+    PredictionRequest,
+};
+use crate::http::error::{Problem, ProblemResponse};
+use crate::http::extract::{Body, ModelId, wants_csv};
+use crate::http::state::AppState;
+use axum::Json;
+use axum::extract::State;
+use axum::http::{HeaderMap, header};
+use axum::response::{IntoResponse, Response};
+use faer::Par;
+use std::sync::Arc;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<Arc<AppState>> {
+    OpenApiRouter::new()
+        .routes(routes!(predict))
+        .routes(routes!(derivatives))
+        .routes(routes!(compare_series))
+}
+
+/// Predictions above this many samples leave the async threads.
+const INLINE_SAMPLES: usize = 20_000;
+
+/// Forces for motion histories.
+#[utoipa::path(post, path = "/models/{id}/predict", operation_id = "predict", tag = "analysis",
+    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    request_body = PredictionRequest,
+    responses(
+        (status = 200, description = "Forces", body = PredictionDto),
+        (status = 400, response = ProblemResponse),
+        (status = 404, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+        (status = 504, response = ProblemResponse),
+    ))]
+async fn predict(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+    Body(req): Body<PredictionRequest>,
+) -> Result<Json<PredictionDto>, Problem> {
+    let m = st.models.get(&id)?;
+    let req = PredictionInput::from(req);
+    let n = req
+        .heave
+        .as_ref()
+        .or(req.pitch.as_ref())
+        .map_or(0, Vec::len);
+    let run = move || Ok(m.model.predict(&req, Par::Seq)?);
+    // The prediction itself has no checkpoints; its cost is bounded by the body limit.
+    let p = if n <= INLINE_SAMPLES {
+        run()?
+    } else {
+        st.analysis(move |_| run()).await?
+    };
+    Ok(Json(p.into()))
+}
+
+/// JSON, or CSV on `Accept: text/csv`.
+pub(super) fn table_response(headers: &HeaderMap, body: DerivativesResponse) -> Response {
+    if wants_csv(headers) {
+        let table = body.table.into();
+        ([(header::CONTENT_TYPE, "text/csv")], csv::table(&table)).into_response()
+    } else {
+        Json(body).into_response()
+    }
+}
+
+/// Scanlan's flutter derivatives H1*..A4* extracted from the model.
+#[utoipa::path(post, path = "/models/{id}/derivatives", operation_id = "model_derivatives", tag = "analysis",
+    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    request_body = DerivativesRequest,
+    responses(
+        (status = 200, description = "Derivative table (JSON, or CSV with Accept: text/csv)", content(
+            (DerivativesResponse = "application/json"),
+            (String = "text/csv"),
+        )),
+        (status = 400, response = ProblemResponse),
+        (status = 404, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+        (status = 504, response = ProblemResponse),
+    ))]
+async fn derivatives(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+    headers: HeaderMap,
+    Body(req): Body<DerivativesRequest>,
+) -> Result<Response, Problem> {
+    let m = st.models.get(&id)?;
+    let ex = st
+        .analysis(move |ctl| {
+            Ok(extract(
+                &m.model,
+                &req.reduced_velocities,
+                req.heave_amplitude,
+                req.pitch_amplitude,
+                ctl,
+            )?)
+        })
+        .await?;
+    Ok(table_response(
+        &headers,
+        DerivativesResponse {
+            table: ex.table.into(),
+            fit_r2: Some(ex.fit_r2.into()),
+            warnings: ex.warnings,
+        },
+    ))
+}
+
+/// Kavrakov-Kareem-Morgenthal comparison metrics of two time histories.
+#[utoipa::path(post, path = "/compare", operation_id = "compare", tag = "analysis",
+    request_body = CompareRequest,
+    responses(
+        (status = 200, description = "Metrics", body = MetricsDto),
+        (status = 400, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+        (status = 504, response = ProblemResponse),
+    ))]
+async fn compare_series(
+    State(st): State<Arc<AppState>>,
+    Body(req): Body<CompareRequest>,
+) -> Result<Json<MetricsDto>, Problem> {
+    let opts = CompareOptions {
+        phase_time_scale: req.phase_time_scale,
+        band: None,
+    };
+    // No checkpoints inside; the cost is bounded by the body limit and the DTW cap.
+    let m = st
+        .analysis(move |_| Ok(compare(&req.reference, &req.candidate, req.dt, &opts)?))
+        .await?;
+    Ok(Json(m.into()))
+}

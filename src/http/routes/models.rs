@@ -1,0 +1,152 @@
+//! `/models`: list, read, delete, and train (JSON or CSV).
+
+use crate::aero::model::train;
+use crate::aero::records::RecordInput;
+use crate::http::csv::{self, CsvQuery};
+use crate::http::dto::{ModelList, ModelSummary, TrainRequest};
+use crate::http::error::{Problem, ProblemResponse};
+use crate::http::extract::{Authorized, Body, ModelId};
+use crate::http::jobs::{Job, JobView, Kind};
+use crate::http::state::AppState;
+use crate::http::work::TimeLimit;
+use axum::Json;
+use axum::extract::{FromRequest, RawQuery, Request, State};
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::Response;
+use std::sync::Arc;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<Arc<AppState>> {
+    OpenApiRouter::new()
+        .routes(routes!(list_models))
+        .routes(routes!(get_model, delete_model))
+        .routes(routes!(train_model))
+}
+
+/// All models.
+#[utoipa::path(get, path = "/models", operation_id = "list_models", tag = "models",
+    responses((status = 200, description = "Model summaries, by id", body = ModelList)))]
+async fn list_models(State(st): State<Arc<AppState>>) -> Json<ModelList> {
+    Json(ModelList {
+        models: st.models.summaries(),
+    })
+}
+
+/// One model.
+#[utoipa::path(get, path = "/models/{id}", operation_id = "get_model", tag = "models",
+    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    responses(
+        (status = 200, description = "Summary", body = ModelSummary),
+        (status = 404, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+    ))]
+async fn get_model(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+) -> Result<Json<ModelSummary>, Problem> {
+    let m = st.models.get(&id)?;
+    Ok(Json(ModelSummary::of(&m)))
+}
+
+/// Delete a model (needs the bearer token when the server has one).
+#[utoipa::path(delete, path = "/models/{id}", operation_id = "delete_model", tag = "models",
+    security(("bearer" = []), ()),
+    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    responses(
+        (status = 204, description = "Deleted"),
+        (status = 401, response = ProblemResponse),
+        (status = 404, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+    ))]
+async fn delete_model(
+    _: Authorized,
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+) -> Result<StatusCode, Problem> {
+    st.delete(id).await?;
+    Ok(StatusCode::NO_CONTENT)
+}
+
+fn is_csv(headers: &HeaderMap) -> bool {
+    headers
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.trim_start().to_ascii_lowercase().starts_with("text/csv"))
+}
+
+/// Train (or retrain, as version + 1) a section model from a JSON body, or from a CSV
+/// body (one row per sample) with the section and options as query parameters.
+#[utoipa::path(post, path = "/models/{id}/train", operation_id = "train_model", tag = "models",
+    security(("bearer" = []), ()),
+    params(
+        ("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$"),
+        ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
+        CsvQuery,
+    ),
+    request_body(content(
+        (TrainRequest = "application/json"),
+        (String = "text/csv", example = "record,motion,wind_speed,time,displacement,lift,moment\nr1,heave,40,0,0,0,0\n"),
+    )),
+    responses(
+        (status = 201, description = "Trained", body = ModelSummary),
+        (status = 202, description = "Running as a job", body = JobView,
+            headers(("Location" = String, description = "/jobs/{id}"))),
+        (status = 400, response = ProblemResponse),
+        (status = 401, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+        (status = 503, response = ProblemResponse),
+    ))]
+async fn train_model(
+    _: Authorized,
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+    RawQuery(raw): RawQuery,
+    headers: HeaderMap,
+    request: Request,
+) -> Result<Response, Problem> {
+    let query = CsvQuery::parse(raw.as_deref())?;
+    let req = if is_csv(&headers) {
+        // Already buffered under the body limit (see `limit::read_body`).
+        let bytes = axum::body::to_bytes(request.into_body(), usize::MAX)
+            .await
+            .map_err(|e| Problem::malformed(format!("reading the request body failed: {e}")))?;
+        csv::parse(&bytes, &query)?
+    } else {
+        let Body(req) = Body::<TrainRequest>::from_request(request, &()).await?;
+        if !query.is_empty() {
+            return Err(Problem::invalid(
+                "/query",
+                "query options apply to CSV bodies only: put them in the JSON body",
+            ));
+        }
+        req
+    };
+    st.maybe_async(
+        &headers,
+        Kind::Train,
+        StatusCode::CREATED,
+        move |st, job| train_and_store(st, id, req, job),
+    )
+    .await
+}
+
+async fn train_and_store(
+    st: Arc<AppState>,
+    id: String,
+    req: TrainRequest,
+    job: Option<Arc<Job>>,
+) -> Result<ModelSummary, Problem> {
+    let opts = req.training.options();
+    let section = req.section.into();
+    let records: Vec<RecordInput> = req.records.into_iter().map(RecordInput::from).collect();
+    let model = st
+        .heavy(job, TimeLimit::Unbounded, move |par, ctl| {
+            Ok(train(&section, &records, &opts, ctl, par)?)
+        })
+        .await?;
+    st.commit(id, model).await
+}

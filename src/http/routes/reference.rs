@@ -1,0 +1,81 @@
+//! `/reference`: the flat plate (Theodorsen) as records to train on and as derivatives.
+
+use super::analysis::table_response;
+use crate::aero::derivatives::DerivativeTable;
+use crate::aero::flat_plate::FlatPlateRecords;
+use crate::aero::records::Section;
+use crate::http::dto::{
+    DerivativesResponse, FlatPlateDerivativesRequest, FlatPlateRecordsRequest, GeneratedRecords,
+    RecordDto,
+};
+use crate::http::error::{Problem, ProblemResponse};
+use crate::http::extract::Body;
+use crate::http::state::AppState;
+use axum::Json;
+use axum::http::HeaderMap;
+use axum::response::Response;
+use std::sync::Arc;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<Arc<AppState>> {
+    OpenApiRouter::new()
+        .routes(routes!(flat_plate_records))
+        .routes(routes!(flat_plate_derivatives))
+}
+
+/// Generated flat-plate (Theodorsen) records: a train body ready to POST.
+#[utoipa::path(post, path = "/reference/flat-plate/records", operation_id = "flat_plate_records", tag = "reference",
+    request_body = FlatPlateRecordsRequest,
+    responses(
+        (status = 200, description = "Train body", body = GeneratedRecords),
+        (status = 400, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+    ))]
+async fn flat_plate_records(
+    Body(req): Body<FlatPlateRecordsRequest>,
+) -> Result<Json<GeneratedRecords>, Problem> {
+    let spec = FlatPlateRecords::from(req);
+    let records = spec.generate()?;
+    let section = Section {
+        width: spec.width,
+        air_density: spec.air_density,
+        description: Some("flat plate (Theodorsen), generated".into()),
+    };
+    Ok(Json(GeneratedRecords {
+        section: (&section).into(),
+        records: records.into_iter().map(RecordDto::from).collect(),
+    }))
+}
+
+/// Theodorsen's flat-plate derivatives.
+#[utoipa::path(post, path = "/reference/flat-plate/derivatives", operation_id = "flat_plate_derivatives", tag = "reference",
+    request_body = FlatPlateDerivativesRequest,
+    responses(
+        (status = 200, description = "Derivative table (JSON, or CSV with Accept: text/csv)", content(
+            (DerivativesResponse = "application/json"),
+            (String = "text/csv"),
+        )),
+        (status = 400, response = ProblemResponse),
+        (status = 408, response = ProblemResponse),
+        (status = 413, response = ProblemResponse),
+        (status = 415, response = ProblemResponse),
+        (status = 422, response = ProblemResponse),
+    ))]
+async fn flat_plate_derivatives(
+    headers: HeaderMap,
+    Body(req): Body<FlatPlateDerivativesRequest>,
+) -> Result<Response, Problem> {
+    let table = DerivativeTable::flat_plate(&req.reduced_velocities)?;
+    Ok(table_response(
+        &headers,
+        DerivativesResponse {
+            table: table.into(),
+            fit_r2: None,
+            warnings: Vec::new(),
+        },
+    ))
+}

@@ -1,0 +1,198 @@
+//! The server's shared state: the models in memory, the store behind them, readiness, the
+//! worker pool and the jobs. Store mutations live here so that disk and memory change
+//! together.
+
+use super::config::Config;
+use super::dto::ModelSummary;
+use super::error::Problem;
+use super::jobs::Jobs;
+use super::metrics::Metrics;
+use super::work::Workers;
+use crate::aero::model::SectionModel;
+use crate::store::{ModelStore, Skipped, StoredModel};
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, RwLock};
+
+/// The models in memory. Readers take an `Arc` and keep it for their whole request, so a
+/// retraining swapped in meanwhile never shows them a mix of versions.
+#[derive(Default)]
+pub struct Models {
+    map: RwLock<HashMap<String, Arc<StoredModel>>>,
+}
+
+impl Models {
+    /// The model `id`, or 404.
+    pub fn get(&self, id: &str) -> Result<Arc<StoredModel>, Problem> {
+        self.map
+            .read()
+            .expect("lock")
+            .get(id)
+            .cloned()
+            .ok_or_else(|| Problem::not_found("model", id))
+    }
+
+    /// Puts (or replaces) a model.
+    pub fn put(&self, m: StoredModel) {
+        self.map
+            .write()
+            .expect("lock")
+            .insert(m.id.clone(), Arc::new(m));
+    }
+
+    /// Removes a model.
+    pub fn remove(&self, id: &str) {
+        self.map.write().expect("lock").remove(id);
+    }
+
+    /// The version the next training of `id` gets.
+    fn next_version(&self, id: &str) -> u64 {
+        self.map
+            .read()
+            .expect("lock")
+            .get(id)
+            .map_or(1, |m| m.version + 1)
+    }
+
+    /// Summaries of every model, by id.
+    pub fn summaries(&self) -> Vec<ModelSummary> {
+        let mut out: Vec<ModelSummary> = self
+            .map
+            .read()
+            .expect("lock")
+            .values()
+            .map(|m| ModelSummary::of(m))
+            .collect();
+        out.sort_by(|a, b| a.id.cmp(&b.id));
+        out
+    }
+
+    /// How many.
+    pub fn len(&self) -> usize {
+        self.map.read().expect("lock").len()
+    }
+
+    /// None loaded.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Shared state of the server.
+pub struct AppState {
+    /// Models in memory.
+    pub models: Models,
+    store: Arc<dyn ModelStore>,
+    /// The configuration.
+    pub config: Config,
+    ready: AtomicBool,
+    skipped: RwLock<Vec<Skipped>>,
+    /// The heavy-work pool.
+    pub workers: Workers,
+    /// Serialises writes of one store (version numbers must not race).
+    writes: tokio::sync::Mutex<()>,
+    /// Background jobs.
+    pub jobs: Jobs,
+    /// Request metrics.
+    pub metrics: Metrics,
+}
+
+impl AppState {
+    /// State over `store`; not ready until [`AppState::load`].
+    pub fn new(store: Arc<dyn ModelStore>, config: Config) -> Arc<Self> {
+        Arc::new(Self {
+            models: Models::default(),
+            store,
+            workers: Workers::new(&config),
+            config,
+            ready: AtomicBool::new(false),
+            skipped: RwLock::new(Vec::new()),
+            writes: tokio::sync::Mutex::new(()),
+            jobs: Jobs::default(),
+            metrics: Metrics::default(),
+        })
+    }
+
+    /// Loads the store (blocking I/O off the async threads) and becomes ready.
+    pub async fn load(self: &Arc<Self>) {
+        let store = self.store.clone();
+        let report = tokio::task::spawn_blocking(move || store.load_all())
+            .await
+            .unwrap_or_default();
+        for s in &report.skipped {
+            tracing::warn!(file = %s.file, reason = %s.reason, "model file skipped");
+        }
+        for m in report.models {
+            self.models.put(m);
+        }
+        *self.skipped.write().expect("lock") = report.skipped;
+        self.ready.store(true, Ordering::SeqCst);
+    }
+
+    /// Marks the server as draining (readiness 503).
+    pub fn drain(&self) {
+        self.ready.store(false, Ordering::SeqCst);
+    }
+
+    /// Ready to serve (loaded, not draining).
+    pub fn is_ready(&self) -> bool {
+        self.ready.load(Ordering::SeqCst)
+    }
+
+    /// Files the store could not load.
+    pub fn skipped(&self) -> Vec<Skipped> {
+        self.skipped.read().expect("lock").clone()
+    }
+
+    /// Stores a trained model as the next version of `id`, then swaps it in; runs to its
+    /// end even when the request is dropped (see [`to_completion`]).
+    pub async fn commit(
+        self: Arc<Self>,
+        id: String,
+        model: SectionModel,
+    ) -> Result<ModelSummary, Problem> {
+        to_completion(async move {
+            let _w = self.writes.lock().await;
+            let stored = StoredModel {
+                version: self.models.next_version(&id),
+                id,
+                created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now())
+                    .to_string(),
+                model,
+            };
+            let store = self.store.clone();
+            let stored =
+                tokio::task::spawn_blocking(move || store.put(&stored).map(|()| stored)).await??;
+            let summary = ModelSummary::of(&stored);
+            // Readers hold an Arc of the old model or get the new one: never a mix.
+            self.models.put(stored);
+            Ok(summary)
+        })
+        .await
+    }
+
+    /// Deletes `id` from the store, then from memory (404 when absent).
+    pub async fn delete(self: Arc<Self>, id: String) -> Result<(), Problem> {
+        self.models.get(&id)?;
+        to_completion(async move {
+            let _w = self.writes.lock().await;
+            self.models.get(&id)?;
+            let store = self.store.clone();
+            let sid = id.clone();
+            tokio::task::spawn_blocking(move || store.delete(&sid)).await??;
+            self.models.remove(&id);
+            Ok(())
+        })
+        .await
+    }
+}
+
+/// Runs a store mutation to its end on its own task, even when the request is dropped
+/// midway (client gone): the file on disk and the map in memory must agree.
+async fn to_completion<T: Send + 'static>(
+    work: impl std::future::Future<Output = Result<T, Problem>> + Send + 'static,
+) -> Result<T, Problem> {
+    tokio::spawn(work)
+        .await
+        .map_err(|e| Problem::internal(format!("store task failed: {e}")))?
+}
