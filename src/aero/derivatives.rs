@@ -8,7 +8,6 @@ use super::theodorsen::Derivatives;
 use crate::control::Control;
 use crate::elm::Scratch;
 use faer::Mat;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Samples per cycle and cycles of the synthetic harmonic motion.
@@ -20,7 +19,7 @@ const CYCLES: usize = 4;
 pub const PITCH_AMPLITUDE_RANGE: [f64; 2] = [1e-6, 0.5];
 
 /// Derivatives versus reduced velocity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 #[allow(non_snake_case, missing_docs)]
 pub struct DerivativeTable {
     pub reduced_velocity: Vec<f64>,
@@ -115,7 +114,7 @@ impl DerivativeTable {
 }
 
 /// R^2 of each least-squares fit, per reduced velocity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FitQuality {
     /// C_Lh fit (H1, H4).
     pub lift_heave: Vec<f64>,
@@ -128,7 +127,7 @@ pub struct FitQuality {
 }
 
 /// The extraction's result.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Extraction {
     /// The derivatives.
     pub table: DerivativeTable,

@@ -4,13 +4,11 @@
 use super::error::{AeroError, MAX_WIND_SPEED, positive_at_most};
 use super::records::{RecordInput, Section};
 use super::theodorsen::flat_plate_derivatives;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// What to generate: one heave record per (v_r, heave amplitude) and one pitch record
 /// per (v_r, pitch amplitude), each starting at zero displacement.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FlatPlateRecords {
     /// B (m).
     pub width: f64,

@@ -7,7 +7,6 @@
 use super::error::{AeroError, finite_all, positive};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Longest series the DTW-based metric takes: classic DTW keeps an N x N table of path
@@ -20,7 +19,7 @@ const OMEGA0: f64 = 6.0;
 const SCALES: usize = 32;
 
 /// All metrics of one comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
     /// exp(-|rms1 - rms2| / rms1).
     pub rms: f64,

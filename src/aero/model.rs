@@ -10,7 +10,6 @@ use crate::elm::{
     self, Dataset, Elm, ElmError, FitParams, Scratch, SelectionParams, SelectionReport,
 };
 use faer::{Mat, Par};
-use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// A hyper-parameter that is either chosen by cross-validation or fixed.
@@ -57,7 +56,7 @@ impl Default for TrainingOptions {
 }
 
 /// Where a motion model was trained: what it may be asked without extrapolating.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MotionDomain {
     /// Reduced velocities U / (f B) of the records, [lo, hi].
     pub reduced_velocity: [f64; 2],
@@ -74,7 +73,7 @@ pub struct MotionDomain {
 }
 
 /// One motion type's ELM (targets C_L, C_M) and its training facts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MotionModel {
     /// The network: inputs the three features, targets (C_L, C_M).
     pub elm: Elm,
@@ -87,7 +86,7 @@ pub struct MotionModel {
 }
 
 /// A trained section: the four component models.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SectionModel {
     /// The section.
     pub section: Section,
@@ -292,22 +291,20 @@ pub fn train(
 }
 
 /// A motion history to predict forces for.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PredictionInput {
     /// U (m/s).
     pub wind_speed: f64,
     /// dt (s).
     pub dt: f64,
     /// h(t) (m); absent = zero.
-    #[serde(default)]
     pub heave: Option<Vec<f64>>,
     /// a(t) (rad); absent = zero.
-    #[serde(default)]
     pub pitch: Option<Vec<f64>>,
 }
 
 /// The four components and their sums.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Components {
     /// C_L from heave.
     pub cl_h: Vec<f64>,
@@ -320,7 +317,7 @@ pub struct Components {
 }
 
 /// Forces predicted for a motion history.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
     /// C_L = C_Lh + C_La.
     pub cl: Vec<f64>,

@@ -5,18 +5,15 @@ use super::calculus::{derivative, dominant_frequency};
 use super::error::{
     AeroError, MAX_AIR_DENSITY, MAX_WIDTH, MAX_WIND_SPEED, finite_all, positive, positive_at_most,
 };
-use serde::{Deserialize, Serialize};
 
 /// A deck cross-section.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Section {
     /// Chord width B (m).
     pub width: f64,
     /// Air density rho (kg/m^3).
     pub air_density: f64,
-    /// Free text. (No `skip_serializing_if` here or on any stored type: model files
-    /// use bincode, which is not self-describing and cannot skip fields.)
-    #[serde(default)]
+    /// Free text.
     pub description: Option<String>,
 }
 
@@ -47,8 +44,7 @@ impl Section {
 }
 
 /// The imposed motion of a record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Motion {
     /// Vertical displacement h (m), positive downward.
     Heave,
@@ -79,8 +75,7 @@ impl Motion {
 }
 
 /// A record as it arrives: every optional field optional, nothing checked yet.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RecordInput {
     /// `heave` or `pitch`.
     pub motion: String,
@@ -91,25 +86,18 @@ pub struct RecordInput {
     /// Displacement (m for heave, rad for pitch).
     pub displacement: Vec<f64>,
     /// Velocity; estimated when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity: Option<Vec<f64>>,
     /// Acceleration; estimated when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub acceleration: Option<Vec<f64>>,
     /// Lift (N/m), with `moment`; or give `cl`, `cm`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lift: Option<Vec<f64>>,
     /// Moment (N m/m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moment: Option<Vec<f64>>,
     /// Lift coefficient L / (0.5 rho U^2 B).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cl: Option<Vec<f64>>,
     /// Moment coefficient M / (0.5 rho U^2 B^2).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cm: Option<Vec<f64>>,
     /// Oscillation frequency (Hz); estimated from the displacement spectrum when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frequency: Option<f64>,
 }
 
@@ -292,7 +280,7 @@ impl RecordInput {
 }
 
 /// The paper's sampling options, applied to each record before training.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sampling {
     /// Points per cycle N_tp to keep (decimation by a whole stride); all when absent.
     pub points_per_cycle: Option<usize>,

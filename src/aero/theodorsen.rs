@@ -5,7 +5,6 @@
 //! nose-up; K = B omega / U = 2 pi / v_r, Theodorsen's k = K / 2 (semichord b = B / 2).
 
 use num_complex::Complex64;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Theodorsen's circulation function C(k) = H1(k) / (H1(k) + i H0(k)), with the Hankel
@@ -19,7 +18,7 @@ pub fn theodorsen(k: f64) -> Complex64 {
 }
 
 /// Scanlan's eight flutter derivatives at one reduced velocity.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[allow(non_snake_case, missing_docs)]
 pub struct Derivatives {
     pub H1: f64,

@@ -18,11 +18,10 @@ use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::records::Section;
 use num_complex::Complex64 as C;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// One evaluated wind speed of a flutter search.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Iteration {
     /// U (m/s).
     pub wind_speed: f64,
@@ -35,7 +34,7 @@ pub struct Iteration {
 }
 
 /// Result of a flutter search (either method).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FlutterResult {
     /// U_cr (m/s), None when no flutter in the range.
     pub critical_wind_speed: Option<f64>,

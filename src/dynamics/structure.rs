@@ -2,11 +2,10 @@
 
 use crate::aero::AeroError;
 use crate::aero::error::positive;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Sectional properties, per unit span.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Structure {
     /// Mass m (kg/m).
     pub mass: f64,
@@ -19,10 +18,8 @@ pub struct Structure {
     /// Damping ratio of both modes (viscous), in [0, 1).
     pub damping_ratio: f64,
     /// Heave damping ratio, overriding `damping_ratio`.
-    #[serde(default)]
     pub heave_damping_ratio: Option<f64>,
     /// Pitch damping ratio, overriding `damping_ratio`.
-    #[serde(default)]
     pub pitch_damping_ratio: Option<f64>,
 }
 

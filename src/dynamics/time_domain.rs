@@ -23,11 +23,10 @@ use crate::aero::calculus::dominant_frequency;
 use crate::aero::model::{MotionModel, SectionModel};
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Options of one simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimulationOptions {
     /// Time step (s); default 1/100 of the pitch period.
     pub dt: Option<f64>,
@@ -58,7 +57,7 @@ impl Default for SimulationOptions {
 }
 
 /// Outcome of one simulation at one wind speed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulation {
     /// Wind speed (m/s).
     pub wind_speed: f64,

@@ -4,7 +4,6 @@ use super::activation::sigmoid;
 use super::random::NormalStream;
 use faer::reborrow::ReborrowMut;
 use faer::{MatMut, MatRef, Par};
-use serde::{Deserialize, Serialize};
 
 /// Input weights W (inputs x neurons) and biases b, i.i.d. N(0, 1).
 ///
@@ -12,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// larger layer drawn from the same seed (each neuron draws its `inputs` weights and then
 /// its bias, in order). Model selection relies on this to treat every neuron count as a
 /// leading block of one wide hidden matrix.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct HiddenLayer {
     inputs: usize,
     /// Row-major `inputs x neurons`: the weights of input `d` are contiguous, so that the
@@ -38,6 +37,23 @@ impl HiddenLayer {
             weights,
             bias,
         }
+    }
+
+    /// A layer from its stored parts (row-major `inputs x neurons` weights and the
+    /// biases); refused when the lengths do not fit together.
+    pub fn from_parts(inputs: usize, weights: Vec<f64>, bias: Vec<f64>) -> Result<Self, String> {
+        if inputs == 0 || weights.len() != inputs * bias.len() {
+            return Err(format!(
+                "{} weights do not make {inputs} inputs x {} neurons",
+                weights.len(),
+                bias.len()
+            ));
+        }
+        Ok(Self {
+            inputs,
+            weights,
+            bias,
+        })
     }
 
     /// The weights, row-major `inputs x neurons`.

@@ -10,7 +10,6 @@ use super::scaling::Standardizer;
 use crate::control::Control;
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
-use serde::{Deserialize, Serialize};
 
 /// Largest neuron count accepted anywhere.
 pub const MAX_NEURONS: usize = 5000;
@@ -57,7 +56,7 @@ pub(crate) fn check_lambda(what: &'static str, l: f64) -> Result<(), ElmError> {
 }
 
 /// How the output weights were (or are to be) solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SolvePath {
     /// QR of H, then SVD of R: stable for every lambda.
     Qr,
@@ -75,7 +74,7 @@ pub enum PathChoice {
 }
 
 /// What was chosen for one target.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TargetFit {
     /// Neurons this target's weights use (the leading ones of the layer).
     pub neurons: usize,
@@ -88,7 +87,7 @@ pub struct TargetFit {
 }
 
 /// A trained extreme learning machine with any number of targets sharing one layer.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Elm {
     /// Input standardisation.
     pub input_scaling: Standardizer,

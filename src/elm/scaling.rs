@@ -1,10 +1,9 @@
 //! Column standardisation (z-scores) of inputs and targets, stored with every model.
 
 use faer::{MatMut, MatRef};
-use serde::{Deserialize, Serialize};
 
 /// Per-column affine map x -> (x - mean) / scale.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Standardizer {
     /// Column means.
     pub mean: Vec<f64>,

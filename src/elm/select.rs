@@ -24,7 +24,6 @@ use super::model::{Elm, Prepared, SolvePath, TargetFit, check_lambda, check_neur
 use super::random::shuffle;
 use crate::control::Control;
 use faer::{Accum, Mat, MatRef, Par};
-use serde::{Deserialize, Serialize};
 
 /// Grids and rule of a selection.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,7 +115,7 @@ impl SelectionParams {
 
 /// The grid of one target: validation MSE of the standardised target (a fraction of its
 /// variance), mean and standard deviation over folds, `[neuron][lambda]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TargetGrid {
     /// Mean over folds.
     pub mean_mse: Vec<Vec<f64>>,
@@ -131,7 +130,7 @@ pub struct TargetGrid {
 }
 
 /// Everything a selection measured.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SelectionReport {
     /// Neuron counts tried.
     pub neuron_grid: Vec<usize>,

@@ -3,7 +3,7 @@
 //! ```text
 //! offset size
 //!  0      8   magic  b"AEROELM\0"
-//!  8      4   format version (u32 LE), currently 1
+//!  8      4   format version (u32 LE): 1 or 2 (see `record`)
 //! 12      4   codec (u32 LE): 1 = bincode 2, serde, standard configuration
 //! 16      8   payload length in bytes (u64 LE)
 //! 24      4   CRC-32 (IEEE) of the payload (u32 LE)
@@ -18,8 +18,6 @@ use thiserror::Error;
 
 /// File magic.
 pub const MAGIC: [u8; 8] = *b"AEROELM\0";
-/// Current format version.
-pub const FORMAT_VERSION: u32 = 1;
 /// Codec id of bincode 2 (serde, standard config).
 pub const CODEC_BINCODE2: u32 = 1;
 /// Header length.
@@ -56,13 +54,13 @@ pub enum FormatError {
     Encode(String),
 }
 
-/// Serialises `value` into a complete file image.
-pub fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, FormatError> {
+/// Serialises `value` into a complete file image of format `version`.
+pub fn encode<T: Serialize>(version: u32, value: &T) -> Result<Vec<u8>, FormatError> {
     let payload = bincode::serde::encode_to_vec(value, bincode::config::standard())
         .map_err(|e| FormatError::Encode(e.to_string()))?;
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
     out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&version.to_le_bytes());
     out.extend_from_slice(&CODEC_BINCODE2.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
@@ -70,8 +68,9 @@ pub fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, FormatError> {
     Ok(out)
 }
 
-/// Parses a complete file image.
-pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
+/// Checks a complete file image (magic, codec, length, checksum) and returns its format
+/// version and payload; which record the payload holds is the version's business.
+pub fn open(bytes: &[u8]) -> Result<(u32, &[u8]), FormatError> {
     if bytes.len() < HEADER_LEN {
         return Err(FormatError::Truncated {
             got: bytes.len(),
@@ -83,9 +82,6 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
     }
     let u32_at = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().expect("4 bytes"));
     let version = u32_at(8);
-    if version != FORMAT_VERSION {
-        return Err(FormatError::Version(version));
-    }
     let codec = u32_at(12);
     if codec != CODEC_BINCODE2 {
         return Err(FormatError::Codec(codec));
@@ -108,6 +104,11 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
     if crc32fast::hash(payload) != u32_at(24) {
         return Err(FormatError::Checksum);
     }
+    Ok((version, payload))
+}
+
+/// Decodes a payload returned by [`open`]; every byte must be used.
+pub fn decode_payload<T: DeserializeOwned>(payload: &[u8]) -> Result<T, FormatError> {
     let (value, used) = bincode::serde::decode_from_slice(payload, bincode::config::standard())
         .map_err(|e| FormatError::Decode(e.to_string()))?;
     if used != payload.len() {
@@ -123,6 +124,14 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
 mod tests {
     use super::*;
 
+    /// A reader of version 2 only, as a record module would be.
+    fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, FormatError> {
+        match open(bytes)? {
+            (2, payload) => decode_payload(payload),
+            (v, _) => Err(FormatError::Version(v)),
+        }
+    }
+
     #[test]
     fn round_trip_and_every_kind_of_damage_is_refused() {
         let value = (
@@ -130,7 +139,7 @@ mod tests {
             vec![1.5f64, -2.0, f64::MIN_POSITIVE],
             7u64,
         );
-        let bytes = encode(&value).unwrap();
+        let bytes = encode(2, &value).unwrap();
         assert_eq!(decode::<(String, Vec<f64>, u64)>(&bytes).unwrap(), value);
         for cut in [0, 5, HEADER_LEN, bytes.len() - 1] {
             assert!(matches!(

@@ -6,7 +6,7 @@
 //! file or the new one, never a mix; temporary files are never loaded as models (their
 //! names do not end in `.aeroelm`) and are removed at the next start.
 
-use super::format;
+use super::record;
 use super::{LoadReport, ModelStore, Skipped, StoreError, StoredModel, valid_id};
 use std::fs::{self, File, OpenOptions};
 use std::io::Write;
@@ -75,7 +75,7 @@ impl ModelStore for FsStore {
             };
             match fs::read(&path) {
                 Err(e) => report.skipped.push(skip(format!("unreadable: {e}"))),
-                Ok(bytes) => match format::decode::<StoredModel>(&bytes) {
+                Ok(bytes) => match record::decode(&bytes) {
                     Err(e) => report.skipped.push(skip(e.to_string())),
                     Ok(m) if m.id != id => report
                         .skipped
@@ -91,7 +91,7 @@ impl ModelStore for FsStore {
         if !valid_id(&model.id) {
             return Err(StoreError::InvalidId(model.id.clone()));
         }
-        let bytes = format::encode(model).map_err(|e| StoreError::Io(e.to_string()))?;
+        let bytes = record::encode(model).map_err(|e| StoreError::Io(e.to_string()))?;
         let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = self
             .dir

@@ -5,12 +5,13 @@
 
 pub mod format;
 pub mod fs;
+pub mod record;
 
 use crate::aero::model::SectionModel;
-use serde::{Deserialize, Serialize};
 
-/// What one model file holds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A stored model: the domain model with its id, version and time (the file layout is
+/// [`record`]'s).
+#[derive(Debug, Clone, PartialEq)]
 pub struct StoredModel {
     /// Model id (`^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$`).
     pub id: String,
@@ -45,7 +46,7 @@ pub enum StoreError {
 }
 
 /// A file the store could not load, and why.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Skipped {
     /// File (or location) name.
     pub file: String,

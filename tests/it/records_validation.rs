@@ -1,7 +1,6 @@
 //! Record validation: every fault names the record, the field and the reason.
 
-mod common;
-use common::section;
+use crate::common::section;
 
 use aeroelm::aero::AeroError;
 use aeroelm::aero::flat_plate::FlatPlateRecords;

@@ -3,14 +3,13 @@
 
 #![cfg(unix)]
 
-mod common;
-use common::process::{spawn, status};
-use common::{BUNDLED_FILE, fresh_dir};
+use crate::common::process::{spawn, status};
+use crate::common::{BUNDLED_FILE, fresh_dir};
 use serde_json::{Value, json};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn sigterm(p: &common::process::Process) {
+fn sigterm(p: &crate::common::process::Process) {
     let ok = Command::new("kill")
         .args(["-TERM", &p.child.id().to_string()])
         .status()

@@ -1,8 +1,7 @@
 //! Flutter of the bundled flat-plate model: time domain (the paper's method) and the
 //! frequency domain from its extracted derivatives, against the Theodorsen oracle.
 
-mod common;
-use common::{bundled, structure};
+use crate::common::{bundled, structure};
 
 use aeroelm::aero::derivatives::extract;
 use aeroelm::control::Control;

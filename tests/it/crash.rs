@@ -10,9 +10,8 @@
 
 #![cfg(unix)]
 
-mod common;
-use common::process::{Process, spawn};
-use common::{BUNDLED_FILE, fresh_dir};
+use crate::common::process::{Process, spawn};
+use crate::common::{BUNDLED_FILE, fresh_dir};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use serde_json::{Value, json};

@@ -1,6 +1,5 @@
 //! Shared fixtures of the integration tests: the bundled model and the reference case.
 
-#![allow(dead_code)] // each test binary uses a different subset
 
 pub mod process;
 pub mod server;
@@ -8,7 +7,7 @@ pub mod server;
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::records::Section;
 use aeroelm::dynamics::structure::Structure;
-use aeroelm::store::{StoredModel, format};
+use aeroelm::store::record;
 use std::sync::OnceLock;
 
 /// The bundled flat-plate model, decoded once per test binary.
@@ -16,9 +15,7 @@ pub fn bundled() -> &'static SectionModel {
     static MODEL: OnceLock<SectionModel> = OnceLock::new();
     MODEL.get_or_init(|| {
         let bytes = std::fs::read(BUNDLED_FILE).expect("bundled model present");
-        format::decode::<StoredModel>(&bytes)
-            .expect("bundled model decodes")
-            .model
+        record::decode(&bytes).expect("bundled model decodes").model
     })
 }
 

@@ -1,10 +1,9 @@
 //! The filesystem model store: atomic replacement, damaged files skipped with a reason,
 //! temporary files never loaded, ids that cannot escape the folder.
 
-mod common;
 use aeroelm::store::fs::FsStore;
 use aeroelm::store::{ModelStore, StoreError, StoredModel, valid_id};
-use common::bundled;
+use crate::common::bundled;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("aeroelm-store-{name}-{}", std::process::id()));
@@ -119,4 +118,42 @@ fn ids_cannot_escape_the_folder() {
     );
     assert!(store.delete("../evil").is_err());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Format version 1 files (the bundled model and any user file written before version 2)
+/// still load, into the same model, and answer bit for bit as the version-2 file.
+#[test]
+fn version_1_files_still_load_and_answer_bit_for_bit() {
+    use aeroelm::aero::model::PredictionInput;
+    use aeroelm::store::{format, record};
+    let v1 = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/it/fixtures/flat-plate.v1.aeroelm"
+    ))
+    .unwrap();
+    assert_eq!(
+        format::open(&v1).unwrap().0,
+        1,
+        "the fixture is a version-1 file"
+    );
+    let old = record::decode(&v1).unwrap();
+    let current = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    assert_eq!(format::open(&current).unwrap().0, record::CURRENT_VERSION);
+    let new = record::decode(&current).unwrap();
+    assert_eq!(old, new);
+    // Re-encoding gives the current file byte for byte.
+    assert_eq!(record::encode(&old).unwrap(), current);
+    let input = PredictionInput {
+        wind_speed: 40.0,
+        dt: 0.2,
+        heave: Some((0..64).map(|i| 0.5 * (i as f64 * 0.3).sin()).collect()),
+        pitch: Some((0..64).map(|i| 0.02 * (i as f64 * 0.3).cos()).collect()),
+    };
+    let (a, b) = (
+        old.model.predict(&input, faer::Par::Seq).unwrap(),
+        new.model.predict(&input, faer::Par::Seq).unwrap(),
+    );
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a.lift), bits(&b.lift));
+    assert_eq!(bits(&a.moment), bits(&b.moment));
 }

@@ -2,7 +2,7 @@
 //! development machines): it runs as a non-root numeric user, serves the bundled models
 //! from a volume and has a health check that works without curl.
 
-const DOCKERFILE: &str = include_str!("../Dockerfile");
+const DOCKERFILE: &str = include_str!("../../Dockerfile");
 
 /// The instructions of the last stage, as (keyword, arguments).
 fn run_stage() -> Vec<(String, String)> {

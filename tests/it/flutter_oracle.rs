@@ -1,7 +1,6 @@
 //! Flutter of the flat plate (Theodorsen) against the reference table.
 
-mod common;
-use common::{section, structure};
+use crate::common::{section, structure};
 
 use aeroelm::aero::derivatives::DerivativeTable;
 use aeroelm::aero::theodorsen::flat_plate_derivatives;

@@ -2,8 +2,7 @@
 //! naming the field, never a 5xx or a dropped connection, and a model trained before the
 //! battery answers the same prediction bit for bit after it.
 
-mod common;
-use common::server::{config, scratch, start};
+use crate::common::server::{config, scratch, start};
 use serde_json::{Value, json};
 
 /// (method, path, body, content type, status, text the detail must contain)

@@ -1,10 +1,9 @@
 //! The committed `openapi.yaml` is exactly what the code generates, and every route the
 //! router answers is in it: the contract cannot drift from the implementation.
 
-mod common;
-use common::server::{config, scratch, start};
+use crate::common::server::{config, scratch, start};
 
-const COMMITTED: &str = include_str!("../openapi.yaml");
+const COMMITTED: &str = include_str!("../../openapi.yaml");
 
 #[test]
 fn the_committed_contract_is_the_generated_one() {

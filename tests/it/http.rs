@@ -1,9 +1,8 @@
 //! The HTTP API over a real listener (127.0.0.1:0): each route, problem bodies, auth,
 //! restart with the store intact.
 
-mod common;
 use aeroelm::http::Config;
-use common::server::{agent, config, scratch, start};
+use crate::common::server::{agent, config, scratch, start};
 use serde_json::{Value, json};
 
 fn structure() -> Value {
@@ -34,7 +33,7 @@ fn reads_and_analyses_on_the_bundled_model() {
         &json!({"wind_speed": 40.0, "dt": 0.2, "heave": heave}),
     );
     assert_eq!(st, 200, "{p}");
-    let direct = common::bundled()
+    let direct = crate::common::bundled()
         .predict(
             &aeroelm::aero::model::PredictionInput {
                 wind_speed: 40.0,

@@ -2,8 +2,7 @@
 //! default model (trained with default selection on the default data set) and a small
 //! model trained here.
 
-mod common;
-use common::bundled;
+use crate::common::bundled;
 
 use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;

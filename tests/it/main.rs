@@ -1,0 +1,18 @@
+//! The integration tests, as one binary: faer and the server link once, not once per
+//! file. Each module is one concern; `common` holds the shared fixtures (the bundled
+//! model, the reference case, an in-process server and the real binary).
+
+mod common;
+
+mod container;
+mod contract;
+mod crash;
+mod flutter_bundled;
+mod flutter_oracle;
+mod hostile;
+mod http;
+mod parsers_prop;
+mod process;
+mod records_validation;
+mod section_flat_plate;
+mod store;
