@@ -552,7 +552,7 @@ paths:
           content:
             application/yaml:
               schema:
-                type: string
+                type: object
   /reference/flat-plate/derivatives:
     post:
       tags:
@@ -743,7 +743,10 @@ components:
           description: Mean validation MSE of the standardised target (absent when not cross-validated).
     DerivativeTable:
       type: object
-      description: Scanlan's derivatives against reduced velocity (K = 2 pi / v_r).
+      description: |-
+        Scanlan's derivatives against reduced velocity (K = 2 pi / v_r). Unknown columns in
+        a request are refused by [`DerivativeTableDto::check_columns`] (not by serde: the
+        table is also flattened into responses, whose schema must allow the other fields).
       required:
       - reduced_velocity
       - H1
@@ -809,7 +812,6 @@ components:
             type: number
             format: double
           description: v_r = U / (f B).
-      additionalProperties: false
     DerivativesRequest:
       type: object
       description: '`POST /models/{id}/derivatives`.'

@@ -313,3 +313,63 @@ pub fn table(t: &DerivativeTable) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn query() -> CsvQuery {
+        CsvQuery::parse(Some("width=31&air_density=1.2&neurons=auto&seed=3")).unwrap()
+    }
+
+    fn body(rows: &[&str]) -> Vec<u8> {
+        let mut s = String::from("record,motion,wind_speed,time,displacement,cl,cm\n");
+        for r in rows {
+            s.push_str(r);
+            s.push('\n');
+        }
+        s.into_bytes()
+    }
+
+    #[test]
+    fn quoted_fields_and_columns_in_any_order() {
+        let text = "time,\"cm\",cl,displacement,wind_speed,motion,record\n\
+                    0,0.5,0.1,0.0,40,heave,\"run 1, heave\"\n\
+                    0.1,0.6,0.2,0.1,40,heave,\"run 1, heave\"\n\
+                    \n\
+                    0.2,0.7,0.3,0.2,40,heave,\"run 1, heave\"\n";
+        let req = parse(text.as_bytes(), &query()).unwrap();
+        assert_eq!(req.records.len(), 1);
+        let r = &req.records[0];
+        assert_eq!(r.displacement, [0.0, 0.1, 0.2]);
+        assert_eq!(r.cm.as_deref(), Some(&[0.5, 0.6, 0.7][..]));
+        assert!((r.dt - 0.1).abs() < 1e-12);
+        assert_eq!(req.training.seed, Some(3));
+        assert!(matches!(
+            req.training.neurons,
+            Some(AutoOr::Word(AutoWord::Auto))
+        ));
+    }
+
+    #[test]
+    fn errors_give_line_and_column() {
+        let bad = body(&["r1,heave,40,0,0,0,0", "r1,heave,40,0.1,abc,0,0"]);
+        let p = parse(&bad, &query()).unwrap_err();
+        assert!(
+            p.detail.contains("CSV line 3") && p.detail.contains("column 5 (displacement)"),
+            "{}",
+            p.detail
+        );
+        let short = body(&["r1,heave,40,0,0,0"]);
+        let p = parse(&short, &query()).unwrap_err();
+        assert!(
+            p.detail.contains("CSV line 2: has 6 fields, the header 7"),
+            "{}",
+            p.detail
+        );
+        let p = CsvQuery::parse(Some("width=31&colour=red")).unwrap_err();
+        assert_eq!(p.errors[0].pointer, "/query/colour");
+        let p = CsvQuery::parse(Some("width=wide")).unwrap_err();
+        assert_eq!(p.errors[0].pointer, "/query/width");
+    }
+}

@@ -104,6 +104,18 @@ fn cases() -> Vec<Case> {
         ("POST", p("/reference/flat-plate/records"), json!({"width": 6e235}).to_string(), J, 422, "width"),
         ("POST", p("/reference/flat-plate/records"), json!({"cycles": 10_000_000}).to_string(), J, 422, "cycles"),
         ("POST", p("/reference/flat-plate/derivatives"), json!({"reduced_velocities": ["fast"]}).to_string(), J, 422, "reduced_velocities"),
+        // Fields of another request form, unknown query keys and table columns: named, never ignored.
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "model": "flat-plate"}).to_string(), J, 422, "/model"),
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "derivatives": {}}).to_string(), J, 422, "/derivatives"),
+        ("POST", p("/flutter"), json!({"structure": structure(), "model": "flat-plate", "derivatives": {}}).to_string(), J, 422, "/model"),
+        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "method": "time-domain"}).to_string(), J, 422, "/method"),
+        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "tolerance": 0.1}).to_string(), J, 422, "/tolerance"),
+        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {"H11": []}}).to_string(), J, 422, "/derivatives/H11"),
+        ("POST", p("/models/deck/train?width=31&air_density=1.2&motion=heave"), p("record,motion\n"), "text/csv", 422, "/query/motion"),
+        ("POST", p("/models/deck/train?width=31&air_density=1.2&seed=-1"), p("record,motion\n"), "text/csv", 422, "/query/seed"),
+        ("POST", p("/models/deck/train?width=31"), train_body(|_| ()), J, 422, "/query"),
+        ("POST", p("/models/flat-plate/predict"), json!({"wind_speed": 40.0, "dt": 0.1, "heav": x16}).to_string(), J, 422, "heav"),
+        ("POST", p("/models/deck/train"), train_body(|b| b["section"]["depth"] = json!(3.0)), J, 422, "depth"),
         ("POST", p("/no/such/route"), p("{}"), J, 404, "route"),
     ];
     v.shrink_to_fit();

@@ -1,8 +1,8 @@
 //! The HTTP API over a real listener (127.0.0.1:0): each route, problem bodies, auth,
 //! restart with the store intact.
 
-use aeroelm::http::Config;
 use crate::common::server::{agent, config, scratch, start};
+use aeroelm::http::Config;
 use serde_json::{Value, json};
 
 fn structure() -> Value {
@@ -578,6 +578,24 @@ fn stalled_clients_are_cut_off_and_an_oversized_csv_gets_413() {
         &[("content-type", "text/csv")],
     );
     assert_eq!((st, ct.as_str()), (413, "application/problem+json"));
+    // A chunked body that grows past the limit: the rest is read, then the 413 is sent, so
+    // a client that writes everything before reading still gets the answer.
+    {
+        use std::io::{Read, Write};
+        let mut c = std::net::TcpStream::connect(s.base.trim_start_matches("http://")).unwrap();
+        c.set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        c.write_all(b"POST /compare HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n")
+            .unwrap();
+        let chunk = format!("{:x}\r\n{}\r\n", 8192, "1".repeat(8192));
+        for _ in 0..200 {
+            c.write_all(chunk.as_bytes()).unwrap();
+        }
+        c.write_all(b"0\r\n\r\n").unwrap();
+        let mut head = [0u8; 12];
+        c.read_exact(&mut head).unwrap();
+        assert_eq!(&head, b"HTTP/1.1 413");
+    }
     // A client that asks `Expect: 100-continue` gets the 413 without sending its body.
     {
         use std::io::{Read, Write};

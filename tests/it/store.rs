@@ -1,9 +1,9 @@
 //! The filesystem model store: atomic replacement, damaged files skipped with a reason,
 //! temporary files never loaded, ids that cannot escape the folder.
 
+use crate::common::bundled;
 use aeroelm::store::fs::FsStore;
 use aeroelm::store::{ModelStore, StoreError, StoredModel, valid_id};
-use crate::common::bundled;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("aeroelm-store-{name}-{}", std::process::id()));

@@ -159,6 +159,9 @@ impl FlutterRequest {
                     "does not apply to a derivative table: its flutter is always found in the frequency domain",
                 ));
             }
+            if let Some(t) = map.get("derivatives") {
+                DerivativeTableDto::check_columns(t, "/derivatives")?;
+            }
             return parse_value(body).map(|t| FlutterRequest::Table(Box::new(t)));
         }
         if !has("model") {

@@ -61,7 +61,7 @@ async fn metrics(State(st): State<Arc<AppState>>) -> Response {
 
 /// This contract (generated from the code).
 #[utoipa::path(get, path = "/openapi.yaml", operation_id = "openapi", tag = "health",
-    responses((status = 200, description = "OpenAPI YAML", content_type = "application/yaml", body = String)))]
+    responses((status = 200, description = "OpenAPI YAML", content_type = "application/yaml", body = Object)))]
 async fn contract() -> Response {
     (
         [(header::CONTENT_TYPE, "application/yaml")],

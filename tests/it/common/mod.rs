@@ -1,6 +1,5 @@
 //! Shared fixtures of the integration tests: the bundled model and the reference case.
 
-
 pub mod process;
 pub mod server;
 
