@@ -744,9 +744,8 @@ components:
     DerivativeTable:
       type: object
       description: |-
-        Scanlan's derivatives against reduced velocity (K = 2 pi / v_r). Unknown columns in
-        a request are refused by [`DerivativeTableDto::check_columns`] (not by serde: the
-        table is also flattened into responses, whose schema must allow the other fields).
+        Scanlan's derivatives against reduced velocity (K = 2 pi / v_r); unknown columns are
+        refused.
       required:
       - reduced_velocity
       - H1
@@ -1013,7 +1012,7 @@ components:
         iterations:
           type: array
           items:
-            $ref: '#/components/schemas/IterationDto'
+            $ref: '#/components/schemas/Iteration'
           description: The evaluated points.
         method:
           $ref: '#/components/schemas/Method'
@@ -1048,7 +1047,7 @@ components:
         section:
           $ref: '#/components/schemas/Section'
           description: The section.
-    IterationDto:
+    Iteration:
       type: object
       description: One evaluated wind speed of a flutter search.
       required:
@@ -1538,7 +1537,7 @@ components:
         targets:
           type: array
           items:
-            $ref: '#/components/schemas/TargetGridDto'
+            $ref: '#/components/schemas/TargetGrid'
           description: 'Per target: C_L, C_M.'
         tolerance:
           type: number
@@ -1691,7 +1690,7 @@ components:
             format: double
           description: Wind-speed bracket [lo, hi] (m/s).
       additionalProperties: false
-    TargetGridDto:
+    TargetGrid:
       type: object
       description: |-
         One target's selection grid: validation MSE of the standardised target, mean and

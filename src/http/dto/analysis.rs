@@ -116,9 +116,10 @@ pub struct FlatPlateDerivativesRequest {
     pub reduced_velocities: Vec<f64>,
 }
 
-/// Scanlan's derivatives against reduced velocity (K = 2 pi / v_r). Unknown columns in
-/// a request are refused by [`DerivativeTableDto::check_columns`] (not by serde: the
-/// table is also flattened into responses, whose schema must allow the other fields).
+/// Scanlan's derivatives against reduced velocity (K = 2 pi / v_r); unknown columns are
+/// refused.
+// By `check_columns`, not serde's deny_unknown_fields: the table is also flattened into
+// responses, whose schema must allow the fields beside it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(as = DerivativeTable)]
 #[allow(non_snake_case)]

@@ -192,6 +192,7 @@ pub fn parse_model_flutter(body: Value) -> Result<ModelFlutterRequest, Problem> 
 
 /// One evaluated wind speed of a flutter search.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = Iteration)]
 pub struct IterationDto {
     /// U (m/s).
     pub wind_speed: f64,

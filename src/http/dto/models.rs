@@ -35,6 +35,7 @@ pub struct ComponentSummaries {
 /// One target's selection grid: validation MSE of the standardised target, mean and
 /// standard deviation over folds, `[neuron][lambda]`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = TargetGrid)]
 pub struct TargetGridDto {
     /// Mean over folds.
     pub mean_mse: Vec<Vec<f64>>,
