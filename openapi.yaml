@@ -219,7 +219,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string
@@ -243,7 +243,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string
@@ -269,7 +269,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string
@@ -313,7 +313,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string
@@ -375,7 +375,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string
@@ -418,7 +418,7 @@ paths:
       parameters:
       - name: id
         in: path
-        description: Model id
+        description: Model id.
         required: true
         schema:
           type: string

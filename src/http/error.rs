@@ -216,3 +216,53 @@ impl<'s> utoipa::ToResponse<'s> for ProblemResponse {
         ("Problem", response.into())
     }
 }
+
+/// Documented failures of a group of routes, each a [`ProblemResponse`]: the lists the
+/// handlers' `#[utoipa::path]` attributes share.
+macro_rules! problem_set {
+    ($(#[$doc:meta])* $name:ident: $($status:literal),+) => {
+        $(#[$doc])*
+        pub struct $name;
+
+        impl utoipa::IntoResponses for $name {
+            fn responses() -> std::collections::BTreeMap<
+                String,
+                utoipa::openapi::RefOr<utoipa::openapi::response::Response>,
+            > {
+                [$($status),+]
+                    .into_iter()
+                    .map(|s: u16| {
+                        (s.to_string(), utoipa::openapi::Ref::from_response_name("Problem").into())
+                    })
+                    .collect()
+            }
+        }
+    };
+}
+
+problem_set!(
+    /// A JSON or CSV body: malformed (400), stalled (408), too large (413), of the wrong
+    /// media type (415), invalid (422).
+    BodyProblems: 400, 408, 413, 415, 422
+);
+problem_set!(
+    /// A model named by the request: unknown (404) or not a valid id (422).
+    ModelProblems: 404, 422
+);
+problem_set!(
+    /// Synchronous analysis past the server's limit (504).
+    TimeoutProblems: 504
+);
+problem_set!(
+    /// Heavy work beyond the workers and the queue (503 + Retry-After), or past the
+    /// analysis limit (504).
+    HeavyProblems: 503, 504
+);
+problem_set!(
+    /// Beyond the workers and the queue (503 + Retry-After).
+    BusyProblems: 503
+);
+problem_set!(
+    /// A write without the server's token (401).
+    AuthProblems: 401
+);

@@ -103,7 +103,13 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for Body<T> {
 }
 
 /// A model id from the path, checked against the id rule (422 otherwise).
-pub struct ModelId(pub String);
+#[derive(utoipa::IntoParams)]
+#[into_params(names("id"), parameter_in = Path)]
+pub struct ModelId(
+    /// Model id.
+    #[param(pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")]
+    pub String,
+);
 
 impl<S: Send + Sync> FromRequestParts<S> for ModelId {
     type Rejection = Problem;

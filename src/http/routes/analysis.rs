@@ -9,7 +9,7 @@ use crate::http::dto::{
     CompareRequest, DerivativesRequest, DerivativesResponse, MetricsDto, PredictionDto,
     PredictionRequest,
 };
-use crate::http::error::{Problem, ProblemResponse};
+use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
 use crate::http::extract::{Body, ModelId, wants_csv};
 use crate::http::state::AppState;
 use axum::Json;
@@ -33,17 +33,13 @@ const INLINE_SAMPLES: usize = 20_000;
 
 /// Forces for motion histories.
 #[utoipa::path(post, path = "/models/{id}/predict", operation_id = "predict", tag = "analysis",
-    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(ModelId),
     request_body = PredictionRequest,
     responses(
         (status = 200, description = "Forces", body = PredictionDto),
-        (status = 400, response = ProblemResponse),
-        (status = 404, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 504, response = ProblemResponse),
+        BodyProblems,
+        ModelProblems,
+        TimeoutProblems,
     ))]
 async fn predict(
     State(st): State<Arc<AppState>>,
@@ -79,20 +75,16 @@ pub(super) fn table_response(headers: &HeaderMap, body: DerivativesResponse) -> 
 
 /// Scanlan's flutter derivatives H1*..A4* extracted from the model.
 #[utoipa::path(post, path = "/models/{id}/derivatives", operation_id = "model_derivatives", tag = "analysis",
-    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(ModelId),
     request_body = DerivativesRequest,
     responses(
         (status = 200, description = "Derivative table (JSON, or CSV with Accept: text/csv)", content(
             (DerivativesResponse = "application/json"),
             (String = "text/csv"),
         )),
-        (status = 400, response = ProblemResponse),
-        (status = 404, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 504, response = ProblemResponse),
+        BodyProblems,
+        ModelProblems,
+        TimeoutProblems,
     ))]
 async fn derivatives(
     State(st): State<Arc<AppState>>,
@@ -127,12 +119,8 @@ async fn derivatives(
     request_body = CompareRequest,
     responses(
         (status = 200, description = "Metrics", body = MetricsDto),
-        (status = 400, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 504, response = ProblemResponse),
+        BodyProblems,
+        TimeoutProblems,
     ))]
 async fn compare_series(
     State(st): State<Arc<AppState>>,

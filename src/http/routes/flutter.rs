@@ -10,7 +10,7 @@ use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModelFlutterRequest, TableFlutterRequest,
     parse_model_flutter,
 };
-use crate::http::error::{Problem, ProblemResponse};
+use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
 use crate::http::extract::{Body, ModelId};
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
@@ -36,7 +36,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 /// Critical flutter wind speed of the model on a 2-DOF structure.
 #[utoipa::path(post, path = "/models/{id}/flutter", operation_id = "model_flutter", tag = "flutter",
     params(
-        ("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$"),
+        ModelId,
         ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
     ),
     request_body = ModelFlutterRequest,
@@ -44,14 +44,9 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
         (status = 200, description = "Result", body = FlutterResponse),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
-        (status = 400, response = ProblemResponse),
-        (status = 404, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 503, response = ProblemResponse),
-        (status = 504, response = ProblemResponse),
+        BodyProblems,
+        ModelProblems,
+        HeavyProblems,
     ))]
 async fn model_flutter(
     State(st): State<Arc<AppState>>,
@@ -73,14 +68,9 @@ async fn model_flutter(
         (status = 200, description = "Result", body = FlutterResponse),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
-        (status = 400, response = ProblemResponse),
-        (status = 404, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 503, response = ProblemResponse),
-        (status = 504, response = ProblemResponse),
+        BodyProblems,
+        ModelProblems,
+        HeavyProblems,
     ))]
 async fn flutter(
     State(st): State<Arc<AppState>>,

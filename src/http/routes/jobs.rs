@@ -1,6 +1,6 @@
 //! `/jobs`: background jobs, polled and cancelled.
 
-use crate::http::error::{Problem, ProblemResponse};
+use crate::http::error::{AuthProblems, Problem, ProblemResponse};
 use crate::http::extract::Authorized;
 use crate::http::jobs::{JobList, JobView};
 use crate::http::state::AppState;
@@ -49,8 +49,8 @@ async fn get_job(
     params(("id" = String, Path, description = "Job id")),
     responses(
         (status = 200, description = "Cancellation requested", body = JobView),
-        (status = 401, response = ProblemResponse),
         (status = 404, response = ProblemResponse),
+        AuthProblems,
     ))]
 async fn cancel_job(
     _: Authorized,

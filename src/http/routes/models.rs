@@ -4,7 +4,7 @@ use crate::aero::model::train;
 use crate::aero::records::RecordInput;
 use crate::http::csv::{self, CsvQuery};
 use crate::http::dto::{ModelList, ModelSummary, TrainRequest};
-use crate::http::error::{Problem, ProblemResponse};
+use crate::http::error::{AuthProblems, BodyProblems, BusyProblems, ModelProblems, Problem};
 use crate::http::extract::{Authorized, Body, ModelId};
 use crate::http::jobs::{Job, JobView, Kind};
 use crate::http::state::AppState;
@@ -35,11 +35,10 @@ async fn list_models(State(st): State<Arc<AppState>>) -> Json<ModelList> {
 
 /// One model.
 #[utoipa::path(get, path = "/models/{id}", operation_id = "get_model", tag = "models",
-    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(ModelId),
     responses(
         (status = 200, description = "Summary", body = ModelSummary),
-        (status = 404, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
+        ModelProblems,
     ))]
 async fn get_model(
     State(st): State<Arc<AppState>>,
@@ -52,12 +51,11 @@ async fn get_model(
 /// Delete a model (needs the bearer token when the server has one).
 #[utoipa::path(delete, path = "/models/{id}", operation_id = "delete_model", tag = "models",
     security(("bearer" = []), ()),
-    params(("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(ModelId),
     responses(
         (status = 204, description = "Deleted"),
-        (status = 401, response = ProblemResponse),
-        (status = 404, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
+        AuthProblems,
+        ModelProblems,
     ))]
 async fn delete_model(
     _: Authorized,
@@ -80,7 +78,7 @@ fn is_csv(headers: &HeaderMap) -> bool {
 #[utoipa::path(post, path = "/models/{id}/train", operation_id = "train_model", tag = "models",
     security(("bearer" = []), ()),
     params(
-        ("id" = String, Path, description = "Model id", pattern = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$"),
+        ModelId,
         ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
         CsvQuery,
     ),
@@ -92,13 +90,9 @@ fn is_csv(headers: &HeaderMap) -> bool {
         (status = 201, description = "Trained", body = ModelSummary),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
-        (status = 400, response = ProblemResponse),
-        (status = 401, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
-        (status = 503, response = ProblemResponse),
+        AuthProblems,
+        BodyProblems,
+        BusyProblems,
     ))]
 async fn train_model(
     _: Authorized,

@@ -8,7 +8,7 @@ use crate::http::dto::{
     DerivativesResponse, FlatPlateDerivativesRequest, FlatPlateRecordsRequest, GeneratedRecords,
     RecordDto,
 };
-use crate::http::error::{Problem, ProblemResponse};
+use crate::http::error::{BodyProblems, Problem};
 use crate::http::extract::Body;
 use crate::http::state::AppState;
 use axum::Json;
@@ -29,11 +29,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
     request_body = FlatPlateRecordsRequest,
     responses(
         (status = 200, description = "Train body", body = GeneratedRecords),
-        (status = 400, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
+        BodyProblems,
     ))]
 async fn flat_plate_records(
     Body(req): Body<FlatPlateRecordsRequest>,
@@ -59,11 +55,7 @@ async fn flat_plate_records(
             (DerivativesResponse = "application/json"),
             (String = "text/csv"),
         )),
-        (status = 400, response = ProblemResponse),
-        (status = 408, response = ProblemResponse),
-        (status = 413, response = ProblemResponse),
-        (status = 415, response = ProblemResponse),
-        (status = 422, response = ProblemResponse),
+        BodyProblems,
     ))]
 async fn flat_plate_derivatives(
     headers: HeaderMap,
