@@ -44,12 +44,12 @@ paths:
       - flutter
       summary: |-
         Flutter on a stored model (`model`) or on a derivative table (`section` +
-        `derivatives`, frequency domain).
+        `derivatives`, frequency domain), of a 2-DOF section or a whole bridge.
       operationId: flutter
       parameters:
       - name: Prefer
         in: header
-        description: '`respond-async` runs a model''s search as a job (202 + Location: /jobs/{id})'
+        description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
         required: false
         schema:
           type:
@@ -63,11 +63,14 @@ paths:
         required: true
       responses:
         '200':
-          description: Result
+          description: 'Result (the diagram as CSV with Accept: text/csv)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlutterResponse'
+            text/csv:
+              schema:
+                type: string
         '202':
           description: Running as a job
           headers:
@@ -308,7 +311,7 @@ paths:
     post:
       tags:
       - flutter
-      summary: Critical flutter wind speed of the model on a 2-DOF structure.
+      summary: Critical flutter wind speed of the model on a 2-DOF structure or a whole bridge.
       operationId: model_flutter
       parameters:
       - name: id
@@ -334,11 +337,14 @@ paths:
         required: true
       responses:
         '200':
-          description: Result
+          description: 'Result (the diagram as CSV with Accept: text/csv)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlutterResponse'
+            text/csv:
+              schema:
+                type: string
         '202':
           description: Running as a job
           headers:
@@ -744,8 +750,8 @@ components:
     DerivativeTable:
       type: object
       description: |-
-        Scanlan's derivatives against reduced velocity (K = 2 pi / v_r); unknown columns are
-        refused.
+        Scanlan's derivatives H1*..A4* against reduced velocity (K = 2 pi / v_r), as answered
+        (requests take [`super::DerivativeTableInput`], any of the eighteen).
       required:
       - reduced_velocity
       - H1
@@ -811,6 +817,147 @@ components:
             type: number
             format: double
           description: v_r = U / (f B).
+    DerivativeTableInput:
+      type: object
+      description: |-
+        A table of any of Scanlan's eighteen derivatives against reduced velocity (K = 2 pi /
+        v_r); a missing derivative is zero.
+      required:
+      - reduced_velocity
+      properties:
+        A1:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        A2:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        A3:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        A4:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        A5:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        A6:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H1:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H2:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H3:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H4:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H5:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        H6:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P1:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P2:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P3:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P4:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P5:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        P6:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        reduced_velocity:
+          type: array
+          items:
+            type: number
+            format: double
+          description: v_r = U / (f B), strictly increasing, at least 4 rows.
+      additionalProperties: false
     DerivativesRequest:
       type: object
       description: '`POST /models/{id}/derivatives`.'
@@ -857,6 +1004,37 @@ components:
               type: string
             description: Warnings.
       description: 'A derivative table with its fit quality and warnings (JSON; CSV on `Accept: text/csv`).'
+    Diagram:
+      type: object
+      description: Every mode's frequency and damping ratio against wind speed, in the request's order.
+      required:
+      - wind_speeds
+      - modes
+      properties:
+        modes:
+          type: array
+          items:
+            $ref: '#/components/schemas/ModeCurveDto'
+          description: Per mode.
+        wind_speeds:
+          type: array
+          items:
+            type: number
+            format: double
+          description: The wind speeds (m/s).
+    DiagramRequest:
+      type: object
+      description: Which V-f / V-g diagram to compute.
+      required:
+      - wind_speeds
+      properties:
+        wind_speeds:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Wind speeds (m/s), strictly increasing, in [0, 1000], at most 2,000.
+      additionalProperties: false
     FieldError:
       type: object
       description: One field-level fault.
@@ -984,7 +1162,7 @@ components:
       - $ref: '#/components/schemas/StoredModelFlutterRequest'
         description: On a stored model.
       - $ref: '#/components/schemas/TableFlutterRequest'
-        description: 'On a derivative table (boxed: it holds the whole table).'
+        description: On a derivative table.
       description: |-
         `POST /flutter`: a stored model (`model`) or a derivative table (`section` +
         `derivatives`). The form is told by its fields; fields of the other form are refused.
@@ -997,12 +1175,23 @@ components:
       - method
       - seconds
       properties:
+        critical_mode:
+          type:
+          - integer
+          - 'null'
+          description: The mode that goes unstable (multimode answers; index in the request's modes).
+          minimum: 0
         critical_wind_speed:
           type:
           - number
           - 'null'
           format: double
           description: U_cr (m/s); null when there is no flutter in the range.
+        diagram:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Diagram'
+            description: The V-f / V-g diagram, when asked for.
         flutter_frequency:
           type:
           - number
@@ -1172,24 +1361,140 @@ components:
           type: number
           format: double
           description: Morlet wavelet metric.
+    ModalDto:
+      type: object
+      description: 'The structure in modal space: still-air modes with their shapes at the nodes.'
+      required:
+      - nodes
+      - modes
+      properties:
+        modes:
+          type: array
+          items:
+            $ref: '#/components/schemas/ModeDto'
+          description: The modes (answers keep this order).
+        nodes:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Node positions along the girder axis (m), strictly increasing, at least two.
+        sections:
+          type:
+          - array
+          - 'null'
+          items:
+            $ref: '#/components/schemas/SpanSectionDto'
+          description: |-
+            Parts of the span with their own aerodynamics; absent: the request's table or
+            the path's model acts on the whole girder. Parts not covered carry no wind load.
+      additionalProperties: false
+    ModeCurveDto:
+      type: object
+      description: One mode's curves; null where the mode is lost (overdamped).
+      required:
+      - frequency
+      - damping_ratio
+      properties:
+        damping_ratio:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: Damping ratio per wind speed.
+        frequency:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: Frequency (Hz) per wind speed.
+    ModeDto:
+      type: object
+      description: One still-air mode.
+      required:
+      - frequency
+      - damping_ratio
+      - generalized_mass
+      properties:
+        damping_ratio:
+          type: number
+          format: double
+          description: Viscous damping ratio, in [0, 1).
+          minimum: 0
+          exclusiveMaximum: 1
+        frequency:
+          type: number
+          format: double
+          description: Natural frequency (Hz).
+          exclusiveMinimum: 0
+        generalized_mass:
+          type: number
+          format: double
+          description: phi^T M phi of the shape as given (1 for mass-normalised shapes).
+          exclusiveMinimum: 0
+        lateral:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: 'Lateral shape p (m) at the nodes, positive downwind; absent: zero.'
+        torsion:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: 'Torsional shape a (rad) at the nodes, nose-up; absent: zero.'
+        vertical:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: 'Vertical shape h (m) at the nodes, positive downward; absent: zero.'
+      additionalProperties: false
     ModelFlutterRequest:
       type: object
       description: '`POST /models/{id}/flutter`: the model is the one in the path.'
-      required:
-      - structure
       properties:
+        diagram:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/DiagramRequest'
+            description: A V-f / V-g diagram at these wind speeds (frequency domain).
         method:
-          $ref: '#/components/schemas/Method'
-          description: Method (default time-domain).
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Method'
+            description: |-
+              Method: default time-domain for `structure`, frequency-domain for `modal` (the only
+              one there).
+        modal:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ModalDto'
+            description: 'The bridge in modal space (or give `structure`): frequency domain only.'
         structure:
-          $ref: '#/components/schemas/Structure'
-          description: The structure.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Structure'
+            description: The 2-DOF section structure (or give `modal`).
         tolerance:
           type:
           - number
           - 'null'
           format: double
-          description: Tolerance on U_cr (m/s) of the time-domain search.
+          description: |-
+            Tolerance on U_cr (m/s): of the time-domain search, or of the multimode
+            refinement (default 0.005).
         wind_speed_range:
           type:
           - array
@@ -1570,6 +1875,42 @@ components:
         reason:
           type: string
           description: Why.
+    SpanSectionDto:
+      type: object
+      description: |-
+        A part of the girder with its own aerodynamics: a derivative table (with its section,
+        default the request's) or a stored model.
+      required:
+      - from
+      - to
+      properties:
+        derivatives:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/DerivativeTableInput'
+            description: A derivative table acting here.
+        from:
+          type: number
+          format: double
+          description: Start (m along the girder axis).
+        model:
+          type:
+          - string
+          - 'null'
+          description: A stored model whose extracted derivatives act here.
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+        section:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Section'
+            description: |-
+              The cross-section of `derivatives` (default: the request's `section`, or the
+              path's model's).
+        to:
+          type: number
+          format: double
+          description: End (m), > from.
+      additionalProperties: false
     Status:
       type: string
       description: A job's status as the API shows it.
@@ -1584,24 +1925,37 @@ components:
       description: '`POST /flutter` on a stored model.'
       required:
       - model
-      - structure
       properties:
+        diagram:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/DiagramRequest'
+            description: A V-f / V-g diagram at these wind speeds.
         method:
-          $ref: '#/components/schemas/Method'
-          description: Method (default time-domain).
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Method'
+            description: 'Method: default time-domain for `structure`, frequency-domain for `modal`.'
+        modal:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ModalDto'
+            description: The bridge in modal space (or give `structure`).
         model:
           type: string
           description: The stored model's id.
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
         structure:
-          $ref: '#/components/schemas/Structure'
-          description: The structure.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Structure'
+            description: The 2-DOF section structure (or give `modal`).
         tolerance:
           type:
           - number
           - 'null'
           format: double
-          description: Tolerance on U_cr (m/s) of the time-domain search.
+          description: Tolerance on U_cr (m/s).
         wind_speed_range:
           type:
           - array
@@ -1670,17 +2024,28 @@ components:
       required:
       - section
       - derivatives
-      - structure
       properties:
         derivatives:
-          $ref: '#/components/schemas/DerivativeTable'
-          description: The derivative table (at least 4 rows, increasing v_r).
+          $ref: '#/components/schemas/DerivativeTableInput'
+          description: The derivative table (at least 4 rows, increasing v_r; any of the 18).
+        diagram:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/DiagramRequest'
+            description: A V-f / V-g diagram at these wind speeds.
+        modal:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ModalDto'
+            description: The bridge in modal space (or give `structure`).
         section:
           $ref: '#/components/schemas/Section'
           description: The section the table belongs to.
         structure:
-          $ref: '#/components/schemas/Structure'
-          description: The structure.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Structure'
+            description: The 2-DOF section structure (or give `modal`).
         wind_speed_range:
           type:
           - array

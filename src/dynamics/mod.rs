@@ -1,7 +1,12 @@
 //! Structural dynamics and flutter: the 2-DOF structure, the frequency-domain solution
-//! from derivative tables, and the time-domain simulation with ELM forces.
+//! from derivative tables, the time-domain simulation with ELM forces, and multimode
+//! flutter of whole bridges in modal space.
 
+pub mod bridge;
 pub mod frequency;
+pub mod modal;
+pub mod multimode;
+pub mod scanlan;
 pub mod search;
 pub mod spline;
 pub mod structure;

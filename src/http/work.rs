@@ -169,20 +169,18 @@ impl AppState {
     }
 
     /// Runs `work` as a job when the request says `Prefer: respond-async` (202 +
-    /// Location), else waits for it (`status` + body).
+    /// Location: [`Outcome::Accepted`]), else waits for it ([`Outcome::Done`]).
     pub async fn maybe_async<T: serde::Serialize + Send + 'static, F>(
         self: &Arc<Self>,
         headers: &HeaderMap,
         kind: Kind,
-        status: StatusCode,
         work: impl FnOnce(Arc<Self>, Option<Arc<Job>>) -> F + Send + 'static,
-    ) -> Result<Response, Problem>
+    ) -> Result<Outcome<T>, Problem>
     where
         F: Future<Output = Result<T, Problem>> + Send + 'static,
     {
         if !prefers_async(headers) {
-            let out = work(self.clone(), None).await?;
-            return Ok((status, Json(out)).into_response());
+            return Ok(Outcome::Done(work(self.clone(), None).await?));
         }
         if !self.workers.has_capacity() {
             return Err(busy());
@@ -197,13 +195,23 @@ impl AppState {
             }));
         });
         let location = format!("/jobs/{}", job.id);
-        Ok((
-            StatusCode::ACCEPTED,
-            [(header::LOCATION, location)],
-            Json(view),
-        )
-            .into_response())
+        Ok(Outcome::Accepted(
+            (
+                StatusCode::ACCEPTED,
+                [(header::LOCATION, location)],
+                Json(view),
+            )
+                .into_response(),
+        ))
     }
+}
+
+/// What [`AppState::maybe_async`] gives back.
+pub enum Outcome<T> {
+    /// The synchronous answer, for the handler to render.
+    Done(T),
+    /// 202 with the job's view and Location.
+    Accepted(Response),
 }
 
 /// Bounds synchronous work by `limit` (504 past it, `hint` says what to do instead).

@@ -4,7 +4,6 @@ use super::bounds;
 use crate::aero::derivatives::{DerivativeTable, FitQuality};
 use crate::aero::metrics::Metrics;
 use crate::aero::model::{Components, Prediction, PredictionInput};
-use crate::http::error::Problem;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -116,11 +115,9 @@ pub struct FlatPlateDerivativesRequest {
     pub reduced_velocities: Vec<f64>,
 }
 
-/// Scanlan's derivatives against reduced velocity (K = 2 pi / v_r); unknown columns are
-/// refused.
-// By `check_columns`, not serde's deny_unknown_fields: the table is also flattened into
-// responses, whose schema must allow the fields beside it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+/// Scanlan's derivatives H1*..A4* against reduced velocity (K = 2 pi / v_r), as answered
+/// (requests take [`super::DerivativeTableInput`], any of the eighteen).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 #[schema(as = DerivativeTable)]
 #[allow(non_snake_case)]
 pub struct DerivativeTableDto {
@@ -142,51 +139,6 @@ pub struct DerivativeTableDto {
     pub A3: Vec<f64>,
     /// A4*.
     pub A4: Vec<f64>,
-}
-
-impl DerivativeTableDto {
-    /// The columns of a table.
-    pub const COLUMNS: [&'static str; 9] = [
-        "reduced_velocity",
-        "H1",
-        "H2",
-        "H3",
-        "H4",
-        "A1",
-        "A2",
-        "A3",
-        "A4",
-    ];
-
-    /// Refuses a column that is not one of [`Self::COLUMNS`], by name (`at` is the
-    /// table's JSON pointer).
-    pub fn check_columns(table: &serde_json::Value, at: &str) -> Result<(), Problem> {
-        if let Some(map) = table.as_object()
-            && let Some(k) = map.keys().find(|k| !Self::COLUMNS.contains(&k.as_str()))
-        {
-            return Err(Problem::invalid(
-                format!("{at}/{k}"),
-                format!("unknown column: expected {}", Self::COLUMNS.join(", ")),
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl From<DerivativeTableDto> for DerivativeTable {
-    fn from(t: DerivativeTableDto) -> Self {
-        DerivativeTable {
-            reduced_velocity: t.reduced_velocity,
-            H1: t.H1,
-            H2: t.H2,
-            H3: t.H3,
-            H4: t.H4,
-            A1: t.A1,
-            A2: t.A2,
-            A3: t.A3,
-            A4: t.A4,
-        }
-    }
 }
 
 impl From<DerivativeTable> for DerivativeTableDto {

@@ -1,6 +1,6 @@
 //! Flutter requests (three forms, each its own type) and the answer.
 
-use super::analysis::DerivativeTableDto;
+use super::modal::{DerivativeTableInput, Diagram, DiagramRequest, ModalDto};
 use super::records::SectionDto;
 use crate::dynamics::frequency::{FlutterResult, Iteration};
 use crate::dynamics::structure::Structure;
@@ -69,15 +69,20 @@ pub enum Method {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFlutterRequest {
-    /// The structure.
-    pub structure: StructureDto,
-    /// Method (default time-domain).
-    #[serde(default)]
-    pub method: Method,
+    /// The 2-DOF section structure (or give `modal`).
+    pub structure: Option<StructureDto>,
+    /// The bridge in modal space (or give `structure`): frequency domain only.
+    pub modal: Option<ModalDto>,
+    /// Method: default time-domain for `structure`, frequency-domain for `modal` (the only
+    /// one there).
+    pub method: Option<Method>,
     /// Wind-speed bracket [lo, hi] (m/s); default from the structure and the model.
     pub wind_speed_range: Option<[f64; 2]>,
-    /// Tolerance on U_cr (m/s) of the time-domain search.
+    /// Tolerance on U_cr (m/s): of the time-domain search, or of the multimode
+    /// refinement (default 0.005).
     pub tolerance: Option<f64>,
+    /// A V-f / V-g diagram at these wind speeds (frequency domain).
+    pub diagram: Option<DiagramRequest>,
 }
 
 /// `POST /flutter` on a stored model.
@@ -87,15 +92,18 @@ pub struct StoredModelFlutterRequest {
     /// The stored model's id.
     #[schema(pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")]
     pub model: String,
-    /// The structure.
-    pub structure: StructureDto,
-    /// Method (default time-domain).
-    #[serde(default)]
-    pub method: Method,
+    /// The 2-DOF section structure (or give `modal`).
+    pub structure: Option<StructureDto>,
+    /// The bridge in modal space (or give `structure`).
+    pub modal: Option<ModalDto>,
+    /// Method: default time-domain for `structure`, frequency-domain for `modal`.
+    pub method: Option<Method>,
     /// Wind-speed bracket [lo, hi] (m/s).
     pub wind_speed_range: Option<[f64; 2]>,
-    /// Tolerance on U_cr (m/s) of the time-domain search.
+    /// Tolerance on U_cr (m/s).
     pub tolerance: Option<f64>,
+    /// A V-f / V-g diagram at these wind speeds.
+    pub diagram: Option<DiagramRequest>,
 }
 
 impl StoredModelFlutterRequest {
@@ -105,9 +113,11 @@ impl StoredModelFlutterRequest {
             self.model,
             ModelFlutterRequest {
                 structure: self.structure,
+                modal: self.modal,
                 method: self.method,
                 wind_speed_range: self.wind_speed_range,
                 tolerance: self.tolerance,
+                diagram: self.diagram,
             },
         )
     }
@@ -119,12 +129,16 @@ impl StoredModelFlutterRequest {
 pub struct TableFlutterRequest {
     /// The section the table belongs to.
     pub section: SectionDto,
-    /// The derivative table (at least 4 rows, increasing v_r).
-    pub derivatives: DerivativeTableDto,
-    /// The structure.
-    pub structure: StructureDto,
+    /// The derivative table (at least 4 rows, increasing v_r; any of the 18).
+    pub derivatives: DerivativeTableInput,
+    /// The 2-DOF section structure (or give `modal`).
+    pub structure: Option<StructureDto>,
+    /// The bridge in modal space (or give `structure`).
+    pub modal: Option<ModalDto>,
     /// Wind-speed bracket [lo, hi] (m/s).
     pub wind_speed_range: Option<[f64; 2]>,
+    /// A V-f / V-g diagram at these wind speeds.
+    pub diagram: Option<DiagramRequest>,
 }
 
 /// `POST /flutter`: a stored model (`model`) or a derivative table (`section` +
@@ -133,8 +147,8 @@ pub struct TableFlutterRequest {
 #[serde(untagged)]
 pub enum FlutterRequest {
     /// On a stored model.
-    Model(StoredModelFlutterRequest),
-    /// On a derivative table (boxed: it holds the whole table).
+    Model(Box<StoredModelFlutterRequest>),
+    /// On a derivative table.
     Table(Box<TableFlutterRequest>),
 }
 
@@ -159,9 +173,6 @@ impl FlutterRequest {
                     "does not apply to a derivative table: its flutter is always found in the frequency domain",
                 ));
             }
-            if let Some(t) = map.get("derivatives") {
-                DerivativeTableDto::check_columns(t, "/derivatives")?;
-            }
             return parse_value(body).map(|t| FlutterRequest::Table(Box::new(t)));
         }
         if !has("model") {
@@ -170,7 +181,7 @@ impl FlutterRequest {
                 "give a model id, or a section and a derivative table",
             ));
         }
-        parse_value(body).map(FlutterRequest::Model)
+        parse_value(body).map(|m| FlutterRequest::Model(Box::new(m)))
     }
 }
 
@@ -230,6 +241,12 @@ pub struct FlutterResponse {
     pub warnings: Vec<String>,
     /// Method used.
     pub method: Method,
+    /// The mode that goes unstable (multimode answers; index in the request's modes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_mode: Option<usize>,
+    /// The V-f / V-g diagram, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diagram: Option<Diagram>,
     /// Wall time (s).
     pub seconds: f64,
 }
@@ -244,6 +261,8 @@ impl FlutterResponse {
             iterations: r.iterations.into_iter().map(IterationDto::from).collect(),
             warnings: r.warnings,
             method,
+            critical_mode: None,
+            diagram: None,
             seconds,
         }
     }

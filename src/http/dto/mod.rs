@@ -5,10 +5,12 @@
 pub mod analysis;
 pub mod bounds;
 pub mod flutter;
+pub mod modal;
 pub mod models;
 pub mod records;
 
 pub use analysis::*;
 pub use flutter::*;
+pub use modal::*;
 pub use models::*;
 pub use records::*;

@@ -1,12 +1,12 @@
 //! Analyses on a stored model: forces for motion histories and flutter derivatives; and
 //! the comparison metrics of two histories.
 
-use crate::aero::derivatives::extract;
+use crate::aero::derivatives::{DerivativeTable, extract};
 use crate::aero::metrics::{CompareOptions, compare};
 use crate::aero::model::PredictionInput;
 use crate::http::csv;
 use crate::http::dto::{
-    CompareRequest, DerivativesRequest, DerivativesResponse, MetricsDto, PredictionDto,
+    CompareRequest, DerivativesRequest, DerivativesResponse, FitR2, MetricsDto, PredictionDto,
     PredictionRequest,
 };
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
@@ -63,13 +63,22 @@ async fn predict(
     Ok(Json(p.into()))
 }
 
-/// JSON, or CSV on `Accept: text/csv`.
-pub(super) fn table_response(headers: &HeaderMap, body: DerivativesResponse) -> Response {
+/// A derivative table as JSON, or CSV on `Accept: text/csv`.
+pub(super) fn table_response(
+    headers: &HeaderMap,
+    table: DerivativeTable,
+    fit_r2: Option<FitR2>,
+    warnings: Vec<String>,
+) -> Response {
     if wants_csv(headers) {
-        let table = body.table.into();
         ([(header::CONTENT_TYPE, "text/csv")], csv::table(&table)).into_response()
     } else {
-        Json(body).into_response()
+        Json(DerivativesResponse {
+            table: table.into(),
+            fit_r2,
+            warnings,
+        })
+        .into_response()
     }
 }
 
@@ -106,11 +115,9 @@ async fn derivatives(
         .await?;
     Ok(table_response(
         &headers,
-        DerivativesResponse {
-            table: ex.table.into(),
-            fit_r2: Some(ex.fit_r2.into()),
-            warnings: ex.warnings,
-        },
+        ex.table,
+        Some(ex.fit_r2.into()),
+        ex.warnings,
     ))
 }
 

@@ -1,24 +1,27 @@
 //! Flutter: on the model in the path, or (`POST /flutter`) on a stored model or a
-//! derivative table.
+//! derivative table; of a 2-DOF section (`structure`) or a whole bridge (`modal`).
 
+use super::bridge::{BridgePlan, Whole};
 use crate::aero::derivatives::extract;
+use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
+use crate::dynamics::modal::ModalInput;
 use crate::dynamics::search::{SearchOptions, check_options, time_domain_search};
 use crate::dynamics::structure::{Modal, Structure};
 use crate::http::dto::{
-    FlutterRequest, FlutterResponse, Method, ModelFlutterRequest, TableFlutterRequest,
-    parse_model_flutter,
+    FlutterRequest, FlutterResponse, Method, ModalDto, ModeDto, ModelFlutterRequest, StructureDto,
+    TableFlutterRequest, parse_model_flutter,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
-use crate::http::extract::{Body, ModelId};
+use crate::http::extract::{Body, ModelId, wants_csv};
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
-use crate::http::work::TimeLimit;
+use crate::http::work::{Outcome, TimeLimit};
 use crate::store::{StoredModel, valid_id};
 use axum::Json;
 use axum::extract::State;
-use axum::http::{HeaderMap, StatusCode};
+use axum::http::{HeaderMap, header};
 use axum::response::{IntoResponse, Response};
 use faer::Par;
 use serde_json::Value;
@@ -33,7 +36,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(flutter))
 }
 
-/// Critical flutter wind speed of the model on a 2-DOF structure.
+/// Critical flutter wind speed of the model on a 2-DOF structure or a whole bridge.
 #[utoipa::path(post, path = "/models/{id}/flutter", operation_id = "model_flutter", tag = "flutter",
     params(
         ModelId,
@@ -41,7 +44,10 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
     ),
     request_body = ModelFlutterRequest,
     responses(
-        (status = 200, description = "Result", body = FlutterResponse),
+        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv)", content(
+            (FlutterResponse = "application/json"),
+            (String = "text/csv"),
+        )),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
@@ -56,16 +62,19 @@ async fn model_flutter(
 ) -> Result<Response, Problem> {
     let req = parse_model_flutter(body)?;
     let m = st.models.get(&id)?;
-    run_flutter(&st, &headers, m, req).await
+    run_model_flutter(&st, &headers, m, req).await
 }
 
 /// Flutter on a stored model (`model`) or on a derivative table (`section` +
-/// `derivatives`, frequency domain).
+/// `derivatives`, frequency domain), of a 2-DOF section or a whole bridge.
 #[utoipa::path(post, path = "/flutter", operation_id = "flutter", tag = "flutter",
-    params(("Prefer" = Option<String>, Header, description = "`respond-async` runs a model's search as a job (202 + Location: /jobs/{id})")),
+    params(("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})")),
     request_body = FlutterRequest,
     responses(
-        (status = 200, description = "Result", body = FlutterResponse),
+        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv)", content(
+            (FlutterResponse = "application/json"),
+            (String = "text/csv"),
+        )),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
@@ -79,67 +88,167 @@ async fn flutter(
 ) -> Result<Response, Problem> {
     match FlutterRequest::parse(body)? {
         FlutterRequest::Model(req) => {
-            let (id, req) = req.split();
+            let (id, req) = (*req).split();
             if !valid_id(&id) {
                 return Err(Problem::invalid("/model", "is not a valid model id"));
             }
             let m = st.models.get(&id)?;
-            run_flutter(&st, &headers, m, req).await
+            run_model_flutter(&st, &headers, m, req).await
         }
-        FlutterRequest::Table(req) => table_flutter(&st, *req).await,
+        FlutterRequest::Table(req) => table_flutter(&st, &headers, *req).await,
     }
 }
 
-fn modal(s: crate::http::dto::StructureDto) -> Result<Modal, Problem> {
-    Ok(Structure::from(s).modal("structure")?)
+/// The structure of a request: a 2-DOF section or a bridge, exactly one.
+enum Frame {
+    Section(Modal),
+    Bridge(ModalDto),
 }
 
-async fn table_flutter(st: &Arc<AppState>, req: TableFlutterRequest) -> Result<Response, Problem> {
-    let s = modal(req.structure)?;
-    let (table, section) = (req.derivatives.into(), req.section.into());
-    let range = req.wind_speed_range;
-    let t = Instant::now();
-    let result = st
-        .analysis(move |_| Ok(frequency_domain(&table, &section, &s, range)?))
+fn frame(structure: Option<StructureDto>, modal: Option<ModalDto>) -> Result<Frame, Problem> {
+    match (structure, modal) {
+        (Some(s), None) => Ok(Frame::Section(Structure::from(s).modal("structure")?)),
+        (None, Some(m)) => Ok(Frame::Bridge(m)),
+        (Some(_), Some(_)) => Err(Problem::invalid(
+            "/modal",
+            "give either structure (2-DOF) or modal (a bridge), not both",
+        )),
+        (None, None) => Err(Problem::invalid(
+            "/structure",
+            "give structure (2-DOF) or modal (a bridge)",
+        )),
+    }
+}
+
+/// The 2-DOF section as the modal form (two uniform modes over a unit span), for the
+/// multimode solver (a diagram of a section).
+fn section_as_bridge(s: &Modal) -> ModalDto {
+    let ModalInput { nodes, modes } =
+        ModalInput::from(&crate::dynamics::modal::ModalStructure::from(s));
+    ModalDto {
+        nodes,
+        modes: modes
+            .into_iter()
+            .map(|m| ModeDto {
+                frequency: m.frequency,
+                damping_ratio: m.damping_ratio,
+                generalized_mass: m.generalized_mass,
+                lateral: m.lateral,
+                vertical: m.vertical,
+                torsion: m.torsion,
+            })
+            .collect(),
+        sections: None,
+    }
+}
+
+/// The answer as JSON, or its diagram as CSV when asked for and present.
+fn answer(headers: &HeaderMap, r: FlutterResponse) -> Response {
+    match (&r.diagram, wants_csv(headers)) {
+        (Some(d), true) => ([(header::CONTENT_TYPE, "text/csv")], d.csv()).into_response(),
+        _ => Json(r).into_response(),
+    }
+}
+
+/// Runs heavy flutter work on a worker, or as a job; renders the synchronous answer.
+async fn run_heavy(
+    st: &Arc<AppState>,
+    headers: &HeaderMap,
+    work: impl FnOnce(Par, Control<'_>) -> Result<FlutterResponse, Problem> + Send + 'static,
+) -> Result<Response, Problem> {
+    let outcome = st
+        .maybe_async(headers, Kind::Flutter, move |st, job| async move {
+            st.heavy(job, TimeLimit::Analysis, work).await
+        })
         .await?;
-    let seconds = t.elapsed().as_secs_f64();
-    Ok(Json(FlutterResponse::new(
-        result,
-        Method::FrequencyDomain,
-        seconds,
-    ))
-    .into_response())
+    Ok(match outcome {
+        Outcome::Done(r) => answer(headers, r),
+        Outcome::Accepted(r) => r,
+    })
 }
 
-async fn run_flutter(
+async fn run_model_flutter(
     st: &Arc<AppState>,
     headers: &HeaderMap,
     m: Arc<StoredModel>,
     req: ModelFlutterRequest,
 ) -> Result<Response, Problem> {
-    let s = modal(req.structure)?;
-    let opts = SearchOptions {
-        range: req.wind_speed_range,
-        tolerance: req.tolerance.unwrap_or(SearchOptions::default().tolerance),
-        ..SearchOptions::default()
-    };
-    check_options(&opts)?;
-    let method = req.method;
-    st.maybe_async(
-        headers,
-        Kind::Flutter,
-        StatusCode::OK,
-        move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, move |par, ctl| {
-                flutter_work(&m, &s, &opts, method, ctl, par)
+    let frame = frame(req.structure, req.modal)?;
+    let diagram = req.diagram.map(|d| d.wind_speeds);
+    let bridge = match frame {
+        Frame::Bridge(modal) => Some(modal),
+        Frame::Section(s) if diagram.is_some() => Some(section_as_bridge(&s)),
+        Frame::Section(s) => {
+            // The 2-DOF section without a diagram: the paper's methods.
+            let method = req.method.unwrap_or_default();
+            let opts = SearchOptions {
+                range: req.wind_speed_range,
+                tolerance: req.tolerance.unwrap_or(SearchOptions::default().tolerance),
+                ..SearchOptions::default()
+            };
+            check_options(&opts)?;
+            return run_heavy(st, headers, move |par, ctl| {
+                section_flutter(&m, &s, &opts, method, ctl, par)
             })
-            .await
-        },
-    )
-    .await
+            .await;
+        }
+    };
+    let modal = bridge.expect("the other frames returned");
+    if req.method == Some(Method::TimeDomain) {
+        return Err(Problem::invalid(
+            "/method",
+            "time-domain works on the 2-DOF structure without a diagram; a bridge (modal) or a diagram is solved in the frequency domain",
+        ));
+    }
+    let plan = BridgePlan::new(
+        st,
+        modal,
+        Whole::Model(m),
+        req.wind_speed_range,
+        req.tolerance,
+        diagram,
+    )?;
+    run_heavy(st, headers, move |_, ctl| plan.run(ctl)).await
 }
 
-fn flutter_work(
+async fn table_flutter(
+    st: &Arc<AppState>,
+    headers: &HeaderMap,
+    req: TableFlutterRequest,
+) -> Result<Response, Problem> {
+    let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
+    let section = Section::from(req.section);
+    let diagram = req.diagram.map(|d| d.wind_speeds);
+    let modal = match frame(req.structure, req.modal)? {
+        Frame::Bridge(modal) => modal,
+        Frame::Section(s) if diagram.is_some() => section_as_bridge(&s),
+        Frame::Section(s) => {
+            // The 2-DOF determinant (the lateral terms have nothing to act on).
+            let table = table.two_dof();
+            let range = req.wind_speed_range;
+            let t = Instant::now();
+            let result = st
+                .analysis(move |_| Ok(frequency_domain(&table, &section, &s, range)?))
+                .await?;
+            let seconds = t.elapsed().as_secs_f64();
+            return Ok(answer(
+                headers,
+                FlutterResponse::new(result, Method::FrequencyDomain, seconds),
+            ));
+        }
+    };
+    let plan = BridgePlan::new(
+        st,
+        modal,
+        Whole::Table(Box::new(table), section),
+        req.wind_speed_range,
+        None,
+        diagram,
+    )?;
+    run_heavy(st, headers, move |_, ctl| plan.run(ctl)).await
+}
+
+fn section_flutter(
     m: &StoredModel,
     s: &Modal,
     opts: &SearchOptions,

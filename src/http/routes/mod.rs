@@ -3,6 +3,7 @@
 //! routes that exist.
 
 mod analysis;
+mod bridge;
 mod flutter;
 mod health;
 mod jobs;

@@ -8,11 +8,11 @@ use crate::http::error::{AuthProblems, BodyProblems, BusyProblems, ModelProblems
 use crate::http::extract::{Authorized, Body, ModelId};
 use crate::http::jobs::{Job, JobView, Kind};
 use crate::http::state::AppState;
-use crate::http::work::TimeLimit;
+use crate::http::work::{Outcome, TimeLimit};
 use axum::Json;
 use axum::extract::{FromRequest, RawQuery, Request, State};
 use axum::http::{HeaderMap, StatusCode, header};
-use axum::response::Response;
+use axum::response::{IntoResponse, Response};
 use std::sync::Arc;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -119,13 +119,15 @@ async fn train_model(
         }
         req
     };
-    st.maybe_async(
-        &headers,
-        Kind::Train,
-        StatusCode::CREATED,
-        move |st, job| train_and_store(st, id, req, job),
-    )
-    .await
+    let outcome = st
+        .maybe_async(&headers, Kind::Train, move |st, job| {
+            train_and_store(st, id, req, job)
+        })
+        .await?;
+    Ok(match outcome {
+        Outcome::Done(summary) => (StatusCode::CREATED, Json(summary)).into_response(),
+        Outcome::Accepted(r) => r,
+    })
 }
 
 async fn train_and_store(

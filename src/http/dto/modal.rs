@@ -1,0 +1,187 @@
+//! Whole bridges in modal space on the wire: modes with shapes, span sections with their
+//! own tables or models, and V-f / V-g diagrams.
+
+use super::records::SectionDto;
+use crate::dynamics::modal::{ModalInput, ModeInput};
+use crate::dynamics::multimode::ModeCurve;
+use crate::dynamics::scanlan::ScanlanTable;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// A table of any of Scanlan's eighteen derivatives against reduced velocity (K = 2 pi /
+/// v_r); a missing derivative is zero.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case, missing_docs)]
+pub struct DerivativeTableInput {
+    /// v_r = U / (f B), strictly increasing, at least 4 rows.
+    pub reduced_velocity: Vec<f64>,
+    pub H1: Option<Vec<f64>>,
+    pub H2: Option<Vec<f64>>,
+    pub H3: Option<Vec<f64>>,
+    pub H4: Option<Vec<f64>>,
+    pub H5: Option<Vec<f64>>,
+    pub H6: Option<Vec<f64>>,
+    pub A1: Option<Vec<f64>>,
+    pub A2: Option<Vec<f64>>,
+    pub A3: Option<Vec<f64>>,
+    pub A4: Option<Vec<f64>>,
+    pub A5: Option<Vec<f64>>,
+    pub A6: Option<Vec<f64>>,
+    pub P1: Option<Vec<f64>>,
+    pub P2: Option<Vec<f64>>,
+    pub P3: Option<Vec<f64>>,
+    pub P4: Option<Vec<f64>>,
+    pub P5: Option<Vec<f64>>,
+    pub P6: Option<Vec<f64>>,
+}
+
+impl From<DerivativeTableInput> for ScanlanTable {
+    fn from(t: DerivativeTableInput) -> Self {
+        ScanlanTable {
+            reduced_velocity: t.reduced_velocity,
+            columns: [
+                t.H1, t.H2, t.H3, t.H4, t.H5, t.H6, t.A1, t.A2, t.A3, t.A4, t.A5, t.A6, t.P1, t.P2,
+                t.P3, t.P4, t.P5, t.P6,
+            ],
+        }
+    }
+}
+
+/// One still-air mode.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModeDto {
+    /// Natural frequency (Hz).
+    #[schema(exclusive_minimum = 0)]
+    pub frequency: f64,
+    /// Viscous damping ratio, in [0, 1).
+    #[schema(minimum = 0, exclusive_maximum = 1)]
+    pub damping_ratio: f64,
+    /// phi^T M phi of the shape as given (1 for mass-normalised shapes).
+    #[schema(exclusive_minimum = 0)]
+    pub generalized_mass: f64,
+    /// Lateral shape p (m) at the nodes, positive downwind; absent: zero.
+    pub lateral: Option<Vec<f64>>,
+    /// Vertical shape h (m) at the nodes, positive downward; absent: zero.
+    pub vertical: Option<Vec<f64>>,
+    /// Torsional shape a (rad) at the nodes, nose-up; absent: zero.
+    pub torsion: Option<Vec<f64>>,
+}
+
+/// A part of the girder with its own aerodynamics: a derivative table (with its section,
+/// default the request's) or a stored model.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpanSectionDto {
+    /// Start (m along the girder axis).
+    pub from: f64,
+    /// End (m), > from.
+    pub to: f64,
+    /// A stored model whose extracted derivatives act here.
+    #[schema(pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")]
+    pub model: Option<String>,
+    /// A derivative table acting here.
+    pub derivatives: Option<DerivativeTableInput>,
+    /// The cross-section of `derivatives` (default: the request's `section`, or the
+    /// path's model's).
+    pub section: Option<SectionDto>,
+}
+
+/// The structure in modal space: still-air modes with their shapes at the nodes.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModalDto {
+    /// Node positions along the girder axis (m), strictly increasing, at least two.
+    pub nodes: Vec<f64>,
+    /// The modes (answers keep this order).
+    pub modes: Vec<ModeDto>,
+    /// Parts of the span with their own aerodynamics; absent: the request's table or
+    /// the path's model acts on the whole girder. Parts not covered carry no wind load.
+    pub sections: Option<Vec<SpanSectionDto>>,
+}
+
+impl ModalDto {
+    /// The unchecked domain form of the structure (the sections are resolved apart).
+    pub fn structure(&self) -> ModalInput {
+        ModalInput {
+            nodes: self.nodes.clone(),
+            modes: self
+                .modes
+                .iter()
+                .map(|m| ModeInput {
+                    frequency: m.frequency,
+                    damping_ratio: m.damping_ratio,
+                    generalized_mass: m.generalized_mass,
+                    lateral: m.lateral.clone(),
+                    vertical: m.vertical.clone(),
+                    torsion: m.torsion.clone(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Which V-f / V-g diagram to compute.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DiagramRequest {
+    /// Wind speeds (m/s), strictly increasing, in [0, 1000], at most 2,000.
+    pub wind_speeds: Vec<f64>,
+}
+
+/// One mode's curves; null where the mode is lost (overdamped).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ModeCurveDto {
+    /// Frequency (Hz) per wind speed.
+    pub frequency: Vec<Option<f64>>,
+    /// Damping ratio per wind speed.
+    pub damping_ratio: Vec<Option<f64>>,
+}
+
+/// Every mode's frequency and damping ratio against wind speed, in the request's order.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Diagram {
+    /// The wind speeds (m/s).
+    pub wind_speeds: Vec<f64>,
+    /// Per mode.
+    pub modes: Vec<ModeCurveDto>,
+}
+
+impl Diagram {
+    /// The answer for the domain's curves.
+    pub fn new(wind_speeds: Vec<f64>, curves: Vec<ModeCurve>) -> Self {
+        Self {
+            wind_speeds,
+            modes: curves
+                .into_iter()
+                .map(|c| ModeCurveDto {
+                    frequency: c.frequency,
+                    damping_ratio: c.damping_ratio,
+                })
+                .collect(),
+        }
+    }
+
+    /// CSV: `wind_speed`, then `mode<i>_frequency,mode<i>_damping_ratio` per mode (empty
+    /// where lost).
+    pub fn csv(&self) -> String {
+        let mut out = String::from("wind_speed");
+        for i in 0..self.modes.len() {
+            out.push_str(&format!(",mode{i}_frequency,mode{i}_damping_ratio"));
+        }
+        out.push('\n');
+        let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.10e}"));
+        for (k, u) in self.wind_speeds.iter().enumerate() {
+            out.push_str(&format!("{u}"));
+            for m in &self.modes {
+                out.push(',');
+                out.push_str(&cell(m.frequency[k]));
+                out.push(',');
+                out.push_str(&cell(m.damping_ratio[k]));
+            }
+            out.push('\n');
+        }
+        out
+    }
+}

@@ -1,0 +1,214 @@
+//! Multimode requests: which tables act where (the request's, stored models', the
+//! sections'), resolved before the work, and the work itself on a worker.
+
+use crate::aero::derivatives::extract;
+use crate::aero::records::Section;
+use crate::control::Control;
+use crate::dynamics::bridge::{StripSpec, assemble};
+use crate::dynamics::frequency::check_range;
+use crate::dynamics::modal::ModalInput;
+use crate::dynamics::multimode::check_diagram;
+use crate::dynamics::scanlan::ScanlanTable;
+use crate::http::dto::{Diagram, FlutterResponse, Method, ModalDto};
+use crate::http::error::Problem;
+use crate::http::state::AppState;
+use crate::store::{StoredModel, valid_id};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Where a strip's derivatives come from.
+enum Source {
+    /// A table of the request.
+    Table(Box<ScanlanTable>),
+    /// A stored model: its extracted derivatives (made on the worker).
+    Model(Arc<StoredModel>),
+}
+
+/// One strip before its derivatives are known.
+struct PendingStrip {
+    span: Option<[f64; 2]>,
+    source: Source,
+    section: Section,
+    table_path: String,
+    span_path: String,
+}
+
+/// A multimode request, resolved and checked: everything but the heavy work.
+pub struct BridgePlan {
+    structure: ModalInput,
+    strips: Vec<PendingStrip>,
+    range: Option<[f64; 2]>,
+    tolerance: f64,
+    diagram: Option<Vec<f64>>,
+}
+
+/// What acts where no `sections` are given: the request's table or the path's model.
+pub enum Whole {
+    /// A table with its section.
+    Table(Box<ScanlanTable>, Section),
+    /// A stored model.
+    Model(Arc<StoredModel>),
+}
+
+/// Default refinement of U_cr (m/s): the reported speed is within 0.01 m/s.
+const TOLERANCE: f64 = 0.005;
+
+impl BridgePlan {
+    /// Resolves the sections of `modal` (stored models by id) against the default
+    /// aerodynamics `whole`; checks range, tolerance and diagram.
+    pub fn new(
+        st: &AppState,
+        modal: ModalDto,
+        whole: Whole,
+        range: Option<[f64; 2]>,
+        tolerance: Option<f64>,
+        diagram: Option<Vec<f64>>,
+    ) -> Result<Self, Problem> {
+        if let Some(r) = range {
+            check_range(r)?;
+        }
+        let tolerance = match tolerance {
+            Some(t) if !(t.is_finite() && t > 0.0) => {
+                return Err(Problem::invalid(
+                    "/tolerance",
+                    "must be a finite number > 0 (m/s)",
+                ));
+            }
+            t => t.unwrap_or(TOLERANCE),
+        };
+        if let Some(d) = &diagram {
+            check_diagram(d)?;
+        }
+        let default_section = match &whole {
+            Whole::Table(_, s) => s.clone(),
+            Whole::Model(m) => m.model.section.clone(),
+        };
+        let structure = modal.structure();
+        let strips = match modal.sections {
+            None => vec![PendingStrip {
+                span: None,
+                section: default_section,
+                table_path: "derivatives".into(),
+                span_path: "modal".into(),
+                source: match whole {
+                    Whole::Table(t, _) => Source::Table(t),
+                    Whole::Model(m) => Source::Model(m),
+                },
+            }],
+            Some(sections) => {
+                if sections.is_empty() {
+                    return Err(Problem::invalid("/modal/sections", "must not be empty"));
+                }
+                let mut out = Vec::with_capacity(sections.len());
+                for (k, s) in sections.into_iter().enumerate() {
+                    let at = format!("modal/sections/{k}");
+                    let (source, section) = match (s.model, s.derivatives) {
+                        (Some(id), None) => {
+                            if s.section.is_some() {
+                                return Err(Problem::invalid(
+                                    format!("/{at}/section"),
+                                    "a stored model brings its own section",
+                                ));
+                            }
+                            if !valid_id(&id) {
+                                return Err(Problem::invalid(
+                                    format!("/{at}/model"),
+                                    "is not a valid model id",
+                                ));
+                            }
+                            let m = st.models.get(&id)?;
+                            let section = m.model.section.clone();
+                            (Source::Model(m), section)
+                        }
+                        (None, Some(t)) => (
+                            Source::Table(Box::new(t.into())),
+                            s.section.map_or(default_section.clone(), Section::from),
+                        ),
+                        _ => {
+                            return Err(Problem::invalid(
+                                format!("/{at}/model"),
+                                "give either a model or derivatives for each section",
+                            ));
+                        }
+                    };
+                    out.push(PendingStrip {
+                        span: Some([s.from, s.to]),
+                        source,
+                        section,
+                        table_path: format!("{at}/derivatives"),
+                        span_path: at,
+                    });
+                }
+                out
+            }
+        };
+        Ok(Self {
+            structure,
+            strips,
+            range,
+            tolerance,
+            diagram,
+        })
+    }
+
+    /// Extracts the models' derivatives, assembles the bridge, finds U_cr and, when asked,
+    /// the diagram.
+    pub fn run(self, ctl: Control<'_>) -> Result<FlutterResponse, Problem> {
+        let t = Instant::now();
+        let mut warnings = Vec::new();
+        let mut specs = Vec::with_capacity(self.strips.len());
+        for s in self.strips {
+            let table = match s.source {
+                Source::Table(t) => *t,
+                Source::Model(m) => {
+                    let [lo, hi] = m.model.pitch.domain.reduced_velocity;
+                    let grid: Vec<f64> =
+                        (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
+                    let ex = extract(&m.model, &grid, None, None, Control::none())?;
+                    warnings.push(format!(
+                        "{}: the derivatives of model {:?} (H1..A4; the lateral terms are zero) are held at their end values outside v_r {lo:.2}..{hi:.2}",
+                        s.span_path, m.id
+                    ));
+                    ScanlanTable::from(&ex.table)
+                }
+            };
+            specs.push(StripSpec {
+                span: s.span,
+                table,
+                section: s.section,
+                table_path: s.table_path,
+                span_path: s.span_path,
+            });
+        }
+        let bridge = assemble(&self.structure, &specs)?;
+        // One chord for the whole girder: the flutter point has one reduced velocity.
+        let width = specs[0].section.width;
+        let one_width = specs.iter().all(|s| s.section.width == width);
+        warnings.extend(bridge.warnings.iter().cloned());
+        let result = bridge
+            .system
+            .flutter(self.range, bridge.reach, self.tolerance, ctl)?;
+        let diagram = match self.diagram {
+            Some(speeds) => {
+                let curves = bridge.system.diagram(&speeds, ctl)?;
+                Some(Diagram::new(speeds, curves))
+            }
+            None => None,
+        };
+        warnings.extend(result.warnings);
+        Ok(FlutterResponse {
+            critical_wind_speed: result.critical_wind_speed,
+            flutter_frequency: result.flutter_frequency,
+            reduced_velocity: match (result.critical_wind_speed, result.flutter_frequency) {
+                (Some(u), Some(f)) if one_width => Some(u / (f * width)),
+                _ => None,
+            },
+            iterations: result.iterations.into_iter().map(Into::into).collect(),
+            warnings,
+            method: Method::FrequencyDomain,
+            critical_mode: result.critical_mode,
+            diagram,
+            seconds: t.elapsed().as_secs_f64(),
+        })
+    }
+}
