@@ -41,6 +41,8 @@ pub struct Strip {
 pub struct Aeroelastic {
     structure: ModalStructure,
     strips: Vec<Strip>,
+    /// The generalised masses (the MAC's weights).
+    masses: Vec<f64>,
 }
 
 /// A mode's state at one wind speed.
@@ -65,10 +67,18 @@ impl Tracked {
 /// Every mode at one wind speed; `None`: lost (overdamped, no oscillating solution).
 type State = Vec<Option<Tracked>>;
 
-fn mac(a: &[C], b: &[C]) -> f64 {
-    let dot: C = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
-    let na: f64 = a.iter().map(|x| x.norm_sqr()).sum();
-    let nb: f64 = b.iter().map(|x| x.norm_sqr()).sum();
+/// The modal assurance criterion of two modal vectors, weighted by the generalised
+/// masses `w` (the kinetic-energy inner product): unweighted, a coordinate in rad next to
+/// one in m would make the measure depend on the units of the shapes.
+fn mac(a: &[C], b: &[C], w: &[f64]) -> f64 {
+    let dot: C = a
+        .iter()
+        .zip(b)
+        .zip(w)
+        .map(|((x, y), w)| x.conj() * y * w)
+        .sum();
+    let na: f64 = a.iter().zip(w).map(|(x, w)| x.norm_sqr() * w).sum();
+    let nb: f64 = b.iter().zip(w).map(|(x, w)| x.norm_sqr() * w).sum();
     dot.norm_sqr() / (na * nb).max(f64::MIN_POSITIVE)
 }
 
@@ -85,7 +95,12 @@ const MIN_STEP: f64 = 1.0 / 64.0;
 impl Aeroelastic {
     /// The system of `structure` with `strips` (their integrals of this structure).
     pub fn new(structure: ModalStructure, strips: Vec<Strip>) -> Self {
-        Self { structure, strips }
+        let masses = structure.modes.iter().map(|m| m.mass).collect();
+        Self {
+            structure,
+            strips,
+            masses,
+        }
     }
 
     /// Modes.
@@ -212,7 +227,7 @@ impl Aeroelastic {
                 let mut shape: Vec<C> = x[..n].to_vec();
                 let norm = shape.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
                 shape.iter_mut().for_each(|v| *v /= norm);
-                if lambda.im <= 0.0 || mac(&shape, &prev.shape) < MAC_FOLLOW {
+                if lambda.im <= 0.0 || mac(&shape, &prev.shape, &self.masses) < MAC_FOLLOW {
                     return None;
                 }
                 return Some(Tracked { lambda, shape });
@@ -232,7 +247,7 @@ impl Aeroelastic {
                 .into_iter()
                 .filter(|(l, _)| l.im > 0.0)
                 .map(|(l, v)| {
-                    let m = mac(&v, &prev.shape);
+                    let m = mac(&v, &prev.shape, &self.masses);
                     (l, v, m)
                 })
                 .max_by(|a, b| a.2.total_cmp(&b.2))?;

@@ -11,6 +11,7 @@ mod flutter_bundled;
 mod flutter_oracle;
 mod hostile;
 mod http;
+mod modal_http;
 mod multimode;
 mod parsers_prop;
 mod process;

@@ -312,3 +312,41 @@ fn invalid_modal_structures_name_the_field() {
         partial.warnings
     );
 }
+
+#[test]
+fn the_full_bridge_diagram_on_a_one_metre_grid_has_no_branch_swaps() {
+    let (b, _) = iabse("2a");
+    let speeds: Vec<f64> = (1..=69).map(f64::from).collect();
+    let d = b.system.diagram(&speeds, Control::none()).unwrap();
+    for (i, m) in d.iter().enumerate() {
+        let f: Vec<f64> = m
+            .frequency
+            .iter()
+            .map(|v| v.expect("no 2a mode is lost"))
+            .collect();
+        for k in 1..f.len() {
+            // The fastest branch (torsion) falls ~0.003 Hz per m/s; a swap jumps by the
+            // spacing of two modes (>= 0.01 Hz here).
+            assert!(
+                (f[k] - f[k - 1]).abs() < 0.005,
+                "mode {i} at {} m/s: {} -> {}",
+                speeds[k],
+                f[k - 1],
+                f[k]
+            );
+        }
+    }
+    // No two modes ever sit on the same eigenvalue.
+    for (k, u) in speeds.iter().enumerate() {
+        for i in 0..d.len() {
+            for j in i + 1..d.len() {
+                let same = (d[i].frequency[k].unwrap() - d[j].frequency[k].unwrap()).abs() < 1e-9
+                    && (d[i].damping_ratio[k].unwrap() - d[j].damping_ratio[k].unwrap()).abs()
+                        < 1e-9;
+                assert!(!same, "modes {i} and {j} coincide at {u} m/s");
+            }
+        }
+    }
+    // The critical mode's damping crosses zero between 69 and 70 m/s (U_cr 69.854).
+    assert!(d[8].damping_ratio[68].unwrap() > 0.0);
+}

@@ -171,7 +171,7 @@ impl Diagram {
             out.push_str(&format!(",mode{i}_frequency,mode{i}_damping_ratio"));
         }
         out.push('\n');
-        let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.10e}"));
+        let cell = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
         for (k, u) in self.wind_speeds.iter().enumerate() {
             out.push_str(&format!("{u}"));
             for m in &self.modes {

@@ -1,0 +1,238 @@
+//! Whole-bridge flutter through the API: the IABSE files are complete `POST /flutter`
+//! bodies; sections, stored models in modal space, diagrams as JSON and CSV, and the
+//! refusals that name the field.
+
+use crate::common::server::{config, scratch, start};
+use serde_json::{Value, json};
+
+fn body(name: &str) -> Value {
+    let path = format!(
+        "{}/tests/it/fixtures/iabse/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn the_full_bridge_answers_its_critical_speed_mode_and_diagram() {
+    let dir = scratch("modal");
+    let s = start(&dir, config(None, 8 << 20));
+    let b = body("2a");
+    let (st, r) = s.json("POST", "/flutter", &b);
+    assert_eq!(st, 200, "{r}");
+    let u = r["critical_wind_speed"].as_f64().unwrap();
+    assert!((u - 69.854).abs() < 0.01, "{u}");
+    assert_eq!(r["critical_mode"], 8);
+    assert_eq!(r["method"], "frequency-domain");
+    let modes = r["diagram"]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 12);
+    let speeds = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(
+        speeds(&r["diagram"]["wind_speeds"]),
+        speeds(&b["diagram"]["wind_speeds"])
+    );
+    let f9 = modes[8]["frequency"][0].as_f64().unwrap();
+    assert!((f9 - 0.2742).abs() < 1e-4, "{f9}");
+    // The same diagram as CSV: a header, one row per wind speed, two columns per mode.
+    let (st, ct, csv) = s.call(
+        "POST",
+        "/flutter",
+        Some(&b.to_string()),
+        &[("content-type", "application/json"), ("accept", "text/csv")],
+    );
+    assert_eq!((st, ct.as_str()), (200, "text/csv"), "{csv}");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 6);
+    assert!(lines[0].starts_with("wind_speed,mode0_frequency,mode0_damping_ratio"));
+    assert_eq!(lines[1].split(',').count(), 1 + 2 * 12);
+    let cell: f64 = lines[1].split(',').nth(1 + 2 * 8).unwrap().parse().unwrap();
+    assert_eq!(cell, f9, "CSV and JSON carry the same numbers");
+    // Two sections with the same table, halves of the girder: the same bridge.
+    let mut halves = b.clone();
+    let table = b["derivatives"].clone();
+    halves["modal"]["sections"] = json!([
+        {"from": -1348.0, "to": 0.0, "derivatives": table},
+        {"from": 0.0, "to": 1348.0, "derivatives": table},
+    ]);
+    halves.as_object_mut().unwrap().remove("diagram");
+    let (st, r2) = s.json("POST", "/flutter", &halves);
+    assert_eq!(st, 200, "{r2}");
+    let u2 = r2["critical_wind_speed"].as_f64().unwrap();
+    assert!((u2 - u).abs() < 0.01, "{u2} vs {u}");
+    // Half the girder in still air (no section there) flutters later, and says so.
+    halves["modal"]["sections"] = json!([{"from": -1348.0, "to": 0.0, "derivatives": table}]);
+    let (st, r3) = s.json("POST", "/flutter", &halves);
+    assert_eq!(st, 200, "{r3}");
+    assert!(r3["critical_wind_speed"].as_f64().unwrap() > u);
+    assert!(r3["warnings"].to_string().contains("no wind load"), "{r3}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_stored_model_in_modal_space_agrees_with_its_two_dof_answer() {
+    let dir = scratch("modal-model");
+    let s = start(&dir, config(None, 8 << 20));
+    let modal = body("11a")["modal"].clone();
+    let structure = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
+        "pitch_frequency": 0.278, "damping_ratio": 0.003});
+    let (st, two) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"structure": structure, "method": "frequency-domain"}),
+    );
+    assert_eq!(st, 200, "{two}");
+    let (st, multi) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"modal": modal}),
+    );
+    assert_eq!(st, 200, "{multi}");
+    let (a, b) = (
+        two["critical_wind_speed"].as_f64().unwrap(),
+        multi["critical_wind_speed"].as_f64().unwrap(),
+    );
+    // Two solvers (quartic determinant, p-k) on the model's one extracted table.
+    assert!((a - b).abs() < 0.05, "{a} vs {b}");
+    assert_eq!(multi["critical_mode"], 1);
+    // The 2-DOF structure with a diagram goes through the multimode solver too.
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"structure": structure, "diagram": {"wind_speeds": [20, 40, 60]}}),
+    );
+    assert_eq!(st, 200, "{d}");
+    assert_eq!(d["diagram"]["modes"].as_array().unwrap().len(), 2);
+    assert!((d["critical_wind_speed"].as_f64().unwrap() - b).abs() < 0.01);
+    // A section may name a stored model.
+    let mut with_sections = modal.clone();
+    with_sections["sections"] = json!([{"from": 0.0, "to": 1.0, "model": "flat-plate"}]);
+    let table_form = json!({"section": {"width": 31.0, "air_density": 1.2},
+        "derivatives": body("11a")["derivatives"], "modal": with_sections});
+    let (st, r) = s.json("POST", "/flutter", &table_form);
+    assert_eq!(st, 200, "{r}");
+    assert!(
+        (r["critical_wind_speed"].as_f64().unwrap() - b).abs() < 0.01,
+        "{r}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn modal_requests_that_cannot_be_answered_name_the_field() {
+    let dir = scratch("modal-bad");
+    let s = start(&dir, config(None, 8 << 20));
+    let b = body("11c");
+    let structure = json!({"mass": 1.0, "inertia": 1.0, "heave_frequency": 0.1,
+        "pitch_frequency": 0.2, "damping_ratio": 0.0});
+    let edit = |f: &dyn Fn(&mut Value)| {
+        let mut v = b.clone();
+        f(&mut v);
+        v
+    };
+    let cases: Vec<(&str, Value, u16, &str)> = vec![
+        (
+            "/flutter",
+            edit(&|v| v["structure"] = structure.clone()),
+            422,
+            "/modal",
+        ),
+        (
+            "/flutter",
+            edit(&|v| {
+                v.as_object_mut().unwrap().remove("modal");
+            }),
+            422,
+            "/structure",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["modal"]["nodes"] = json!([0.0])),
+            422,
+            "/modal/nodes",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["modal"]["modes"][1]["vertical"] = json!([1.0])),
+            422,
+            "/modal/modes/1/vertical",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["modal"]["modes"][0]["frequency"] = json!(-1.0)),
+            422,
+            "/modal/modes/0/frequency",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["modal"]["sections"] = json!([{"from": 0.0, "to": 1.0}])),
+            422,
+            "/modal/sections/0/model",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["modal"]["sections"] = json!([{"from": 0.0, "to": 1.0, "model": "nope"}])),
+            404,
+            "nope",
+        ),
+        (
+            "/flutter",
+            edit(&|v| {
+                v["modal"]["sections"] =
+                    json!([{"from": 0.0, "to": 9.0, "derivatives": b["derivatives"]}])
+            }),
+            422,
+            "/modal/sections/0",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["diagram"]["wind_speeds"] = json!([30, 20])),
+            422,
+            "/diagram/wind_speeds/1",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["derivatives"]["Q7"] = json!([1.0])),
+            422,
+            "Q7",
+        ),
+        (
+            "/flutter",
+            edit(&|v| v["derivatives"]["H5"] = json!([1.0])),
+            422,
+            "/derivatives/H5",
+        ),
+        (
+            "/models/flat-plate/flutter",
+            json!({"modal": b["modal"], "method": "time-domain"}),
+            422,
+            "/method",
+        ),
+        (
+            "/models/flat-plate/flutter",
+            json!({"modal": b["modal"], "tolerance": 0.0}),
+            422,
+            "/tolerance",
+        ),
+    ];
+    for (path, req, want, needle) in cases {
+        let (st, ct, text) = s.call(
+            "POST",
+            path,
+            Some(&req.to_string()),
+            &[("content-type", "application/json")],
+        );
+        assert_eq!(
+            (st, ct.as_str()),
+            (want, "application/problem+json"),
+            "{needle}: {text}"
+        );
+        assert!(text.contains(needle), "{needle} not in {text}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
