@@ -111,6 +111,8 @@ fn serve(args: ServeArgs) -> ExitCode {
         queue: 4 * workers,
         // Leave a core for predictions while a job runs (2 cores here: 1 thread per job).
         job_threads: (cores / workers).max(1).min(cores.saturating_sub(1).max(1)),
+        // A job alone may use every core (BENCHMARKS.md: predictions' p99 under it).
+        solo_threads: cores,
         analysis_timeout: args.analysis_timeout,
         client_timeout: args.client_timeout,
         cors_origins: args.cors_origins,

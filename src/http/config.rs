@@ -15,9 +15,12 @@ pub struct Config {
     pub workers: usize,
     /// Heavy jobs waiting at most; beyond that 503 + Retry-After.
     pub queue: usize,
-    /// Threads one heavy job's dense algebra may use. Bounded so that predictions keep
-    /// their latency while a training runs.
+    /// Threads one heavy job's dense algebra may use while other heavy work runs or waits.
+    /// Bounded so that predictions keep their latency while trainings run.
     pub job_threads: usize,
+    /// Threads a heavy job may use when it is the only one (nothing else running or
+    /// queued): every core, since predictions run on the async threads beside it.
+    pub solo_threads: usize,
     /// Longest a synchronous analysis (large predictions, derivatives, flutter, compare) may
     /// take, queueing included; beyond it 504 and the work is cancelled. Jobs
     /// (`Prefer: respond-async`) and synchronous trainings are not bounded.

@@ -30,7 +30,9 @@ pub struct Workers {
     permits: Arc<Semaphore>,
     waiting: AtomicUsize,
     queue: usize,
+    workers: usize,
     job_threads: usize,
+    solo_threads: usize,
 }
 
 impl Workers {
@@ -40,7 +42,9 @@ impl Workers {
             permits: Arc::new(Semaphore::new(config.workers.max(1))),
             waiting: AtomicUsize::new(0),
             queue: config.queue,
+            workers: config.workers.max(1),
             job_threads: config.job_threads.max(1),
+            solo_threads: config.solo_threads.max(config.job_threads).max(1),
         }
     }
 
@@ -76,7 +80,14 @@ impl Workers {
                     .map_err(|_| Problem::internal("worker pool closed"))?
             }
         };
-        let par = Par::rayon(self.job_threads);
+        // Alone (this job holds the only permit taken and nobody waits): every core. The
+        // choice holds for the whole job; work arriving later gets `job_threads`.
+        let alone = self.permits.available_permits() + 1 == self.workers && self.waiting() == 0;
+        let par = Par::rayon(if alone {
+            self.solo_threads
+        } else {
+            self.job_threads
+        });
         let cancel = cancel.clone();
         tokio::task::spawn_blocking(move || {
             // The permit lives as long as the work, not the request: an abandoned request's
@@ -266,6 +277,32 @@ mod tests {
     }
 
     #[tokio::test]
+    async fn a_job_alone_gets_every_core_and_shares_them_otherwise() {
+        let config = Config {
+            token: None,
+            body_limit: 1 << 10,
+            workers: 2,
+            queue: 2,
+            job_threads: 1,
+            solo_threads: 2,
+            analysis_timeout: Duration::from_secs(5),
+            client_timeout: Duration::from_secs(1),
+            cors_origins: Vec::new(),
+        };
+        let st = AppState::new(Arc::new(NoStore), config);
+        let degree = |st: Arc<AppState>| async move {
+            st.heavy(None, TimeLimit::Unbounded, |par, _| Ok(par.degree()))
+                .await
+                .unwrap()
+        };
+        assert_eq!(degree(st.clone()).await, 2, "alone");
+        let other = st.workers.permits.clone().acquire_owned().await.unwrap();
+        assert_eq!(degree(st.clone()).await, 1, "beside another job");
+        drop(other);
+        assert_eq!(degree(st).await, 2, "alone again");
+    }
+
+    #[tokio::test]
     async fn a_timed_out_analysis_is_cancelled_and_frees_its_worker() {
         let config = Config {
             token: None,
@@ -273,6 +310,7 @@ mod tests {
             workers: 1,
             queue: 1,
             job_threads: 1,
+            solo_threads: 1,
             analysis_timeout: Duration::from_millis(20),
             client_timeout: Duration::from_secs(1),
             cors_origins: Vec::new(),

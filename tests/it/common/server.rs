@@ -56,6 +56,7 @@ pub fn config(token: Option<&str>, body_limit: usize) -> Config {
         workers: 2,
         queue: 8,
         job_threads: 1,
+        solo_threads: 1,
         analysis_timeout: std::time::Duration::from_secs(120),
         client_timeout: std::time::Duration::from_secs(30),
         cors_origins: Vec::new(),
