@@ -499,6 +499,13 @@ paths:
         schema:
           type: integer
           minimum: 0
+      - name: ensemble
+        in: query
+        description: Networks per motion differing by seed (1..=32).
+        required: false
+        schema:
+          type: integer
+          minimum: 0
       requestBody:
         content:
           application/json:
@@ -1528,6 +1535,7 @@ components:
       - domain
       - training_seconds
       - seed
+      - ensemble
       properties:
         components:
           $ref: '#/components/schemas/ComponentSummaries'
@@ -1539,6 +1547,10 @@ components:
         domain:
           $ref: '#/components/schemas/TrainingDomain'
           description: Training domain.
+        ensemble:
+          type: integer
+          description: Networks per motion (their mean is the prediction).
+          minimum: 0
         id:
           type: string
           description: Id.
@@ -2123,6 +2135,14 @@ components:
           - integer
           - 'null'
           description: Cycles N_c to keep.
+          minimum: 0
+        ensemble:
+          type:
+          - integer
+          - 'null'
+          description: |-
+            Networks per motion differing by seed, 1..=32 (default 1); the model predicts
+            their mean.
           minimum: 0
         folds:
           type:

@@ -18,7 +18,7 @@ use common::{data_dir, peak_rss_mib, python, write_npy};
 
 fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
     for (name, mm) in [("heave", &model.heave), ("pitch", &model.pitch)] {
-        let e = &mm.elm;
+        let e = &mm.members[0];
         let n = e.hidden.neurons();
         write_npy(
             &dir.join(format!("model_{name}_w.npy")),

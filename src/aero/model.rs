@@ -39,6 +39,18 @@ pub struct TrainingOptions {
     pub regularization_grid: Option<Vec<f64>>,
     /// Sampling of the records.
     pub sampling: Sampling,
+    /// Networks per motion that differ by seed (same hyper-parameters); the model
+    /// predicts their mean. 1 until a sampling study picks a default.
+    pub ensemble: usize,
+}
+
+/// Most members of an ensemble.
+pub const MAX_ENSEMBLE: usize = 32;
+
+/// The seed of ensemble member `k` (member 0 has the training seed): a golden-ratio
+/// stride, so that nearby training seeds do not share members.
+pub fn member_seed(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
 }
 
 impl Default for TrainingOptions {
@@ -51,6 +63,7 @@ impl Default for TrainingOptions {
             neuron_grid: None,
             regularization_grid: None,
             sampling: Sampling::default(),
+            ensemble: 1,
         }
     }
 }
@@ -75,8 +88,9 @@ pub struct MotionDomain {
 /// One motion type's ELM (targets C_L, C_M) and its training facts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionModel {
-    /// The network: inputs the three features, targets (C_L, C_M).
-    pub elm: Elm,
+    /// The networks (at least one; inputs the three features, targets C_L, C_M): member 0
+    /// from the training seed, the others from [`member_seed`]. Predictions are their mean.
+    pub members: Vec<Elm>,
     /// Training domain.
     pub domain: MotionDomain,
     /// The cross-validation grid and choice (absent when both hyper-parameters were fixed).
@@ -219,6 +233,12 @@ pub fn train(
     let start = Instant::now();
     section.validate("section")?;
     options.sampling.validate("training")?;
+    if !(1..=MAX_ENSEMBLE).contains(&options.ensemble) {
+        return Err(AeroError::invalid(
+            "training/ensemble",
+            format!("must be an integer in 1..={MAX_ENSEMBLE}"),
+        ));
+    }
     if inputs.is_empty() {
         return Err(AeroError::invalid("records", "must not be empty"));
     }
@@ -252,7 +272,7 @@ pub fn train(
                     seed: options.seed,
                 };
                 let fit = elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par);
-                (fit.map_err(engine(context))?, None)
+                (fit.map_err(engine(context.clone()))?, None)
             }
             (n, l) => {
                 let mut p = SelectionParams::default_for(x.nrows(), options.seed);
@@ -268,12 +288,31 @@ pub fn train(
                         .clone()
                         .unwrap_or(p.regularization_grid),
                 };
-                let (elm, report) = elm::select(&data, &p, ctl, par).map_err(engine(context))?;
+                let (elm, report) =
+                    elm::select(&data, &p, ctl, par).map_err(engine(context.clone()))?;
                 (elm, Some(report))
             }
         };
+        let mut members = Vec::with_capacity(options.ensemble);
+        members.push(elm);
+        for k in 1..options.ensemble {
+            let seed = member_seed(options.seed, k);
+            let member = match &selection {
+                Some(report) => elm::select::refit_member(&data, &report.targets, seed, ctl, par),
+                None => {
+                    let fit = &members[0].fits[0];
+                    let p = FitParams {
+                        neurons: fit.neurons,
+                        regularization: fit.regularization,
+                        seed,
+                    };
+                    elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
+                }
+            };
+            members.push(member.map_err(engine(context.clone()))?);
+        }
         models.push(MotionModel {
-            elm,
+            members,
             domain,
             selection,
             rows: x.nrows(),
@@ -345,9 +384,15 @@ impl MotionModel {
     /// (C_L, C_M) for one non-dimensional state; allocation-free with a reused scratch.
     #[inline]
     pub fn coefficients(&self, features: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
+        let (mut cl, mut cm) = (0.0, 0.0);
         let mut out = [0.0; 2];
-        self.elm.predict_one(features, scratch, &mut out);
-        (out[0], out[1])
+        for m in &self.members {
+            m.predict_one(features, scratch, &mut out);
+            cl += out[0];
+            cm += out[1];
+        }
+        let k = self.members.len() as f64;
+        (cl / k, cm / k)
     }
 
     /// Predicts (C_L, C_M) for a history and collects domain warnings.
@@ -365,15 +410,20 @@ impl MotionModel {
         let feats = Mat::from_fn(x.len(), 3, |i, d| {
             motion.features(b, u, x[i], xd[i], xdd[i])[d]
         });
-        let out = self
-            .elm
-            .predict(feats.as_ref(), par)
-            .map_err(engine(format!("predict/{}", motion.name())))?;
+        let (mut cl, mut cm) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        for m in &self.members {
+            let out = m
+                .predict(feats.as_ref(), par)
+                .map_err(engine(format!("predict/{}", motion.name())))?;
+            for i in 0..x.len() {
+                cl[i] += out[(i, 0)];
+                cm[i] += out[(i, 1)];
+            }
+        }
+        let k = self.members.len() as f64;
+        cl.iter_mut().chain(cm.iter_mut()).for_each(|v| *v /= k);
         self.check_domain(motion, at, x, feats.as_ref(), warnings);
-        Ok((
-            (0..x.len()).map(|i| out[(i, 0)]).collect(),
-            (0..x.len()).map(|i| out[(i, 1)]).collect(),
-        ))
+        Ok((cl, cm))
     }
 
     fn check_domain(

@@ -395,6 +395,31 @@ fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
     }
 }
 
+/// Another network with the choices of a selection (each target's neurons and lambda) on
+/// a hidden layer drawn from `seed`: an ensemble member. One QR factor of all rows.
+pub fn refit_member(
+    data: &Dataset<'_>,
+    targets: &[TargetGrid],
+    seed: u64,
+    control: Control<'_>,
+    par: Par,
+) -> Result<Elm, ElmError> {
+    let prep = Prepared::new(data);
+    let n_max = targets.iter().map(|g| g.neurons).max().unwrap_or(1);
+    let layer = HiddenLayer::random(prep.x.ncols(), n_max, seed);
+    let rows: Vec<usize> = (0..data.rows()).collect();
+    let full = prep.qr_factor(&layer, n_max, &rows, control, par)?;
+    refit(
+        &prep,
+        &layer,
+        full.as_ref(),
+        n_max,
+        rows.len(),
+        targets,
+        par,
+    )
+}
+
 /// The final model from the full-data factor: one SVD per distinct chosen count.
 fn refit(
     prep: &Prepared,

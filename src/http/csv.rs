@@ -36,6 +36,8 @@ pub struct CsvQuery {
     pub cycles: Option<usize>,
     /// Cycles to skip at the start.
     pub skip_cycles: Option<usize>,
+    /// Networks per motion differing by seed (1..=32).
+    pub ensemble: Option<usize>,
 }
 
 impl CsvQuery {
@@ -69,6 +71,7 @@ impl CsvQuery {
             points_per_cycle,
             cycles,
             skip_cycles,
+            ensemble,
         } = self;
         width.is_none()
             && air_density.is_none()
@@ -79,6 +82,7 @@ impl CsvQuery {
             && points_per_cycle.is_none()
             && cycles.is_none()
             && skip_cycles.is_none()
+            && ensemble.is_none()
     }
 }
 
@@ -162,6 +166,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         points_per_cycle: query.points_per_cycle,
         cycles: query.cycles,
         skip_cycles: query.skip_cycles,
+        ensemble: query.ensemble,
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()

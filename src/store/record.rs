@@ -5,9 +5,10 @@
 //! - Version 1 is the layout the domain types themselves had when it was written (bincode
 //!   is not self-describing: the field order *is* the format). It is read, never written,
 //!   and must never change.
-//! - Version 2 (written now) keeps the section and the training facts at the top and puts
+//! - Version 2 (written now) keeps the section and the training facts at the top, puts
 //!   the networks under a `form` tag, so that other model forms (a coupled model of both
-//!   motions, ensembles) extend the enum instead of breaking old readers' layout.
+//!   motions) extend the enum instead of breaking old readers' layout, and holds an
+//!   ensemble of networks per motion (a version-1 file loads as a one-member ensemble).
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -91,7 +92,7 @@ struct SelectionV1 {
     targets: Vec<TargetGridV1>,
 }
 
-/// One motion's network and training facts (the same in both versions).
+/// One motion's network and training facts (version 1).
 #[derive(Serialize, Deserialize)]
 struct MotionV1 {
     elm: ElmV1,
@@ -118,11 +119,21 @@ struct FileV1 {
     model: SectionModelV1,
 }
 
+/// One motion's networks (an ensemble, at least one) and training facts (version 2; the
+/// sub-records are version 1's).
+#[derive(Serialize, Deserialize)]
+struct MotionV2 {
+    members: Vec<ElmV1>,
+    domain: MotionDomainV1,
+    selection: Option<SelectionV1>,
+    rows: usize,
+}
+
 /// The networks of a version-2 file, by model form.
 #[derive(Serialize, Deserialize)]
 enum FormV2 {
-    /// One network per motion, forces superposed.
-    Superposed { heave: MotionV1, pitch: MotionV1 },
+    /// Networks per motion, forces superposed.
+    Superposed { heave: MotionV2, pitch: MotionV2 },
 }
 
 /// Version 2.
@@ -368,10 +379,10 @@ impl From<MotionDomainV1> for MotionDomain {
     }
 }
 
-impl From<&MotionModel> for MotionV1 {
+impl From<&MotionModel> for MotionV2 {
     fn from(m: &MotionModel) -> Self {
         Self {
-            elm: (&m.elm).into(),
+            members: m.members.iter().map(ElmV1::from).collect(),
             domain: (&m.domain).into(),
             selection: m.selection.as_ref().map(SelectionV1::from),
             rows: m.rows,
@@ -379,11 +390,32 @@ impl From<&MotionModel> for MotionV1 {
     }
 }
 
+impl TryFrom<MotionV2> for MotionModel {
+    type Error = FormatError;
+    fn try_from(m: MotionV2) -> Result<Self, FormatError> {
+        if m.members.is_empty() {
+            return Err(FormatError::Decode(
+                "a motion model without networks".into(),
+            ));
+        }
+        Ok(Self {
+            members: m
+                .members
+                .into_iter()
+                .map(Elm::try_from)
+                .collect::<Result<_, _>>()?,
+            domain: m.domain.into(),
+            selection: m.selection.map(SelectionReport::from),
+            rows: m.rows,
+        })
+    }
+}
+
 impl TryFrom<MotionV1> for MotionModel {
     type Error = FormatError;
     fn try_from(m: MotionV1) -> Result<Self, FormatError> {
         Ok(Self {
-            elm: m.elm.try_into()?,
+            members: vec![m.elm.try_into()?],
             domain: m.domain.into(),
             selection: m.selection.map(SelectionReport::from),
             rows: m.rows,

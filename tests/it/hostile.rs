@@ -60,6 +60,8 @@ fn cases() -> Vec<Case> {
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["neurons"] = json!(10_000_000)), J, 422, "/training/neurons"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["regularization"] = json!(-0.1)), J, 422, "/training/regularization"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"folds": 1})), J, 422, "/training/folds"),
+        ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"ensemble": 0})), J, 422, "/training/ensemble"),
+        ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"ensemble": 33})), J, 422, "/training/ensemble"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"neurons": "many"})), J, 422, "/training/neurons"),
         ("POST", p("/models/deck/train"), train_body(|b| b["bogus"] = json!(1)), J, 422, "bogus"),
         ("POST", p("/models/deck/train?width=31&air_density=1.2"), p("record,motion\nr1,heave\n"), "text/csv", 422, "CSV"),

@@ -7,6 +7,7 @@ mod common;
 mod container;
 mod contract;
 mod crash;
+mod ensemble;
 mod flutter_bundled;
 mod flutter_oracle;
 mod hostile;

@@ -221,7 +221,7 @@ fn small_fixed_model_trains_deterministically_and_warns_outside_its_domain() {
     };
     let a = train(&spec.section(), &records, &opts, Control::none(), Par::Seq).unwrap();
     let b = train(&spec.section(), &records, &opts, Control::none(), Par::Seq).unwrap();
-    assert_eq!(a.heave.elm, b.heave.elm);
+    assert_eq!(a.heave.members, b.heave.members);
     assert!(a.heave.selection.is_none());
     assert_eq!(a.heave.rows, 12 * 2 * 40);
     assert!((a.heave.domain.reduced_velocity[0] - 3.0).abs() < 1e-9);

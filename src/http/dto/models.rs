@@ -144,10 +144,12 @@ pub struct ModelSummary {
     pub training_seconds: f64,
     /// Seed.
     pub seed: u64,
+    /// Networks per motion (their mean is the prediction).
+    pub ensemble: usize,
 }
 
 fn component(mm: &MotionModel, j: usize) -> ComponentSummary {
-    let fit = &mm.elm.fits[j];
+    let fit = &mm.members[0].fits[j];
     ComponentSummary {
         neurons: fit.neurons,
         regularization: fit.regularization,
@@ -190,6 +192,7 @@ impl ModelSummary {
             },
             training_seconds: sm.training_seconds,
             seed: sm.seed,
+            ensemble: h.members.len(),
         }
     }
 }

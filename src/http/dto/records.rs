@@ -173,6 +173,9 @@ pub struct TrainingDto {
     pub cycles: Option<usize>,
     /// Cycles to skip at the start.
     pub skip_cycles: Option<usize>,
+    /// Networks per motion differing by seed, 1..=32 (default 1); the model predicts
+    /// their mean.
+    pub ensemble: Option<usize>,
 }
 
 impl TrainingDto {
@@ -191,6 +194,7 @@ impl TrainingDto {
                 cycles: self.cycles,
                 skip_cycles: self.skip_cycles,
             },
+            ensemble: self.ensemble.unwrap_or(d.ensemble),
         }
     }
 }

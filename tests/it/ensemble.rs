@@ -1,0 +1,104 @@
+//! Ensembles: networks that differ by seed, averaged. On the paper's own sparse flat-plate
+//! sampling at a large network and small lambda (where single seeds are far off between
+//! the sampled reduced velocities: the variance the issue measured), the mean of eight
+//! seeds is closer to Theodorsen than the typical single seed; and an ensemble survives
+//! the model file.
+
+use aeroelm::aero::derivatives::extract;
+use aeroelm::aero::flat_plate::FlatPlateRecords;
+use aeroelm::aero::model::{Choice, SectionModel, TrainingOptions, train};
+use aeroelm::aero::records::Sampling;
+use aeroelm::control::Control;
+use aeroelm::store::{StoredModel, record};
+use faer::Par;
+
+fn paper_sampling() -> FlatPlateRecords {
+    // v_r 2..16 step 2, h = 1 m, alpha = 1 deg, N_tp = 25, N_c = 1.
+    FlatPlateRecords {
+        reduced_velocities: (1..=8).map(|i| 2.0 * i as f64).collect(),
+        heave_amplitudes: vec![1.0],
+        pitch_amplitudes: vec![1f64.to_radians()],
+        points_per_cycle: 25,
+        // The generator writes at least two cycles; training keeps one (N_c = 1).
+        cycles: 2,
+        ..FlatPlateRecords::default()
+    }
+}
+
+fn model(seed: u64, ensemble: usize) -> SectionModel {
+    let spec = paper_sampling();
+    let opts = TrainingOptions {
+        neurons: Choice::Fixed(210),
+        regularization: Choice::Fixed(1e-3),
+        seed,
+        ensemble,
+        sampling: Sampling {
+            cycles: Some(1),
+            ..Sampling::default()
+        },
+        ..TrainingOptions::default()
+    };
+    train(
+        &spec.section(),
+        &spec.generate().unwrap(),
+        &opts,
+        Control::none(),
+        Par::Seq,
+    )
+    .unwrap()
+}
+
+/// Median and max transfer-function error against Theodorsen on v_r 2.5..15.5.
+fn errors(m: &SectionModel) -> (f64, f64) {
+    let v: Vec<f64> = (0..=52).map(|i| 2.5 + 0.25 * i as f64).collect();
+    let ex = extract(m, &v, None, None, Control::none()).unwrap();
+    let mut e: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
+    e.sort_by(f64::total_cmp);
+    (e[e.len() / 2], e[e.len() - 1])
+}
+
+#[test]
+fn the_mean_of_eight_seeds_beats_the_typical_single_seed() {
+    let mut singles: Vec<(f64, f64)> = (0..8).map(|s| errors(&model(100 + s, 1))).collect();
+    let ens = model(100, 8);
+    assert_eq!(ens.heave.members.len(), 8);
+    let (med, max) = errors(&ens);
+    singles.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let single_max = singles[singles.len() / 2].1;
+    let mut single_med: Vec<f64> = singles.iter().map(|s| s.0).collect();
+    single_med.sort_by(f64::total_cmp);
+    let single_med = single_med[single_med.len() / 2];
+    eprintln!(
+        "210 neurons, lambda 1e-3, paper sampling: ensemble of 8 median {:.2} % max {:.2} %; single seeds median-of-medians {:.2} % median-of-maxima {:.2} %",
+        100.0 * med,
+        100.0 * max,
+        100.0 * single_med,
+        100.0 * single_max
+    );
+    assert!(
+        max < single_max,
+        "ensemble max {max} vs typical single max {single_max}"
+    );
+    assert!(
+        med < single_med,
+        "ensemble median {med} vs typical single median {single_med}"
+    );
+}
+
+#[test]
+fn an_ensemble_survives_the_model_file() {
+    let m = model(7, 3);
+    assert_eq!(m.pitch.members.len(), 3);
+    assert_ne!(
+        m.pitch.members[0], m.pitch.members[1],
+        "members differ by seed"
+    );
+    let stored = StoredModel {
+        id: "ens".into(),
+        version: 1,
+        created_at: "2026-12-15T00:00:00Z".into(),
+        model: m,
+    };
+    let back = record::decode(&record::encode(&stored).unwrap()).unwrap();
+    assert_eq!(back, stored);
+}
