@@ -12,7 +12,7 @@
 //! zero is flutter; the crossing is refined by bisection on v_r along the root branch,
 //! and the lowest such wind speed is the critical one.
 
-use super::spline::Spline;
+use super::scanlan::ScanlanCurves;
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
@@ -48,74 +48,34 @@ pub struct FlutterResult {
     pub warnings: Vec<String>,
 }
 
-/// Validated, interpolated derivative tables.
-pub struct DerivativeCurves {
-    v_min: f64,
-    v_max: f64,
-    curves: Vec<Spline>,
-}
+/// Validated, interpolated derivative tables: the eighteen-derivative curves, of which
+/// the 2-DOF determinant reads H1..H4 and A1..A4.
+pub struct DerivativeCurves(ScanlanCurves);
 
 /// Fewest rows of a usable table.
-pub const MIN_TABLE_ROWS: usize = 4;
+pub const MIN_TABLE_ROWS: usize = super::scanlan::MIN_ROWS;
 
 impl DerivativeCurves {
     /// Checks a table (`path` prefixes field names): equal lengths >= 4, finite values,
     /// strictly increasing positive reduced velocities.
     pub fn new(table: &DerivativeTable, path: &str) -> Result<Self, AeroError> {
-        let v = &table.reduced_velocity;
-        let n = v.len();
-        if n < MIN_TABLE_ROWS {
-            return Err(AeroError::invalid(
-                format!("{path}/reduced_velocity"),
-                format!("has {n} rows; at least {MIN_TABLE_ROWS} are needed"),
-            ));
-        }
-        for (i, w) in v.iter().enumerate() {
-            if !(w.is_finite() && *w > 0.0) {
-                return Err(AeroError::invalid(
-                    format!("{path}/reduced_velocity/{i}"),
-                    "must be a finite number > 0",
-                ));
-            }
-            if i > 0 && *w <= v[i - 1] {
-                return Err(AeroError::invalid(
-                    format!("{path}/reduced_velocity/{i}"),
-                    "must be strictly increasing",
-                ));
-            }
-        }
-        let mut curves = Vec::with_capacity(8);
-        for (name, col) in table.columns() {
-            if col.len() != n {
-                return Err(AeroError::invalid(
-                    format!("{path}/{name}"),
-                    format!("has {} rows but reduced_velocity has {n}", col.len()),
-                ));
-            }
-            crate::aero::error::finite_all(&format!("{path}/{name}"), col)?;
-            curves.push(Spline::new(v, col));
-        }
-        Ok(Self {
-            v_min: v[0],
-            v_max: v[n - 1],
-            curves,
-        })
+        Ok(Self(ScanlanCurves::new(&table.into(), path)?))
     }
 
     /// The tabulated range of v_r.
     pub fn range(&self) -> [f64; 2] {
-        [self.v_min, self.v_max]
+        self.0.range()
     }
 
     /// (H4 + iH1, H3 + iH2, A4 + iA1, A3 + iA2) at v_r.
     fn at(&self, v_r: f64) -> [C; 4] {
-        let d: Vec<f64> = self.curves.iter().map(|s| s.eval(v_r)).collect();
-        // columns: H1 H2 H3 H4 A1 A2 A3 A4
+        // NAMES order: H1..H6 at 0..6, A1..A6 at 6..12.
+        let d = self.0.at(v_r);
         [
             C::new(d[3], d[0]),
             C::new(d[2], d[1]),
-            C::new(d[7], d[4]),
-            C::new(d[6], d[5]),
+            C::new(d[9], d[6]),
+            C::new(d[8], d[7]),
         ]
     }
 }

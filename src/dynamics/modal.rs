@@ -1,7 +1,7 @@
 //! A bridge in modal space: still-air modes with shapes along the girder, validated, and
 //! the span integrals that turn section forces into generalised forces.
 
-use super::structure::Modal;
+use super::structure::{Modal, ratio};
 use crate::aero::AeroError;
 use crate::aero::error::{finite_all, positive};
 
@@ -58,17 +58,6 @@ pub struct ModalStructure {
     pub nodes: Vec<f64>,
     /// The modes.
     pub modes: Vec<Mode>,
-}
-
-fn ratio(path: &str, z: f64) -> Result<f64, AeroError> {
-    if z.is_finite() && (0.0..1.0).contains(&z) {
-        Ok(z)
-    } else {
-        Err(AeroError::invalid(
-            path,
-            format!("must be a damping ratio in [0, 1), got {z}"),
-        ))
-    }
 }
 
 impl ModalInput {

@@ -40,7 +40,8 @@ pub struct Modal {
     pub zeta_a: f64,
 }
 
-fn ratio(path: &str, z: f64) -> Result<f64, AeroError> {
+/// Checks a viscous damping ratio: finite, in [0, 1).
+pub(crate) fn ratio(path: &str, z: f64) -> Result<f64, AeroError> {
     if z.is_finite() && (0.0..1.0).contains(&z) {
         Ok(z)
     } else {
