@@ -9,7 +9,7 @@ use crate::dynamics::frequency::check_range;
 use crate::dynamics::modal::ModalInput;
 use crate::dynamics::multimode::check_diagram;
 use crate::dynamics::scanlan::ScanlanTable;
-use crate::http::dto::{Diagram, FlutterResponse, Method, ModalDto};
+use crate::http::dto::{Diagram, FlutterResponse, Method, SpanSectionDto};
 use crate::http::error::Problem;
 use crate::http::state::AppState;
 use crate::store::{StoredModel, valid_id};
@@ -54,11 +54,12 @@ pub enum Whole {
 const TOLERANCE: f64 = 0.005;
 
 impl BridgePlan {
-    /// Resolves the sections of `modal` (stored models by id) against the default
+    /// Resolves the `sections` of `structure` (stored models by id) against the default
     /// aerodynamics `whole`; checks range, tolerance and diagram.
     pub fn new(
         st: &AppState,
-        modal: ModalDto,
+        structure: ModalInput,
+        sections: Option<Vec<SpanSectionDto>>,
         whole: Whole,
         range: Option<[f64; 2]>,
         tolerance: Option<f64>,
@@ -83,8 +84,7 @@ impl BridgePlan {
             Whole::Table(_, s) => s.clone(),
             Whole::Model(m) => m.model.section.clone(),
         };
-        let structure = modal.structure();
-        let strips = match modal.sections {
+        let strips = match sections {
             None => vec![PendingStrip {
                 span: None,
                 section: default_section,

@@ -6,12 +6,12 @@ use crate::aero::derivatives::extract;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
-use crate::dynamics::modal::ModalInput;
+use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{SearchOptions, check_options, time_domain_search};
 use crate::dynamics::structure::{Modal, Structure};
 use crate::http::dto::{
-    FlutterRequest, FlutterResponse, Method, ModalDto, ModeDto, ModelFlutterRequest, StructureDto,
-    TableFlutterRequest, parse_model_flutter,
+    FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
+    StructureDto, TableFlutterRequest, parse_model_flutter,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
 use crate::http::extract::{Body, ModelId, wants_csv};
@@ -121,25 +121,14 @@ fn frame(structure: Option<StructureDto>, modal: Option<ModalDto>) -> Result<Fra
 }
 
 /// The 2-DOF section as the modal form (two uniform modes over a unit span), for the
-/// multimode solver (a diagram of a section).
-fn section_as_bridge(s: &Modal) -> ModalDto {
-    let ModalInput { nodes, modes } =
-        ModalInput::from(&crate::dynamics::modal::ModalStructure::from(s));
-    ModalDto {
-        nodes,
-        modes: modes
-            .into_iter()
-            .map(|m| ModeDto {
-                frequency: m.frequency,
-                damping_ratio: m.damping_ratio,
-                generalized_mass: m.generalized_mass,
-                lateral: m.lateral,
-                vertical: m.vertical,
-                torsion: m.torsion,
-            })
-            .collect(),
-        sections: None,
-    }
+/// multimode solver (a diagram of a section); no sections.
+fn section_as_bridge(s: &Modal) -> (ModalInput, Option<Vec<SpanSectionDto>>) {
+    (ModalInput::from(&ModalStructure::from(s)), None)
+}
+
+/// A bridge request's structure and its sections.
+fn bridge_parts(modal: ModalDto) -> (ModalInput, Option<Vec<SpanSectionDto>>) {
+    (modal.structure(), modal.sections)
 }
 
 /// The answer as JSON, or its diagram as CSV when asked for and present.
@@ -175,9 +164,9 @@ async fn run_model_flutter(
 ) -> Result<Response, Problem> {
     let frame = frame(req.structure, req.modal)?;
     let diagram = req.diagram.map(|d| d.wind_speeds);
-    let bridge = match frame {
-        Frame::Bridge(modal) => Some(modal),
-        Frame::Section(s) if diagram.is_some() => Some(section_as_bridge(&s)),
+    let (structure, sections) = match frame {
+        Frame::Bridge(modal) => bridge_parts(modal),
+        Frame::Section(s) if diagram.is_some() => section_as_bridge(&s),
         Frame::Section(s) => {
             // The 2-DOF section without a diagram: the paper's methods.
             let method = req.method.unwrap_or_default();
@@ -193,7 +182,6 @@ async fn run_model_flutter(
             .await;
         }
     };
-    let modal = bridge.expect("the other frames returned");
     if req.method == Some(Method::TimeDomain) {
         return Err(Problem::invalid(
             "/method",
@@ -202,7 +190,8 @@ async fn run_model_flutter(
     }
     let plan = BridgePlan::new(
         st,
-        modal,
+        structure,
+        sections,
         Whole::Model(m),
         req.wind_speed_range,
         req.tolerance,
@@ -219,8 +208,8 @@ async fn table_flutter(
     let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
     let section = Section::from(req.section);
     let diagram = req.diagram.map(|d| d.wind_speeds);
-    let modal = match frame(req.structure, req.modal)? {
-        Frame::Bridge(modal) => modal,
+    let (structure, sections) = match frame(req.structure, req.modal)? {
+        Frame::Bridge(modal) => bridge_parts(modal),
         Frame::Section(s) if diagram.is_some() => section_as_bridge(&s),
         Frame::Section(s) => {
             // The 2-DOF determinant (the lateral terms have nothing to act on).
@@ -239,7 +228,8 @@ async fn table_flutter(
     };
     let plan = BridgePlan::new(
         st,
-        modal,
+        structure,
+        sections,
         Whole::Table(Box::new(table), section),
         req.wind_speed_range,
         None,
