@@ -13,6 +13,7 @@ use crate::http::dto::{Diagram, FlutterResponse, Method, SpanSectionDto};
 use crate::http::error::Problem;
 use crate::http::state::AppState;
 use crate::store::{StoredModel, valid_id};
+use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -157,20 +158,27 @@ impl BridgePlan {
         let t = Instant::now();
         let mut warnings = Vec::new();
         let mut specs = Vec::with_capacity(self.strips.len());
+        let mut extracted: HashMap<String, ScanlanTable> = HashMap::new();
         for s in self.strips {
             let table = match s.source {
                 Source::Table(t) => *t,
-                Source::Model(m) => {
-                    let [lo, hi] = m.model.pitch.domain.reduced_velocity;
-                    let grid: Vec<f64> =
-                        (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
-                    let ex = extract(&m.model, &grid, None, None, Control::none())?;
-                    warnings.push(format!(
-                        "{}: the derivatives of model {:?} (H1..A4; the lateral terms are zero) are held at their end values outside v_r {lo:.2}..{hi:.2}",
-                        s.span_path, m.id
-                    ));
-                    ScanlanTable::from(&ex.table)
-                }
+                Source::Model(m) => match extracted.get(&m.id) {
+                    // A model on several sections is extracted once.
+                    Some(t) => ScanlanTable::clone(t),
+                    None => {
+                        let [lo, hi] = m.model.pitch.domain.reduced_velocity;
+                        let grid: Vec<f64> =
+                            (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
+                        let ex = extract(&m.model, &grid, None, None, Control::none())?;
+                        warnings.push(format!(
+                            "the derivatives of model {:?} (H1..A4; the lateral terms are zero) are held at their end values outside v_r {lo:.2}..{hi:.2}",
+                            m.id
+                        ));
+                        let t = ScanlanTable::from(&ex.table);
+                        extracted.insert(m.id.clone(), t.clone());
+                        t
+                    }
+                },
             };
             specs.push(StripSpec {
                 span: s.span,
