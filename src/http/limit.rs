@@ -70,6 +70,8 @@ pub async fn read_body(State(limit): State<usize>, req: Request, next: Next) -> 
         }
         return Problem::too_large().into_response();
     }
+    // Grown by what arrives, not by the declared length: a client that declares the
+    // limit and sends nothing must not make the server allocate it.
     let mut buf = Vec::new();
     while let Some(frame) = body.frame().await {
         let frame = match frame {
