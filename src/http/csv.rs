@@ -14,7 +14,7 @@ use serde::Deserialize;
 use utoipa::IntoParams;
 
 /// Query parameters of a CSV train body.
-#[derive(Debug, Clone, Default, Deserialize, IntoParams)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 pub struct CsvQuery {
@@ -61,28 +61,7 @@ impl CsvQuery {
 
     /// True when no parameter was given.
     pub fn is_empty(&self) -> bool {
-        let Self {
-            width,
-            air_density,
-            neurons,
-            regularization,
-            seed,
-            folds,
-            points_per_cycle,
-            cycles,
-            skip_cycles,
-            ensemble,
-        } = self;
-        width.is_none()
-            && air_density.is_none()
-            && neurons.is_none()
-            && regularization.is_none()
-            && seed.is_none()
-            && folds.is_none()
-            && points_per_cycle.is_none()
-            && cycles.is_none()
-            && skip_cycles.is_none()
-            && ensemble.is_none()
+        *self == Self::default()
     }
 }
 

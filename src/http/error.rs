@@ -144,7 +144,14 @@ impl From<AeroError> for Problem {
 
 impl From<StoreError> for Problem {
     fn from(e: StoreError) -> Self {
-        Self::from_store(e)
+        match e {
+            StoreError::InvalidId(id) => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid-id",
+                format!("model id {id:?} must match ^[A-Za-z0-9][A-Za-z0-9._-]{{0,63}}$"),
+            ),
+            StoreError::Io(m) => Self::internal(m),
+        }
     }
 }
 
@@ -182,17 +189,6 @@ impl Problem {
 
     fn cancelled() -> Self {
         Self::new(StatusCode::CONFLICT, "cancelled", "the work was cancelled")
-    }
-
-    fn from_store(e: StoreError) -> Self {
-        match e {
-            StoreError::InvalidId(id) => Self::new(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "invalid-id",
-                format!("model id {id:?} must match ^[A-Za-z0-9][A-Za-z0-9._-]{{0,63}}$"),
-            ),
-            StoreError::Io(m) => Self::internal(m),
-        }
     }
 }
 

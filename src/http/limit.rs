@@ -20,13 +20,11 @@ use http_body_util::BodyExt;
 /// the connection is closed with the rest unread (the client may then see a reset).
 pub const DRAIN_CAP: usize = 64 << 20;
 
-/// A failed body read: too slow (408) or cut off / broken (400).
-pub fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
+/// A failed body read: too slow (408) or cut off / broken (400). (Size is counted by
+/// [`read_body`] itself, so no length-limit error reaches here.)
+fn body_read_problem(err: &(dyn std::error::Error + 'static)) -> Problem {
     let mut cause = Some(err);
     while let Some(e) = cause {
-        if e.is::<http_body_util::LengthLimitError>() {
-            return Problem::too_large();
-        }
         if e.is::<tower_http::timeout::TimeoutError>() {
             return Problem::body_timeout();
         }

@@ -172,39 +172,40 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
 /// Reads a file image of any supported version.
 pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
     let (version, payload) = format::open(bytes)?;
-    let stored = match version {
+    match version {
         1 => {
             let f: FileV1 = format::decode_payload(payload)?;
-            let model = SectionModel {
-                section: f.model.section.into(),
-                heave: f.model.heave.try_into()?,
-                pitch: f.model.pitch.try_into()?,
-                seed: f.model.seed,
-                training_seconds: f.model.training_seconds,
-            };
-            (f.id, f.version, f.created_at, model)
+            Ok(StoredModel {
+                id: f.id,
+                version: f.version,
+                created_at: f.created_at,
+                model: SectionModel {
+                    section: f.model.section.into(),
+                    heave: f.model.heave.try_into()?,
+                    pitch: f.model.pitch.try_into()?,
+                    seed: f.model.seed,
+                    training_seconds: f.model.training_seconds,
+                },
+            })
         }
         2 => {
             let f: FileV2 = format::decode_payload(payload)?;
             let FormV2::Superposed { heave, pitch } = f.form;
-            let model = SectionModel {
-                section: f.section.into(),
-                heave: heave.try_into()?,
-                pitch: pitch.try_into()?,
-                seed: f.seed,
-                training_seconds: f.training_seconds,
-            };
-            (f.id, f.version, f.created_at, model)
+            Ok(StoredModel {
+                id: f.id,
+                version: f.version,
+                created_at: f.created_at,
+                model: SectionModel {
+                    section: f.section.into(),
+                    heave: heave.try_into()?,
+                    pitch: pitch.try_into()?,
+                    seed: f.seed,
+                    training_seconds: f.training_seconds,
+                },
+            })
         }
-        v => return Err(FormatError::Version(v)),
-    };
-    let (id, version, created_at, model) = stored;
-    Ok(StoredModel {
-        id,
-        version,
-        created_at,
-        model,
-    })
+        v => Err(FormatError::Version(v)),
+    }
 }
 
 impl From<&Section> for SectionV1 {
