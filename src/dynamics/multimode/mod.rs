@@ -90,7 +90,7 @@ pub struct MultimodeResult {
 /// Largest scan step (m/s): tracking follows modes through frequency crossings on it.
 pub const SCAN_STEP: f64 = 1.0;
 
-/// Validates a diagram's wind speeds: strictly increasing, in (0, 1000] m/s, at most 2,000.
+/// Validates a diagram's wind speeds: strictly increasing, in [0, 1000] m/s, at most 2,000.
 pub fn check_diagram(speeds: &[f64]) -> Result<(), AeroError> {
     if speeds.is_empty() || speeds.len() > 2000 {
         return Err(AeroError::invalid(

@@ -78,6 +78,8 @@ impl BridgePlan {
             }
             t => t.unwrap_or(TOLERANCE),
         };
+        // Checked here as well as in the domain: a bad request must get its 422 before a
+        // job is accepted (202), not as the job's failure.
         if let Some(d) = &diagram {
             check_diagram(d)?;
         }
