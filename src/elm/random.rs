@@ -34,6 +34,11 @@ impl NormalStream {
         (bits as f64 + 0.5) * (2.0 / (1u64 << 53) as f64) - 1.0
     }
 
+    /// A uniform variate in (0, 1) with 53 random bits.
+    pub fn next_uniform(&mut self) -> f64 {
+        0.5 * (self.uniform_pm1() + 1.0)
+    }
+
     /// The next standard normal variate.
     pub fn next_normal(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {

@@ -39,17 +39,23 @@ pub struct SelectionParams {
     pub tolerance: f64,
     /// Seed of the hidden layer and of the fold assignment.
     pub seed: u64,
+    /// Groups that are never held out: they train every fold (e.g. the lowest and highest
+    /// reduced velocity, so that validation measures interpolation, which is what a model
+    /// is asked for, and not extrapolation past the records).
+    pub train_only: Vec<usize>,
 }
 
-/// Default neuron grid before the row cap: log-spaced over the paper's 10..5000, finer
-/// above 1000 where accurate section models land (the flat plate takes 1500-2000).
-pub const DEFAULT_NEURONS: [usize; 13] = [
-    10, 20, 50, 100, 200, 500, 1000, 1500, 2000, 2500, 3000, 4000, 5000,
-];
+/// Default neuron grid before the row cap: log-spaced over 10..1000. Larger networks
+/// gained less in the sampling study than an ensemble of these, which costs less: each
+/// count costs an O(n^3) SVD per fold (the old grid to 5000 took half an hour at 48,000
+/// rows).
+pub const DEFAULT_NEURONS: [usize; 9] = [10, 20, 50, 100, 200, 350, 500, 750, 1000];
 
-/// Default lambda grid: 1e-10, 1e-9, ..., 1 (the paper's range, one point per decade).
+/// Default lambda grid: 1e-10 ... 1 in half decades (the paper's range; the sweep costs
+/// little next to the SVD each count needs, and whole decades were too coarse near the
+/// optimum, measured in the sampling study).
 pub fn default_regularization_grid() -> Vec<f64> {
-    (-10..=0).map(|e| 10f64.powi(e)).collect()
+    (-20..=0).map(|e| 10f64.powf(f64::from(e) / 2.0)).collect()
 }
 
 impl SelectionParams {
@@ -69,6 +75,7 @@ impl SelectionParams {
             folds: 5,
             tolerance: 0.01,
             seed,
+            train_only: Vec::new(),
         }
     }
 
@@ -145,15 +152,22 @@ pub struct SelectionReport {
 }
 
 /// Assigns groups to `folds` folds: a seeded shuffle of the distinct groups, then each
-/// to the fold with the fewest rows so far (ties: lowest index). Returns each row's fold.
-pub fn assign_folds(groups: &[usize], folds: usize, seed: u64) -> Result<Vec<usize>, ElmError> {
+/// to the fold with the fewest rows so far (ties: lowest index). Returns each row's fold;
+/// rows of `train_only` groups get `folds` (no fold: they always train).
+pub fn assign_folds(
+    groups: &[usize],
+    folds: usize,
+    seed: u64,
+    train_only: &[usize],
+) -> Result<Vec<usize>, ElmError> {
     let mut ids: Vec<usize> = groups.to_vec();
     ids.sort_unstable();
     ids.dedup();
-    if ids.len() < folds {
+    let held = ids.iter().filter(|g| !train_only.contains(g)).count();
+    if held < folds {
         return Err(ElmError::TooFewGroups {
             folds,
-            groups: ids.len(),
+            groups: held,
         });
     }
     let mut sizes = vec![0usize; ids.len()];
@@ -162,7 +176,8 @@ pub fn assign_folds(groups: &[usize], folds: usize, seed: u64) -> Result<Vec<usi
     }
     let mut order: Vec<usize> = (0..ids.len()).collect();
     shuffle(&mut order, seed);
-    let mut fold_of_group = vec![0usize; ids.len()];
+    order.retain(|&gi| !train_only.contains(&ids[gi]));
+    let mut fold_of_group = vec![folds; ids.len()];
     let mut load = vec![0usize; folds];
     for gi in order {
         let f = (0..folds)
@@ -191,7 +206,7 @@ pub fn select(
             what: "group ids (selection holds out whole groups)",
         });
     }
-    let fold_of_row = assign_folds(data.groups(), p.folds, p.seed)?;
+    let fold_of_row = assign_folds(data.groups(), p.folds, p.seed, &p.train_only)?;
     let prep = Prepared::new(data);
     let (k_folds, t) = (p.folds, prep.targets());
     let n_max = *p.neuron_grid.last().expect("non-empty");
@@ -201,7 +216,17 @@ pub fn select(
         .collect();
     let total_rows = data.rows();
 
+    let always: Vec<usize> = (0..data.rows())
+        .filter(|&r| fold_of_row[r] == k_folds)
+        .collect();
+
     // Progress budget: fold factors 45%, combinations 10%, sweeps 40%, final 5%.
+    // The train-only rows start the prefix, so every training factor and the full one
+    // contain them.
+    let mut prefix: Option<Mat<f64>> = match always.is_empty() {
+        true => None,
+        false => Some(prep.qr_factor(&layer, n_max, &always, control, par)?),
+    };
     let mut fold_r: Vec<Option<Mat<f64>>> = Vec::with_capacity(k_folds);
     for (k, rows) in rows_of.iter().enumerate() {
         fold_r.push(Some(prep.qr_factor(&layer, n_max, rows, control, par)?));
@@ -224,7 +249,6 @@ pub fn select(
     let (nn, nl) = (p.neuron_grid.len(), p.regularization_grid.len());
     // mse[target][neuron][lambda][fold]
     let mut mse = vec![vec![vec![vec![0.0; k_folds]; nl]; nn]; t];
-    let mut prefix: Option<Mat<f64>> = None;
     for k in 0..k_folds {
         let rk = fold_r[k].take().expect("present");
         let train = match (&prefix, suffix.get_mut(k + 1).and_then(Option::take)) {
@@ -493,14 +517,15 @@ mod tests {
             folds: 4,
             tolerance: 0.01,
             seed: 17,
+            train_only: Vec::new(),
         }
     }
 
     #[test]
     fn folds_hold_out_whole_groups_balanced_and_deterministic() {
         let groups: Vec<usize> = (0..1000).map(|i| (i * 13 % 37) + 100).collect();
-        let a = assign_folds(&groups, 5, 3).unwrap();
-        assert_eq!(a, assign_folds(&groups, 5, 3).unwrap());
+        let a = assign_folds(&groups, 5, 3, &[]).unwrap();
+        assert_eq!(a, assign_folds(&groups, 5, 3, &[]).unwrap());
         for (g, f) in groups.iter().zip(&a) {
             for (g2, f2) in groups.iter().zip(&a) {
                 if g == g2 {
@@ -517,7 +542,19 @@ mod tests {
             "{load:?}"
         );
         assert_eq!(
-            assign_folds(&[1, 1, 2, 2], 3, 0),
+            assign_folds(&[1, 1, 2, 2], 3, 0, &[]),
+            Err(ElmError::TooFewGroups {
+                folds: 3,
+                groups: 2
+            })
+        );
+        // Train-only groups get no fold and do not count towards the folds' groups.
+        let b = assign_folds(&groups, 5, 3, &[100, 136]).unwrap();
+        for (g, f) in groups.iter().zip(&b) {
+            assert_eq!(*f == 5, *g == 100 || *g == 136, "group {g} fold {f}");
+        }
+        assert_eq!(
+            assign_folds(&[1, 2, 3, 4], 3, 0, &[1, 4]),
             Err(ElmError::TooFewGroups {
                 folds: 3,
                 groups: 2
@@ -527,12 +564,20 @@ mod tests {
 
     #[test]
     fn nested_block_selection_equals_direct_fits() {
+        nested_equals_direct(params());
+        // Train-only groups are in every fold's training rows and in no validation.
+        nested_equals_direct(SelectionParams {
+            train_only: vec![0, 11],
+            ..params()
+        });
+    }
+
+    fn nested_equals_direct(p: SelectionParams) {
         let (x, y, groups) = records();
         let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
-        let p = params();
         let (elm, report) = select(&data, &p, Control::none(), Par::Seq).unwrap();
         let prep = Prepared::new(&data);
-        let folds = assign_folds(&groups, p.folds, p.seed).unwrap();
+        let folds = assign_folds(&groups, p.folds, p.seed, &p.train_only).unwrap();
         let mut worst: f64 = 0.0;
         for (ni, &n) in p.neuron_grid.iter().enumerate() {
             for (li, &lambda) in p.regularization_grid.iter().enumerate() {
