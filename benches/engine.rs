@@ -3,13 +3,15 @@
 //! `cargo bench --bench engine` runs: the four-component fit at 48,000 rows per motion
 //! type, N_n = 1000, lambda = 1e-3 (Rust, then numpy normal-equation and SVD paths on the
 //! same files and the same hidden weights); the selection over 5 folds x 5 neuron counts
-//! x 11 lambdas against one fit at the largest count; the paper-scale 120,000 x 1,890 fit
-//! in a child process that reports its own peak RSS. `AEROELM_BENCH=fit,select,paper`
+//! x 21 lambdas (half decades) against one fit at the largest count; the paper-scale 120,000 x 1,890 fit
+//! in a child process that reports its own peak RSS; the default training (selection,
+//! ensemble, band calibration) side by side with one fixed 1000-neuron training of the
+//! same records at 48,000 and 120,000 rows per motion. `AEROELM_BENCH=fit,select,paper,training`
 //! picks parts; `AEROELM_PYTHON` names the interpreter (default python3).
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
-use aeroelm::aero::model::training_arrays;
 use aeroelm::aero::records::{Motion, Record, Sampling};
+use aeroelm::aero::training::training_arrays;
 use aeroelm::control::Control;
 use aeroelm::elm::{self, Dataset, FitParams, PathChoice, SelectionParams, SolvePath};
 use faer::{MatRef, Par};
@@ -45,6 +47,43 @@ fn spec(n_vr: usize, amps: usize, points: usize, cycles: usize) -> FlatPlateReco
         points_per_cycle: points,
         cycles,
         ..FlatPlateRecords::default()
+    }
+}
+
+/// The default training against one fixed 1000-neuron, lambda 1e-3 training of the same
+/// records (issue 11's cost target: at most 10x), at 48,000 rows per motion (8 v_r, 6
+/// amplitudes, 10 cycles of 100 points) and 120,000 (25 cycles).
+fn bench_training(par: Par) {
+    use aeroelm::aero::training::{Choice, TrainingOptions, train};
+    println!("## default training vs one fixed 1000-neuron training (both motions)");
+    for cycles in [10, 25] {
+        let spec = spec(8, 6, 100, cycles);
+        let (section, recs) = (spec.section(), spec.generate().unwrap());
+        let fixed = TrainingOptions {
+            neurons: Choice::Fixed(1000),
+            regularization: Choice::Fixed(1e-3),
+            ..TrainingOptions::default()
+        };
+        let t = Instant::now();
+        train(&section, &recs, &fixed, Control::none(), par).unwrap();
+        let one = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let m = train(
+            &section,
+            &recs,
+            &TrainingOptions::default(),
+            Control::none(),
+            par,
+        )
+        .unwrap();
+        let default = t.elapsed().as_secs_f64();
+        println!(
+            "{} rows/motion: fixed 1000 {one:.2} s, default {default:.2} s ({:.1}x; ensemble {}, bands {})",
+            m.heave.rows,
+            default / one,
+            m.heave.members.len(),
+            m.heave.calibration.is_some()
+        );
     }
 }
 
@@ -177,13 +216,15 @@ fn bench_select(par: Par) {
         folds: 5,
         tolerance: 0.01,
         seed: 1,
+        train_only: Vec::new(),
     };
     let t = Instant::now();
     let (_, report) = elm::select(&data, &sp, Control::none(), par).unwrap();
     let sel = t.elapsed().as_secs_f64();
     println!(
-        "## selection: {} rows (heave, 2 targets), 5 folds x 5 counts (200..1000) x 11 lambdas",
-        x.nrows()
+        "## selection: {} rows (heave, 2 targets), 5 folds x 5 counts (200..1000) x {} lambdas",
+        x.nrows(),
+        sp.regularization_grid.len()
     );
     println!(
         "selection {sel:.2} s; one fit at 1000: auto (Gram) {fit_auto:.2} s, QR/SVD {fit_qr:.2} s; ratio {:.2} vs Gram fit, {:.2} vs QR fit",
@@ -234,13 +275,17 @@ fn main() {
         paper_scale_child(par);
         return;
     }
-    let parts = std::env::var("AEROELM_BENCH").unwrap_or_else(|_| "fit,select,paper".into());
+    let parts =
+        std::env::var("AEROELM_BENCH").unwrap_or_else(|_| "fit,select,paper,training".into());
     println!("# aeroelm engine bench ({} threads)", par.degree());
     if parts.contains("fit") {
         bench_fit(par);
     }
     if parts.contains("select") {
         bench_select(par);
+    }
+    if parts.contains("training") {
+        bench_training(par);
     }
     if parts.contains("paper") {
         println!("## paper scale (child process, its own peak RSS)");

@@ -4,7 +4,8 @@
 //! `cargo bench --bench flutter`.
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
-use aeroelm::aero::model::{Choice, SectionModel, TrainingOptions, train};
+use aeroelm::aero::model::SectionModel;
+use aeroelm::aero::training::{Choice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Structure;

@@ -7,7 +7,7 @@
 //! log-spaced values. LEXP scales the lambda grid's decades (0.5: half decades).
 use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
-use aeroelm::aero::model::{TrainingOptions, train};
+use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
 use faer::Par;
 fn main() {

@@ -2,7 +2,7 @@
 //! default generated data set. `aeroelm build-default-models` calls [`build_flat_plate`].
 
 use crate::aero::flat_plate::FlatPlateRecords;
-use crate::aero::model::{TrainingOptions, train};
+use crate::aero::training::{TrainingOptions, train};
 use crate::control::Control;
 use crate::store::StoredModel;
 use faer::Par;

@@ -6,8 +6,9 @@
 
 use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
-use aeroelm::aero::model::{Choice, SectionModel, TrainingOptions, train};
+use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::records::Sampling;
+use aeroelm::aero::training::{Choice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::store::{StoredModel, record};
 use faer::Par;

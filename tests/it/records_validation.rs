@@ -4,8 +4,8 @@ use crate::common::section;
 
 use aeroelm::aero::AeroError;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
-use aeroelm::aero::model::{TrainingOptions, train};
 use aeroelm::aero::records::{RecordInput, Sampling, Section};
+use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
 use faer::Par;
 use std::f64::consts::PI;

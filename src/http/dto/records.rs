@@ -3,8 +3,8 @@
 
 use super::bounds;
 use crate::aero::flat_plate::FlatPlateRecords;
-use crate::aero::model::{Choice, TrainingOptions};
 use crate::aero::records::{RecordInput, Sampling, Section};
+use crate::aero::training::{Choice, TrainingOptions};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -195,6 +195,7 @@ impl TrainingDto {
                 skip_cycles: self.skip_cycles,
             },
             ensemble: self.ensemble.unwrap_or(d.ensemble),
+            ..d
         }
     }
 }

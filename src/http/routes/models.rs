@@ -1,7 +1,7 @@
 //! `/models`: list, read, delete, and train (JSON or CSV).
 
-use crate::aero::model::train;
 use crate::aero::records::RecordInput;
+use crate::aero::training::train;
 use crate::http::csv::{self, CsvQuery};
 use crate::http::dto::{ModelList, ModelSummary, TrainRequest};
 use crate::http::error::{AuthProblems, BodyProblems, BusyProblems, ModelProblems, Problem};

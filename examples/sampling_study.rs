@@ -1,0 +1,315 @@
+//! The sampling study of issue 11: trains a model on each case of the seeded family
+//! (`aeroelm::aero::study`) and reports, for ensembles of the first 1, 2, 4, ... members,
+//! the transfer-function errors against Theodorsen, the derivative bands' coverage and
+//! width, and the flutter errors and interval coverage on the three study structures
+//! (frequency domain for every size; time domain for the full ensemble). Figures go to
+//! BENCHMARKS.md.
+//!
+//! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
+//! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
+//! `STUDY_TOLERANCE` (the selection rule's), `STUDY_TIME_DOMAIN` (1; 0 skips it),
+//! `STUDY_PAPER` (1: the paper's sampling alone).
+use aeroelm::aero::derivatives::{DerivativeTable, extract};
+use aeroelm::aero::model::SectionModel;
+use aeroelm::aero::study::{self, StudyCase};
+use aeroelm::aero::training::{TrainingOptions, train};
+use aeroelm::control::Control;
+use aeroelm::dynamics::frequency::frequency_domain;
+use aeroelm::dynamics::interval::intervals;
+use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use faer::Par;
+use rayon::prelude::*;
+
+fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// One (case, ensemble size)'s scores; flutter entries per structure.
+#[derive(Default, Clone)]
+struct Scores {
+    /// TF error [median, max].
+    tf: [f64; 2],
+    /// Fraction of (v_r, derivative) points whose oracle is inside the band.
+    coverage: f64,
+    /// Median band half-width over median absolute error.
+    width_ratio: f64,
+    /// FD relative errors [U, f].
+    fd: Vec<[f64; 2]>,
+    /// FD: oracle U inside the interval; interval half-width relative to U.
+    fd_interval: Vec<(bool, f64)>,
+    /// TD relative errors [U, f] and TD f vs FD f of the same model.
+    td: Vec<[f64; 2]>,
+    td_vs_fd_f: Vec<f64>,
+    td_interval: Vec<(bool, f64)>,
+    seconds: f64,
+    /// The selection's (N_n, lambda) per component.
+    choice: String,
+}
+
+fn truncated(model: &SectionModel, members: usize) -> SectionModel {
+    let mut m = model.clone();
+    m.heave.members.truncate(members);
+    m.pitch.members.truncate(members);
+    m
+}
+
+fn band_scores(model: &SectionModel, grid: &[f64]) -> (f64, f64) {
+    let ex = extract(model, grid, None, None, Control::none()).expect("extraction");
+    let oracle = DerivativeTable::flat_plate(grid).expect("oracle");
+    let Some(b) = ex.bands else {
+        return (f64::NAN, f64::NAN);
+    };
+    let (mut inside, mut total, mut widths, mut errors) = (0, 0, vec![], vec![]);
+    for (((col, lo), hi), or) in ex
+        .table
+        .columns()
+        .iter()
+        .zip(b.lower.columns())
+        .zip(b.upper.columns())
+        .zip(oracle.columns())
+    {
+        for i in 0..grid.len() {
+            let o = or.1[i];
+            inside += usize::from(lo.1[i] <= o && o <= hi.1[i]);
+            total += 1;
+            widths.push(0.5 * (hi.1[i] - lo.1[i]));
+            errors.push((col.1[i] - o).abs());
+        }
+    }
+    let med = |v: &[f64]| study::median_p90(v)[0];
+    (inside as f64 / total as f64, med(&widths) / med(&errors))
+}
+
+fn run(case: &StudyCase, options: &TrainingOptions, time_domain: bool) -> Vec<Scores> {
+    let section = study::study_section();
+    let full = train(
+        &section,
+        &case.records(),
+        options,
+        Control::none(),
+        Par::Seq,
+    )
+    .expect("study training");
+    let grid = study::evaluation_grid(case.range());
+    let flutter_grid: Vec<f64> = {
+        let [lo, hi] = case.range();
+        (0..=80).map(|i| lo + (hi - lo) * i as f64 / 80.0).collect()
+    };
+    let oracle_table = DerivativeTable::flat_plate(&flutter_grid).expect("oracle");
+    let mut sizes: Vec<usize> = (0..6)
+        .map(|p| 1 << p)
+        .filter(|&k| k < options.ensemble)
+        .collect();
+    sizes.push(options.ensemble);
+    sizes
+        .iter()
+        .map(|&size| {
+            let model = truncated(&full, size);
+            let mut s = Scores {
+                seconds: full.training_seconds,
+                choice: [&full.heave, &full.pitch]
+                    .iter()
+                    .flat_map(|m| m.selection.iter().flat_map(|r| &r.targets))
+                    .map(|t| format!("{}/{:.0e}", t.neurons, t.regularization))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                ..Scores::default()
+            };
+            s.tf = study::score(&model, &grid).expect("extraction").1;
+            (s.coverage, s.width_ratio) = band_scores(&model, &grid);
+            let ex =
+                extract(&model, &flutter_grid, None, None, Control::none()).expect("extraction");
+            for st in study::structures() {
+                let modal = st.modal("structure").expect("structure");
+                let o = frequency_domain(&oracle_table, &section, &modal, None).expect("oracle");
+                let (uo, fo) = (o.critical_wind_speed.unwrap(), o.flutter_frequency.unwrap());
+                let rel = |a: Option<f64>, b: f64| a.map_or(f64::NAN, |a| a / b - 1.0);
+                let judge = |r: &mut aeroelm::dynamics::frequency::FlutterResult| {
+                    let iv = ex.bands.as_ref().and_then(|b| {
+                        intervals(&ex.table, b, &section, &modal, None, r).expect("interval")
+                    });
+                    iv.map_or((false, f64::NAN), |iv| {
+                        let [lo, hi] = iv.critical_wind_speed;
+                        (lo <= uo && uo <= hi, 0.5 * (hi - lo) / uo)
+                    })
+                };
+                let mut m = frequency_domain(&ex.table, &section, &modal, None).expect("flutter");
+                s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
+                s.fd_interval.push(judge(&mut m));
+                if time_domain && size == options.ensemble {
+                    let mut t = time_domain_search(
+                        &model,
+                        &modal,
+                        &SearchOptions::default(),
+                        Control::none(),
+                        Par::Seq,
+                    )
+                    .expect("time domain");
+                    s.td.push([rel(t.critical_wind_speed, uo), rel(t.flutter_frequency, fo)]);
+                    s.td_vs_fd_f
+                        .push(match (t.flutter_frequency, m.flutter_frequency) {
+                            (Some(a), Some(b)) => a / b - 1.0,
+                            _ => f64::NAN,
+                        });
+                    s.td_interval.push(judge(&mut t));
+                }
+            }
+            s
+        })
+        .collect()
+}
+
+fn pct(v: [f64; 2]) -> String {
+    format!("{:.2} % / {:.2} %", 100.0 * v[0], 100.0 * v[1])
+}
+
+fn report(label: &str, scores: &[&Scores]) {
+    let col = |f: &dyn Fn(&Scores) -> Vec<f64>| -> Vec<f64> {
+        scores.iter().flat_map(|s| f(s)).map(f64::abs).collect()
+    };
+    let share = |f: &dyn Fn(&Scores) -> Vec<(bool, f64)>| {
+        let v: Vec<(bool, f64)> = scores.iter().flat_map(|s| f(s)).collect();
+        let hits = v.iter().filter(|x| x.0).count() as f64 / v.len().max(1) as f64;
+        let w: Vec<f64> = v.iter().map(|x| x.1).filter(|w| w.is_finite()).collect();
+        let open = v.iter().filter(|x| !x.1.is_finite()).count();
+        format!(
+            "contains oracle {:.0} %, half-width {} ({open} open)",
+            100.0 * hits,
+            if w.is_empty() {
+                "-".into()
+            } else {
+                pct(study::median_p90(&w))
+            }
+        )
+    };
+    println!("== {label} (median / 90th percentile over cases) ==");
+    println!(
+        "per-case median TF error: {}",
+        pct(study::median_p90(&col(&|s| vec![s.tf[0]])))
+    );
+    println!(
+        "per-case max TF error:    {}",
+        pct(study::median_p90(&col(&|s| vec![s.tf[1]])))
+    );
+    let cov = col(&|s| vec![s.coverage]);
+    println!(
+        "band coverage: mean {:.1} %, lowest {:.1} %; half-width / error: median {:.2}",
+        100.0 * cov.iter().sum::<f64>() / cov.len() as f64,
+        100.0 * cov.iter().copied().fold(1.0, f64::min),
+        study::median_p90(&col(&|s| vec![s.width_ratio]))[0]
+    );
+    println!(
+        "|U_cr| FD: {}",
+        pct(study::median_p90(&col(&|s| s
+            .fd
+            .iter()
+            .map(|e| e[0])
+            .collect())))
+    );
+    println!(
+        "|f_cr| FD: {}",
+        pct(study::median_p90(&col(&|s| s
+            .fd
+            .iter()
+            .map(|e| e[1])
+            .collect())))
+    );
+    println!("U_cr interval FD: {}", share(&|s| s.fd_interval.clone()));
+    if scores.iter().any(|s| !s.td.is_empty()) {
+        println!(
+            "|U_cr| TD: {}",
+            pct(study::median_p90(&col(&|s| s
+                .td
+                .iter()
+                .map(|e| e[0])
+                .collect())))
+        );
+        println!(
+            "|f_cr| TD: {}",
+            pct(study::median_p90(&col(&|s| s
+                .td
+                .iter()
+                .map(|e| e[1])
+                .collect())))
+        );
+        println!(
+            "|f TD - f FD|: {}",
+            pct(study::median_p90(&col(&|s| s.td_vs_fd_f.clone())))
+        );
+        println!("U_cr interval TD: {}", share(&|s| s.td_interval.clone()));
+    }
+}
+
+fn main() {
+    let cases: usize = env("STUDY_CASES", 30);
+    let seed: u64 = env("STUDY_SEED", 2026);
+    let noise: String = env("STUDY_NOISE", "0,0.01,0.05".to_string());
+    let time_domain = env("STUDY_TIME_DOMAIN", 1) == 1;
+    let mut options = TrainingOptions::default();
+    options.ensemble = env("STUDY_ENSEMBLE", options.ensemble);
+    options.tolerance = std::env::var("STUDY_TOLERANCE")
+        .ok()
+        .map(|v| v.parse().expect("STUDY_TOLERANCE"));
+    let family = if env("STUDY_PAPER", 0) == 1 {
+        vec![study::paper_sampling()]
+    } else {
+        study::family(cases, seed)
+    };
+    for level in noise
+        .split(',')
+        .map(|s| s.parse::<f64>().expect("STUDY_NOISE"))
+    {
+        let set: Vec<StudyCase> = family.iter().map(|c| c.with_noise(level)).collect();
+        let scores: Vec<Vec<Scores>> = set
+            .par_iter()
+            .map(|c| run(c, &options, time_domain))
+            .collect();
+        for (c, per_size) in set.iter().zip(&scores) {
+            let s = per_size.last().expect("one size");
+            println!(
+                "case {:2} v_r {:2} [{:.2}, {:.2}] amps {}/{} N_tp {:3} N_c {:2} rows {:6}: TF {} \
+                 bands {:.0} % FD U {:+.2?} % TD U {:+.2?} % TD-FD f {:+.2?} % ({:.1} s; {})",
+                c.index,
+                c.reduced_velocities.len(),
+                c.range()[0],
+                c.range()[1],
+                c.heave_amplitudes.len(),
+                c.pitch_amplitudes.len(),
+                c.points_per_cycle,
+                c.cycles,
+                c.rows()[0],
+                pct(s.tf),
+                100.0 * s.coverage,
+                s.fd.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
+                s.td.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
+                s.td_vs_fd_f.iter().map(|e| 100.0 * e).collect::<Vec<_>>(),
+                s.seconds,
+                s.choice
+            );
+        }
+        let sizes = scores[0].len();
+        for k in 0..sizes {
+            let members = if k + 1 == sizes {
+                options.ensemble
+            } else {
+                1 << k
+            };
+            let at: Vec<&Scores> = scores.iter().map(|v| &v[k]).collect();
+            report(
+                &format!(
+                    "noise {:.0} %, {} cases, ensemble {members}",
+                    100.0 * level,
+                    set.len()
+                ),
+                &at,
+            );
+        }
+        println!(
+            "training: median {:.1} s",
+            study::median_p90(&scores.iter().map(|s| s[0].seconds).collect::<Vec<_>>())[0]
+        );
+    }
+}
