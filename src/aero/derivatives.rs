@@ -1,8 +1,9 @@
 //! Scanlan derivatives from a section model: predict forces for harmonic motion at each
 //! reduced velocity and fit Scanlan's linear model by least squares.
 
+use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
-use super::model::SectionModel;
+use super::model::{MotionModel, SectionModel};
 use super::records::Motion;
 use super::theodorsen::Derivatives;
 use crate::control::Control;
@@ -137,8 +138,53 @@ pub struct Extraction {
     pub heave_amplitude: f64,
     /// See `heave_amplitude`.
     pub pitch_amplitude: f64,
+    /// The 90 % bands (see [`super::calibration`]); absent when a motion model has no
+    /// calibration.
+    pub bands: Option<Bands>,
     /// Reduced velocities outside the trained ranges.
     pub warnings: Vec<String>,
+}
+
+/// Lower and upper limits of each derivative, row by row with the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bands {
+    /// Lower limits.
+    pub lower: DerivativeTable,
+    /// Upper limits.
+    pub upper: DerivativeTable,
+}
+
+impl Bands {
+    /// The bands of `table`: each derivative plus and minus its half-width from the two
+    /// motions' calibrations at amplitudes `h0` (m) and `a0` (rad).
+    fn around(
+        table: &DerivativeTable,
+        heave: &Calibration,
+        pitch: &Calibration,
+        h0: f64,
+        a0: f64,
+    ) -> Self {
+        let (mut lower, mut upper) = (DerivativeTable::default(), DerivativeTable::default());
+        for i in 0..table.len() {
+            let v = table.reduced_velocity[i];
+            let d = table.row(i);
+            let [h1, h4, a1, a4] = heave.half_width([d.H1, d.H4, d.A1, d.A4], h0);
+            let [h2, h3, a2, a3] = pitch.half_width([d.H2, d.H3, d.A2, d.A3], a0);
+            let w = Derivatives {
+                H1: h1,
+                H2: h2,
+                H3: h3,
+                H4: h4,
+                A1: a1,
+                A2: a2,
+                A3: a3,
+                A4: a4,
+            };
+            lower.push(v, &d.offset(&w, -1.0));
+            upper.push(v, &d.offset(&w, 1.0));
+        }
+        Self { lower, upper }
+    }
 }
 
 /// Least squares y ~ c0 + c1 r1 + c2 r2; returns (c1, c2, R^2). The constant absorbs a
@@ -156,6 +202,53 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
         .sum();
     let r2v = if sst > 0.0 { 1.0 - sse / sst } else { 0.0 };
     (x[(1, 0)], x[(2, 0)], r2v)
+}
+
+/// One motion model's four derivatives at `v_r` from forces predicted for harmonic motion
+/// of amplitude `amp` at wind speed `u`: (velocity, displacement) coefficients of C_L, then
+/// of C_M, i.e. (H1, H4, A1, A4) for heave and (H2, H3, A2, A3) for pitch; and the two
+/// fits' R^2.
+pub(crate) fn harmonic_fit(
+    mm: &MotionModel,
+    m: Motion,
+    b: f64,
+    u: f64,
+    v_r: f64,
+    amp: f64,
+    scratch: &mut Scratch,
+) -> ([f64; 4], [f64; 2]) {
+    let kk = 2.0 * PI / v_r;
+    let w = kk * u / b;
+    let n = POINTS_PER_CYCLE * CYCLES;
+    let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
+    let mut features = Vec::with_capacity(n);
+    let (mut cl, mut cm) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for i in 0..n {
+        let (s, c) = (w * i as f64 * dt).sin_cos();
+        let f = m.features(b, u, amp * s, amp * w * c, -amp * w * w * s);
+        let (l, mo) = mm.coefficients(&f, scratch);
+        features.push(f);
+        cl.push(l);
+        cm.push(mo);
+    }
+    scanlan_fit(&features, &cl, &cm, kk)
+}
+
+/// Least-squares fit of Scanlan's model to forces `cl`, `cm` at non-dimensional states
+/// `features` (one motion) at K = `kk`: the four coefficients as in [`harmonic_fit`]
+/// and the two R^2. The regressors are K x (velocity feature) and K^2 x (displacement
+/// feature), with a constant that absorbs a static offset.
+pub(crate) fn scanlan_fit(
+    features: &[[f64; 3]],
+    cl: &[f64],
+    cm: &[f64],
+    kk: f64,
+) -> ([f64; 4], [f64; 2]) {
+    let r_vel: Vec<f64> = features.iter().map(|f| kk * f[1]).collect();
+    let r_disp: Vec<f64> = features.iter().map(|f| kk * kk * f[0]).collect();
+    let (l1, l2, rl) = fit2(cl, &r_vel, &r_disp);
+    let (m1, m2, rm) = fit2(cm, &r_vel, &r_disp);
+    ([l1, l2, m1, m2], [rl, rm])
 }
 
 /// A request's list of reduced velocities: not empty, each in [`REDUCED_VELOCITY_RANGE`].
@@ -222,39 +315,20 @@ pub fn extract(
             }
         }
         let u = model.heave.domain.mean_wind_speed;
-        let kk = 2.0 * PI / v_r;
-        let w = kk * u / b;
-        let n = POINTS_PER_CYCLE * CYCLES;
-        let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
         let mut out = Derivatives::default();
         for m in Motion::ALL {
             let amp = if m == Motion::Heave { h0 } else { a0 };
-            let mm = model.motion(m);
-            let (mut cl, mut cm, mut r_vel, mut r_disp) = (vec![], vec![], vec![], vec![]);
-            for i in 0..n {
-                let t = i as f64 * dt;
-                let (s, c) = (w * t).sin_cos();
-                let (x, xd, xdd) = (amp * s, amp * w * c, -amp * w * w * s);
-                let f = m.features(b, u, x, xd, xdd);
-                let (l, mo) = mm.coefficients(&f, &mut scratch);
-                cl.push(l);
-                cm.push(mo);
-                // Regressors of Scanlan's model: K * (velocity feature), K^2 * (displacement feature).
-                r_vel.push(kk * f[1]);
-                r_disp.push(kk * kk * f[0]);
-            }
-            let (l1, l2, rl) = fit2(&cl, &r_vel, &r_disp);
-            let (m1, m2, rm) = fit2(&cm, &r_vel, &r_disp);
+            let (d, r2) = harmonic_fit(model.motion(m), m, b, u, v_r, amp, &mut scratch);
             match m {
                 Motion::Heave => {
-                    (out.H1, out.H4, out.A1, out.A4) = (l1, l2, m1, m2);
-                    q.lift_heave.push(rl);
-                    q.moment_heave.push(rm);
+                    (out.H1, out.H4, out.A1, out.A4) = (d[0], d[1], d[2], d[3]);
+                    q.lift_heave.push(r2[0]);
+                    q.moment_heave.push(r2[1]);
                 }
                 Motion::Pitch => {
-                    (out.H2, out.H3, out.A2, out.A3) = (l1, l2, m1, m2);
-                    q.lift_pitch.push(rl);
-                    q.moment_pitch.push(rm);
+                    (out.H2, out.H3, out.A2, out.A3) = (d[0], d[1], d[2], d[3]);
+                    q.lift_pitch.push(r2[0]);
+                    q.moment_pitch.push(r2[1]);
                 }
             }
         }
@@ -269,8 +343,24 @@ pub fn extract(
             ));
         }
     }
+    let bands = match (&model.heave.calibration, &model.pitch.calibration) {
+        (Some(h), Some(p)) => {
+            for (name, c) in [("heave", h), ("pitch", p)] {
+                if !c.is_conformal() {
+                    warnings.push(format!(
+                        "the {name} bands come from {} held-out record groups (fewer than \
+                         {MIN_CALIBRATION_GROUPS}): each is the largest held-out error, without the 90 % guarantee",
+                        c.groups
+                    ));
+                }
+            }
+            Some(Bands::around(&table, h, p, h0, a0))
+        }
+        _ => None,
+    };
     Ok(Extraction {
         table,
+        bands,
         fit_r2: q,
         heave_amplitude: h0,
         pitch_amplitude: a0,

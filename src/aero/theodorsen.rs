@@ -32,6 +32,20 @@ pub struct Derivatives {
 }
 
 impl Derivatives {
+    /// `self + sign * w`, derivative by derivative.
+    pub fn offset(&self, w: &Derivatives, sign: f64) -> Derivatives {
+        Derivatives {
+            H1: self.H1 + sign * w.H1,
+            H2: self.H2 + sign * w.H2,
+            H3: self.H3 + sign * w.H3,
+            H4: self.H4 + sign * w.H4,
+            A1: self.A1 + sign * w.A1,
+            A2: self.A2 + sign * w.A2,
+            A3: self.A3 + sign * w.A3,
+            A4: self.A4 + sign * w.A4,
+        }
+    }
+
     /// Lift and moment coefficients C_L = L / (0.5 rho U^2 B), C_M = M / (0.5 rho U^2 B^2) of
     /// Scanlan's linear model at reduced frequency `k_big` = K for the non-dimensional
     /// motion state: h/B, h'/U, a, a' B/U.

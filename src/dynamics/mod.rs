@@ -4,6 +4,7 @@
 
 pub mod bridge;
 pub mod frequency;
+pub mod interval;
 pub mod modal;
 pub mod multimode;
 pub mod scanlan;

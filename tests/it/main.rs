@@ -4,6 +4,7 @@
 
 mod common;
 
+mod bands;
 mod container;
 mod contract;
 mod crash;

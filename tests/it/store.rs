@@ -120,29 +120,38 @@ fn ids_cannot_escape_the_folder() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Format version 1 files (the bundled model and any user file written before version 2)
-/// still load, into the same model, and answer bit for bit as the version-2 file.
+/// Files of every older format version load into the same model (the version-1 and
+/// version-2 fixtures hold the same networks; neither has bands) and round-trip through
+/// the current version, answering bit for bit.
 #[test]
-fn version_1_files_still_load_and_answer_bit_for_bit() {
+fn older_format_versions_still_load_and_answer_bit_for_bit() {
     use aeroelm::aero::model::PredictionInput;
     use aeroelm::store::{format, record};
-    let v1 = std::fs::read(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/it/fixtures/flat-plate.v1.aeroelm"
-    ))
-    .unwrap();
-    assert_eq!(
-        format::open(&v1).unwrap().0,
-        1,
-        "the fixture is a version-1 file"
+    let fixture = |name: &str| {
+        std::fs::read(format!(
+            "{}/tests/it/fixtures/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    };
+    let (v1, v2) = (
+        fixture("flat-plate.v1.aeroelm"),
+        fixture("flat-plate.v2.aeroelm"),
     );
+    assert_eq!(format::open(&v1).unwrap().0, 1);
+    assert_eq!(format::open(&v2).unwrap().0, 2);
     let old = record::decode(&v1).unwrap();
-    let current = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    assert_eq!(old, record::decode(&v2).unwrap());
+    assert!(old.model.heave.calibration.is_none() && old.model.pitch.calibration.is_none());
+    let current = record::encode(&old).unwrap();
     assert_eq!(format::open(&current).unwrap().0, record::CURRENT_VERSION);
     let new = record::decode(&current).unwrap();
     assert_eq!(old, new);
-    // Re-encoding gives the current file byte for byte.
-    assert_eq!(record::encode(&old).unwrap(), current);
+    // The bundled model is written in the current version and carries its bands.
+    let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    assert_eq!(format::open(&bundled).unwrap().0, record::CURRENT_VERSION);
+    let bundled = record::decode(&bundled).unwrap();
+    assert!(bundled.model.heave.calibration.is_some() && bundled.model.pitch.calibration.is_some());
     let input = PredictionInput {
         wind_speed: 40.0,
         dt: 0.2,

@@ -5,13 +5,16 @@
 //! - Version 1 is the layout the domain types themselves had when it was written (bincode
 //!   is not self-describing: the field order *is* the format). It is read, never written,
 //!   and must never change.
-//! - Version 2 (written now) keeps the section and the training facts at the top, puts
+//! - Version 2 keeps the section and the training facts at the top, puts
 //!   the networks under a `form` tag, so that other model forms (a coupled model of both
 //!   motions) extend the enum instead of breaking old readers' layout, and holds an
 //!   ensemble of networks per motion (a version-1 file loads as a one-member ensemble).
+//! - Version 3 (written now) adds each motion's band calibration; version-2 files load
+//!   without bands.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
+use crate::aero::calibration::Calibration;
 use crate::aero::model::{MotionDomain, MotionModel, SectionModel};
 use crate::aero::records::Section;
 use crate::elm::hidden::HiddenLayer;
@@ -19,6 +22,8 @@ use crate::elm::scaling::Standardizer;
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::elm::{Elm, SolvePath, TargetFit};
 use serde::{Deserialize, Serialize};
+
+mod parts;
 
 /// The section of a model file.
 #[derive(Serialize, Deserialize)]
@@ -148,20 +153,54 @@ struct FileV2 {
     form: FormV2,
 }
 
+/// The band calibration of one motion (version 3).
+#[derive(Serialize, Deserialize)]
+struct CalibrationV3 {
+    scale: [f64; 4],
+    groups: usize,
+    amplitude: f64,
+}
+
+/// One motion (version 3): version 2's and the calibration.
+#[derive(Serialize, Deserialize)]
+struct MotionV3 {
+    motion: MotionV2,
+    calibration: Option<CalibrationV3>,
+}
+
+/// The networks of a version-3 file, by model form.
+#[derive(Serialize, Deserialize)]
+enum FormV3 {
+    /// Networks per motion, forces superposed.
+    Superposed { heave: MotionV3, pitch: MotionV3 },
+}
+
+/// Version 3.
+#[derive(Serialize, Deserialize)]
+struct FileV3 {
+    id: String,
+    version: u64,
+    created_at: String,
+    section: SectionV1,
+    seed: u64,
+    training_seconds: f64,
+    form: FormV3,
+}
+
 /// The format version [`encode`] writes.
-pub const CURRENT_VERSION: u32 = 2;
+pub const CURRENT_VERSION: u32 = 3;
 
 /// A complete file image of `m` in the current version.
 pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
     let sm = &m.model;
-    let file = FileV2 {
+    let file = FileV3 {
         id: m.id.clone(),
         version: m.version,
         created_at: m.created_at.clone(),
         section: (&sm.section).into(),
         seed: sm.seed,
         training_seconds: sm.training_seconds,
-        form: FormV2::Superposed {
+        form: FormV3::Superposed {
             heave: (&sm.heave).into(),
             pitch: (&sm.pitch).into(),
         },
@@ -204,179 +243,23 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
                 },
             })
         }
+        3 => {
+            let f: FileV3 = format::decode_payload(payload)?;
+            let FormV3::Superposed { heave, pitch } = f.form;
+            Ok(StoredModel {
+                id: f.id,
+                version: f.version,
+                created_at: f.created_at,
+                model: SectionModel {
+                    section: f.section.into(),
+                    heave: heave.try_into()?,
+                    pitch: pitch.try_into()?,
+                    seed: f.seed,
+                    training_seconds: f.training_seconds,
+                },
+            })
+        }
         v => Err(FormatError::Version(v)),
-    }
-}
-
-impl From<&Section> for SectionV1 {
-    fn from(s: &Section) -> Self {
-        Self {
-            width: s.width,
-            air_density: s.air_density,
-            description: s.description.clone(),
-        }
-    }
-}
-
-impl From<SectionV1> for Section {
-    fn from(s: SectionV1) -> Self {
-        Self {
-            width: s.width,
-            air_density: s.air_density,
-            description: s.description,
-        }
-    }
-}
-
-impl From<&Standardizer> for StandardizerV1 {
-    fn from(s: &Standardizer) -> Self {
-        Self {
-            mean: s.mean.clone(),
-            scale: s.scale.clone(),
-        }
-    }
-}
-
-impl From<StandardizerV1> for Standardizer {
-    fn from(s: StandardizerV1) -> Self {
-        Self {
-            mean: s.mean,
-            scale: s.scale,
-        }
-    }
-}
-
-impl From<&TargetFit> for TargetFitV1 {
-    fn from(f: &TargetFit) -> Self {
-        Self {
-            neurons: f.neurons,
-            regularization: f.regularization,
-            path: match f.path {
-                SolvePath::Qr => SolvePathV1::Qr,
-                SolvePath::Gram => SolvePathV1::Gram,
-            },
-            rank: f.rank,
-        }
-    }
-}
-
-impl From<TargetFitV1> for TargetFit {
-    fn from(f: TargetFitV1) -> Self {
-        Self {
-            neurons: f.neurons,
-            regularization: f.regularization,
-            path: match f.path {
-                SolvePathV1::Qr => SolvePath::Qr,
-                SolvePathV1::Gram => SolvePath::Gram,
-            },
-            rank: f.rank,
-        }
-    }
-}
-
-impl From<&Elm> for ElmV1 {
-    fn from(e: &Elm) -> Self {
-        Self {
-            input_scaling: (&e.input_scaling).into(),
-            target_scaling: (&e.target_scaling).into(),
-            hidden: HiddenLayerV1 {
-                inputs: e.hidden.inputs(),
-                weights: e.hidden.weights().to_vec(),
-                bias: e.hidden.bias().to_vec(),
-            },
-            beta: e.beta.clone(),
-            fits: e.fits.iter().map(TargetFitV1::from).collect(),
-        }
-    }
-}
-
-impl TryFrom<ElmV1> for Elm {
-    type Error = FormatError;
-    fn try_from(e: ElmV1) -> Result<Self, FormatError> {
-        let h = e.hidden;
-        let hidden = HiddenLayer::from_parts(h.inputs, h.weights, h.bias)
-            .map_err(|m| FormatError::Decode(format!("hidden layer: {m}")))?;
-        Ok(Self {
-            input_scaling: e.input_scaling.into(),
-            target_scaling: e.target_scaling.into(),
-            hidden,
-            beta: e.beta,
-            fits: e.fits.into_iter().map(TargetFit::from).collect(),
-        })
-    }
-}
-
-impl From<&TargetGrid> for TargetGridV1 {
-    fn from(t: &TargetGrid) -> Self {
-        Self {
-            mean_mse: t.mean_mse.clone(),
-            std_mse: t.std_mse.clone(),
-            neurons: t.neurons,
-            regularization: t.regularization,
-            validation_mse: t.validation_mse,
-        }
-    }
-}
-
-impl From<TargetGridV1> for TargetGrid {
-    fn from(t: TargetGridV1) -> Self {
-        Self {
-            mean_mse: t.mean_mse,
-            std_mse: t.std_mse,
-            neurons: t.neurons,
-            regularization: t.regularization,
-            validation_mse: t.validation_mse,
-        }
-    }
-}
-
-impl From<&SelectionReport> for SelectionV1 {
-    fn from(s: &SelectionReport) -> Self {
-        Self {
-            neuron_grid: s.neuron_grid.clone(),
-            regularization_grid: s.regularization_grid.clone(),
-            folds: s.folds,
-            tolerance: s.tolerance,
-            targets: s.targets.iter().map(TargetGridV1::from).collect(),
-        }
-    }
-}
-
-impl From<SelectionV1> for SelectionReport {
-    fn from(s: SelectionV1) -> Self {
-        Self {
-            neuron_grid: s.neuron_grid,
-            regularization_grid: s.regularization_grid,
-            folds: s.folds,
-            tolerance: s.tolerance,
-            targets: s.targets.into_iter().map(TargetGrid::from).collect(),
-        }
-    }
-}
-
-impl From<&MotionDomain> for MotionDomainV1 {
-    fn from(d: &MotionDomain) -> Self {
-        Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            feature_min: d.feature_min,
-            feature_max: d.feature_max,
-            mean_wind_speed: d.mean_wind_speed,
-        }
-    }
-}
-
-impl From<MotionDomainV1> for MotionDomain {
-    fn from(d: MotionDomainV1) -> Self {
-        Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            feature_min: d.feature_min,
-            feature_max: d.feature_max,
-            mean_wind_speed: d.mean_wind_speed,
-        }
     }
 }
 
@@ -407,6 +290,7 @@ impl TryFrom<MotionV2> for MotionModel {
                 .collect::<Result<_, _>>()?,
             domain: m.domain.into(),
             selection: m.selection.map(SelectionReport::from),
+            calibration: None,
             rows: m.rows,
         })
     }
@@ -419,7 +303,36 @@ impl TryFrom<MotionV1> for MotionModel {
             members: vec![m.elm.try_into()?],
             domain: m.domain.into(),
             selection: m.selection.map(SelectionReport::from),
+            calibration: None,
             rows: m.rows,
+        })
+    }
+}
+
+impl From<&MotionModel> for MotionV3 {
+    fn from(m: &MotionModel) -> Self {
+        Self {
+            motion: m.into(),
+            calibration: m.calibration.as_ref().map(|c| CalibrationV3 {
+                scale: c.scale,
+                groups: c.groups,
+                amplitude: c.amplitude,
+            }),
+        }
+    }
+}
+
+impl TryFrom<MotionV3> for MotionModel {
+    type Error = FormatError;
+    fn try_from(m: MotionV3) -> Result<Self, FormatError> {
+        let calibration = m.calibration.map(|c| Calibration {
+            scale: c.scale,
+            groups: c.groups,
+            amplitude: c.amplitude,
+        });
+        Ok(Self {
+            calibration,
+            ..m.motion.try_into()?
         })
     }
 }

@@ -1,0 +1,185 @@
+//! Calibrated bands on the derivatives, from held-out record groups.
+//!
+//! For each fold of the grouped cross-validation, a network with the selection's choices
+//! is fitted without the fold's groups, and its derivatives at each held-out group's
+//! reduced velocity are compared with the derivatives the group's own records give by a
+//! direct least-squares fit of Scanlan's model. The comparison measures what a user gets
+//! between records (bias of the regularisation and variance of the seed together; the
+//! seed spread alone misses the bias). Scores are relative to the magnitude of the
+//! component's transfer function, |c_v + i c_d| for its velocity and displacement
+//! coefficients (H1 and H4 for C_Lh, ...): the error measure of the derivatives against an
+//! oracle, and one that the records' errors share across reduced velocities (scores
+//! normalised by v_r^2, tried first, were dominated by the low-v_r groups and made the
+//! bands four times the error near flutter). The band's half-width is the scores'
+//! split-conformal quantile times the model's own magnitude at that v_r, and it grows as
+//! a_cal / a when derivatives are asked at an amplitude a below the calibration's a_cal
+//! (the same force error is a larger derivative error there).
+
+use super::derivatives::{harmonic_fit, scanlan_fit};
+use super::model::{MotionDomain, MotionModel};
+use super::records::Motion;
+use crate::control::Control;
+use crate::elm::select::{TargetGrid, assign_folds, refit_member};
+use crate::elm::{Dataset, ElmError, Scratch};
+use faer::{Mat, Par};
+use std::f64::consts::PI;
+
+/// The bands' nominal coverage.
+pub const BAND_LEVEL: f64 = 0.9;
+
+/// Fewest held-out groups for which the split-conformal quantile at [`BAND_LEVEL`] exists:
+/// each component pools its two coefficients' scores, 2n of them, and needs
+/// ceil(0.9 (2n + 1)) <= 2n. Below, the largest score is used, without the guarantee.
+pub const MIN_CALIBRATION_GROUPS: usize = 5;
+
+/// A motion model's band calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// Half-width of each derivative in [`harmonic_fit`]'s order, relative to its
+    /// component's transfer-function magnitude.
+    pub scale: [f64; 4],
+    /// Held-out groups the quantiles came from.
+    pub groups: usize,
+    /// The amplitude (m or rad) the fold models were evaluated at.
+    pub amplitude: f64,
+}
+
+impl Calibration {
+    /// Half-width of each of the four derivatives `values` (in [`harmonic_fit`]'s order)
+    /// asked at amplitude `amp`.
+    pub fn half_width(&self, values: [f64; 4], amp: f64) -> [f64; 4] {
+        let grow = (self.amplitude / amp).max(1.0);
+        let m = magnitudes(values);
+        std::array::from_fn(|j| self.scale[j] * m[j] * grow)
+    }
+
+    /// Whether the quantile carries the conformal guarantee (see
+    /// [`MIN_CALIBRATION_GROUPS`]).
+    pub fn is_conformal(&self) -> bool {
+        self.groups >= MIN_CALIBRATION_GROUPS
+    }
+}
+
+/// Each coefficient's component magnitude |c_v + i c_d| (pairs 0-1 and 2-3).
+fn magnitudes(c: [f64; 4]) -> [f64; 4] {
+    let (l, m) = (c[0].hypot(c[1]), c[2].hypot(c[3]));
+    [l, l, m, m]
+}
+
+/// The split-conformal quantile of `scores` at `level`: the ceil(level (n + 1))-th
+/// smallest, or the largest when there are too few.
+fn conformal_quantile(mut scores: Vec<f64>, level: f64) -> f64 {
+    scores.sort_by(f64::total_cmp);
+    let n = scores.len();
+    let rank = ((level * (n + 1) as f64).ceil() as usize).clamp(1, n);
+    scores[rank - 1]
+}
+
+/// What [`calibrate`] needs of a motion's training set.
+pub struct CalibrationInput<'a> {
+    /// Every training row.
+    pub data: &'a Dataset<'a>,
+    /// Reduced velocity of each group id.
+    pub group_reduced_velocity: &'a [f64],
+    /// Groups that never leave the training rows.
+    pub train_only: &'a [usize],
+    /// Folds and their seed.
+    pub folds: usize,
+    /// Seed of the folds and of the fold networks.
+    pub seed: u64,
+    /// The selection's choice per target.
+    pub targets: &'a [TargetGrid],
+    /// Chord B (m) and the motion.
+    pub width: f64,
+    /// The motion.
+    pub motion: Motion,
+    /// The trained domain (amplitude and wind speed of the fold models' motion).
+    pub domain: &'a MotionDomain,
+    /// Most rows a fold network is fitted on (thinned by a whole stride above).
+    pub max_rows: usize,
+}
+
+/// The calibration of one motion (see the module documentation).
+pub fn calibrate(
+    input: &CalibrationInput<'_>,
+    control: Control<'_>,
+    par: Par,
+) -> Result<Calibration, ElmError> {
+    let data = input.data;
+    let fold_of_row = assign_folds(data.groups(), input.folds, input.seed, input.train_only)?;
+    let (b, u) = (input.width, input.domain.mean_wind_speed);
+    let amplitude = 0.5 * (input.domain.amplitude[0] + input.domain.amplitude[1]);
+    let mut scores: [Vec<f64>; 4] = Default::default();
+    let mut scratch = Scratch::default();
+    for k in 0..input.folds {
+        control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+        let train: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] != k).collect();
+        let stride = train.len().div_ceil(input.max_rows);
+        let rows: Vec<usize> = train.into_iter().step_by(stride).collect();
+        let x = Mat::from_fn(rows.len(), data.inputs().ncols(), |i, j| {
+            data.inputs()[(rows[i], j)]
+        });
+        let y = Mat::from_fn(rows.len(), data.targets().ncols(), |i, j| {
+            data.targets()[(rows[i], j)]
+        });
+        let groups: Vec<usize> = rows.iter().map(|&r| data.groups()[r]).collect();
+        let fold_data = Dataset::new(x.as_ref(), y.as_ref(), &groups)?;
+        let elm = refit_member(&fold_data, input.targets, input.seed, control, par)?;
+        let model = MotionModel {
+            members: vec![elm],
+            domain: input.domain.clone(),
+            selection: None,
+            calibration: None,
+            rows: rows.len(),
+        };
+        let mut held: Vec<usize> = (0..data.rows())
+            .filter(|&r| fold_of_row[r] == k)
+            .map(|r| data.groups()[r])
+            .collect();
+        held.sort_unstable();
+        held.dedup();
+        for g in held {
+            let v_r = input.group_reduced_velocity[g];
+            let members: Vec<usize> = (0..data.rows())
+                .filter(|&r| data.groups()[r] == g)
+                .collect();
+            let features: Vec<[f64; 3]> = members
+                .iter()
+                .map(|&r| std::array::from_fn(|d| data.inputs()[(r, d)]))
+                .collect();
+            let cl: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 0)]).collect();
+            let cm: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 1)]).collect();
+            let (measured, _) = scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r);
+            let (fold, _) = harmonic_fit(&model, input.motion, b, u, v_r, amplitude, &mut scratch);
+            let m = magnitudes(measured);
+            for j in 0..4 {
+                scores[j].push((fold[j] - measured[j]).abs() / m[j].max(f64::MIN_POSITIVE));
+            }
+        }
+    }
+    let groups = scores[0].len();
+    // A component's velocity and displacement coefficients share their magnitude and
+    // their error source; pooling them doubles the scores behind each quantile.
+    let [a, b, c, d] = scores;
+    let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
+    let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
+    Ok(Calibration {
+        scale: [lift, lift, moment, moment],
+        groups,
+        amplitude,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quantile_is_the_conformal_order_statistic() {
+        let s: Vec<f64> = (1..=19).map(f64::from).collect();
+        // ceil(0.9 * 20) = 18.
+        assert_eq!(conformal_quantile(s, 0.9), 18.0);
+        // Too few scores: the largest.
+        assert_eq!(conformal_quantile(vec![3.0, 1.0, 2.0], 0.9), 3.0);
+    }
+}

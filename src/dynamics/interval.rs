@@ -1,0 +1,117 @@
+//! Intervals on U_cr and f_cr from the derivative bands.
+//!
+//! Each of the eight derivatives is moved to its band's lower and then upper limit (the
+//! others at their values) and the frequency-domain flutter point recomputed; the
+//! interval's half-widths on each side are the root sum of squares of the moves that
+//! push that way. Moving all eight at once to the worst corner would assume the eight
+//! errors conspire; treating them as independent is what the sampling study checks
+//! (coverage in BENCHMARKS.md). A time-domain U_cr gets the same offsets: the bands
+//! describe the model, whichever method solves it.
+
+use super::frequency::{FlutterResult, frequency_domain};
+use super::structure::Modal;
+use crate::aero::AeroError;
+use crate::aero::derivatives::{Bands, DerivativeTable};
+use crate::aero::records::Section;
+use crate::aero::theodorsen::Derivatives;
+
+/// Intervals `[low, high]` around a flutter point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intervals {
+    /// U_cr (m/s).
+    pub critical_wind_speed: [f64; 2],
+    /// f_cr (Hz).
+    pub flutter_frequency: [f64; 2],
+}
+
+/// `d` with derivative `j` (H1..H4, A1..A4) taken from `from`.
+fn with(d: &Derivatives, j: usize, from: &Derivatives) -> Derivatives {
+    let mut out = *d;
+    match j {
+        0 => out.H1 = from.H1,
+        1 => out.H2 = from.H2,
+        2 => out.H3 = from.H3,
+        3 => out.H4 = from.H4,
+        4 => out.A1 = from.A1,
+        5 => out.A2 = from.A2,
+        6 => out.A3 = from.A3,
+        _ => out.A4 = from.A4,
+    }
+    out
+}
+
+/// Offsets (below, above) of U_cr and f_cr from the bands, for `table`'s own flutter
+/// point `(u0, f0)`; `None` when a band limit leaves no flutter in the range (the
+/// interval would be open).
+fn offsets(
+    table: &DerivativeTable,
+    bands: &Bands,
+    section: &Section,
+    s: &Modal,
+    range: Option<[f64; 2]>,
+    (u0, f0): (f64, f64),
+) -> Result<Option<[[f64; 2]; 2]>, AeroError> {
+    let mut sq = [[0.0f64; 2]; 2];
+    for j in 0..8 {
+        let mut worst = [[0.0f64; 2]; 2];
+        for bound in [&bands.lower, &bands.upper] {
+            let mut moved = DerivativeTable::default();
+            for i in 0..table.len() {
+                moved.push(
+                    table.reduced_velocity[i],
+                    &with(&table.row(i), j, &bound.row(i)),
+                );
+            }
+            let r = frequency_domain(&moved, section, s, range)?;
+            let (Some(u), Some(f)) = (r.critical_wind_speed, r.flutter_frequency) else {
+                return Ok(None);
+            };
+            for (q, d) in [u - u0, f - f0].into_iter().enumerate() {
+                worst[q][0] = worst[q][0].max(-d);
+                worst[q][1] = worst[q][1].max(d);
+            }
+        }
+        for q in 0..2 {
+            for side in 0..2 {
+                sq[q][side] += worst[q][side] * worst[q][side];
+            }
+        }
+    }
+    Ok(Some(sq.map(|q| q.map(f64::sqrt))))
+}
+
+/// The intervals of a flutter point `result` (either method) of a model whose
+/// derivatives on a grid are `table` with `bands`. Adds a warning and returns `None`
+/// when an interval would be open.
+pub fn intervals(
+    table: &DerivativeTable,
+    bands: &Bands,
+    section: &Section,
+    s: &Modal,
+    range: Option<[f64; 2]>,
+    result: &mut FlutterResult,
+) -> Result<Option<Intervals>, AeroError> {
+    let (Some(u), Some(f)) = (result.critical_wind_speed, result.flutter_frequency) else {
+        return Ok(None);
+    };
+    let base = frequency_domain(table, section, s, range)?;
+    let (Some(u0), Some(f0)) = (base.critical_wind_speed, base.flutter_frequency) else {
+        result
+            .warnings
+            .push("no interval: the model's derivatives show no flutter in the range".into());
+        return Ok(None);
+    };
+    match offsets(table, bands, section, s, range, (u0, f0))? {
+        Some([du, df]) => Ok(Some(Intervals {
+            critical_wind_speed: [u - du[0], u + du[1]],
+            flutter_frequency: [f - df[0], f + df[1]],
+        })),
+        None => {
+            result.warnings.push(
+                "no interval: within the derivatives' 90 % bands the section may not flutter in the range"
+                    .into(),
+            );
+            Ok(None)
+        }
+    }
+}

@@ -1,0 +1,176 @@
+//! Conversions between the domain types and the sub-records every version shares (the
+//! version-1 layouts of the section, the networks, the domain and the selection).
+
+use super::*;
+
+impl From<&Section> for SectionV1 {
+    fn from(s: &Section) -> Self {
+        Self {
+            width: s.width,
+            air_density: s.air_density,
+            description: s.description.clone(),
+        }
+    }
+}
+
+impl From<SectionV1> for Section {
+    fn from(s: SectionV1) -> Self {
+        Self {
+            width: s.width,
+            air_density: s.air_density,
+            description: s.description,
+        }
+    }
+}
+
+impl From<&Standardizer> for StandardizerV1 {
+    fn from(s: &Standardizer) -> Self {
+        Self {
+            mean: s.mean.clone(),
+            scale: s.scale.clone(),
+        }
+    }
+}
+
+impl From<StandardizerV1> for Standardizer {
+    fn from(s: StandardizerV1) -> Self {
+        Self {
+            mean: s.mean,
+            scale: s.scale,
+        }
+    }
+}
+
+impl From<&TargetFit> for TargetFitV1 {
+    fn from(f: &TargetFit) -> Self {
+        Self {
+            neurons: f.neurons,
+            regularization: f.regularization,
+            path: match f.path {
+                SolvePath::Qr => SolvePathV1::Qr,
+                SolvePath::Gram => SolvePathV1::Gram,
+            },
+            rank: f.rank,
+        }
+    }
+}
+
+impl From<TargetFitV1> for TargetFit {
+    fn from(f: TargetFitV1) -> Self {
+        Self {
+            neurons: f.neurons,
+            regularization: f.regularization,
+            path: match f.path {
+                SolvePathV1::Qr => SolvePath::Qr,
+                SolvePathV1::Gram => SolvePath::Gram,
+            },
+            rank: f.rank,
+        }
+    }
+}
+
+impl From<&Elm> for ElmV1 {
+    fn from(e: &Elm) -> Self {
+        Self {
+            input_scaling: (&e.input_scaling).into(),
+            target_scaling: (&e.target_scaling).into(),
+            hidden: HiddenLayerV1 {
+                inputs: e.hidden.inputs(),
+                weights: e.hidden.weights().to_vec(),
+                bias: e.hidden.bias().to_vec(),
+            },
+            beta: e.beta.clone(),
+            fits: e.fits.iter().map(TargetFitV1::from).collect(),
+        }
+    }
+}
+
+impl TryFrom<ElmV1> for Elm {
+    type Error = FormatError;
+    fn try_from(e: ElmV1) -> Result<Self, FormatError> {
+        let h = e.hidden;
+        let hidden = HiddenLayer::from_parts(h.inputs, h.weights, h.bias)
+            .map_err(|m| FormatError::Decode(format!("hidden layer: {m}")))?;
+        Ok(Self {
+            input_scaling: e.input_scaling.into(),
+            target_scaling: e.target_scaling.into(),
+            hidden,
+            beta: e.beta,
+            fits: e.fits.into_iter().map(TargetFit::from).collect(),
+        })
+    }
+}
+
+impl From<&TargetGrid> for TargetGridV1 {
+    fn from(t: &TargetGrid) -> Self {
+        Self {
+            mean_mse: t.mean_mse.clone(),
+            std_mse: t.std_mse.clone(),
+            neurons: t.neurons,
+            regularization: t.regularization,
+            validation_mse: t.validation_mse,
+        }
+    }
+}
+
+impl From<TargetGridV1> for TargetGrid {
+    fn from(t: TargetGridV1) -> Self {
+        Self {
+            mean_mse: t.mean_mse,
+            std_mse: t.std_mse,
+            neurons: t.neurons,
+            regularization: t.regularization,
+            validation_mse: t.validation_mse,
+        }
+    }
+}
+
+impl From<&SelectionReport> for SelectionV1 {
+    fn from(s: &SelectionReport) -> Self {
+        Self {
+            neuron_grid: s.neuron_grid.clone(),
+            regularization_grid: s.regularization_grid.clone(),
+            folds: s.folds,
+            tolerance: s.tolerance,
+            targets: s.targets.iter().map(TargetGridV1::from).collect(),
+        }
+    }
+}
+
+impl From<SelectionV1> for SelectionReport {
+    fn from(s: SelectionV1) -> Self {
+        Self {
+            neuron_grid: s.neuron_grid,
+            regularization_grid: s.regularization_grid,
+            folds: s.folds,
+            tolerance: s.tolerance,
+            targets: s.targets.into_iter().map(TargetGrid::from).collect(),
+        }
+    }
+}
+
+impl From<&MotionDomain> for MotionDomainV1 {
+    fn from(d: &MotionDomain) -> Self {
+        Self {
+            reduced_velocity: d.reduced_velocity,
+            amplitude: d.amplitude,
+            amplitude_nondimensional: d.amplitude_nondimensional,
+            feature_min: d.feature_min,
+            feature_max: d.feature_max,
+            mean_wind_speed: d.mean_wind_speed,
+        }
+    }
+}
+
+impl From<MotionDomainV1> for MotionDomain {
+    fn from(d: MotionDomainV1) -> Self {
+        Self {
+            reduced_velocity: d.reduced_velocity,
+            amplitude: d.amplitude,
+            amplitude_nondimensional: d.amplitude_nondimensional,
+            feature_min: d.feature_min,
+            feature_max: d.feature_max,
+            mean_wind_speed: d.mean_wind_speed,
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! Calibrated bands and intervals on a sampling of the study family (a small one, so that
+//! it trains in seconds): the bands contain the model's values and most of Theodorsen's
+//! (the study's target is 85 % of the points; one seeded case must reach it too), and the
+//! U_cr interval of either method contains its own U_cr and is useful (narrow).
+
+use aeroelm::aero::derivatives::{DerivativeTable, extract};
+use aeroelm::aero::study::{self, StudyCase};
+use aeroelm::aero::training::{TrainingOptions, train};
+use aeroelm::control::Control;
+use aeroelm::dynamics::frequency::frequency_domain;
+use aeroelm::dynamics::interval::intervals;
+use faer::Par;
+
+fn case() -> StudyCase {
+    StudyCase {
+        index: 0,
+        reduced_velocities: (0..21).map(|i| 2.0 + 0.7 * i as f64).collect(),
+        heave_amplitudes: vec![0.3, 0.6, 0.9],
+        pitch_amplitudes: (1..=3).map(|d| f64::from(d).to_radians()).collect(),
+        points_per_cycle: 30,
+        cycles: 2,
+        noise: 0.01,
+        seed: 7,
+    }
+}
+
+#[test]
+fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
+    let c = case();
+    let section = study::study_section();
+    let model = train(
+        &section,
+        &c.records(),
+        &TrainingOptions::default(),
+        Control::none(),
+        Par::Seq,
+    )
+    .unwrap();
+    let grid = study::evaluation_grid(c.range());
+    let ex = extract(&model, &grid, None, None, Control::none()).unwrap();
+    let bands = ex.bands.as_ref().expect("a selected model has bands");
+    let oracle = DerivativeTable::flat_plate(&grid).unwrap();
+    let (mut inside, mut total) = (0, 0);
+    for (((v, lo), hi), o) in ex
+        .table
+        .columns()
+        .iter()
+        .zip(bands.lower.columns())
+        .zip(bands.upper.columns())
+        .zip(oracle.columns())
+    {
+        for (i, v_r) in grid.iter().enumerate() {
+            assert!(
+                lo.1[i] <= v.1[i] && v.1[i] <= hi.1[i],
+                "{} at {v_r}",
+                v.0
+            );
+            inside += usize::from(lo.1[i] <= o.1[i] && o.1[i] <= hi.1[i]);
+            total += 1;
+        }
+    }
+    let coverage = inside as f64 / total as f64;
+    assert!(coverage >= 0.85, "coverage {coverage}");
+    // Flutter on the reference deck: the interval holds the model's U_cr, is at most
+    // 5 % wide on a side, and holds Theodorsen's 79.08 m/s.
+    let modal = study::structures()[0].modal("s").unwrap();
+    let mut r = frequency_domain(&ex.table, &section, &modal, None).unwrap();
+    let iv = intervals(&ex.table, bands, &section, &modal, None, &mut r)
+        .unwrap()
+        .expect("a closed interval");
+    let (u, [lo, hi]) = (r.critical_wind_speed.unwrap(), iv.critical_wind_speed);
+    assert!(
+        lo <= u && u <= hi && hi - u <= 0.05 * u && u - lo <= 0.05 * u,
+        "{u} in [{lo}, {hi}]"
+    );
+    assert!(lo <= 79.078 && 79.078 <= hi, "oracle outside [{lo}, {hi}]");
+    let f = r.flutter_frequency.unwrap();
+    let [flo, fhi] = iv.flutter_frequency;
+    assert!(flo <= f && f <= fhi, "{f} in [{flo}, {fhi}]");
+}
