@@ -649,6 +649,51 @@ components:
       description: The only accepted word.
       enum:
       - auto
+    Band:
+      type: object
+      description: 'One derivative''s band: lower and upper limits, row by row with the table.'
+      required:
+      - lower
+      - upper
+      properties:
+        lower:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Lower limits.
+        upper:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Upper limits.
+    BandSummary:
+      type: object
+      description: How the derivative bands were calibrated (see `POST /models/{id}/derivatives`).
+      required:
+      - level
+      - held_out_groups
+      - conformal
+      - relative_half_width
+      properties:
+        conformal:
+          type: boolean
+          description: |-
+            Whether both motions had enough groups for the conformal guarantee (else each
+            band is the largest held-out error).
+        held_out_groups:
+          $ref: '#/components/schemas/Rows'
+          description: Record groups (reduced velocities) held out per motion.
+        level:
+          type: number
+          format: double
+          description: Nominal coverage (0.9).
+        relative_half_width:
+          $ref: '#/components/schemas/ComponentValues'
+          description: |-
+            Half-width relative to each component's transfer-function magnitude
+            (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
     CompareRequest:
       type: object
       description: '`POST /compare`.'
@@ -754,6 +799,60 @@ components:
           - 'null'
           format: double
           description: Mean validation MSE of the standardised target (absent when not cross-validated).
+    ComponentValues:
+      type: object
+      description: One number per component.
+      required:
+      - cl_h
+      - cm_h
+      - cl_a
+      - cm_a
+      properties:
+        cl_a:
+          type: number
+          format: double
+          description: C_La.
+        cl_h:
+          type: number
+          format: double
+          description: C_Lh.
+        cm_a:
+          type: number
+          format: double
+          description: C_Ma.
+        cm_h:
+          type: number
+          format: double
+          description: C_Mh.
+    DerivativeBands:
+      type: object
+      description: The 90 % bands of the eight derivatives, calibrated on held-out record groups.
+      required:
+      - H1
+      - H2
+      - H3
+      - H4
+      - A1
+      - A2
+      - A3
+      - A4
+      properties:
+        A1:
+          $ref: '#/components/schemas/Band'
+        A2:
+          $ref: '#/components/schemas/Band'
+        A3:
+          $ref: '#/components/schemas/Band'
+        A4:
+          $ref: '#/components/schemas/Band'
+        H1:
+          $ref: '#/components/schemas/Band'
+        H2:
+          $ref: '#/components/schemas/Band'
+        H3:
+          $ref: '#/components/schemas/Band'
+        H4:
+          $ref: '#/components/schemas/Band'
     DerivativeTable:
       type: object
       description: |-
@@ -1000,6 +1099,13 @@ components:
         required:
         - warnings
         properties:
+          bands:
+            oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/DerivativeBands'
+              description: |-
+                90 % bands (models trained with a selection; absent for fixed hyper-parameters,
+                older model files and reference tables).
           fit_r2:
             oneOf:
             - type: 'null'
@@ -1194,6 +1300,17 @@ components:
           - 'null'
           format: double
           description: U_cr (m/s); null when there is no flutter in the range.
+        critical_wind_speed_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
+            flutter of a 2-DOF section; absent when the model has no bands or an interval
+            would be open: see `warnings`).
         diagram:
           oneOf:
           - type: 'null'
@@ -1205,6 +1322,14 @@ components:
           - 'null'
           format: double
           description: Flutter frequency (Hz).
+        flutter_frequency_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: '`[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.'
         iterations:
           type: array
           items:
@@ -1537,6 +1662,13 @@ components:
       - seed
       - ensemble
       properties:
+        bands:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/BandSummary'
+            description: |-
+              The derivative bands' calibration (absent for fixed hyper-parameters and older
+              model files).
         components:
           $ref: '#/components/schemas/ComponentSummaries'
           description: The four components.
@@ -1789,7 +1921,7 @@ components:
       additionalProperties: false
     Rows:
       type: object
-      description: Training rows per motion.
+      description: A count per motion (training rows, held-out groups).
       required:
       - heave
       - pitch

@@ -9,7 +9,7 @@
 
 use super::dto::{AutoOr, AutoWord, RecordDto, SectionDto, TrainRequest, TrainingDto};
 use super::error::Problem;
-use crate::aero::derivatives::DerivativeTable;
+use crate::aero::derivatives::{Bands, DerivativeTable};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
@@ -279,17 +279,26 @@ fn uniform_step(t: &[f64]) -> Option<f64> {
 }
 
 /// A derivative table as CSV: a header line, then one row per reduced velocity (numbers
-/// only, so nothing needs quoting).
-pub fn table(t: &DerivativeTable) -> String {
+/// only, so nothing needs quoting). With bands, columns `H1_lower`, `H1_upper`, ... follow
+/// the eight derivatives.
+pub fn table(t: &DerivativeTable, bands: Option<&Bands>) -> String {
     let mut out = String::from("reduced_velocity");
     for (name, _) in t.columns() {
         out.push(',');
         out.push_str(name);
     }
+    let mut extra: Vec<&Vec<f64>> = Vec::new();
+    if let Some(b) = bands {
+        for ((name, lo), (_, hi)) in b.lower.columns().into_iter().zip(b.upper.columns()) {
+            out.push_str(&format!(",{name}_lower,{name}_upper"));
+            extra.extend([lo, hi]);
+        }
+    }
     out.push('\n');
     for i in 0..t.len() {
         let row: Vec<String> = std::iter::once(t.reduced_velocity[i])
             .chain(t.columns().iter().map(|(_, c)| c[i]))
+            .chain(extra.iter().map(|c| c[i]))
             .map(|v| format!("{v:.10e}"))
             .collect();
         out.push_str(&row.join(","));

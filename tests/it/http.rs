@@ -61,6 +61,18 @@ fn reads_and_analyses_on_the_bundled_model() {
     );
     assert_eq!(st, 200);
     assert_eq!(d["H1"].as_array().unwrap().len(), 2);
+    // The 90 % bands hold each value; the CSV carries the same numbers.
+    for name in ["H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4"] {
+        let b = &d["bands"][name];
+        for i in 0..2 {
+            let (lo, v, hi) = (
+                b["lower"][i].as_f64().unwrap(),
+                d[name][i].as_f64().unwrap(),
+                b["upper"][i].as_f64().unwrap(),
+            );
+            assert!(lo < v && v < hi, "{name}[{i}]: {v} not inside [{lo}, {hi}]");
+        }
+    }
     let (st, ct, csv) = s.call(
         "POST",
         "/models/flat-plate/derivatives",
@@ -68,9 +80,41 @@ fn reads_and_analyses_on_the_bundled_model() {
         &[("content-type", "application/json"), ("accept", "text/csv")],
     );
     assert_eq!((st, ct.as_str()), (200, "text/csv"));
-    assert!(
-        csv.starts_with("reduced_velocity,H1,H2,H3,H4,A1,A2,A3,A4\n") && csv.lines().count() == 3
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..9],
+        [
+            "reduced_velocity",
+            "H1",
+            "H2",
+            "H3",
+            "H4",
+            "A1",
+            "A2",
+            "A3",
+            "A4"
+        ]
     );
+    assert_eq!(header.len(), 9 + 16, "{header:?}");
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for (j, name) in header.iter().enumerate().skip(9) {
+        let (d_name, side) = name.split_once('_').unwrap();
+        let want = d["bands"][d_name][side].as_array().unwrap()[0]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (row[j] - want).abs() <= 1e-9 * want.abs(),
+            "{name}: {} vs {want}",
+            row[j]
+        );
+    }
+    assert_eq!(lines.count(), 1);
 
     let (st, f) = s.json(
         "POST",
@@ -81,6 +125,21 @@ fn reads_and_analyses_on_the_bundled_model() {
     let u = f["critical_wind_speed"].as_f64().unwrap();
     assert!((u - 79.078).abs() / 79.078 < 0.01, "{u}");
     assert_eq!(f["method"], "time-domain");
+    // Intervals from the bands: around the answer, and holding Theodorsen's flutter point.
+    let iv = |k: &str| -> [f64; 2] { serde_json::from_value(f[k].clone()).unwrap() };
+    let ([lo, hi], [flo, fhi]) = (
+        iv("critical_wind_speed_interval"),
+        iv("flutter_frequency_interval"),
+    );
+    let fc = f["flutter_frequency"].as_f64().unwrap();
+    assert!(
+        lo < u && u < hi && lo < 79.078 && 79.078 < hi,
+        "{u} in [{lo}, {hi}]"
+    );
+    assert!(
+        flo < fc && fc < fhi && flo < 0.1903 && 0.1903 < fhi,
+        "{fc} in [{flo}, {fhi}]"
+    );
 
     // The table form of /flutter on the Theodorsen table from the reference route.
     let v: Vec<f64> = (0..=150).map(|i| 2.0 + 0.1 * i as f64).collect();

@@ -1,7 +1,7 @@
 //! Predictions, derivative tables and comparisons on the wire.
 
 use super::bounds;
-use crate::aero::derivatives::{DerivativeTable, FitQuality};
+use crate::aero::derivatives::{Bands, DerivativeTable, FitQuality};
 use crate::aero::metrics::Metrics;
 use crate::aero::model::{Components, Prediction, PredictionInput};
 use serde::{Deserialize, Serialize};
@@ -181,6 +181,49 @@ impl From<FitQuality> for FitR2 {
     }
 }
 
+/// One derivative's band: lower and upper limits, row by row with the table.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Band {
+    /// Lower limits.
+    pub lower: Vec<f64>,
+    /// Upper limits.
+    pub upper: Vec<f64>,
+}
+
+/// The 90 % bands of the eight derivatives, calibrated on held-out record groups.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[allow(non_snake_case, missing_docs)]
+pub struct DerivativeBands {
+    pub H1: Band,
+    pub H2: Band,
+    pub H3: Band,
+    pub H4: Band,
+    pub A1: Band,
+    pub A2: Band,
+    pub A3: Band,
+    pub A4: Band,
+}
+
+impl From<&Bands> for DerivativeBands {
+    fn from(b: &Bands) -> Self {
+        let band = |lower: &Vec<f64>, upper: &Vec<f64>| Band {
+            lower: lower.clone(),
+            upper: upper.clone(),
+        };
+        let (l, u) = (&b.lower, &b.upper);
+        Self {
+            H1: band(&l.H1, &u.H1),
+            H2: band(&l.H2, &u.H2),
+            H3: band(&l.H3, &u.H3),
+            H4: band(&l.H4, &u.H4),
+            A1: band(&l.A1, &u.A1),
+            A2: band(&l.A2, &u.A2),
+            A3: band(&l.A3, &u.A3),
+            A4: band(&l.A4, &u.A4),
+        }
+    }
+}
+
 /// A derivative table with its fit quality and warnings (JSON; CSV on `Accept: text/csv`).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct DerivativesResponse {
@@ -190,6 +233,10 @@ pub struct DerivativesResponse {
     /// Fit quality (extracted tables only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fit_r2: Option<FitR2>,
+    /// 90 % bands (models trained with a selection; absent for fixed hyper-parameters,
+    /// older model files and reference tables).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bands: Option<DerivativeBands>,
     /// Warnings.
     pub warnings: Vec<String>,
 }

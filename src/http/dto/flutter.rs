@@ -241,6 +241,14 @@ pub struct FlutterResponse {
     pub warnings: Vec<String>,
     /// Method used.
     pub method: Method,
+    /// `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
+    /// flutter of a 2-DOF section; absent when the model has no bands or an interval
+    /// would be open: see `warnings`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critical_wind_speed_interval: Option<[f64; 2]>,
+    /// `[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_frequency_interval: Option<[f64; 2]>,
     /// The mode that goes unstable (multimode answers; index in the request's modes).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_mode: Option<usize>,
@@ -261,6 +269,8 @@ impl FlutterResponse {
             iterations: r.iterations.into_iter().map(IterationDto::from).collect(),
             warnings: r.warnings,
             method,
+            critical_wind_speed_interval: None,
+            flutter_frequency_interval: None,
             critical_mode: None,
             diagram: None,
             seconds,

@@ -1,6 +1,7 @@
 //! Model summaries, listings and readiness.
 
 use super::records::SectionDto;
+use crate::aero::calibration::BAND_LEVEL;
 use crate::aero::model::MotionModel;
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::store::{Skipped, StoredModel};
@@ -99,7 +100,7 @@ pub struct Selections {
     pub pitch: Option<Selection>,
 }
 
-/// Training rows per motion.
+/// A count per motion (training rows, held-out groups).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct Rows {
     /// Heave rows.
@@ -117,6 +118,34 @@ pub struct TrainingDomain {
     pub heave_amplitude: [f64; 2],
     /// Pitch amplitudes (rad), [lo, hi].
     pub pitch_amplitude: [f64; 2],
+}
+
+/// How the derivative bands were calibrated (see `POST /models/{id}/derivatives`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct BandSummary {
+    /// Nominal coverage (0.9).
+    pub level: f64,
+    /// Record groups (reduced velocities) held out per motion.
+    pub held_out_groups: Rows,
+    /// Whether both motions had enough groups for the conformal guarantee (else each
+    /// band is the largest held-out error).
+    pub conformal: bool,
+    /// Half-width relative to each component's transfer-function magnitude
+    /// (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
+    pub relative_half_width: ComponentValues,
+}
+
+/// One number per component.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ComponentValues {
+    /// C_Lh.
+    pub cl_h: f64,
+    /// C_Mh.
+    pub cm_h: f64,
+    /// C_La.
+    pub cl_a: f64,
+    /// C_Ma.
+    pub cm_a: f64,
 }
 
 /// The model summary of the API.
@@ -146,6 +175,10 @@ pub struct ModelSummary {
     pub seed: u64,
     /// Networks per motion (their mean is the prediction).
     pub ensemble: usize,
+    /// The derivative bands' calibration (absent for fixed hyper-parameters and older
+    /// model files).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bands: Option<BandSummary>,
 }
 
 fn component(mm: &MotionModel, j: usize) -> ComponentSummary {
@@ -193,6 +226,23 @@ impl ModelSummary {
             training_seconds: sm.training_seconds,
             seed: sm.seed,
             ensemble: h.members.len(),
+            bands: match (&h.calibration, &p.calibration) {
+                (Some(ch), Some(cp)) => Some(BandSummary {
+                    level: BAND_LEVEL,
+                    held_out_groups: Rows {
+                        heave: ch.groups,
+                        pitch: cp.groups,
+                    },
+                    conformal: ch.is_conformal() && cp.is_conformal(),
+                    relative_half_width: ComponentValues {
+                        cl_h: ch.scale[0],
+                        cm_h: ch.scale[2],
+                        cl_a: cp.scale[0],
+                        cm_a: cp.scale[2],
+                    },
+                }),
+                _ => None,
+            },
         }
     }
 }

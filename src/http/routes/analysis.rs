@@ -1,7 +1,7 @@
 //! Analyses on a stored model: forces for motion histories and flutter derivatives; and
 //! the comparison metrics of two histories.
 
-use crate::aero::derivatives::{DerivativeTable, extract};
+use crate::aero::derivatives::{Bands, DerivativeTable, extract};
 use crate::aero::metrics::{CompareOptions, compare};
 use crate::aero::model::PredictionInput;
 use crate::http::csv;
@@ -67,15 +67,18 @@ async fn predict(
 pub(super) fn table_response(
     headers: &HeaderMap,
     table: DerivativeTable,
+    bands: Option<Bands>,
     fit_r2: Option<FitR2>,
     warnings: Vec<String>,
 ) -> Response {
     if wants_csv(headers) {
-        ([(header::CONTENT_TYPE, "text/csv")], csv::table(&table)).into_response()
+        let body = csv::table(&table, bands.as_ref());
+        ([(header::CONTENT_TYPE, "text/csv")], body).into_response()
     } else {
         Json(DerivativesResponse {
             table: table.into(),
             fit_r2,
+            bands: bands.as_ref().map(Into::into),
             warnings,
         })
         .into_response()
@@ -116,6 +119,7 @@ async fn derivatives(
     Ok(table_response(
         &headers,
         ex.table,
+        ex.bands,
         Some(ex.fit_r2.into()),
         ex.warnings,
     ))

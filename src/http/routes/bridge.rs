@@ -216,6 +216,9 @@ impl BridgePlan {
             iterations: result.iterations.into_iter().map(Into::into).collect(),
             warnings,
             method: Method::FrequencyDomain,
+            // Bands reach only the 2-DOF section's eight derivatives so far.
+            critical_wind_speed_interval: None,
+            flutter_frequency_interval: None,
             critical_mode: result.critical_mode,
             diagram,
             seconds: t.elapsed().as_secs_f64(),

@@ -6,6 +6,7 @@ use crate::aero::derivatives::extract;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
+use crate::dynamics::interval::intervals;
 use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{SearchOptions, check_options, time_domain_search};
 use crate::dynamics::structure::{Modal, Structure};
@@ -247,21 +248,24 @@ fn section_flutter(
     par: Par,
 ) -> Result<FlutterResponse, Problem> {
     let t = Instant::now();
-    let result = match method {
+    // The derivatives on the model's range: the frequency-domain solution, and the bands
+    // the intervals of either method come from.
+    let [lo, hi] = m.model.pitch.domain.reduced_velocity;
+    let n = 60;
+    let grid: Vec<f64> = (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect();
+    let ex = extract(&m.model, &grid, None, None, ctl)?;
+    let mut result = match method {
         Method::TimeDomain => time_domain_search(&m.model, s, opts, ctl, par)?,
-        Method::FrequencyDomain => {
-            let [lo, hi] = m.model.pitch.domain.reduced_velocity;
-            let n = 60;
-            let grid: Vec<f64> = (0..=n)
-                .map(|i| lo + (hi - lo) * i as f64 / n as f64)
-                .collect();
-            let ex = extract(&m.model, &grid, None, None, ctl)?;
-            frequency_domain(&ex.table, &m.model.section, s, opts.range)?
-        }
+        Method::FrequencyDomain => frequency_domain(&ex.table, &m.model.section, s, opts.range)?,
     };
-    Ok(FlutterResponse::new(
-        result,
-        method,
-        t.elapsed().as_secs_f64(),
-    ))
+    let iv = match &ex.bands {
+        Some(b) => intervals(&ex.table, b, &m.model.section, s, opts.range, &mut result)?,
+        None => None,
+    };
+    let mut answer = FlutterResponse::new(result, method, t.elapsed().as_secs_f64());
+    answer.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
+    answer.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
+    Ok(answer)
 }

@@ -62,5 +62,5 @@ async fn flat_plate_derivatives(
     Body(req): Body<FlatPlateDerivativesRequest>,
 ) -> Result<Response, Problem> {
     let table = DerivativeTable::flat_plate(&req.reduced_velocities)?;
-    Ok(table_response(&headers, table, None, Vec::new()))
+    Ok(table_response(&headers, table, None, None, Vec::new()))
 }
