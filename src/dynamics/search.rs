@@ -11,6 +11,7 @@ use super::structure::Modal;
 use super::time_domain::{Simulation, SimulationOptions, simulate};
 use crate::aero::AeroError;
 use crate::aero::model::SectionModel;
+use crate::aero::records::Motion;
 use crate::control::Control;
 use faer::Par;
 use rayon::prelude::*;
@@ -199,6 +200,20 @@ pub fn time_domain_search(
             warnings.push(format!(
                 "the flutter reduced velocity {v:.2} lies outside the trained range [{:.2}, {:.2}]",
                 d[0], d[1]
+            ));
+        }
+    }
+    for m in Motion::ALL {
+        let [lo, hi] = model.motion(m).domain.amplitude;
+        // One amplitude (to 5 %): the network saw one motion ellipse per v_r, and the
+        // simulation's amplitude drifts off it (the sampling study: U_cr up to 8 % off
+        // while the frequency domain at that amplitude stayed within 0.5 %).
+        if hi <= 1.05 * lo {
+            warnings.push(format!(
+                "the {} records have one amplitude: the time domain evaluates the model at \
+                 others, where it is untested; prefer the frequency domain or train on \
+                 several amplitudes",
+                m.name()
             ));
         }
     }

@@ -32,7 +32,11 @@ pub struct SimulationOptions {
     pub dt: Option<f64>,
     /// Simulated duration in heave periods (upper bound; runs usually stop earlier).
     pub heave_periods: f64,
-    /// Initial pitch displacement as a fraction of the largest trained pitch amplitude.
+    /// Initial pitch displacement: this fraction of the way from the smallest to the
+    /// largest trained pitch amplitude (default 0.5, the amplitude derivatives are
+    /// extracted at). Starting inside the trained amplitudes matters for records of one
+    /// amplitude: a network that saw only one motion ellipse is untested at others, and
+    /// starting at half of it put the sampling study's U_cr 6-14 % off.
     pub initial_fraction: f64,
     /// Iteration tolerance on the accelerations, relative to (|a| + omega^2 x amplitude).
     /// Default 1e-6: growth rates agree to 5 significant digits between 1e-9 and 1e-5.
@@ -174,7 +178,8 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     ];
     let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
     // State [heave, pitch]: displacement, velocity, acceleration.
-    let mut x = [0.0, opts.initial_fraction * a_max];
+    let a0 = a_min + opts.initial_fraction * (a_max - a_min);
+    let mut x = [0.0, a0];
     let mut v = [0.0; 2];
     let mut a = {
         let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
@@ -287,8 +292,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
         0.5 * slope(&peak_t, &peak_ln).0
     } else if left_domain {
         // Grew out of the domain before the envelope could be fitted: the average rate.
-        (energy(x, v) / energy([0.0, opts.initial_fraction * a_max], [0.0; 2])).ln()
-            / (2.0 * done as f64 * dt)
+        (energy(x, v) / energy([0.0, a0], [0.0; 2])).ln() / (2.0 * done as f64 * dt)
     } else {
         0.0
     };

@@ -50,11 +50,7 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
         .zip(oracle.columns())
     {
         for (i, v_r) in grid.iter().enumerate() {
-            assert!(
-                lo.1[i] <= v.1[i] && v.1[i] <= hi.1[i],
-                "{} at {v_r}",
-                v.0
-            );
+            assert!(lo.1[i] <= v.1[i] && v.1[i] <= hi.1[i], "{} at {v_r}", v.0);
             inside += usize::from(lo.1[i] <= o.1[i] && o.1[i] <= hi.1[i]);
             total += 1;
         }

@@ -103,3 +103,35 @@ fn an_ensemble_survives_the_model_file() {
     let back = record::decode(&record::encode(&stored).unwrap()).unwrap();
     assert_eq!(back, stored);
 }
+
+#[test]
+fn records_of_one_amplitude_warn_in_the_time_domain() {
+    use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+    let m = model(7, 1);
+    let s = crate::common::structure(0.01).modal("structure").unwrap();
+    let r =
+        time_domain_search(&m, &s, &SearchOptions::default(), Control::none(), Par::Seq).unwrap();
+    for motion in ["heave", "pitch"] {
+        assert!(
+            r.warnings
+                .iter()
+                .any(|w| w.contains(&format!("the {motion} records have one amplitude"))),
+            "{:?}",
+            r.warnings
+        );
+    }
+    // A model of several amplitudes (the bundled one) does not warn.
+    let b = time_domain_search(
+        crate::common::bundled(),
+        &s,
+        &SearchOptions::default(),
+        Control::none(),
+        Par::Seq,
+    )
+    .unwrap();
+    assert!(
+        !b.warnings.iter().any(|w| w.contains("one amplitude")),
+        "{:?}",
+        b.warnings
+    );
+}
