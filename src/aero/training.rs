@@ -50,6 +50,13 @@ pub struct TrainingOptions {
 /// O(rows x n^2) per fold.
 pub const SELECTION_ROWS: usize = 8_000;
 
+/// Folds of the band calibration (at most one per held-out group). More than the
+/// selection's five: each fold network then misses a tenth of the groups, closer to the
+/// deployed model, whose bands they set (five folds made the bands ~5x the median error
+/// in the sampling study); the fits are on thinned rows and cost about a tenth of the
+/// selection.
+pub const CALIBRATION_FOLDS: usize = 10;
+
 /// Most members of an ensemble.
 pub const MAX_ENSEMBLE: usize = 32;
 
@@ -334,7 +341,7 @@ fn train_motion(
                     data: &data,
                     group_reduced_velocity: &group_reduced_velocity,
                     train_only: &p.train_only,
-                    folds: p.folds,
+                    folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - p.train_only.len()),
                     seed: options.seed,
                     targets: &report.targets,
                     width: section_width,
