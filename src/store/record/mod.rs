@@ -141,18 +141,40 @@ enum FormV2 {
     Superposed { heave: MotionV2, pitch: MotionV2 },
 }
 
-/// Version 2.
+/// Versions 2 and 3: the training facts at the top, the networks under a form tag (`F`
+/// is [`FormV2`] or [`FormV3`]; the field order is the layout of both).
 #[derive(Serialize, Deserialize)]
-struct FileV2 {
+struct FileV2<F> {
     id: String,
     version: u64,
     created_at: String,
     section: SectionV1,
     seed: u64,
     training_seconds: f64,
-    form: FormV2,
+    form: F,
 }
 
+impl<F> FileV2<F> {
+    /// The stored model, with the two motion models of the form.
+    fn into_stored(
+        self,
+        motions: impl FnOnce(F) -> Result<(MotionModel, MotionModel), FormatError>,
+    ) -> Result<StoredModel, FormatError> {
+        let (heave, pitch) = motions(self.form)?;
+        Ok(StoredModel {
+            id: self.id,
+            version: self.version,
+            created_at: self.created_at,
+            model: SectionModel {
+                section: self.section.into(),
+                heave,
+                pitch,
+                seed: self.seed,
+                training_seconds: self.training_seconds,
+            },
+        })
+    }
+}
 /// The band calibration of one motion (version 3).
 #[derive(Serialize, Deserialize)]
 struct CalibrationV3 {
@@ -175,25 +197,13 @@ enum FormV3 {
     Superposed { heave: MotionV3, pitch: MotionV3 },
 }
 
-/// Version 3.
-#[derive(Serialize, Deserialize)]
-struct FileV3 {
-    id: String,
-    version: u64,
-    created_at: String,
-    section: SectionV1,
-    seed: u64,
-    training_seconds: f64,
-    form: FormV3,
-}
-
 /// The format version [`encode`] writes.
 pub const CURRENT_VERSION: u32 = 3;
 
 /// A complete file image of `m` in the current version.
 pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
     let sm = &m.model;
-    let file = FileV3 {
+    let file = FileV2 {
         id: m.id.clone(),
         version: m.version,
         created_at: m.created_at.clone(),
@@ -227,38 +237,14 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
                 },
             })
         }
-        2 => {
-            let f: FileV2 = format::decode_payload(payload)?;
-            let FormV2::Superposed { heave, pitch } = f.form;
-            Ok(StoredModel {
-                id: f.id,
-                version: f.version,
-                created_at: f.created_at,
-                model: SectionModel {
-                    section: f.section.into(),
-                    heave: heave.try_into()?,
-                    pitch: pitch.try_into()?,
-                    seed: f.seed,
-                    training_seconds: f.training_seconds,
-                },
-            })
-        }
-        3 => {
-            let f: FileV3 = format::decode_payload(payload)?;
-            let FormV3::Superposed { heave, pitch } = f.form;
-            Ok(StoredModel {
-                id: f.id,
-                version: f.version,
-                created_at: f.created_at,
-                model: SectionModel {
-                    section: f.section.into(),
-                    heave: heave.try_into()?,
-                    pitch: pitch.try_into()?,
-                    seed: f.seed,
-                    training_seconds: f.training_seconds,
-                },
-            })
-        }
+        2 => format::decode_payload::<FileV2<FormV2>>(payload)?.into_stored(|form| {
+            let FormV2::Superposed { heave, pitch } = form;
+            Ok((heave.try_into()?, pitch.try_into()?))
+        }),
+        3 => format::decode_payload::<FileV2<FormV3>>(payload)?.into_stored(|form| {
+            let FormV3::Superposed { heave, pitch } = form;
+            Ok((heave.try_into()?, pitch.try_into()?))
+        }),
         v => Err(FormatError::Version(v)),
     }
 }
