@@ -205,9 +205,9 @@ pub fn time_domain_search(
     }
     for m in Motion::ALL {
         let [lo, hi] = model.motion(m).domain.amplitude;
-        // One amplitude (to 5 %): the network saw one motion ellipse per v_r, and the
-        // simulation's amplitude drifts off it (the sampling study: U_cr up to 8 % off
-        // while the frequency domain at that amplitude stayed within 0.5 %).
+        // One amplitude (to 5 %): the network saw one motion ellipse per v_r and the
+        // simulation's amplitude drifts off it (the sampling study: U_cr 4-45 % off on
+        // such records while the frequency domain at that amplitude stayed within 1 %).
         if hi <= 1.05 * lo {
             warnings.push(format!(
                 "the {} records have one amplitude: the time domain evaluates the model at \

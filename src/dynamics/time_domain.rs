@@ -32,11 +32,10 @@ pub struct SimulationOptions {
     pub dt: Option<f64>,
     /// Simulated duration in heave periods (upper bound; runs usually stop earlier).
     pub heave_periods: f64,
-    /// Initial pitch displacement: this fraction of the way from the smallest to the
-    /// largest trained pitch amplitude (default 0.5, the amplitude derivatives are
-    /// extracted at). Starting inside the trained amplitudes matters for records of one
-    /// amplitude: a network that saw only one motion ellipse is untested at others, and
-    /// starting at half of it put the sampling study's U_cr 6-14 % off.
+    /// Initial pitch displacement as a fraction of the largest trained pitch amplitude.
+    /// (Starting at the middle of the trained amplitudes instead was tried in the sampling
+    /// study: no better on records of several amplitudes, and records of one amplitude
+    /// stayed unreliable either way, so the search warns about those.)
     pub initial_fraction: f64,
     /// Iteration tolerance on the accelerations, relative to (|a| + omega^2 x amplitude).
     /// Default 1e-6: growth rates agree to 5 significant digits between 1e-9 and 1e-5.
@@ -178,7 +177,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     ];
     let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
     // State [heave, pitch]: displacement, velocity, acceleration.
-    let a0 = a_min + opts.initial_fraction * (a_max - a_min);
+    let a0 = opts.initial_fraction * a_max;
     let mut x = [0.0, a0];
     let mut v = [0.0; 2];
     let mut a = {
