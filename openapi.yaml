@@ -285,12 +285,15 @@ paths:
         required: true
       responses:
         '200':
-          description: 'Derivative table (JSON, or CSV with Accept: text/csv)'
+          description: 'Derivative table (JSON; CSV with Accept: text/csv; an SVG plot of the eight derivatives with their bands with Accept: image/svg+xml)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/DerivativesResponse'
             text/csv:
+              schema:
+                type: string
+            image/svg+xml:
               schema:
                 type: string
         '400':
@@ -586,6 +589,9 @@ paths:
               schema:
                 $ref: '#/components/schemas/DerivativesResponse'
             text/csv:
+              schema:
+                type: string
+            image/svg+xml:
               schema:
                 type: string
         '400':
@@ -1090,6 +1096,11 @@ components:
             maximum: 1000
             minimum: 0.01
           minItems: 1
+        reference:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Reference'
+            description: A reference to answer beside the model's table (and draw in the SVG plot).
       additionalProperties: false
     DerivativesResponse:
       allOf:
@@ -1111,6 +1122,13 @@ components:
             - type: 'null'
             - $ref: '#/components/schemas/FitR2'
               description: Fit quality (extracted tables only).
+          reference:
+            oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/DerivativeTable'
+              description: |-
+                The reference table asked for (`"reference": "flat-plate"`), on the same reduced
+                velocities.
           warnings:
             type: array
             items:
@@ -1919,6 +1937,11 @@ components:
           maximum: 1000
           exclusiveMinimum: 0
       additionalProperties: false
+    Reference:
+      type: string
+      description: Reference derivatives.
+      enum:
+      - flat-plate
     Rows:
       type: object
       description: A count per motion (training rows, held-out groups).

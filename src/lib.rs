@@ -12,6 +12,7 @@
 //! * [`store`]: model files (own header + bincode 2) and the folder store — the only I/O.
 //! * [`http`]: the service edge — axum routes, problem details, jobs, metrics, the
 //!   accept loop; the only module that knows JSON and status codes.
+//! * [`plot`]: SVG plots of analysis results (an answer format, like CSV).
 //! * [`bundled`]: how the bundled flat-plate model is built.
 //!
 //! The binary (`src/main.rs`) only parses flags and wires these together.
@@ -22,4 +23,5 @@ pub mod control;
 pub mod dynamics;
 pub mod elm;
 pub mod http;
+pub mod plot;
 pub mod store;

@@ -155,6 +155,13 @@ impl From<StoreError> for Problem {
     }
 }
 
+impl From<crate::plot::PlotError> for Problem {
+    /// Drawing a computed result cannot fail on the request's account.
+    fn from(e: crate::plot::PlotError) -> Self {
+        Self::internal(e.to_string())
+    }
+}
+
 impl From<tokio::task::JoinError> for Problem {
     fn from(e: tokio::task::JoinError) -> Self {
         Self::internal(format!("worker failed: {e}"))

@@ -158,6 +158,14 @@ impl FromRequestParts<Arc<AppState>> for Authorized {
     }
 }
 
+/// Whether the client asked for an SVG plot (`Accept: image/svg+xml`).
+pub fn wants_svg(headers: &HeaderMap) -> bool {
+    headers
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.contains("image/svg+xml"))
+}
+
 /// Whether the client asked for CSV (`Accept: text/csv`).
 pub fn wants_csv(headers: &HeaderMap) -> bool {
     headers

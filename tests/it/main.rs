@@ -16,6 +16,7 @@ mod http;
 mod modal_http;
 mod multimode;
 mod parsers_prop;
+mod plots;
 mod process;
 mod records_validation;
 mod section_flat_plate;

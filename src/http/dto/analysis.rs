@@ -104,6 +104,16 @@ pub struct DerivativesRequest {
     pub heave_amplitude: Option<f64>,
     /// Pitch amplitude (rad), in [1e-6, 0.5]; default: middle of the trained range.
     pub pitch_amplitude: Option<f64>,
+    /// A reference to answer beside the model's table (and draw in the SVG plot).
+    pub reference: Option<Reference>,
+}
+
+/// Reference derivatives.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reference {
+    /// The flat plate (Theodorsen).
+    FlatPlate,
 }
 
 /// `POST /reference/flat-plate/derivatives`.
@@ -237,6 +247,10 @@ pub struct DerivativesResponse {
     /// older model files and reference tables).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bands: Option<DerivativeBands>,
+    /// The reference table asked for (`"reference": "flat-plate"`), on the same reduced
+    /// velocities.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<DerivativeTableDto>,
     /// Warnings.
     pub warnings: Vec<String>,
 }

@@ -5,13 +5,15 @@ use crate::aero::derivatives::{Bands, DerivativeTable, extract};
 use crate::aero::metrics::{CompareOptions, compare};
 use crate::aero::model::PredictionInput;
 use crate::http::csv;
+use crate::http::dto::Reference;
 use crate::http::dto::{
     CompareRequest, DerivativesRequest, DerivativesResponse, FitR2, MetricsDto, PredictionDto,
     PredictionRequest,
 };
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
-use crate::http::extract::{Body, ModelId, wants_csv};
+use crate::http::extract::{Body, ModelId, wants_csv, wants_svg};
 use crate::http::state::AppState;
+use crate::plot;
 use axum::Json;
 use axum::extract::State;
 use axum::http::{HeaderMap, header};
@@ -63,26 +65,41 @@ async fn predict(
     Ok(Json(p.into()))
 }
 
-/// A derivative table as JSON, or CSV on `Accept: text/csv`.
-pub(super) fn table_response(
-    headers: &HeaderMap,
-    table: DerivativeTable,
-    bands: Option<Bands>,
-    fit_r2: Option<FitR2>,
-    warnings: Vec<String>,
-) -> Response {
-    if wants_csv(headers) {
-        let body = csv::table(&table, bands.as_ref());
+/// A derivative table and what comes with it, to answer in the format asked for.
+pub(super) struct TableAnswer {
+    /// The table.
+    pub table: DerivativeTable,
+    /// Its bands, if the model has them.
+    pub bands: Option<Bands>,
+    /// A reference table on the same reduced velocities, when asked for.
+    pub reference: Option<DerivativeTable>,
+    /// Fit quality (extracted tables).
+    pub fit_r2: Option<FitR2>,
+    /// Warnings.
+    pub warnings: Vec<String>,
+    /// The plot's title (what the table is of).
+    pub title: String,
+}
+
+/// A derivative table as JSON, CSV on `Accept: text/csv`, or an SVG plot on
+/// `Accept: image/svg+xml`.
+pub(super) fn table_response(headers: &HeaderMap, a: TableAnswer) -> Result<Response, Problem> {
+    Ok(if wants_svg(headers) {
+        let svg = plot::derivatives(&a.table, a.bands.as_ref(), a.reference.as_ref(), &a.title)?;
+        ([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response()
+    } else if wants_csv(headers) {
+        let body = csv::table(&a.table, a.bands.as_ref());
         ([(header::CONTENT_TYPE, "text/csv")], body).into_response()
     } else {
         Json(DerivativesResponse {
-            table: table.into(),
-            fit_r2,
-            bands: bands.as_ref().map(Into::into),
-            warnings,
+            table: a.table.into(),
+            fit_r2: a.fit_r2,
+            bands: a.bands.as_ref().map(Into::into),
+            reference: a.reference.map(Into::into),
+            warnings: a.warnings,
         })
         .into_response()
-    }
+    })
 }
 
 /// Scanlan's flutter derivatives H1*..A4* extracted from the model.
@@ -90,9 +107,10 @@ pub(super) fn table_response(
     params(ModelId),
     request_body = DerivativesRequest,
     responses(
-        (status = 200, description = "Derivative table (JSON, or CSV with Accept: text/csv)", content(
+        (status = 200, description = "Derivative table (JSON; CSV with Accept: text/csv; an SVG plot of the eight derivatives with their bands with Accept: image/svg+xml)", content(
             (DerivativesResponse = "application/json"),
             (String = "text/csv"),
+            (String = "image/svg+xml"),
         )),
         BodyProblems,
         ModelProblems,
@@ -105,6 +123,8 @@ async fn derivatives(
     Body(req): Body<DerivativesRequest>,
 ) -> Result<Response, Problem> {
     let m = st.models.get(&id)?;
+    let title = format!("{} v{}: flutter derivatives", m.id, m.version);
+    let reference = req.reference;
     let ex = st
         .analysis(move |ctl| {
             Ok(extract(
@@ -116,13 +136,23 @@ async fn derivatives(
             )?)
         })
         .await?;
-    Ok(table_response(
+    let reference = match reference {
+        Some(Reference::FlatPlate) => {
+            Some(DerivativeTable::flat_plate(&ex.table.reduced_velocity)?)
+        }
+        None => None,
+    };
+    table_response(
         &headers,
-        ex.table,
-        ex.bands,
-        Some(ex.fit_r2.into()),
-        ex.warnings,
-    ))
+        TableAnswer {
+            table: ex.table,
+            bands: ex.bands,
+            reference,
+            fit_r2: Some(ex.fit_r2.into()),
+            warnings: ex.warnings,
+            title,
+        },
+    )
 }
 
 /// Kavrakov-Kareem-Morgenthal comparison metrics of two time histories.

@@ -1,6 +1,6 @@
 //! `/reference`: the flat plate (Theodorsen) as records to train on and as derivatives.
 
-use super::analysis::table_response;
+use super::analysis::{TableAnswer, table_response};
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::records::Section;
@@ -54,6 +54,7 @@ async fn flat_plate_records(
         (status = 200, description = "Derivative table (JSON, or CSV with Accept: text/csv)", content(
             (DerivativesResponse = "application/json"),
             (String = "text/csv"),
+            (String = "image/svg+xml"),
         )),
         BodyProblems,
     ))]
@@ -62,5 +63,15 @@ async fn flat_plate_derivatives(
     Body(req): Body<FlatPlateDerivativesRequest>,
 ) -> Result<Response, Problem> {
     let table = DerivativeTable::flat_plate(&req.reduced_velocities)?;
-    Ok(table_response(&headers, table, None, None, Vec::new()))
+    table_response(
+        &headers,
+        TableAnswer {
+            table,
+            bands: None,
+            reference: None,
+            fit_r2: None,
+            warnings: Vec::new(),
+            title: "flat plate (Theodorsen): flutter derivatives".into(),
+        },
+    )
 }
