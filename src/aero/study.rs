@@ -248,3 +248,49 @@ pub fn median_p90(values: &[f64]) -> [f64; 2] {
     let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
     [at(0.5), at(0.9)]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_family_is_seeded_and_inside_its_ranges() {
+        let a = family(40, 3);
+        assert_eq!(a, family(40, 3));
+        assert_ne!(a, family(40, 4));
+        for c in &a {
+            let [lo, hi] = c.range();
+            assert!(
+                (2.0..=3.5).contains(&lo) && (14.5..=16.0).contains(&hi),
+                "{lo} {hi}"
+            );
+            assert!((6..=30).contains(&c.reduced_velocities.len()));
+            assert!(c.reduced_velocities.windows(2).all(|w| w[1] > w[0]));
+            for n in [c.heave_amplitudes.len(), c.pitch_amplitudes.len()] {
+                assert!((1..=6).contains(&n));
+            }
+            assert!((1..=10).contains(&c.cycles));
+            assert!(c.rows().iter().all(|&r| r <= MAX_STUDY_ROWS));
+        }
+    }
+
+    #[test]
+    fn noise_is_the_asked_fraction_of_the_force_rms() {
+        let clean = family(10, 3)
+            .into_iter()
+            .find(|c| c.rows()[0] >= 10_000)
+            .expect("a large case");
+        let noisy = clean.with_noise(0.05);
+        let (a, b) = (clean.records(), noisy.records());
+        let (mut e2, mut s2) = (0.0, 0.0);
+        for (ra, rb) in a.iter().zip(&b) {
+            let (ya, yb) = (ra.cl.as_ref().unwrap(), rb.cl.as_ref().unwrap());
+            e2 += ya.iter().zip(yb).map(|(p, q)| (p - q).powi(2)).sum::<f64>();
+            s2 += ya.iter().map(|p| p * p).sum::<f64>();
+        }
+        let ratio = (e2 / s2).sqrt();
+        // At least 10,000 normal draws: the sample RMS is within 0.7 % of 0.05 (one
+        // standard error, 1 / sqrt(2 n)); 5 % is seven of them.
+        assert!((ratio - 0.05).abs() < 0.0025, "{ratio}");
+    }
+}

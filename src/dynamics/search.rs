@@ -206,7 +206,7 @@ pub fn time_domain_search(
     for m in Motion::ALL {
         let [lo, hi] = model.motion(m).domain.amplitude;
         // One amplitude (to 5 %): the network saw one motion ellipse per v_r and the
-        // simulation's amplitude drifts off it (the sampling study: U_cr 4-45 % off on
+        // simulation's amplitude drifts off it (the sampling study: U_cr 2-53 % off on
         // such records while the frequency domain at that amplitude stayed within 1 %).
         if hi <= 1.05 * lo {
             warnings.push(format!(
