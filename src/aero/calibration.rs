@@ -66,8 +66,8 @@ fn magnitudes(c: [f64; 4]) -> [f64; 4] {
     [l, l, m, m]
 }
 
-/// The split-conformal quantile of `scores` at `level`: the ceil(level (n + 1))-th
-/// smallest, or the largest when there are too few.
+/// The split-conformal quantile of `scores` (not empty) at `level`: the
+/// ceil(level (n + 1))-th smallest, or the largest when there are too few.
 fn conformal_quantile(mut scores: Vec<f64>, level: f64) -> f64 {
     scores.sort_by(f64::total_cmp);
     let n = scores.len();
@@ -83,13 +83,13 @@ pub struct CalibrationInput<'a> {
     pub group_reduced_velocity: &'a [f64],
     /// Groups that never leave the training rows.
     pub train_only: &'a [usize],
-    /// Folds and their seed.
+    /// Folds (at most the held-out groups).
     pub folds: usize,
     /// Seed of the folds and of the fold networks.
     pub seed: u64,
     /// The selection's choice per target.
     pub targets: &'a [TargetGrid],
-    /// Chord B (m) and the motion.
+    /// Chord B (m).
     pub width: f64,
     /// The motion.
     pub motion: Motion,
@@ -158,6 +158,11 @@ pub fn calibrate(
         }
     }
     let groups = scores[0].len();
+    if groups == 0 {
+        return Err(ElmError::Empty {
+            what: "held-out record groups for the derivative bands",
+        });
+    }
     // A component's velocity and displacement coefficients share their magnitude and
     // their error source; pooling them doubles the scores behind each quantile.
     let [a, b, c, d] = scores;

@@ -292,11 +292,6 @@ fn train_motion(
     } = arr;
     let context = format!("training/{}", motion.name());
     let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).map_err(engine(context.clone()))?;
-    let member_params = |seed| FitParams {
-        neurons: 0,
-        regularization: 0.0,
-        seed,
-    };
     let (first, selection) = match (options.neurons, options.regularization) {
         (Choice::Fixed(n), Choice::Fixed(l)) => {
             let p = FitParams {
@@ -357,6 +352,7 @@ fn train_motion(
         None => None,
     };
     let selection = selection.map(|(report, _)| report);
+    // Member 0 has the training seed: the selection's own network when it saw every row.
     let mut members = Vec::with_capacity(options.ensemble);
     members.extend(first);
     for k in members.len()..options.ensemble {
@@ -368,7 +364,7 @@ fn train_motion(
                 let p = FitParams {
                     neurons: fit.neurons,
                     regularization: fit.regularization,
-                    ..member_params(seed)
+                    seed,
                 };
                 elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
             }
