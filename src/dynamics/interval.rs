@@ -115,3 +115,75 @@ pub fn intervals(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::structure::Structure;
+
+    fn case() -> (DerivativeTable, Section, Modal) {
+        let v: Vec<f64> = (0..=120).map(|i| 2.0 + 0.12 * f64::from(i)).collect();
+        let s = Structure {
+            mass: 22_740.0,
+            inertia: 2.47e6,
+            heave_frequency: 0.1,
+            pitch_frequency: 0.278,
+            damping_ratio: 0.01,
+            heave_damping_ratio: None,
+            pitch_damping_ratio: None,
+        };
+        let section = Section {
+            width: 31.0,
+            air_density: 1.2,
+            description: None,
+        };
+        (
+            DerivativeTable::flat_plate(&v).unwrap(),
+            section,
+            s.modal("s").unwrap(),
+        )
+    }
+
+    /// The table with every derivative moved by `rel` of its own size.
+    fn scaled(t: &DerivativeTable, rel: f64) -> DerivativeTable {
+        let mut out = DerivativeTable::default();
+        for i in 0..t.len() {
+            let d = t.row(i);
+            let w = d.offset(&d, rel - 1.0);
+            out.push(t.reduced_velocity[i], &w);
+        }
+        out
+    }
+
+    #[test]
+    fn bands_of_zero_width_give_the_point_and_wider_bands_a_wider_interval() {
+        let (t, section, s) = case();
+        let mut r = frequency_domain(&t, &section, &s, None).unwrap();
+        let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+        let point = Bands {
+            lower: t.clone(),
+            upper: t.clone(),
+        };
+        let iv = intervals(&t, &point, &section, &s, None, &mut r)
+            .unwrap()
+            .unwrap();
+        assert_eq!(iv.critical_wind_speed, [u, u]);
+        assert_eq!(iv.flutter_frequency, [f, f]);
+        let mut width = 0.0;
+        for rel in [0.01, 0.03] {
+            let bands = Bands {
+                lower: scaled(&t, 1.0 - rel),
+                upper: scaled(&t, 1.0 + rel),
+            };
+            let iv = intervals(&t, &bands, &section, &s, None, &mut r)
+                .unwrap()
+                .unwrap();
+            let [lo, hi] = iv.critical_wind_speed;
+            assert!(lo < u && u < hi, "{u} in [{lo}, {hi}]");
+            assert!(hi - lo > width, "wider bands, wider interval");
+            // Each derivative within a few % moves U_cr by at most a few %.
+            assert!(hi - lo < 8.0 * rel * u, "{lo} {hi}");
+            width = hi - lo;
+        }
+    }
+}
