@@ -21,7 +21,7 @@ use super::records::Motion;
 use crate::control::Control;
 use crate::elm::select::{TargetGrid, assign_folds, refit_member};
 use crate::elm::{Dataset, ElmError, Scratch};
-use faer::{Mat, Par};
+use faer::Par;
 use std::f64::consts::PI;
 
 /// The bands' nominal coverage.
@@ -116,13 +116,7 @@ pub fn calibrate(
         let train: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] != k).collect();
         let stride = train.len().div_ceil(input.max_rows);
         let rows: Vec<usize> = train.into_iter().step_by(stride).collect();
-        let x = Mat::from_fn(rows.len(), data.inputs().ncols(), |i, j| {
-            data.inputs()[(rows[i], j)]
-        });
-        let y = Mat::from_fn(rows.len(), data.targets().ncols(), |i, j| {
-            data.targets()[(rows[i], j)]
-        });
-        let groups: Vec<usize> = rows.iter().map(|&r| data.groups()[r]).collect();
+        let (x, y, groups) = data.take_rows(&rows);
         let fold_data = Dataset::new(x.as_ref(), y.as_ref(), &groups)?;
         let elm = refit_member(&fold_data, input.targets, input.seed, control, par)?;
         let model = MotionModel {

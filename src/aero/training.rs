@@ -248,29 +248,14 @@ pub fn train(
 /// The lowest and the highest reduced velocity's groups: never held out when at least
 /// two groups remain between them (see [`SelectionParams::train_only`]).
 fn edge_groups(group_vr: &[f64]) -> Vec<usize> {
-    let by = |f: fn(&f64, &f64) -> std::cmp::Ordering| {
-        (0..group_vr.len()).min_by(|&a, &b| f(&group_vr[a], &group_vr[b]))
-    };
-    let (lo, hi) = (by(f64::total_cmp), by(|a, b| b.total_cmp(a)));
-    match (lo, hi) {
+    let order = |a: &usize, b: &usize| group_vr[*a].total_cmp(&group_vr[*b]);
+    match (
+        (0..group_vr.len()).min_by(order),
+        (0..group_vr.len()).max_by(order),
+    ) {
         (Some(lo), Some(hi)) if group_vr.len() >= 4 => vec![lo, hi],
         _ => Vec::new(),
     }
-}
-
-/// Every `stride`-th row of a training set, with its groups.
-fn thinned(
-    x: &Mat<f64>,
-    y: &Mat<f64>,
-    groups: &[usize],
-    stride: usize,
-) -> (Mat<f64>, Mat<f64>, Vec<usize>) {
-    let rows: Vec<usize> = (0..x.nrows()).step_by(stride).collect();
-    (
-        Mat::from_fn(rows.len(), x.ncols(), |i, j| x[(rows[i], j)]),
-        Mat::from_fn(rows.len(), y.ncols(), |i, j| y[(rows[i], j)]),
-        rows.iter().map(|&r| groups[r]).collect(),
-    )
 }
 
 /// One motion's networks: the selection (on at most [`SELECTION_ROWS`] rows) or the
@@ -304,7 +289,8 @@ fn train_motion(
         }
         (n, l) => {
             let stride = x.nrows().div_ceil(SELECTION_ROWS);
-            let (xs, ys, gs) = thinned(&x, &y, &groups, stride);
+            let thin: Vec<usize> = (0..x.nrows()).step_by(stride).collect();
+            let (xs, ys, gs) = data.take_rows(&thin);
             let mut p = SelectionParams::default_for(xs.nrows(), options.seed);
             let train_only = edge_groups(&group_reduced_velocity);
             let held = group_reduced_velocity.len() - train_only.len();

@@ -1,7 +1,7 @@
 //! A validated training set: standardisable inputs, targets and record groups.
 
 use super::error::ElmError;
-use faer::MatRef;
+use faer::{Mat, MatRef};
 
 /// Rows of inputs and targets with the group (record) each row came from.
 ///
@@ -76,6 +76,21 @@ impl<'a> Dataset<'a> {
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.inputs.nrows()
+    }
+
+    /// Copies of the given rows (inputs, targets, groups), to build a smaller set from:
+    /// a thinned selection set, a fold's training rows.
+    pub fn take_rows(&self, rows: &[usize]) -> (Mat<f64>, Mat<f64>, Vec<usize>) {
+        let (x, y) = (self.inputs, self.targets);
+        (
+            Mat::from_fn(rows.len(), x.ncols(), |i, j| x[(rows[i], j)]),
+            Mat::from_fn(rows.len(), y.ncols(), |i, j| y[(rows[i], j)]),
+            if self.groups.is_empty() {
+                Vec::new()
+            } else {
+                rows.iter().map(|&r| self.groups[r]).collect()
+            },
+        )
     }
 }
 
