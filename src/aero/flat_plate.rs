@@ -2,7 +2,7 @@
 //! It makes the bundled default model and the tests' data.
 
 use super::error::{AeroError, MAX_WIND_SPEED, positive_at_most};
-use super::records::{RecordInput, Section};
+use super::records::{Motion, RecordInput, Section};
 use super::theodorsen::flat_plate_derivatives;
 use std::f64::consts::PI;
 
@@ -157,53 +157,96 @@ impl FlatPlateRecords {
         let (b, u) = (self.width, self.wind_speed);
         let mut out = Vec::new();
         for (motion, amps) in [
-            ("heave", &self.heave_amplitudes),
-            ("pitch", &self.pitch_amplitudes),
+            (Motion::Heave, &self.heave_amplitudes),
+            (Motion::Pitch, &self.pitch_amplitudes),
         ] {
             for &v_r in &self.reduced_velocities {
                 for &amp in amps.iter() {
-                    let f = u / (v_r * b);
-                    let w = 2.0 * PI * f;
-                    let kk = w * b / u;
-                    let d = flat_plate_derivatives(v_r);
-                    let dt = 1.0 / (f * self.points_per_cycle as f64);
-                    let n = self.points_per_cycle * self.cycles;
                     let golden = 0.618_033_988_749_894_9;
                     let phase = 2.0 * PI * ((out.len() as f64 * golden).fract())
                         / self.points_per_cycle as f64;
-                    let mut rec = RecordInput {
-                        motion: motion.into(),
+                    let mut rec = Harmonic {
+                        motion,
+                        width: b,
                         wind_speed: u,
-                        dt,
-                        frequency: Some(f),
-                        ..Default::default()
-                    };
-                    let (mut x, mut xd, mut xdd, mut lift, mut moment) =
-                        (vec![], vec![], vec![], vec![], vec![]);
-                    for i in 0..n {
-                        let t = i as f64 * dt;
-                        let (s, c) = (w * t + phase).sin_cos();
-                        let (p, v) = (amp * s, amp * w * c);
-                        let (cl, cm) = if motion == "heave" {
-                            d.coefficients(kk, p / b, v / u, 0.0, 0.0)
-                        } else {
-                            d.coefficients(kk, 0.0, 0.0, p, v * b / u)
-                        };
-                        x.push(p);
-                        xd.push(v);
-                        xdd.push(-w * w * p);
-                        lift.push(cl * section.lift_scale(u));
-                        moment.push(cm * section.moment_scale(u));
+                        reduced_velocity: v_r,
+                        amplitude: amp,
+                        points_per_cycle: self.points_per_cycle,
+                        cycles: self.cycles,
+                        phase,
                     }
-                    rec.displacement = x;
-                    rec.velocity = Some(xd);
-                    rec.acceleration = Some(xdd);
-                    rec.lift = Some(lift);
-                    rec.moment = Some(moment);
+                    .record();
+                    let scale =
+                        |c: Option<Vec<f64>>, k: f64| c.map(|c| c.iter().map(|v| v * k).collect());
+                    rec.lift = scale(rec.cl.take(), section.lift_scale(u));
+                    rec.moment = scale(rec.cm.take(), section.moment_scale(u));
                     out.push(rec);
                 }
             }
         }
         Ok(out)
+    }
+}
+
+/// One steady-state harmonic record of the flat plate: the motion
+/// x(t) = amplitude sin(omega t + phase) with exact velocity and acceleration, and
+/// Theodorsen's C_L, C_M; the frequency given. The generator above and the sampling study
+/// (`super::study`) both write their records with it.
+pub struct Harmonic {
+    /// Heave or pitch.
+    pub motion: Motion,
+    /// B (m).
+    pub width: f64,
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// v_r = U / (f B).
+    pub reduced_velocity: f64,
+    /// Amplitude (m or rad).
+    pub amplitude: f64,
+    /// Samples per cycle.
+    pub points_per_cycle: usize,
+    /// Cycles.
+    pub cycles: usize,
+    /// Start phase (rad).
+    pub phase: f64,
+}
+
+impl Harmonic {
+    /// The record, forces as coefficients (`cl`, `cm`).
+    pub fn record(&self) -> RecordInput {
+        let (b, u, amp) = (self.width, self.wind_speed, self.amplitude);
+        let f = u / (self.reduced_velocity * b);
+        let w = 2.0 * PI * f;
+        let kk = w * b / u;
+        let d = flat_plate_derivatives(self.reduced_velocity);
+        let dt = 1.0 / (f * self.points_per_cycle as f64);
+        let n = self.points_per_cycle * self.cycles;
+        let (mut x, mut xd, mut xdd, mut cl, mut cm) = (vec![], vec![], vec![], vec![], vec![]);
+        for i in 0..n {
+            let t = i as f64 * dt;
+            let (s, c) = (w * t + self.phase).sin_cos();
+            let (p, v) = (amp * s, amp * w * c);
+            let (l, m) = match self.motion {
+                Motion::Heave => d.coefficients(kk, p / b, v / u, 0.0, 0.0),
+                Motion::Pitch => d.coefficients(kk, 0.0, 0.0, p, v * b / u),
+            };
+            x.push(p);
+            xd.push(v);
+            xdd.push(-w * w * p);
+            cl.push(l);
+            cm.push(m);
+        }
+        RecordInput {
+            motion: self.motion.name().into(),
+            wind_speed: u,
+            dt,
+            displacement: x,
+            velocity: Some(xd),
+            acceleration: Some(xdd),
+            cl: Some(cl),
+            cm: Some(cm),
+            frequency: Some(f),
+            ..Default::default()
+        }
     }
 }

@@ -4,10 +4,10 @@
 //! (`examples/sampling_study.rs` runs it; a few cases run in `cargo test`).
 
 use super::AeroError;
-use super::derivatives::{DerivativeTable, extract};
+use super::derivatives::{Bands, DerivativeTable, extract};
+use super::flat_plate::Harmonic;
 use super::model::SectionModel;
-use super::records::{RecordInput, Section};
-use super::theodorsen::flat_plate_derivatives;
+use super::records::{Motion, RecordInput, Section};
 use crate::control::Control;
 use crate::dynamics::structure::Structure;
 use crate::elm::random::NormalStream;
@@ -147,52 +147,30 @@ impl StudyCase {
         let mut rng = NormalStream::new(self.seed);
         let b = study_section().width;
         let mut out = Vec::new();
-        for (heave, amps) in [
-            (true, &self.heave_amplitudes),
-            (false, &self.pitch_amplitudes),
+        for (motion, amps) in [
+            (Motion::Heave, &self.heave_amplitudes),
+            (Motion::Pitch, &self.pitch_amplitudes),
         ] {
             for &v_r in &self.reduced_velocities {
                 for &amp in amps {
-                    let f = WIND_SPEED / (v_r * b);
-                    let (w, kk) = (2.0 * PI * f, 2.0 * PI / v_r);
-                    let d = flat_plate_derivatives(v_r);
-                    let dt = 1.0 / (f * self.points_per_cycle as f64);
-                    let phase = 2.0 * PI * rng.next_uniform();
-                    let n = self.points_per_cycle * self.cycles;
-                    let (mut x, mut xd, mut xdd, mut cl, mut cm) =
-                        (vec![], vec![], vec![], vec![], vec![]);
-                    for i in 0..n {
-                        let (s, c) = (w * i as f64 * dt + phase).sin_cos();
-                        let (p, v) = (amp * s, amp * w * c);
-                        let (l, m) = if heave {
-                            d.coefficients(kk, p / b, v / WIND_SPEED, 0.0, 0.0)
-                        } else {
-                            d.coefficients(kk, 0.0, 0.0, p, v * b / WIND_SPEED)
-                        };
-                        x.push(p);
-                        xd.push(v);
-                        xdd.push(-w * w * p);
-                        cl.push(l);
-                        cm.push(m);
+                    let mut rec = Harmonic {
+                        motion,
+                        width: b,
+                        wind_speed: WIND_SPEED,
+                        reduced_velocity: v_r,
+                        amplitude: amp,
+                        points_per_cycle: self.points_per_cycle,
+                        cycles: self.cycles,
+                        phase: 2.0 * PI * rng.next_uniform(),
                     }
-                    for y in [&mut cl, &mut cm] {
-                        let rms = (y.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+                    .record();
+                    for y in [&mut rec.cl, &mut rec.cm].into_iter().flatten() {
+                        let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
                         for v in y.iter_mut() {
                             *v += self.noise * rms * rng.next_normal();
                         }
                     }
-                    out.push(RecordInput {
-                        motion: if heave { "heave" } else { "pitch" }.into(),
-                        wind_speed: WIND_SPEED,
-                        dt,
-                        displacement: x,
-                        velocity: Some(xd),
-                        acceleration: Some(xdd),
-                        cl: Some(cl),
-                        cm: Some(cm),
-                        frequency: Some(f),
-                        ..Default::default()
-                    });
+                    out.push(rec);
                 }
             }
         }
@@ -239,6 +217,31 @@ pub fn score(model: &SectionModel, grid: &[f64]) -> Result<(DerivativeTable, [f6
     let table = extract(model, grid, None, None, Control::none())?.table;
     let e = tf_error(&table);
     Ok((table, e))
+}
+
+/// How `bands` around `table` hold `oracle` (all on the same reduced velocities): the
+/// share of (v_r, derivative) points with the oracle inside, and the median half-width
+/// over the median absolute error of `table`.
+pub fn band_coverage(table: &DerivativeTable, bands: &Bands, oracle: &DerivativeTable) -> [f64; 2] {
+    let (mut inside, mut widths, mut errors) = (0usize, vec![], vec![]);
+    let columns = table
+        .columns()
+        .into_iter()
+        .zip(bands.lower.columns())
+        .zip(bands.upper.columns())
+        .zip(oracle.columns());
+    for ((((_, v), (_, lo)), (_, hi)), (_, o)) in columns {
+        for i in 0..v.len() {
+            inside += usize::from(lo[i] <= o[i] && o[i] <= hi[i]);
+            widths.push(0.5 * (hi[i] - lo[i]));
+            errors.push((v[i] - o[i]).abs());
+        }
+    }
+    let median = |v: &[f64]| median_p90(v)[0];
+    [
+        inside as f64 / widths.len() as f64,
+        median(&widths) / median(&errors),
+    ]
 }
 
 /// The distribution summary the study reports: (median, 90th percentile) of `values`.
