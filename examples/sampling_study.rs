@@ -62,25 +62,8 @@ fn band_scores(model: &SectionModel, grid: &[f64]) -> (f64, f64) {
     let Some(b) = ex.bands else {
         return (f64::NAN, f64::NAN);
     };
-    let (mut inside, mut total, mut widths, mut errors) = (0, 0, vec![], vec![]);
-    for (((col, lo), hi), or) in ex
-        .table
-        .columns()
-        .iter()
-        .zip(b.lower.columns())
-        .zip(b.upper.columns())
-        .zip(oracle.columns())
-    {
-        for i in 0..grid.len() {
-            let o = or.1[i];
-            inside += usize::from(lo.1[i] <= o && o <= hi.1[i]);
-            total += 1;
-            widths.push(0.5 * (hi.1[i] - lo.1[i]));
-            errors.push((col.1[i] - o).abs());
-        }
-    }
-    let med = |v: &[f64]| study::median_p90(v)[0];
-    (inside as f64 / total as f64, med(&widths) / med(&errors))
+    let [coverage, ratio] = study::band_coverage(&ex.table, &b, &oracle);
+    (coverage, ratio)
 }
 
 fn run(case: &StudyCase, options: &TrainingOptions, time_domain: bool) -> Vec<Scores> {

@@ -119,28 +119,15 @@ pub fn intervals(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::structure::Structure;
+    use crate::aero::study;
 
     fn case() -> (DerivativeTable, Section, Modal) {
         let v: Vec<f64> = (0..=120).map(|i| 2.0 + 0.12 * f64::from(i)).collect();
-        let s = Structure {
-            mass: 22_740.0,
-            inertia: 2.47e6,
-            heave_frequency: 0.1,
-            pitch_frequency: 0.278,
-            damping_ratio: 0.01,
-            heave_damping_ratio: None,
-            pitch_damping_ratio: None,
-        };
-        let section = Section {
-            width: 31.0,
-            air_density: 1.2,
-            description: None,
-        };
+        let reference = study::structures()[0].modal("s").unwrap();
         (
             DerivativeTable::flat_plate(&v).unwrap(),
-            section,
-            s.modal("s").unwrap(),
+            study::study_section(),
+            reference,
         )
     }
 

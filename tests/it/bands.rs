@@ -40,22 +40,17 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
     let ex = extract(&model, &grid, None, None, Control::none()).unwrap();
     let bands = ex.bands.as_ref().expect("a selected model has bands");
     let oracle = DerivativeTable::flat_plate(&grid).unwrap();
-    let (mut inside, mut total) = (0, 0);
-    for (((v, lo), hi), o) in ex
+    for ((name, v), ((_, lo), (_, hi))) in ex
         .table
         .columns()
-        .iter()
-        .zip(bands.lower.columns())
-        .zip(bands.upper.columns())
-        .zip(oracle.columns())
+        .into_iter()
+        .zip(bands.lower.columns().into_iter().zip(bands.upper.columns()))
     {
         for (i, v_r) in grid.iter().enumerate() {
-            assert!(lo.1[i] <= v.1[i] && v.1[i] <= hi.1[i], "{} at {v_r}", v.0);
-            inside += usize::from(lo.1[i] <= o.1[i] && o.1[i] <= hi.1[i]);
-            total += 1;
+            assert!(lo[i] <= v[i] && v[i] <= hi[i], "{name} at {v_r}");
         }
     }
-    let coverage = inside as f64 / total as f64;
+    let [coverage, _] = study::band_coverage(&ex.table, bands, &oracle);
     assert!(coverage >= 0.85, "coverage {coverage}");
     // Flutter on the reference deck: the interval holds the model's U_cr, is at most
     // 5 % wide on a side, and holds Theodorsen's 79.08 m/s.

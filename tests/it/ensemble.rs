@@ -4,10 +4,10 @@
 //! seeds is closer to Theodorsen than the typical single seed; and an ensemble survives
 //! the model file.
 
-use aeroelm::aero::derivatives::extract;
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::records::Sampling;
+use aeroelm::aero::study;
 use aeroelm::aero::training::{Choice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::store::{StoredModel, record};
@@ -52,10 +52,8 @@ fn model(seed: u64, ensemble: usize) -> SectionModel {
 /// Median and max transfer-function error against Theodorsen on v_r 2.5..15.5.
 fn errors(m: &SectionModel) -> (f64, f64) {
     let v: Vec<f64> = (0..=52).map(|i| 2.5 + 0.25 * i as f64).collect();
-    let ex = extract(m, &v, None, None, Control::none()).unwrap();
-    let mut e: Vec<f64> = ex.table.flat_plate_errors().into_iter().flatten().collect();
-    e.sort_by(f64::total_cmp);
-    (e[e.len() / 2], e[e.len() - 1])
+    let [median, max] = study::score(m, &v).unwrap().1;
+    (median, max)
 }
 
 #[test]
