@@ -26,16 +26,6 @@ const FIXTURE: &str = concat!(
     "/tests/it/fixtures/iabse/2a.json"
 );
 
-fn whole(table: aeroelm::dynamics::scanlan::ScanlanTable, section: Section) -> StripSpec {
-    StripSpec {
-        span: None,
-        table,
-        section,
-        table_path: "derivatives".into(),
-        span_path: "modal".into(),
-    }
-}
-
 /// A simply supported 1 km girder, 501 nodes, 15 vertical and 15 torsional sine modes,
 /// the flat plate's derivatives (Theodorsen).
 fn girder() -> Bridge {
@@ -78,14 +68,14 @@ fn girder() -> Bridge {
     };
     assemble(
         &ModalInput { nodes: x, modes },
-        &[whole((&t).into(), section)],
+        &[StripSpec::whole((&t).into(), section)],
     )
     .unwrap()
 }
 
 fn bridge() -> Bridge {
     let c: Case = serde_json::from_str(&std::fs::read_to_string(FIXTURE).unwrap()).unwrap();
-    let spec = whole(c.derivatives.into(), Section::from(c.section));
+    let spec = StripSpec::whole(c.derivatives.into(), Section::from(c.section));
     assemble(&c.modal.structure(), &[spec]).unwrap()
 }
 

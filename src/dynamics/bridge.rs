@@ -24,6 +24,20 @@ pub struct StripSpec {
     pub span_path: String,
 }
 
+impl StripSpec {
+    /// One table on the whole girder, as a request's top-level `derivatives` on a `modal`
+    /// structure names it.
+    pub fn whole(table: ScanlanTable, section: Section) -> Self {
+        Self {
+            span: None,
+            table,
+            section,
+            table_path: "derivatives".into(),
+            span_path: "modal".into(),
+        }
+    }
+}
+
 /// A validated bridge and what to know about it.
 #[derive(Debug, Clone)]
 pub struct Bridge {

@@ -8,13 +8,11 @@
 
 use crate::common::{section, structure};
 use aeroelm::aero::derivatives::DerivativeTable;
-use aeroelm::aero::records::Section;
 use aeroelm::aero::theodorsen::flat_plate_derivatives;
 use aeroelm::control::Control;
 use aeroelm::dynamics::bridge::{Bridge, StripSpec, assemble};
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::modal::{ModalInput, ModeInput};
-use aeroelm::dynamics::scanlan::ScanlanTable;
 use aeroelm::http::dto::{DerivativeTableInput, DiagramRequest, ModalDto, SectionDto};
 use serde::Deserialize;
 
@@ -33,21 +31,11 @@ pub fn iabse(name: &str) -> (Bridge, Vec<f64>) {
         env!("CARGO_MANIFEST_DIR")
     );
     let c: Case = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let spec = whole(c.derivatives.into(), c.section.into());
+    let spec = StripSpec::whole(c.derivatives.into(), c.section.into());
     (
         assemble(&c.modal.structure(), &[spec]).unwrap(),
         c.diagram.wind_speeds,
     )
-}
-
-fn whole(table: ScanlanTable, section: Section) -> StripSpec {
-    StripSpec {
-        span: None,
-        table,
-        section,
-        table_path: "derivatives".into(),
-        span_path: "modal".into(),
-    }
 }
 
 fn flutter(b: &Bridge) -> (f64, f64, usize) {
@@ -182,7 +170,11 @@ fn the_two_dof_section_agrees_with_the_quartic_solver() {
 }
 
 fn assemble_modal(s: &aeroelm::dynamics::modal::ModalStructure, table: &DerivativeTable) -> Bridge {
-    assemble(&ModalInput::from(s), &[whole(table.into(), section())]).unwrap()
+    assemble(
+        &ModalInput::from(s),
+        &[StripSpec::whole(table.into(), section())],
+    )
+    .unwrap()
 }
 
 #[test]
@@ -221,7 +213,11 @@ fn a_thirty_mode_girder_on_five_hundred_nodes_flutters_as_its_fundamental_pair()
         });
     }
     let input = ModalInput { nodes: x, modes };
-    let b = assemble(&input, &[whole((&theodorsen()).into(), section())]).unwrap();
+    let b = assemble(
+        &input,
+        &[StripSpec::whole((&theodorsen()).into(), section())],
+    )
+    .unwrap();
     assert_eq!(b.system.modes(), 30);
     let t = std::time::Instant::now();
     let (u, f, m) = flutter(&b);
@@ -276,7 +272,7 @@ fn invalid_modal_structures_name_the_field() {
             "modal/modes/0",
         ),
     ];
-    let spec = || whole((&theodorsen()).into(), section());
+    let spec = || StripSpec::whole((&theodorsen()).into(), section());
     assert!(assemble(&good(), &[spec()]).is_ok());
     for (mutate, want) in cases {
         let mut m = good();
