@@ -21,11 +21,14 @@ paths:
         required: true
       responses:
         '200':
-          description: Metrics
+          description: 'Metrics (JSON; with Accept: image/svg+xml an SVG plot of both histories with the metric values)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Metrics'
+            image/svg+xml:
+              schema:
+                type: string
         '400':
           $ref: '#/components/responses/Problem'
         '408':
@@ -63,12 +66,15 @@ paths:
         required: true
       responses:
         '200':
-          description: 'Result (the diagram as CSV with Accept: text/csv)'
+          description: 'Result (the diagram as CSV with Accept: text/csv; with Accept: image/svg+xml a plot: V-f / V-g of the diagram, or the search''s growth rates and frequencies, U_cr marked and its interval shaded)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlutterResponse'
             text/csv:
+              schema:
+                type: string
+            image/svg+xml:
               schema:
                 type: string
         '202':
@@ -340,12 +346,15 @@ paths:
         required: true
       responses:
         '200':
-          description: 'Result (the diagram as CSV with Accept: text/csv)'
+          description: 'Result (the diagram as CSV with Accept: text/csv; with Accept: image/svg+xml a plot: V-f / V-g of the diagram, or the search''s growth rates and frequencies, U_cr marked and its interval shaded)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/FlutterResponse'
             text/csv:
+              schema:
+                type: string
+            image/svg+xml:
               schema:
                 type: string
         '202':
@@ -415,6 +424,31 @@ paths:
         '422':
           $ref: '#/components/responses/Problem'
         '504':
+          $ref: '#/components/responses/Problem'
+  /models/{id}/selection.svg:
+    get:
+      tags:
+      - models
+      summary: The selection's validation error over neurons x lambda, the choice marked (SVG).
+      operationId: selection_plot
+      parameters:
+      - name: id
+        in: path
+        description: Model id.
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      responses:
+        '200':
+          description: Validation MSE against lambda, a line per neuron count, per motion and target
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '404':
+          $ref: '#/components/responses/Problem'
+        '422':
           $ref: '#/components/responses/Problem'
   /models/{id}/train:
     post:

@@ -7,7 +7,7 @@
 //!   [`limit`] reads every body under the size limit before a handler runs.
 //! - `routes`: one router per resource, each handler documented where it is defined;
 //!   [`openapi`]: the contract generated from them; [`dto`]: the wire types; [`csv`]: CSV
-//!   bodies in and tables out; [`metrics`]: Prometheus and the access log; [`serve`]:
+//!   bodies in and tables out; [`figures`]: what each SVG answer draws; [`metrics`]: Prometheus and the access log; [`serve`]:
 //!   the accept loop.
 
 pub mod config;
@@ -15,6 +15,7 @@ pub mod csv;
 pub mod dto;
 pub mod error;
 pub mod extract;
+pub mod figures;
 pub mod jobs;
 mod limit;
 pub mod metrics;

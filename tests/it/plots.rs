@@ -104,6 +104,182 @@ fn derivatives_answer_an_svg_of_the_api_numbers() {
     roxmltree::Document::parse(&svg).expect("valid XML");
 }
 
+fn svg(
+    s: &crate::common::server::Server,
+    name: &str,
+    method: &str,
+    path: &str,
+    body: Option<&str>,
+) -> String {
+    let (st, ct, svg) = s.call(
+        method,
+        path,
+        body,
+        &[
+            ("content-type", "application/json"),
+            ("accept", "image/svg+xml"),
+        ],
+    );
+    assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{path}: {svg}");
+    assert!(svg.len() < 300_000, "{path}: {} bytes", svg.len());
+    // For people to look at.
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/plots");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join(format!("{name}.svg")), &svg).unwrap();
+    svg
+}
+
+fn texts<'a>(doc: &'a roxmltree::Document<'a>) -> Vec<&'a str> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect()
+}
+
+/// Centres of the filled circles (evaluated points) in a colour.
+fn dots(doc: &roxmltree::Document<'_>, fill: &str) -> Vec<(f64, f64)> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(fill))
+        .map(|n| {
+            let c = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
+            (c("cx"), c("cy"))
+        })
+        .collect()
+}
+
+/// Flutter (search and V-f / V-g), the selection and /compare as SVG: titled, labelled,
+/// U_cr marked, and the plotted points the JSON answer's numbers.
+#[test]
+fn flutter_selection_and_compare_answer_svgs_of_the_api_numbers() {
+    let dir = scratch("plots-flutter");
+    std::fs::copy(crate::common::BUNDLED_FILE, dir.join("flat-plate.aeroelm")).unwrap();
+    let s = start(&dir, config(None, 1 << 20));
+    let structure = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
+        "pitch_frequency": 0.278, "damping_ratio": 0.01});
+    // The frequency-domain search: its evaluated growth rates as dots.
+    let body = json!({"structure": structure, "method": "frequency-domain"}).to_string();
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &serde_json::from_str(&body).unwrap(),
+    );
+    assert_eq!(st, 200, "{d}");
+    let doc_text = svg(
+        &s,
+        "flutter-search",
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&body),
+    );
+    let doc = roxmltree::Document::parse(&doc_text).expect("valid XML");
+    let t = texts(&doc);
+    assert!(
+        t.iter().any(|x| x.contains("flat-plate v1: flutter")),
+        "{t:?}"
+    );
+    let u = d["critical_wind_speed"].as_f64().unwrap();
+    assert!(t.contains(&format!("U_cr = {u:.2} m/s").as_str()), "{t:?}");
+    assert!(t.iter().any(|x| x.starts_with("90 % interval")), "{t:?}");
+    assert_eq!(t.iter().filter(|x| **x == "U (m/s)").count(), 2);
+    let mut it: Vec<(f64, f64)> = d["iterations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| {
+            (
+                i["wind_speed"].as_f64().unwrap(),
+                i["growth_rate"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    it.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let points = dots(&doc, "#1F77B4");
+    // Two panels of dots: growth rates, then frequencies.
+    let growth = &points[..it.len()];
+    check_affine(
+        growth,
+        &it.iter().map(|p| p.1).collect::<Vec<_>>(),
+        "growth rate",
+    );
+
+    // A V-f / V-g diagram: a line per mode and panel, its frequencies the JSON's.
+    let speeds: Vec<f64> = (0..40).map(|i| 10.0 + 2.0 * f64::from(i)).collect();
+    let body = json!({"structure": structure, "diagram": {"wind_speeds": speeds}}).to_string();
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &serde_json::from_str(&body).unwrap(),
+    );
+    assert_eq!(st, 200, "{d}");
+    let doc_text = svg(
+        &s,
+        "flutter-diagram",
+        "POST",
+        "/models/flat-plate/flutter",
+        Some(&body),
+    );
+    let doc = roxmltree::Document::parse(&doc_text).expect("valid XML");
+    let t = texts(&doc);
+    assert!(
+        t.contains(&"V-f") && t.contains(&"V-g") && t.contains(&"mode 1"),
+        "{t:?}"
+    );
+    let f0: Vec<f64> = d["diagram"]["modes"][0]["frequency"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let lines = polylines(&doc, "#2CA02C", "1");
+    assert_eq!(lines.len(), 2, "mode 0 in V-f and V-g");
+    check_affine(&lines[0], &f0, "mode 0 frequency");
+
+    // The selection: a panel per motion and target, the choice in the legend.
+    let doc_text = svg(
+        &s,
+        "selection",
+        "GET",
+        "/models/flat-plate/selection.svg",
+        None,
+    );
+    let doc = roxmltree::Document::parse(&doc_text).expect("valid XML");
+    let t = texts(&doc);
+    let (_, _, m) = s.call("GET", "/models/flat-plate", None, &[]);
+    let m: serde_json::Value = serde_json::from_str(&m).unwrap();
+    for c in [
+        "C_L from heave",
+        "C_M from heave",
+        "C_L from pitch",
+        "C_M from pitch",
+    ] {
+        assert!(t.contains(&c), "no panel {c}: {t:?}");
+    }
+    let n = m["components"]["cl_h"]["neurons"].as_u64().unwrap();
+    assert!(
+        t.contains(&format!("chosen: {n} neurons").as_str()),
+        "{t:?}"
+    );
+    assert_eq!(
+        dots(&doc, "#1F77B4").len(),
+        5,
+        "one chosen cell per panel, and the legend's"
+    );
+
+    // /compare: both histories and the seven metric values the JSON answer gives.
+    let x: Vec<f64> = (0..200).map(|k| (0.1 * f64::from(k)).sin()).collect();
+    let y: Vec<f64> = x.iter().map(|v| 0.9 * v).collect();
+    let body = json!({"reference": x, "candidate": y, "dt": 0.05}).to_string();
+    let (st, metrics) = s.json("POST", "/compare", &serde_json::from_str(&body).unwrap());
+    assert_eq!(st, 200, "{metrics}");
+    let doc_text = svg(&s, "compare", "POST", "/compare", Some(&body));
+    let doc = roxmltree::Document::parse(&doc_text).expect("valid XML");
+    let t = texts(&doc);
+    let rms = metrics["rms"].as_f64().unwrap();
+    assert!(t.contains(&format!("rms {rms:.3}").as_str()), "{t:?}");
+    check_affine(&polylines(&doc, "#1F77B4", "2")[0], &y, "candidate");
+}
+
 /// The pixel y of each point is a + b * value with b < 0 (up is larger), to a pixel.
 fn check_affine(line: &[(f64, f64)], values: &[f64], name: &str) {
     assert_eq!(line.len(), values.len(), "{name}: points");

@@ -12,6 +12,7 @@ use crate::http::dto::{
 };
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
 use crate::http::extract::{Body, ModelId, wants_csv, wants_svg};
+use crate::http::figures;
 use crate::http::state::AppState;
 use crate::plot;
 use axum::Json;
@@ -85,8 +86,8 @@ pub(super) struct TableAnswer {
 /// `Accept: image/svg+xml`.
 pub(super) fn table_response(headers: &HeaderMap, a: TableAnswer) -> Result<Response, Problem> {
     Ok(if wants_svg(headers) {
-        let svg = plot::derivatives(&a.table, a.bands.as_ref(), a.reference.as_ref(), &a.title)?;
-        ([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response()
+        let fig = figures::derivatives(&a.table, a.bands.as_ref(), a.reference.as_ref(), a.title);
+        svg_response(&fig)?
     } else if wants_csv(headers) {
         let body = csv::table(&a.table, a.bands.as_ref());
         ([(header::CONTENT_TYPE, "text/csv")], body).into_response()
@@ -100,6 +101,12 @@ pub(super) fn table_response(headers: &HeaderMap, a: TableAnswer) -> Result<Resp
         })
         .into_response()
     })
+}
+
+/// A figure as an `image/svg+xml` answer.
+pub(super) fn svg_response(fig: &plot::Figure) -> Result<Response, Problem> {
+    let svg = plot::render(fig)?;
+    Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
 }
 
 /// Scanlan's flutter derivatives H1*..A4* extracted from the model.
@@ -159,21 +166,36 @@ async fn derivatives(
 #[utoipa::path(post, path = "/compare", operation_id = "compare", tag = "analysis",
     request_body = CompareRequest,
     responses(
-        (status = 200, description = "Metrics", body = MetricsDto),
+        (status = 200, description = "Metrics (JSON; with Accept: image/svg+xml an SVG plot of both histories with the metric values)", content(
+            (MetricsDto = "application/json"),
+            (String = "image/svg+xml"),
+        )),
         BodyProblems,
         TimeoutProblems,
     ))]
 async fn compare_series(
     State(st): State<Arc<AppState>>,
+    headers: HeaderMap,
     Body(req): Body<CompareRequest>,
-) -> Result<Json<MetricsDto>, Problem> {
+) -> Result<Response, Problem> {
     let opts = CompareOptions {
         phase_time_scale: req.phase_time_scale,
         band: None,
     };
     // No checkpoints inside; the cost is bounded by the body limit and the DTW cap.
-    let m = st
-        .analysis(move |_| Ok(compare(&req.reference, &req.candidate, req.dt, &opts)?))
+    let (m, req) = st
+        .analysis(move |_| {
+            let m = compare(&req.reference, &req.candidate, req.dt, &opts)?;
+            Ok((MetricsDto::from(m), req))
+        })
         .await?;
-    Ok(Json(m.into()))
+    if wants_svg(&headers) {
+        return svg_response(&figures::compare(
+            &req.reference,
+            &req.candidate,
+            req.dt,
+            &m,
+        ));
+    }
+    Ok(Json(m).into_response())
 }

@@ -1,6 +1,7 @@
 //! Flutter: on the model in the path, or (`POST /flutter`) on a stored model or a
 //! derivative table; of a 2-DOF section (`structure`) or a whole bridge (`modal`).
 
+use super::analysis::svg_response;
 use super::bridge::{BridgePlan, Whole};
 use crate::aero::derivatives::extract;
 use crate::aero::records::Section;
@@ -15,7 +16,8 @@ use crate::http::dto::{
     StructureDto, TableFlutterRequest, parse_model_flutter,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
-use crate::http::extract::{Body, ModelId, wants_csv};
+use crate::http::extract::{Body, ModelId, wants_csv, wants_svg};
+use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
 use crate::http::work::{Outcome, TimeLimit};
@@ -45,9 +47,10 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
     ),
     request_body = ModelFlutterRequest,
     responses(
-        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv)", content(
+        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv; with Accept: image/svg+xml a plot: V-f / V-g of the diagram, or the search's growth rates and frequencies, U_cr marked and its interval shaded)", content(
             (FlutterResponse = "application/json"),
             (String = "text/csv"),
+            (String = "image/svg+xml"),
         )),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
@@ -72,9 +75,10 @@ async fn model_flutter(
     params(("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})")),
     request_body = FlutterRequest,
     responses(
-        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv)", content(
+        (status = 200, description = "Result (the diagram as CSV with Accept: text/csv; with Accept: image/svg+xml a plot: V-f / V-g of the diagram, or the search's growth rates and frequencies, U_cr marked and its interval shaded)", content(
             (FlutterResponse = "application/json"),
             (String = "text/csv"),
+            (String = "image/svg+xml"),
         )),
         (status = 202, description = "Running as a job", body = JobView,
             headers(("Location" = String, description = "/jobs/{id}"))),
@@ -132,18 +136,23 @@ fn bridge_parts(modal: ModalDto) -> (ModalInput, Option<Vec<SpanSectionDto>>) {
     (modal.structure(), modal.sections)
 }
 
-/// The answer as JSON, or its diagram as CSV when asked for and present.
-fn answer(headers: &HeaderMap, r: FlutterResponse) -> Response {
-    match (&r.diagram, wants_csv(headers)) {
+/// The answer as JSON, its plot on `Accept: image/svg+xml` (titled `title`), or its
+/// diagram as CSV when asked for and present.
+fn answer(headers: &HeaderMap, r: FlutterResponse, title: String) -> Result<Response, Problem> {
+    if wants_svg(headers) {
+        return svg_response(&figures::flutter(&r, title));
+    }
+    Ok(match (&r.diagram, wants_csv(headers)) {
         (Some(d), true) => ([(header::CONTENT_TYPE, "text/csv")], d.csv()).into_response(),
         _ => Json(r).into_response(),
-    }
+    })
 }
 
 /// Runs heavy flutter work on a worker, or as a job; renders the synchronous answer.
 async fn run_heavy(
     st: &Arc<AppState>,
     headers: &HeaderMap,
+    title: String,
     work: impl FnOnce(Par, Control<'_>) -> Result<FlutterResponse, Problem> + Send + 'static,
 ) -> Result<Response, Problem> {
     let outcome = st
@@ -151,10 +160,10 @@ async fn run_heavy(
             st.heavy(job, TimeLimit::Analysis, work).await
         })
         .await?;
-    Ok(match outcome {
-        Outcome::Done(r) => answer(headers, r),
-        Outcome::Accepted(r) => r,
-    })
+    match outcome {
+        Outcome::Done(r) => answer(headers, r, title),
+        Outcome::Accepted(r) => Ok(r),
+    }
 }
 
 async fn run_model_flutter(
@@ -164,6 +173,7 @@ async fn run_model_flutter(
     req: ModelFlutterRequest,
 ) -> Result<Response, Problem> {
     let frame = frame(req.structure, req.modal)?;
+    let title = format!("{} v{}: flutter", m.id, m.version);
     let diagram = req.diagram.map(|d| d.wind_speeds);
     let (structure, sections) = match frame {
         Frame::Bridge(modal) => bridge_parts(modal),
@@ -177,7 +187,7 @@ async fn run_model_flutter(
                 ..SearchOptions::default()
             };
             check_options(&opts)?;
-            return run_heavy(st, headers, move |par, ctl| {
+            return run_heavy(st, headers, title, move |par, ctl| {
                 section_flutter(&m, &s, &opts, method, ctl, par)
             })
             .await;
@@ -198,7 +208,7 @@ async fn run_model_flutter(
         req.tolerance,
         diagram,
     )?;
-    run_heavy(st, headers, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, headers, title, move |_, ctl| plan.run(ctl)).await
 }
 
 async fn table_flutter(
@@ -208,6 +218,7 @@ async fn table_flutter(
 ) -> Result<Response, Problem> {
     let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
     let section = Section::from(req.section);
+    let title = "derivative table: flutter".to_string();
     let diagram = req.diagram.map(|d| d.wind_speeds);
     let (structure, sections) = match frame(req.structure, req.modal)? {
         Frame::Bridge(modal) => bridge_parts(modal),
@@ -221,10 +232,11 @@ async fn table_flutter(
                 .analysis(move |_| Ok(frequency_domain(&table, &section, &s, range)?))
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
-            return Ok(answer(
+            return answer(
                 headers,
                 FlutterResponse::new(result, Method::FrequencyDomain, seconds),
-            ));
+                title,
+            );
         }
     };
     let plan = BridgePlan::new(
@@ -236,7 +248,7 @@ async fn table_flutter(
         None,
         diagram,
     )?;
-    run_heavy(st, headers, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, headers, title, move |_, ctl| plan.run(ctl)).await
 }
 
 fn section_flutter(

@@ -1,11 +1,13 @@
 //! `/models`: list, read, delete, and train (JSON or CSV).
 
+use super::analysis::svg_response;
 use crate::aero::records::RecordInput;
 use crate::aero::training::train;
 use crate::http::csv::{self, CsvQuery};
 use crate::http::dto::{ModelList, ModelSummary, TrainRequest};
 use crate::http::error::{AuthProblems, BodyProblems, BusyProblems, ModelProblems, Problem};
 use crate::http::extract::{Authorized, Body, ModelId};
+use crate::http::figures;
 use crate::http::jobs::{Job, JobView, Kind};
 use crate::http::state::AppState;
 use crate::http::work::{Outcome, TimeLimit};
@@ -22,6 +24,29 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(list_models))
         .routes(routes!(get_model, delete_model))
         .routes(routes!(train_model))
+        .routes(routes!(selection_plot))
+}
+
+/// The selection's validation error over neurons x lambda, the choice marked (SVG).
+#[utoipa::path(get, path = "/models/{id}/selection.svg", operation_id = "selection_plot", tag = "models",
+    params(ModelId),
+    responses(
+        (status = 200, description = "Validation MSE against lambda, a line per neuron count, per motion and target", body = String, content_type = "image/svg+xml"),
+        ModelProblems,
+    ))]
+async fn selection_plot(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+) -> Result<Response, Problem> {
+    let m = st.models.get(&id)?;
+    if m.model.heave.selection.is_none() && m.model.pitch.selection.is_none() {
+        return Err(Problem::new(
+            StatusCode::NOT_FOUND,
+            "no-selection",
+            "this model's neurons and lambda were given, not selected: there is no selection to plot",
+        ));
+    }
+    svg_response(&figures::selection(&m))
 }
 
 /// All models.
