@@ -406,11 +406,14 @@ paths:
         required: true
       responses:
         '200':
-          description: Forces
+          description: 'Forces (JSON; with Accept: image/svg+xml a plot of the motions and the predicted C_L and C_M with their components against time)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Prediction'
+            image/svg+xml:
+              schema:
+                type: string
         '400':
           $ref: '#/components/responses/Problem'
         '404':

@@ -4,7 +4,7 @@
 
 use crate::aero::derivatives::{Bands, DerivativeTable};
 use crate::elm::select::SelectionReport;
-use crate::http::dto::{FlutterResponse, MetricsDto};
+use crate::http::dto::{FlutterResponse, MetricsDto, PredictionDto};
 use crate::plot::{Band, Figure, Look, Panel, Series};
 use crate::store::StoredModel;
 
@@ -244,5 +244,60 @@ pub fn compare(reference: &[f64], candidate: &[f64], dt: f64, m: &MetricsDto) ->
             ..Panel::default()
         }],
         notes,
+    }
+}
+
+/// A prediction: the motions given and the predicted C_L and C_M (with their heave and
+/// pitch components) against time.
+pub fn prediction(
+    motion: [(&str, Option<&[f64]>); 2],
+    dt: f64,
+    p: &PredictionDto,
+    title: String,
+) -> Figure {
+    let trace = |x: &[f64]| {
+        (x.iter().enumerate())
+            .map(|(k, y)| (k as f64 * dt, *y))
+            .collect::<Vec<_>>()
+    };
+    let panel = |caption: &str, y_label: &str, series: Vec<Series>, legend: bool| Panel {
+        caption: caption.into(),
+        x_label: "t (s)".into(),
+        y_label: y_label.into(),
+        series,
+        legend,
+        ..Panel::default()
+    };
+    let mut panels: Vec<Panel> = motion
+        .iter()
+        .filter_map(|(name, x)| {
+            x.map(|x| {
+                panel(
+                    name,
+                    name,
+                    vec![series("motion", Look::Reference, trace(x))],
+                    false,
+                )
+            })
+        })
+        .collect();
+    let c = &p.components;
+    for (name, total, from_h, from_a) in [
+        ("C_L", &p.cl, &c.cl_h, &c.cl_a),
+        ("C_M", &p.cm, &c.cm_h, &c.cm_a),
+    ] {
+        let legend = name == "C_L";
+        let s = vec![
+            series("from heave", Look::Palette(0), trace(from_h)),
+            series("from pitch", Look::Palette(1), trace(from_a)),
+            series("total", Look::Main, trace(total)),
+        ];
+        panels.push(panel(name, &format!("{name} (-)"), s, legend));
+    }
+    Figure {
+        title,
+        columns: 2,
+        panels,
+        notes: Vec::new(),
     }
 }

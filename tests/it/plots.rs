@@ -148,10 +148,10 @@ fn dots(doc: &roxmltree::Document<'_>, fill: &str) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Flutter (search and V-f / V-g), the selection and /compare as SVG: titled, labelled,
+/// Flutter (search and V-f / V-g), the selection, forces and /compare as SVG: titled, labelled,
 /// U_cr marked, and the plotted points the JSON answer's numbers.
 #[test]
-fn flutter_selection_and_compare_answer_svgs_of_the_api_numbers() {
+fn flutter_selection_predict_and_compare_answer_svgs_of_the_api_numbers() {
     let dir = scratch("plots-flutter");
     std::fs::copy(crate::common::BUNDLED_FILE, dir.join("flat-plate.aeroelm")).unwrap();
     let s = start(&dir, config(None, 1 << 20));
@@ -265,6 +265,37 @@ fn flutter_selection_and_compare_answer_svgs_of_the_api_numbers() {
         5,
         "one chosen cell per panel, and the legend's"
     );
+
+    // Forces: the motions and C_L, C_M against time, the totals the JSON's.
+    let h: Vec<f64> = (0..300)
+        .map(|k| 0.5 * (0.06 * f64::from(k)).sin())
+        .collect();
+    let body = json!({"wind_speed": 40.0, "dt": 0.05, "heave": h}).to_string();
+    let (st, p) = s.json(
+        "POST",
+        "/models/flat-plate/predict",
+        &serde_json::from_str(&body).unwrap(),
+    );
+    assert_eq!(st, 200, "{p}");
+    let doc_text = svg(
+        &s,
+        "predict",
+        "POST",
+        "/models/flat-plate/predict",
+        Some(&body),
+    );
+    let doc = roxmltree::Document::parse(&doc_text).expect("valid XML");
+    let t = texts(&doc);
+    assert!(
+        t.contains(&"h (m)") && t.contains(&"C_L") && !t.contains(&"alpha (rad)"),
+        "{t:?}"
+    );
+    let totals = polylines(&doc, "#1F77B4", "2");
+    assert_eq!(totals.len(), 2, "C_L and C_M totals");
+    for (line, k) in totals.iter().zip(["cl", "cm"]) {
+        let v: Vec<f64> = serde_json::from_value(p[k].clone()).unwrap();
+        check_affine(line, &v, k);
+    }
 
     // /compare: both histories and the seven metric values the JSON answer gives.
     let x: Vec<f64> = (0..200).map(|k| (0.1 * f64::from(k)).sin()).collect();

@@ -39,7 +39,10 @@ const INLINE_SAMPLES: usize = 20_000;
     params(ModelId),
     request_body = PredictionRequest,
     responses(
-        (status = 200, description = "Forces", body = PredictionDto),
+        (status = 200, description = "Forces (JSON; with Accept: image/svg+xml a plot of the motions and the predicted C_L and C_M with their components against time)", content(
+            (PredictionDto = "application/json"),
+            (String = "image/svg+xml"),
+        )),
         BodyProblems,
         ModelProblems,
         TimeoutProblems,
@@ -47,23 +50,35 @@ const INLINE_SAMPLES: usize = 20_000;
 async fn predict(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    headers: HeaderMap,
     Body(req): Body<PredictionRequest>,
-) -> Result<Json<PredictionDto>, Problem> {
+) -> Result<Response, Problem> {
     let m = st.models.get(&id)?;
+    let title = format!("{} v{}: forces", m.id, m.version);
     let req = PredictionInput::from(req);
     let n = req
         .heave
         .as_ref()
         .or(req.pitch.as_ref())
         .map_or(0, Vec::len);
-    let run = move || Ok(m.model.predict(&req, Par::Seq)?);
+    let run = move || {
+        let p = m.model.predict(&req, Par::Seq)?;
+        Ok((PredictionDto::from(p), req))
+    };
     // The prediction itself has no checkpoints; its cost is bounded by the body limit.
-    let p = if n <= INLINE_SAMPLES {
+    let (p, req) = if n <= INLINE_SAMPLES {
         run()?
     } else {
         st.analysis(move |_| run()).await?
     };
-    Ok(Json(p.into()))
+    if wants_svg(&headers) {
+        let motion = [
+            ("h (m)", req.heave.as_deref()),
+            ("alpha (rad)", req.pitch.as_deref()),
+        ];
+        return svg_response(&figures::prediction(motion, req.dt, &p, title));
+    }
+    Ok(Json(p).into_response())
 }
 
 /// A derivative table and what comes with it, to answer in the format asked for.
