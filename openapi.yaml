@@ -7,6 +7,19 @@ info:
     identifier: MIT
   version: 0.1.0
 paths:
+  /:
+    get:
+      tags:
+      - page
+      summary: 'The browser page: models, training with progress, derivative and flutter plots.'
+      operationId: page
+      responses:
+        '200':
+          description: The page
+          content:
+            text/html:
+              schema:
+                type: string
   /compare:
     post:
       tags:

@@ -5,6 +5,7 @@
 mod common;
 
 mod bands;
+mod browser;
 mod container;
 mod contract;
 mod crash;

@@ -8,6 +8,7 @@ mod flutter;
 mod health;
 mod jobs;
 mod models;
+mod page;
 mod reference;
 
 use super::state::AppState;
@@ -23,4 +24,5 @@ pub fn all() -> OpenApiRouter<Arc<AppState>> {
         .merge(flutter::router())
         .merge(jobs::router())
         .merge(reference::router())
+        .merge(page::router())
 }
