@@ -683,6 +683,39 @@ paths:
           $ref: '#/components/responses/Problem'
         '422':
           $ref: '#/components/responses/Problem'
+  /reference/nonlinear-plate/records:
+    post:
+      tags:
+      - reference
+      summary: |-
+        Generated records of the non-linear reference section (the Jones-Wagner flat plate
+        whose circulatory input saturates at a_s): a train body ready to POST.
+      operationId: nonlinear_plate_records
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/NonlinearPlateRecordsRequest'
+        required: true
+      responses:
+        '200':
+          description: Train body
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GeneratedRecords'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
 components:
   schemas:
     AutoOr_f64:
@@ -1779,6 +1812,80 @@ components:
           format: int64
           description: 'Version: 1 for a new id, +1 on every retraining.'
           minimum: 0
+    NonlinearPlateRecordsRequest:
+      type: object
+      description: |-
+        `POST /reference/nonlinear-plate/records`: the flat plate's options (every field
+        optional) and the saturation. Defaults: ten reduced velocities 2..15.5, pitch
+        amplitudes 0.5-12 degrees, heave amplitudes by the paper's rule
+        h = tan(a) U / (2 pi f), 40 points per cycle, 2 cycles, a_s = 6 degrees.
+      properties:
+        air_density:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: rho (kg/m^3).
+        cycles:
+          type:
+          - integer
+          - 'null'
+          description: Cycles per record.
+          minimum: 0
+        heave_amplitudes:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Heave amplitudes (m); default by the paper's rule from the pitch amplitudes.
+        linear:
+          type:
+          - boolean
+          - 'null'
+          description: '`true`: no saturation (the linear Jones-Wagner plate); not with `saturation_angle`.'
+        pitch_amplitudes:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Pitch amplitudes (rad).
+        points_per_cycle:
+          type:
+          - integer
+          - 'null'
+          description: Samples per cycle.
+          minimum: 0
+        reduced_velocities:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Reduced velocities v_r = U / (f B).
+        saturation_angle:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Saturation angle a_s (rad) of the circulatory input, in (0, pi/2].
+        width:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: B (m).
+        wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: U (m/s) of every record.
+      additionalProperties: false
     Prediction:
       type: object
       description: Forces predicted for a motion history.

@@ -8,6 +8,7 @@ pub mod error;
 pub mod flat_plate;
 pub mod metrics;
 pub mod model;
+pub mod nonlinear_plate;
 pub mod records;
 pub mod study;
 pub mod theodorsen;

@@ -132,7 +132,7 @@ impl<'m> Aero<'m> {
 }
 
 /// Least-squares slope of y on x and its standard error.
-fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
+pub fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
     let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
@@ -151,67 +151,71 @@ fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
     (b, se)
 }
 
-/// Simulates the section at wind speed `u` from an initial pitch displacement.
-pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
-    let dt = opts.dt.unwrap_or(2.0 * PI / s.omega_a / 100.0);
-    let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
-    let mut aero = Aero::new(model, u);
-    let (h_max, a_max) = (
-        model.heave.domain.amplitude[1],
-        model.pitch.domain.amplitude[1],
-    );
-    let a_min = model.pitch.domain.amplitude[0];
-    let (hs, as_) = (h_max.max(1e-12), a_max.max(1e-12));
-    // Structural coefficients per DOF: mass, damping, stiffness.
-    let dofs = [
-        (
-            s.mass,
-            2.0 * s.mass * s.zeta_h * s.omega_h,
-            s.mass * s.omega_h * s.omega_h,
-        ),
-        (
-            s.inertia,
-            2.0 * s.inertia * s.zeta_a * s.omega_a,
-            s.inertia * s.omega_a * s.omega_a,
-        ),
-    ];
-    let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
-    // State [heave, pitch]: displacement, velocity, acceleration.
-    let a0 = opts.initial_fraction * a_max;
-    let mut x = [0.0, a0];
-    let mut v = [0.0; 2];
-    let mut a = {
-        let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
-        [
-            (l - dofs[0].2 * x[0]) / dofs[0].0,
-            (m - dofs[1].2 * x[1]) / dofs[1].0,
-        ]
-    };
-    let energy = |x: [f64; 2], v: [f64; 2]| {
-        (x[0] / hs).powi(2)
-            + (v[0] / (s.omega_h * hs)).powi(2)
-            + (x[1] / as_).powi(2)
-            + (v[1] / (s.omega_a * as_)).powi(2)
-    };
-    let transient = (3.0 * 2.0 * PI / s.omega_a / dt) as usize;
-    let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
-    let (mut e_prev2, mut e_prev) = (f64::NAN, energy(x, v));
-    let mut pitch_hist = Vec::with_capacity(steps.min(1 << 20));
-    let mut unconverged = 0;
-    let mut left_domain = false;
-    let mut done = 0;
-    // The chord method: Newton's iteration with the 2 x 2 Jacobian of the step map
-    // a_{n+1} -> F(u*, v*, a_{n+1}) frozen at the initial state. It removes the linear part
-    // of the aerodynamic coupling from the iteration; with the extrapolated first guess
-    // it takes 2-3 evaluations per step at the default tolerance.
-    let step_forces = |aero: &mut Aero<'_>, up: [f64; 2], vp: [f64; 2], an: [f64; 2]| {
-        let un = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
-        let vn = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
-        let (l, m) = aero.forces([un[0], vn[0], an[0]], [un[1], vn[1], an[1]]);
-        [l, m]
-    };
-    let scale = [s.omega_h * s.omega_h * hs, s.omega_a * s.omega_a * as_];
-    let jacobian = {
+/// The Newmark integrator of the section under the model's forces, one step at a time:
+/// the state (displacement, velocity, acceleration of heave and pitch) after each step.
+pub struct Integrator<'m> {
+    aero: Aero<'m>,
+    dt: f64,
+    /// Per DOF: mass, damping, stiffness.
+    dofs: [(f64, f64, f64); 2],
+    eff: [f64; 2],
+    /// (diag(eff) - J)^{-1} of the chord method.
+    jacobian: [[f64; 2]; 2],
+    scale: [f64; 2],
+    tolerance: f64,
+    max_iterations: usize,
+    /// Heave, pitch displacement.
+    pub x: [f64; 2],
+    /// Velocities.
+    pub v: [f64; 2],
+    /// Accelerations.
+    pub a: [f64; 2],
+    a_prev: [f64; 2],
+}
+
+impl<'m> Integrator<'m> {
+    /// At rest at the displacements `initial` [h, a] (the trained amplitudes scale the
+    /// iteration's tolerance).
+    pub fn new(
+        model: &'m SectionModel,
+        s: &Modal,
+        u: f64,
+        dt: f64,
+        initial: [f64; 2],
+        opts: &SimulationOptions,
+    ) -> Self {
+        let mut aero = Aero::new(model, u);
+        let (hs, as_) = (
+            model.heave.domain.amplitude[1].max(1e-12),
+            model.pitch.domain.amplitude[1].max(1e-12),
+        );
+        let dofs = [
+            (
+                s.mass,
+                2.0 * s.mass * s.zeta_h * s.omega_h,
+                s.mass * s.omega_h * s.omega_h,
+            ),
+            (
+                s.inertia,
+                2.0 * s.inertia * s.zeta_a * s.omega_a,
+                s.inertia * s.omega_a * s.omega_a,
+            ),
+        ];
+        let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
+        let x = initial;
+        let v = [0.0; 2];
+        let a = {
+            let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
+            [
+                (l - dofs[0].2 * x[0]) / dofs[0].0,
+                (m - dofs[1].2 * x[1]) / dofs[1].0,
+            ]
+        };
+        let scale = [s.omega_h * s.omega_h * hs, s.omega_a * s.omega_a * as_];
+        // The chord method: Newton's iteration with the 2 x 2 Jacobian of the step map
+        // a_{n+1} -> F(u*, v*, a_{n+1}) frozen at the initial state. It removes the linear
+        // part of the aerodynamic coupling from the iteration; with the extrapolated first
+        // guess it takes 2-3 evaluations per step at the default tolerance.
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
         let mut j = [[0.0; 2]; 2];
@@ -221,48 +225,117 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             ap[k] += d;
             am[k] -= d;
             let (fp, fm) = (
-                step_forces(&mut aero, up, vp, ap),
-                step_forces(&mut aero, up, vp, am),
+                step_forces(&mut aero, dt, up, vp, ap),
+                step_forces(&mut aero, dt, up, vp, am),
             );
             for i in 0..2 {
                 j[i][k] = (fp[i] - fm[i]) / (2.0 * d);
             }
         }
-        // (diag(eff) - J)^{-1}
         let m = [[eff[0] - j[0][0], -j[0][1]], [-j[1][0], eff[1] - j[1][1]]];
         let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        [
+        let jacobian = [
             [m[1][1] / det, -m[0][1] / det],
             [-m[1][0] / det, m[0][0] / det],
-        ]
-    };
-    let mut a_prev = a;
-    for n in 1..=steps {
+        ];
+        Self {
+            aero,
+            dt,
+            dofs,
+            eff,
+            jacobian,
+            scale,
+            tolerance: opts.tolerance,
+            max_iterations: opts.max_iterations,
+            x,
+            v,
+            a,
+            a_prev: a,
+        }
+    }
+
+    /// One step; false when the fixed point did not converge within the iterations.
+    pub fn step(&mut self) -> bool {
+        let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
         // Linear extrapolation of the acceleration as the first guess.
-        let mut an = [0, 1].map(|i| 2.0 * a[i] - a_prev[i]);
+        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
         let mut converged = false;
-        for _ in 0..opts.max_iterations {
-            let f = step_forces(&mut aero, up, vp, an);
-            let r = [0, 1].map(|i| eff[i] * an[i] + dofs[i].1 * vp[i] + dofs[i].2 * up[i] - f[i]);
-            let delta = [0, 1].map(|i| jacobian[i][0] * r[0] + jacobian[i][1] * r[1]);
+        for _ in 0..self.max_iterations {
+            let f = step_forces(&mut self.aero, dt, up, vp, an);
+            let r = [0, 1].map(|i| {
+                self.eff[i] * an[i] + self.dofs[i].1 * vp[i] + self.dofs[i].2 * up[i] - f[i]
+            });
+            let j = &self.jacobian;
+            let delta = [0, 1].map(|i| j[i][0] * r[0] + j[i][1] * r[1]);
             let change = (0..2)
-                .map(|i| delta[i].abs() / (an[i].abs() + scale[i]))
+                .map(|i| delta[i].abs() / (an[i].abs() + self.scale[i]))
                 .fold(0.0, f64::max);
             an = [0, 1].map(|i| an[i] - delta[i]);
-            if change <= opts.tolerance {
+            if change <= self.tolerance {
                 converged = true;
                 break;
             }
         }
-        if !converged {
+        self.a_prev = a;
+        self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
+        self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
+        self.a = an;
+        converged
+    }
+
+    /// Lift (N/m) and moment (N m/m) at the current state.
+    pub fn forces(&mut self) -> (f64, f64) {
+        let (x, v, a) = (self.x, self.v, self.a);
+        self.aero.forces([x[0], v[0], a[0]], [x[1], v[1], a[1]])
+    }
+}
+
+/// The forces at the end of a step whose predictors are `up`, `vp`, for the end
+/// acceleration `an`.
+fn step_forces(aero: &mut Aero<'_>, dt: f64, up: [f64; 2], vp: [f64; 2], an: [f64; 2]) -> [f64; 2] {
+    let un = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
+    let vn = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
+    let (l, m) = aero.forces([un[0], vn[0], an[0]], [un[1], vn[1], an[1]]);
+    [l, m]
+}
+
+/// The normalised structural energy
+/// (h/h_s)^2 + (h'/(w_h h_s))^2 + (a/a_s)^2 + (a'/(w_a a_s))^2.
+pub fn energy(s: &Modal, scale: [f64; 2], x: [f64; 2], v: [f64; 2]) -> f64 {
+    let [hs, as_] = scale;
+    (x[0] / hs).powi(2)
+        + (v[0] / (s.omega_h * hs)).powi(2)
+        + (x[1] / as_).powi(2)
+        + (v[1] / (s.omega_a * as_)).powi(2)
+}
+
+/// Simulates the section at wind speed `u` from an initial pitch displacement.
+pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
+    let dt = opts.dt.unwrap_or(2.0 * PI / s.omega_a / 100.0);
+    let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
+    let (h_max, a_max) = (
+        model.heave.domain.amplitude[1],
+        model.pitch.domain.amplitude[1],
+    );
+    let a_min = model.pitch.domain.amplitude[0];
+    let scale = [h_max.max(1e-12), a_max.max(1e-12)];
+    let a0 = opts.initial_fraction * a_max;
+    let mut it = Integrator::new(model, s, u, dt, [0.0, a0], opts);
+    let energy = |x, v| energy(s, scale, x, v);
+    let transient = (3.0 * 2.0 * PI / s.omega_a / dt) as usize;
+    let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
+    let (mut e_prev2, mut e_prev) = (f64::NAN, energy(it.x, it.v));
+    let mut pitch_hist = Vec::with_capacity(steps.min(1 << 20));
+    let mut unconverged = 0;
+    let mut left_domain = false;
+    let mut done = 0;
+    for n in 1..=steps {
+        if !it.step() {
             unconverged += 1;
         }
-        a_prev = a;
-        x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
-        v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
-        a = an;
+        let (x, v) = (it.x, it.v);
         pitch_hist.push(x[1]);
         done = n;
         let e = energy(x, v);
@@ -276,7 +349,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             break;
         }
         if opts.early_stop && peak_t.len() >= 12 {
-            if x[1].abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / as_ {
+            if x[1].abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / scale[1] {
                 break;
             }
             if peak_t.len() % 4 == 0 {
@@ -291,7 +364,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
         0.5 * slope(&peak_t, &peak_ln).0
     } else if left_domain {
         // Grew out of the domain before the envelope could be fitted: the average rate.
-        (energy(x, v) / energy([0.0, a0], [0.0; 2])).ln() / (2.0 * done as f64 * dt)
+        (energy(it.x, it.v) / energy([0.0, a0], [0.0; 2])).ln() / (2.0 * done as f64 * dt)
     } else {
         0.0
     };

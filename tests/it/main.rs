@@ -16,6 +16,7 @@ mod hostile;
 mod http;
 mod modal_http;
 mod multimode;
+mod nonlinear;
 mod parsers_prop;
 mod plots;
 mod process;

@@ -3,8 +3,10 @@
 
 use super::bounds;
 use crate::aero::flat_plate::FlatPlateRecords;
+use crate::aero::nonlinear_plate::NonlinearPlateRecords;
 use crate::aero::records::{RecordInput, Sampling, Section};
 use crate::aero::training::{Choice, TrainingOptions};
+use crate::http::error::Problem;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -258,5 +260,66 @@ impl From<FlatPlateRecordsRequest> for FlatPlateRecords {
             points_per_cycle: r.points_per_cycle.unwrap_or(d.points_per_cycle),
             cycles: r.cycles.unwrap_or(d.cycles),
         }
+    }
+}
+
+/// `POST /reference/nonlinear-plate/records`: the flat plate's options (every field
+/// optional) and the saturation. Defaults: ten reduced velocities 2..15.5, pitch
+/// amplitudes 0.5-12 degrees, heave amplitudes by the paper's rule
+/// h = tan(a) U / (2 pi f), 40 points per cycle, 2 cycles, a_s = 6 degrees.
+#[derive(Debug, Clone, Deserialize, Default, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NonlinearPlateRecordsRequest {
+    /// B (m).
+    pub width: Option<f64>,
+    /// rho (kg/m^3).
+    pub air_density: Option<f64>,
+    /// U (m/s) of every record.
+    pub wind_speed: Option<f64>,
+    /// Reduced velocities v_r = U / (f B).
+    pub reduced_velocities: Option<Vec<f64>>,
+    /// Heave amplitudes (m); default by the paper's rule from the pitch amplitudes.
+    pub heave_amplitudes: Option<Vec<f64>>,
+    /// Pitch amplitudes (rad).
+    pub pitch_amplitudes: Option<Vec<f64>>,
+    /// Samples per cycle.
+    pub points_per_cycle: Option<usize>,
+    /// Cycles per record.
+    pub cycles: Option<usize>,
+    /// Saturation angle a_s (rad) of the circulatory input, in (0, pi/2].
+    pub saturation_angle: Option<f64>,
+    /// `true`: no saturation (the linear Jones-Wagner plate); not with `saturation_angle`.
+    pub linear: Option<bool>,
+}
+
+impl NonlinearPlateRecordsRequest {
+    /// The generator's options.
+    pub fn spec(self) -> Result<NonlinearPlateRecords, Problem> {
+        let d = NonlinearPlateRecords::default();
+        let saturation = match (self.linear, self.saturation_angle) {
+            (Some(true), Some(_)) => {
+                return Err(Problem::invalid(
+                    "/linear",
+                    "give linear: true or a saturation_angle, not both",
+                ));
+            }
+            (Some(true), None) => None,
+            (_, Some(a)) => Some(a),
+            (_, None) => d.saturation,
+        };
+        let plate = FlatPlateRecordsRequest {
+            width: self.width,
+            air_density: self.air_density,
+            wind_speed: self.wind_speed,
+            reduced_velocities: self.reduced_velocities.or(Some(d.plate.reduced_velocities)),
+            heave_amplitudes: self.heave_amplitudes.or(Some(Vec::new())),
+            pitch_amplitudes: self.pitch_amplitudes.or(Some(d.plate.pitch_amplitudes)),
+            points_per_cycle: self.points_per_cycle.or(Some(d.plate.points_per_cycle)),
+            cycles: self.cycles.or(Some(d.plate.cycles)),
+        };
+        Ok(NonlinearPlateRecords {
+            plate: plate.into(),
+            saturation,
+        })
     }
 }

@@ -6,12 +6,13 @@ use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::records::Section;
 use crate::http::dto::{
     DerivativesResponse, FlatPlateDerivativesRequest, FlatPlateRecordsRequest, GeneratedRecords,
-    RecordDto,
+    NonlinearPlateRecordsRequest, RecordDto,
 };
-use crate::http::error::{BodyProblems, Problem};
+use crate::http::error::{BodyProblems, Problem, TimeoutProblems};
 use crate::http::extract::Body;
 use crate::http::state::AppState;
 use axum::Json;
+use axum::extract::State;
 use axum::http::HeaderMap;
 use axum::response::Response;
 use std::sync::Arc;
@@ -22,6 +23,32 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
     OpenApiRouter::new()
         .routes(routes!(flat_plate_records))
         .routes(routes!(flat_plate_derivatives))
+        .routes(routes!(nonlinear_plate_records))
+}
+
+/// Generated records of the non-linear reference section (the Jones-Wagner flat plate
+/// whose circulatory input saturates at a_s): a train body ready to POST.
+#[utoipa::path(post, path = "/reference/nonlinear-plate/records", operation_id = "nonlinear_plate_records", tag = "reference",
+    request_body = NonlinearPlateRecordsRequest,
+    responses(
+        (status = 200, description = "Train body", body = GeneratedRecords),
+        BodyProblems,
+        TimeoutProblems,
+    ))]
+async fn nonlinear_plate_records(
+    State(st): State<Arc<AppState>>,
+    Body(req): Body<NonlinearPlateRecordsRequest>,
+) -> Result<Json<GeneratedRecords>, Problem> {
+    let spec = req.spec()?;
+    spec.validate()?;
+    // Validated work is bounded (samples and warm-up steps), but seconds, not micro-.
+    let (records, section) = st
+        .analysis(move |_| Ok((spec.generate()?, spec.section().section)))
+        .await?;
+    Ok(Json(GeneratedRecords {
+        section: (&section).into(),
+        records: records.into_iter().map(RecordDto::from).collect(),
+    }))
 }
 
 /// Generated flat-plate (Theodorsen) records: a train body ready to POST.

@@ -1,0 +1,207 @@
+//! Forced-oscillation records of the non-linear plate, in their periodic steady state.
+
+use super::{Kinematics, NonlinearPlate};
+use crate::aero::error::{AeroError, positive_at_most};
+use crate::aero::flat_plate::FlatPlateRecords;
+use crate::aero::records::{Motion, RecordInput, Section};
+use std::f64::consts::PI;
+
+/// Forced records of the non-linear plate: one heave record per (v_r, heave amplitude)
+/// and one pitch record per (v_r, pitch amplitude), in their periodic steady state. The
+/// sampling options and their checks are the flat-plate generator's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearPlateRecords {
+    /// Section, wind speed, reduced velocities, amplitudes and sampling. Empty heave
+    /// amplitudes: by the paper's rule, h = tan(a) U / (2 pi f) for each pitch amplitude.
+    pub plate: FlatPlateRecords,
+    /// a_s (rad); none: linear.
+    pub saturation: Option<f64>,
+}
+
+impl Default for NonlinearPlateRecords {
+    /// Ten reduced velocities 2..15.5 (step 1.5), pitch amplitudes 0.5, 1.5, 3, 5, 7.5,
+    /// 10.5 and 12 degrees with heave amplitudes by the paper's rule, 40 points per cycle,
+    /// 2 cycles, a_s = 6 degrees.
+    fn default() -> Self {
+        Self {
+            plate: FlatPlateRecords {
+                reduced_velocities: (0..10).map(|i| 2.0 + 1.5 * i as f64).collect(),
+                heave_amplitudes: Vec::new(),
+                pitch_amplitudes: [0.5f64, 1.5, 3.0, 5.0, 7.5, 10.5, 12.0]
+                    .map(f64::to_radians)
+                    .to_vec(),
+                points_per_cycle: 40,
+                cycles: 2,
+                ..FlatPlateRecords::default()
+            },
+            saturation: Some(6f64.to_radians()),
+        }
+    }
+}
+
+impl NonlinearPlateRecords {
+    /// Checks the options: the flat plate's, a_s in (0, pi/2], and heave amplitudes by
+    /// the rule of at most B.
+    pub fn validate(&self) -> Result<(), AeroError> {
+        let mut p = self.plate.clone();
+        if p.heave_amplitudes.is_empty() {
+            let v_max = p.reduced_velocities.iter().copied().fold(0.0, f64::max);
+            for (i, a) in p.pitch_amplitudes.iter().enumerate() {
+                let h = a.tan() * v_max * p.width / (2.0 * PI);
+                if h > p.width {
+                    return Err(AeroError::invalid(
+                        format!("pitch_amplitudes/{i}"),
+                        format!(
+                            "the paper's rule h = tan(a) v_r B / (2 pi) gives a heave amplitude of {h:.3} m > B at v_r {v_max}; give heave_amplitudes"
+                        ),
+                    ));
+                }
+            }
+            // Counted like the pitch records, for the sample limit.
+            p.heave_amplitudes = vec![p.width * 0.01; p.pitch_amplitudes.len()];
+        }
+        p.validate()?;
+        if let Some(a_s) = self.saturation {
+            positive_at_most("saturation_angle", a_s, std::f64::consts::FRAC_PI_2)?;
+        }
+        let plate = self.section();
+        let per_amplitude = p.heave_amplitudes.len() + p.pitch_amplitudes.len();
+        let steps: f64 = (p.reduced_velocities.iter())
+            .map(|v_r| {
+                let f = p.wind_speed / (v_r * p.width);
+                let dt = 1.0 / (f * p.points_per_cycle as f64);
+                let (t0, sub) = warm_up(&plate, p.wind_speed, f, dt);
+                t0 / dt * sub as f64 * per_amplitude as f64
+            })
+            .sum();
+        if steps > MAX_WARM_UP_STEPS {
+            return Err(AeroError::invalid(
+                "wind_speed",
+                format!(
+                    "the records' warm-up to the periodic state would take {steps:.2e} lag steps, at most {MAX_WARM_UP_STEPS:.0e}: raise the wind speed or give fewer records"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The section model of the plate.
+    pub fn section(&self) -> NonlinearPlate {
+        NonlinearPlate {
+            section: Section {
+                description: Some("non-linear flat plate (Jones-Wagner, saturated)".into()),
+                ..self.plate.section()
+            },
+            saturation: self.saturation,
+        }
+    }
+
+    /// The records (heave first), start phases spread as the flat plate's, dimensional
+    /// forces, exact velocity and acceleration. Each record starts after a warm-up from
+    /// rest of whole cycles, at least three and ten time constants of the slower lag, so
+    /// the lags are periodic to e^-10.
+    pub fn generate(&self) -> Result<Vec<RecordInput>, AeroError> {
+        self.validate()?;
+        let plate = self.section();
+        let p = &self.plate;
+        let (b, u) = (p.width, p.wind_speed);
+        let mut out = Vec::new();
+        for motion in [Motion::Heave, Motion::Pitch] {
+            for &v_r in &p.reduced_velocities {
+                let f = u / (v_r * b);
+                let amps: Vec<f64> = match motion {
+                    Motion::Pitch => p.pitch_amplitudes.clone(),
+                    Motion::Heave if p.heave_amplitudes.is_empty() => {
+                        let rule = |a: &f64| a.tan() * u / (2.0 * PI * f);
+                        p.pitch_amplitudes.iter().map(rule).collect()
+                    }
+                    Motion::Heave => p.heave_amplitudes.clone(),
+                };
+                for amp in amps {
+                    let golden = 0.618_033_988_749_894_9;
+                    let phase = 2.0 * PI * ((out.len() as f64 * golden).fract())
+                        / p.points_per_cycle as f64;
+                    out.push(forced(&plate, motion, u, f, amp, phase, p));
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Lag steps at most of all records' warm-ups together (a few seconds of work).
+const MAX_WARM_UP_STEPS: f64 = 5e7;
+
+/// The warm-up time (whole cycles, so that sample i is at phase w i dt + phase as the
+/// flat plate's: at least three, and ten time constants of the slower lag) and the lag
+/// sub-steps per sample (steps of at most 0.05 s and a tenth of the faster lag's time
+/// constant).
+fn warm_up(plate: &NonlinearPlate, u: f64, f: f64, dt: f64) -> (f64, usize) {
+    let beta = plate.beta(u);
+    let cycles = (3.0f64).max(10.0 / beta[0] * f).ceil();
+    let sub = (dt / (0.05f64).min(0.1 / beta[1])).ceil().max(1.0) as usize;
+    (cycles / f, sub)
+}
+
+/// One forced record in its periodic steady state.
+fn forced(
+    plate: &NonlinearPlate,
+    motion: Motion,
+    u: f64,
+    f: f64,
+    amp: f64,
+    phase: f64,
+    p: &FlatPlateRecords,
+) -> RecordInput {
+    let w = 2.0 * PI * f;
+    let at = |t: f64| {
+        let (s, c) = (w * t + phase).sin_cos();
+        let x = [amp * s, amp * w * c, -amp * w * w * s];
+        match motion {
+            Motion::Heave => Kinematics {
+                heave: x,
+                pitch: [0.0; 3],
+            },
+            Motion::Pitch => Kinematics {
+                heave: [0.0; 3],
+                pitch: x,
+            },
+        }
+    };
+    let dt = 1.0 / (f * p.points_per_cycle as f64);
+    let (t0, sub) = warm_up(plate, u, f, dt);
+    let h = dt / sub as f64;
+    let mut x = plate.lags_after(u, at, t0, h);
+    let n = p.points_per_cycle * p.cycles;
+    let (mut disp, mut vel, mut acc, mut lift, mut moment) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    for i in 0..n {
+        let t = t0 + i as f64 * dt;
+        let k = at(t);
+        let (l, m) = plate.forces(u, &k, x);
+        let d = match motion {
+            Motion::Heave => k.heave,
+            Motion::Pitch => k.pitch,
+        };
+        disp.push(d[0]);
+        vel.push(d[1]);
+        acc.push(d[2]);
+        lift.push(l);
+        moment.push(m);
+        for j in 0..sub {
+            x = plate.advance_lags(u, at, t + j as f64 * h, x, h);
+        }
+    }
+    RecordInput {
+        motion: motion.name().into(),
+        wind_speed: u,
+        dt,
+        displacement: disp,
+        velocity: Some(vel),
+        acceleration: Some(acc),
+        lift: Some(lift),
+        moment: Some(moment),
+        frequency: Some(f),
+        ..Default::default()
+    }
+}

@@ -1,0 +1,201 @@
+//! The non-linear reference section (Jones-Wagner flat plate with a saturated
+//! circulatory input) against the reference computation of the same model (RK4,
+//! dt 0.025 s, the reference structure at zeta 0.5 %), and its linear limit against
+//! Theodorsen's forces.
+
+use crate::common::section;
+use aeroelm::aero::flat_plate::{FlatPlateRecords, Harmonic};
+use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
+use aeroelm::aero::records::Motion;
+use aeroelm::dynamics::structure::Modal;
+
+fn structure() -> Modal {
+    crate::common::structure(0.005).modal("structure").unwrap()
+}
+
+fn plate(a_s_deg: Option<f64>) -> NonlinearPlate {
+    NonlinearPlate {
+        section: section(),
+        saturation: a_s_deg.map(f64::to_radians),
+    }
+}
+
+/// The reference's linear onset, 77.62 m/s. Same equations and the exact eigenvalues: the
+/// only differences are its rounding (0.005) and the bisection (1e-4).
+#[test]
+fn linear_onset_is_the_reference_computations() {
+    let u = plate(Some(6.0))
+        .linear_onset(&structure(), 50.0, 100.0, 1e-4)
+        .unwrap();
+    assert!((u - 77.62).abs() < 0.006, "onset {u}");
+}
+
+/// Peak |x| over the last `window` seconds of a history sampled at dt.
+fn amplitude(x: &[f64], dt: f64, window: f64) -> f64 {
+    let n = (window / dt) as usize;
+    x[x.len() - n..].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// Limit-cycle amplitudes, all eight published ones. The reference prints three
+/// significant digits (rounding up to 0.3 %); 4,000 s from 0.5 degrees settles every
+/// case (the last two 200 s windows agree to 1e-3).
+#[test]
+fn limit_cycles_are_the_reference_computations() {
+    let s = structure();
+    let cases = [
+        (
+            6.0,
+            [
+                (78.5, 1.66, 0.62),
+                (80.0, 2.76, 1.05),
+                (82.0, 3.80, 1.50),
+                (85.0, 5.04, 2.09),
+            ],
+        ),
+        (
+            10.0,
+            [
+                (78.5, 2.77, 1.03),
+                (80.0, 4.60, 1.75),
+                (82.0, 6.33, 2.49),
+                (85.0, 8.40, 3.48),
+            ],
+        ),
+    ];
+    for (a_s, rows) in cases {
+        let p = plate(Some(a_s));
+        for (u, pitch_deg, heave) in rows {
+            let r = p.respond(&s, u, [0.0, 0.5f64.to_radians()], 4000.0, 0.025, 1);
+            let a = amplitude(&r.pitch, 0.025, 200.0).to_degrees();
+            let h = amplitude(&r.heave, 0.025, 200.0);
+            assert!(
+                (a / pitch_deg - 1.0).abs() < 0.005,
+                "a_s {a_s}, U {u}: pitch {a} deg vs {pitch_deg}"
+            );
+            assert!(
+                (h / heave - 1.0).abs() < 0.01,
+                "a_s {a_s}, U {u}: heave {h} m vs {heave}"
+            );
+        }
+    }
+}
+
+/// Below the onset the response decays; the linear plate has no limit cycle (it grows).
+#[test]
+fn below_onset_decays_and_the_linear_plate_grows() {
+    let s = structure();
+    let r = plate(Some(6.0)).respond(&s, 75.0, [0.0, 2f64.to_radians()], 1500.0, 0.025, 1);
+    assert!(amplitude(&r.pitch, 0.025, 100.0) < 0.2 * 2f64.to_radians());
+    let r = plate(None).respond(&s, 80.0, [0.0, 0.5f64.to_radians()], 1500.0, 0.025, 1);
+    assert!(amplitude(&r.pitch, 0.025, 100.0) > 4.0 * 0.5f64.to_radians());
+}
+
+fn nrmse(a: &[f64], b: &[f64]) -> f64 {
+    let rms = (b.iter().map(|v| v * v).sum::<f64>() / b.len() as f64).sqrt();
+    let err = (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / b.len() as f64).sqrt();
+    err / rms
+}
+
+/// The linear limit's forced records are Theodorsen's within Jones' accuracy: his
+/// approximation of C(k) is within ~2 % in magnitude; 3 % of the force RMS allows for
+/// the phase part.
+#[test]
+fn linear_records_are_theodorsens_within_jones_accuracy() {
+    let spec = NonlinearPlateRecords {
+        plate: FlatPlateRecords {
+            reduced_velocities: vec![3.0, 8.0, 14.0],
+            heave_amplitudes: vec![0.5],
+            pitch_amplitudes: vec![2f64.to_radians()],
+            ..NonlinearPlateRecords::default().plate
+        },
+        saturation: None,
+    };
+    let recs = spec.generate().unwrap();
+    assert_eq!(recs.len(), 6);
+    let sec = section();
+    let golden = 0.618_033_988_749_894_9;
+    for (j, r) in recs.iter().enumerate() {
+        let motion = if j < 3 { Motion::Heave } else { Motion::Pitch };
+        let v_r = spec.plate.reduced_velocities[j % 3];
+        let exact = Harmonic {
+            motion,
+            width: 31.0,
+            wind_speed: spec.plate.wind_speed,
+            reduced_velocity: v_r,
+            amplitude: if j < 3 { 0.5 } else { 2f64.to_radians() },
+            points_per_cycle: spec.plate.points_per_cycle,
+            cycles: spec.plate.cycles,
+            phase: 2.0 * std::f64::consts::PI * (j as f64 * golden).fract()
+                / spec.plate.points_per_cycle as f64,
+        }
+        .record();
+        let same = nrmse(&r.displacement, &exact.displacement);
+        assert!(same < 1e-9, "record {j}: motion differs by {same}");
+        let u = spec.plate.wind_speed;
+        let cl: Vec<f64> = r
+            .lift
+            .as_ref()
+            .unwrap()
+            .iter()
+            .map(|l| l / sec.lift_scale(u))
+            .collect();
+        let cm: Vec<f64> = r
+            .moment
+            .as_ref()
+            .unwrap()
+            .iter()
+            .map(|m| m / sec.moment_scale(u))
+            .collect();
+        let (el, em) = (
+            nrmse(&cl, exact.cl.as_ref().unwrap()),
+            nrmse(&cm, exact.cm.as_ref().unwrap()),
+        );
+        assert!(
+            el < 0.03 && em < 0.03,
+            "{motion:?} v_r {v_r}: C_L {el}, C_M {em}"
+        );
+    }
+}
+
+/// Amplitude of harmonic `k` of a record of whole cycles, relative to the first.
+fn harmonic(x: &[f64], cycles: usize, k: usize) -> f64 {
+    let n = x.len() as f64;
+    let amp = |m: usize| {
+        let w = 2.0 * std::f64::consts::PI * (m * cycles) as f64 / n;
+        let (c, s) = x.iter().enumerate().fold((0.0, 0.0), |(c, s), (i, v)| {
+            (c + v * (w * i as f64).cos(), s + v * (w * i as f64).sin())
+        });
+        (c * c + s * s).sqrt()
+    };
+    amp(k) / amp(1)
+}
+
+/// The saturation is what makes the section non-linear: a 12-degree pitch record at
+/// a_s = 6 degrees has a third harmonic of several per cent, a 0.5-degree one almost none.
+#[test]
+fn saturation_makes_higher_harmonics_at_large_amplitude() {
+    let spec = NonlinearPlateRecords {
+        plate: FlatPlateRecords {
+            reduced_velocities: vec![8.0],
+            pitch_amplitudes: vec![0.5f64.to_radians(), 12f64.to_radians()],
+            points_per_cycle: 64,
+            ..NonlinearPlateRecords::default().plate
+        },
+        ..NonlinearPlateRecords::default()
+    };
+    let recs = spec.generate().unwrap();
+    assert_eq!(recs.len(), 4, "heave by the rule, then pitch");
+    let third =
+        |r: &aeroelm::aero::records::RecordInput| harmonic(r.moment.as_ref().unwrap(), 2, 3);
+    let (small, large) = (third(&recs[2]), third(&recs[3]));
+    assert!(small < 1e-3, "0.5 deg: {small}");
+    assert!(large > 0.02, "12 deg: {large}");
+    // The heave records follow the paper's rule: h = tan(a) U / (2 pi f).
+    let f = recs[0].frequency.unwrap();
+    let h = recs[1]
+        .displacement
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let rule = 12f64.to_radians().tan() * 40.0 / (2.0 * std::f64::consts::PI * f);
+    assert!((h / rule - 1.0).abs() < 0.01, "{h} vs {rule}");
+}
