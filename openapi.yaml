@@ -397,6 +397,71 @@ paths:
           $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
+  /models/{id}/limit-cycles:
+    post:
+      tags:
+      - flutter
+      summary: 'The bifurcation diagram: steady amplitudes against wind speed (a response per speed).'
+      operationId: model_limit_cycles
+      parameters:
+      - name: id
+        in: path
+        description: Model id.
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: Prefer
+        in: header
+        description: '`respond-async` runs it as a job with progress (202 + Location: /jobs/{id})'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/LimitCyclesRequest'
+        required: true
+      responses:
+        '200':
+          description: 'One row per speed (JSON; with Accept: image/svg+xml the diagram)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/LimitCyclesResponse'
+            image/svg+xml:
+              schema:
+                type: string
+        '202':
+          description: Running as a job
+          headers:
+            Location:
+              schema:
+                type: string
+              description: /jobs/{id}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
   /models/{id}/predict:
     post:
       tags:
@@ -438,6 +503,73 @@ paths:
         '415':
           $ref: '#/components/responses/Problem'
         '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
+  /models/{id}/response:
+    post:
+      tags:
+      - flutter
+      summary: |-
+        The section's response history at one wind speed under the model's forces, and the
+        limit cycle it settles on.
+      operationId: model_response
+      parameters:
+      - name: id
+        in: path
+        description: Model id.
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: Prefer
+        in: header
+        description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ResponseRequest'
+        required: true
+      responses:
+        '200':
+          description: 'History (JSON; with Accept: image/svg+xml a plot of heave, pitch, lift and moment against time, the limit-cycle envelope marked)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ResponseDto'
+            image/svg+xml:
+              schema:
+                type: string
+        '202':
+          description: Running as a job
+          headers:
+            Location:
+              schema:
+                type: string
+              description: /jobs/{id}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
           $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
@@ -1469,6 +1601,22 @@ components:
         section:
           $ref: '#/components/schemas/Section'
           description: The section.
+    InitialDto:
+      type: object
+      description: Initial displacements, at rest.
+      required:
+      - heave
+      - pitch
+      properties:
+        heave:
+          type: number
+          format: double
+          description: h (m).
+        pitch:
+          type: number
+          format: double
+          description: a (rad).
+      additionalProperties: false
     Iteration:
       type: object
       description: One evaluated wind speed of a flutter search.
@@ -1548,6 +1696,106 @@ components:
       enum:
       - train
       - flutter
+      - response
+      - limit-cycles
+    LimitCycle:
+      type: object
+      description: A limit cycle.
+      required:
+      - heave_amplitude
+      - pitch_amplitude
+      properties:
+        frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Frequency (Hz).
+        heave_amplitude:
+          type: number
+          format: double
+          description: Heave amplitude (m).
+        pitch_amplitude:
+          type: number
+          format: double
+          description: Pitch amplitude (rad).
+    LimitCycleRow:
+      type: object
+      description: One row of the bifurcation diagram.
+      required:
+      - wind_speed
+      - converged
+      properties:
+        converged:
+          type: boolean
+          description: Settled (on a limit cycle or at rest).
+        frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Frequency (Hz).
+        heave_amplitude:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Steady heave amplitude (m), as `pitch_amplitude`.
+        pitch_amplitude:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Steady pitch amplitude (rad): 0 below onset, null when it did not settle.'
+        wind_speed:
+          type: number
+          format: double
+          description: U (m/s).
+    LimitCyclesRequest:
+      type: object
+      description: '`POST /models/{id}/limit-cycles`.'
+      required:
+      - structure
+      - wind_speeds
+      properties:
+        duration:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Simulated time per speed (s); default 2,000.
+        initial:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/InitialDto'
+            description: Initial displacements; default a quarter of the largest trained pitch amplitude.
+        structure:
+          $ref: '#/components/schemas/Structure'
+          description: The 2-DOF structure.
+        wind_speeds:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Wind speeds (m/s), 1 to 50.
+      additionalProperties: false
+    LimitCyclesResponse:
+      type: object
+      description: The bifurcation diagram.
+      required:
+      - limit_cycles
+      - warnings
+      properties:
+        limit_cycles:
+          type: array
+          items:
+            $ref: '#/components/schemas/LimitCycleRow'
+          description: One row per requested speed, in order.
+        warnings:
+          type: array
+          items:
+            type: string
+          description: Speeds that did not settle, and why.
     Method:
       type: string
       description: Flutter method.
@@ -2099,6 +2347,108 @@ components:
       description: Reference derivatives.
       enum:
       - flat-plate
+    ResponseDto:
+      type: object
+      description: A response history.
+      required:
+      - time
+      - heave
+      - pitch
+      - lift
+      - moment
+      - growth_rate
+      - warnings
+      properties:
+        frequency:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Dominant pitch frequency over the second half (Hz).
+        growth_rate:
+          type: number
+          format: double
+          description: Growth rate (1/s) of the energy envelope over the run's second half.
+        heave:
+          type: array
+          items:
+            type: number
+            format: double
+          description: h (m).
+        lift:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Lift (N/m, down).
+        limit_cycle:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/LimitCycle'
+            description: |-
+              The limit cycle the run settled on (the last two fifths' pitch peaks within 1 %),
+              or null.
+        moment:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Moment (N m/m, nose-up).
+        pitch:
+          type: array
+          items:
+            type: number
+            format: double
+          description: a (rad).
+        time:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Time (s).
+        warnings:
+          type: array
+          items:
+            type: string
+          description: Explanations (left the trained amplitudes, still growing, ...).
+    ResponseRequest:
+      type: object
+      description: '`POST /models/{id}/response`.'
+      required:
+      - structure
+      - wind_speed
+      - duration
+      - initial
+      properties:
+        dt:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Time step (s); default T_a / 100.
+        duration:
+          type: number
+          format: double
+          description: Simulated time (s).
+          exclusiveMinimum: 0
+        every:
+          type:
+          - integer
+          - 'null'
+          description: Keep every n-th step (default 1).
+          minimum: 1
+        initial:
+          $ref: '#/components/schemas/InitialDto'
+          description: Initial displacements (inside the trained amplitudes).
+        structure:
+          $ref: '#/components/schemas/Structure'
+          description: The 2-DOF structure.
+        wind_speed:
+          type: number
+          format: double
+          description: U (m/s).
+          exclusiveMinimum: 0
+      additionalProperties: false
     Rows:
       type: object
       description: A count per motion (training rows, held-out groups).

@@ -7,6 +7,7 @@ pub mod frequency;
 pub mod interval;
 pub mod modal;
 pub mod multimode;
+pub mod response;
 pub mod scanlan;
 pub mod search;
 pub mod spline;

@@ -4,7 +4,9 @@
 
 use crate::aero::derivatives::{Bands, DerivativeTable};
 use crate::elm::select::SelectionReport;
-use crate::http::dto::{FlutterResponse, MetricsDto, PredictionDto};
+use crate::http::dto::{
+    FlutterResponse, LimitCyclesResponse, MetricsDto, PredictionDto, ResponseDto,
+};
 use crate::plot::{Band, Figure, Look, Panel, Series};
 use crate::store::StoredModel;
 
@@ -299,5 +301,96 @@ pub fn prediction(
         columns: 2,
         panels,
         notes: Vec::new(),
+    }
+}
+
+/// A response history: heave, pitch, lift and moment against time, the limit cycle's
+/// envelope (+- its amplitudes) marked on the motions.
+pub fn response(r: &ResponseDto, title: String) -> Figure {
+    let trace = |x: &[f64]| {
+        r.time
+            .iter()
+            .zip(x)
+            .map(|(t, y)| (*t, *y))
+            .collect::<Vec<_>>()
+    };
+    let (t0, t1) = (
+        r.time.first().copied().unwrap_or(0.0),
+        r.time.last().copied().unwrap_or(0.0),
+    );
+    let envelope = |a: f64| Series {
+        label: "limit-cycle envelope".into(),
+        look: Look::Reference,
+        points: vec![
+            Some((t0, a)),
+            Some((t1, a)),
+            None,
+            Some((t0, -a)),
+            Some((t1, -a)),
+        ],
+    };
+    let lc = r.limit_cycle.as_ref();
+    let panel = |caption: &str, x: &[f64], env: Option<f64>, legend: bool| {
+        let mut series = vec![series("model forces", Look::Main, trace(x))];
+        series.extend(env.map(envelope));
+        Panel {
+            caption: caption.into(),
+            x_label: "t (s)".into(),
+            y_label: caption.into(),
+            series,
+            legend,
+            ..Panel::default()
+        }
+    };
+    Figure {
+        title,
+        columns: 2,
+        panels: vec![
+            panel("h (m)", &r.heave, lc.map(|c| c.heave_amplitude), false),
+            panel("alpha (rad)", &r.pitch, lc.map(|c| c.pitch_amplitude), true),
+            panel("L (N/m)", &r.lift, None, false),
+            panel("M (N m/m)", &r.moment, None, false),
+        ],
+        notes: vec![
+            format!("growth rate {:.3e} 1/s", r.growth_rate),
+            match lc {
+                Some(c) => format!(
+                    "limit cycle: pitch {:.4} rad, heave {:.3} m",
+                    c.pitch_amplitude, c.heave_amplitude
+                ),
+                None => "no limit cycle".into(),
+            },
+        ],
+    }
+}
+
+/// The bifurcation diagram: steady pitch and heave amplitudes against wind speed.
+pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
+    let pts = |pick: fn(&crate::http::dto::CycleRowDto) -> Option<f64>| {
+        r.limit_cycles
+            .iter()
+            .map(|c| pick(c).map(|y| (c.wind_speed, y)))
+            .collect()
+    };
+    let panel = |caption: &str, points, legend| Panel {
+        caption: caption.into(),
+        x_label: "U (m/s)".into(),
+        y_label: caption.into(),
+        series: vec![Series {
+            label: "steady amplitude (model)".into(),
+            look: Look::Points,
+            points,
+        }],
+        legend,
+        ..Panel::default()
+    };
+    Figure {
+        title,
+        columns: 2,
+        panels: vec![
+            panel("pitch amplitude (rad)", pts(|c| c.pitch_amplitude), true),
+            panel("heave amplitude (m)", pts(|c| c.heave_amplitude), false),
+        ],
+        notes: r.warnings.clone(),
     }
 }

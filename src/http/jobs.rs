@@ -30,12 +30,16 @@ pub enum Status {
 
 /// What a job does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum Kind {
     /// A training.
     Train,
     /// A flutter search.
     Flutter,
+    /// A response history.
+    Response,
+    /// A bifurcation diagram.
+    LimitCycles,
 }
 
 /// A job's state: the outcome lives in the variant that has one.

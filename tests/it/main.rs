@@ -21,5 +21,6 @@ mod parsers_prop;
 mod plots;
 mod process;
 mod records_validation;
+mod response_http;
 mod section_flat_plate;
 mod store;

@@ -8,9 +8,11 @@ pub mod flutter;
 pub mod modal;
 pub mod models;
 pub mod records;
+pub mod response;
 
 pub use analysis::*;
 pub use flutter::*;
 pub use modal::*;
 pub use models::*;
 pub use records::*;
+pub use response::*;

@@ -10,6 +10,7 @@ mod jobs;
 mod models;
 mod page;
 mod reference;
+mod response;
 
 use super::state::AppState;
 use std::sync::Arc;
@@ -25,4 +26,5 @@ pub fn all() -> OpenApiRouter<Arc<AppState>> {
         .merge(jobs::router())
         .merge(reference::router())
         .merge(page::router())
+        .merge(response::router())
 }

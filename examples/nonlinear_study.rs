@@ -1,0 +1,116 @@
+//! The non-linear reference section against models trained on its records (issue 12):
+//! the linear onset of the model's time-domain search, limit cycles at 1.03 and 1.08 x
+//! the reference onset, against the section's own coupled integration.
+//! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6).
+
+use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
+use aeroelm::aero::training::{TrainingOptions, train};
+use aeroelm::control::Control;
+use aeroelm::dynamics::response::{ResponseOptions, respond};
+use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::structure::Structure;
+use aeroelm::dynamics::time_domain::SimulationOptions;
+use faer::Par;
+use std::time::Instant;
+
+fn main() {
+    let a_s: f64 = std::env::var("NL_SATURATION_DEG")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(6.0);
+    let spec = NonlinearPlateRecords {
+        saturation: Some(a_s.to_radians()),
+        ..NonlinearPlateRecords::default()
+    };
+    let s = Structure {
+        mass: 22740.0,
+        inertia: 2.47e6,
+        heave_frequency: 0.1,
+        pitch_frequency: 0.278,
+        damping_ratio: 0.005,
+        heave_damping_ratio: None,
+        pitch_damping_ratio: None,
+    }
+    .modal("structure")
+    .unwrap();
+    let plate = spec.section();
+    let onset = plate.linear_onset(&s, 50.0, 100.0, 1e-4).unwrap();
+    println!("a_s = {a_s} deg; reference linear onset {onset:.3} m/s");
+    let t = Instant::now();
+    let records = spec.generate().unwrap();
+    println!("{} records in {:.2?}", records.len(), t.elapsed());
+    let t = Instant::now();
+    let model = train(
+        &plate.section,
+        &records,
+        &TrainingOptions::default(),
+        Control::none(),
+        Par::rayon(0),
+    )
+    .unwrap();
+    let sel = |m: &aeroelm::aero::model::MotionModel| {
+        m.selection
+            .as_ref()
+            .map(|r| (r.targets[0].neurons, r.targets[0].regularization))
+    };
+    println!(
+        "trained in {:.2?}: heave {:?}, pitch {:?}",
+        t.elapsed(),
+        sel(&model.heave),
+        sel(&model.pitch)
+    );
+    for fraction in [0.05, 0.5] {
+        let opts = SearchOptions {
+            range: Some([60.0, 100.0]),
+            simulation: SimulationOptions {
+                initial_fraction: fraction,
+                ..SimulationOptions::default()
+            },
+            ..SearchOptions::default()
+        };
+        let r = time_domain_search(&model, &s, &opts, Control::none(), Par::Seq).unwrap();
+        let u = r.critical_wind_speed.unwrap_or(f64::NAN);
+        println!(
+            "model TD onset from {:.2} deg: {u:.3} m/s ({:+.2} %)",
+            fraction * model.pitch.domain.amplitude[1].to_degrees(),
+            100.0 * (u / onset - 1.0)
+        );
+    }
+    for factor in [1.03, 1.08] {
+        let u = factor * onset;
+        let start = [0.0, 0.5f64.to_radians()];
+        let reference = plate.respond(&s, u, start, 4000.0, 0.025, 1);
+        let peak = |x: &[f64]| {
+            x[x.len() - 8000..]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        let (ra, rh) = (peak(&reference.pitch), peak(&reference.heave));
+        let t = Instant::now();
+        let opts = ResponseOptions {
+            wind_speed: u,
+            duration: 4000.0,
+            initial: start,
+            dt: None,
+            every: 100,
+        };
+        let r = respond(&model, &s, &opts, Control::none()).unwrap();
+        let secs = t.elapsed().as_secs_f64();
+        match r.limit_cycle {
+            Some(c) => println!(
+                "U = {factor} x onset = {u:.2}: reference pitch {:.3} deg heave {rh:.3} m; model {:.3} deg ({:+.1} %), {:.3} m ({:+.1} %); f {:?} [{secs:.2} s]",
+                ra.to_degrees(),
+                c.pitch_amplitude.to_degrees(),
+                100.0 * (c.pitch_amplitude / ra - 1.0),
+                c.heave_amplitude,
+                100.0 * (c.heave_amplitude / rh - 1.0),
+                c.frequency
+            ),
+            None => println!(
+                "U = {u:.2}: reference {:.3} deg {rh:.3} m; model: no limit cycle ({:?}) [{secs:.2} s]",
+                ra.to_degrees(),
+                r.warnings
+            ),
+        }
+    }
+}

@@ -1,0 +1,329 @@
+//! Response histories of the 2-DOF section under the model's forces, and the limit cycle
+//! they settle on: the post-flutter behaviour a linear derivative model cannot give.
+//!
+//! The integration is the flutter search's ([`Integrator`]); the run is never stopped
+//! early except when the motion leaves the trained amplitudes (then it stops with a
+//! warning: no silent extrapolation). A limit cycle is declared when the peak pitch
+//! amplitudes of the last two windows (each a fifth of the run) differ by under 1 % and
+//! the motion has not died out (to under 1 % of its start).
+
+use super::structure::Modal;
+use super::time_domain::{Integrator, SimulationOptions, energy, slope};
+use crate::aero::AeroError;
+use crate::aero::calculus::dominant_frequency;
+use crate::aero::error::positive_at_most;
+use crate::aero::model::SectionModel;
+use crate::control::Control;
+use std::f64::consts::PI;
+
+/// Steps per response at most (2,000 s at T_a / 100 of a 0.278 Hz pitch mode is 56,000).
+pub const MAX_STEPS: usize = 2_000_000;
+/// Samples kept at most (raise `every` for longer runs).
+pub const MAX_SAMPLES: usize = 200_000;
+/// Steps between cancellation checks.
+const CHECK_EVERY: usize = 4096;
+
+/// What to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResponseOptions {
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Initial displacements [h (m), a (rad)], at rest.
+    pub initial: [f64; 2],
+    /// Time step (s); default T_a / 100.
+    pub dt: Option<f64>,
+    /// Keep every n-th step.
+    pub every: usize,
+}
+
+/// A limit cycle: steady amplitudes and frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitCycle {
+    /// Heave amplitude (m).
+    pub heave_amplitude: f64,
+    /// Pitch amplitude (rad).
+    pub pitch_amplitude: f64,
+    /// Frequency (Hz).
+    pub frequency: Option<f64>,
+}
+
+/// A response history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Response {
+    /// Time (s) of each kept sample.
+    pub time: Vec<f64>,
+    /// h (m).
+    pub heave: Vec<f64>,
+    /// a (rad).
+    pub pitch: Vec<f64>,
+    /// Lift (N/m).
+    pub lift: Vec<f64>,
+    /// Moment (N m/m).
+    pub moment: Vec<f64>,
+    /// Growth rate (1/s) of the structural energy envelope over the run's second half
+    /// (of the whole run when it left the trained amplitudes first).
+    pub growth_rate: f64,
+    /// Dominant pitch frequency over the second half (Hz).
+    pub frequency: Option<f64>,
+    /// The limit cycle the run settled on, if it did.
+    pub limit_cycle: Option<LimitCycle>,
+    /// The motion left the trained amplitudes (the run stopped there).
+    pub left_domain: bool,
+    /// The motion died out: the last fifth's peak pitch under 1 % of the start's (or of
+    /// a hundredth of the largest trained amplitude, from a heave start).
+    pub at_rest: bool,
+    /// Explanations.
+    pub warnings: Vec<String>,
+}
+
+impl ResponseOptions {
+    /// Checks the options for the structure `s`; the time step it will use.
+    pub fn validate(&self, s: &Modal) -> Result<f64, AeroError> {
+        positive_at_most(
+            "wind_speed",
+            self.wind_speed,
+            crate::aero::error::MAX_WIND_SPEED,
+        )?;
+        positive_at_most("duration", self.duration, 1e6)?;
+        let dt = match self.dt {
+            Some(dt) => positive_at_most("dt", dt, 10.0)?,
+            None => 2.0 * PI / s.omega_a / 100.0,
+        };
+        for (i, x) in self.initial.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(AeroError::invalid(
+                    format!("initial/{}", ["heave", "pitch"][i]),
+                    "must be finite",
+                ));
+            }
+        }
+        let steps = (self.duration / dt).ceil();
+        if steps > MAX_STEPS as f64 {
+            return Err(AeroError::invalid(
+                "duration",
+                format!(
+                    "{steps:.0} steps of {dt:.4} s; at most {MAX_STEPS}: shorten it or give a larger dt"
+                ),
+            ));
+        }
+        if self.every == 0 || steps / self.every as f64 > MAX_SAMPLES as f64 {
+            return Err(AeroError::invalid(
+                "every",
+                format!(
+                    "must be at least 1 and keep at most {MAX_SAMPLES} samples of {steps:.0} steps"
+                ),
+            ));
+        }
+        Ok(dt)
+    }
+}
+
+/// Peak |x| of a window.
+fn peak(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// The section's response at one wind speed under the model's forces.
+pub fn respond(
+    model: &SectionModel,
+    s: &Modal,
+    opts: &ResponseOptions,
+    ctl: Control<'_>,
+) -> Result<Response, AeroError> {
+    let dt = opts.validate(s)?;
+    let steps = (opts.duration / dt).ceil() as usize;
+    let (h_max, a_max) = (
+        model.heave.domain.amplitude[1],
+        model.pitch.domain.amplitude[1],
+    );
+    let mut warnings = Vec::new();
+    if opts.initial[0].abs() > h_max || opts.initial[1].abs() > a_max {
+        return Err(AeroError::invalid(
+            "initial",
+            format!(
+                "starts outside the trained amplitudes (heave {h_max:.3} m, pitch {a_max:.4} rad)"
+            ),
+        ));
+    }
+    let sim = SimulationOptions::default();
+    let mut it = Integrator::new(model, s, opts.wind_speed, dt, opts.initial, &sim);
+    let scale = [h_max.max(1e-12), a_max.max(1e-12)];
+    // Every step's displacements (for the windows), the kept samples for the answer.
+    let (mut hs, mut als) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));
+    let mut out = Response {
+        time: Vec::new(),
+        heave: Vec::new(),
+        pitch: Vec::new(),
+        lift: Vec::new(),
+        moment: Vec::new(),
+        growth_rate: 0.0,
+        frequency: None,
+        limit_cycle: None,
+        left_domain: false,
+        at_rest: false,
+        warnings: Vec::new(),
+    };
+    let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
+    let mut e = [f64::NAN, energy(s, scale, it.x, it.v)];
+    let mut unconverged = 0;
+    let mut t_end = 0.0;
+    for n in 0..=steps {
+        t_end = n as f64 * dt;
+        if n > 0 {
+            if !it.step() {
+                unconverged += 1;
+            }
+            let en = energy(s, scale, it.x, it.v);
+            if 2 * n > steps && e[1] > e[0] && e[1] >= en {
+                peak_t.push((n - 1) as f64 * dt);
+                peak_ln.push(e[1].ln());
+            }
+            e = [e[1], en];
+        }
+        if n % CHECK_EVERY == 0 {
+            ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
+            ctl.report(n as f64 / steps as f64);
+        }
+        hs.push(it.x[0]);
+        als.push(it.x[1]);
+        if n % opts.every == 0 {
+            let (l, m) = it.forces();
+            out.time.push(n as f64 * dt);
+            out.heave.push(it.x[0]);
+            out.pitch.push(it.x[1]);
+            out.lift.push(l);
+            out.moment.push(m);
+        }
+        if it.x[0].abs() > 1.05 * h_max || it.x[1].abs() > 1.05 * a_max {
+            out.left_domain = true;
+            warnings.push(format!(
+                "stopped at t = {:.1} s: the motion left the trained amplitudes (heave {h_max:.3} m, pitch {a_max:.4} rad); the model is not extrapolated",
+                n as f64 * dt
+            ));
+            break;
+        }
+    }
+    if unconverged > 0 {
+        warnings.push(format!(
+            "{unconverged} steps' force iteration did not converge"
+        ));
+    }
+    if peak_t.len() >= 3 {
+        out.growth_rate = 0.5 * slope(&peak_t, &peak_ln).0;
+    } else if out.left_domain {
+        // Grew out of the domain before the envelope could be fitted: the average rate.
+        let t = t_end;
+        let (e0, e1) = (
+            energy(s, scale, opts.initial, [0.0; 2]),
+            energy(s, scale, it.x, it.v),
+        );
+        out.growth_rate = (e1 / e0.max(1e-300)).ln() / (2.0 * t.max(dt));
+    }
+    let w = als.len() / 5;
+    let start = opts.initial[1].abs().max(0.01 * a_max);
+    out.at_rest = !out.left_domain && w >= 16 && peak(&als[als.len() - w..]) < 0.01 * start;
+    let half = &als[als.len() / 2..];
+    if !out.at_rest && half.len() >= 16 {
+        out.frequency = dominant_frequency(half, dt);
+    }
+    if !out.left_domain && !out.at_rest && w >= 16 {
+        let (prev, last) = (
+            &als[als.len() - 2 * w..als.len() - w],
+            &als[als.len() - w..],
+        );
+        let (a1, a2) = (peak(prev), peak(last));
+        if (a2 / a1 - 1.0).abs() < 0.01 {
+            out.limit_cycle = Some(LimitCycle {
+                heave_amplitude: peak(&hs[hs.len() - w..]),
+                pitch_amplitude: a2,
+                frequency: dominant_frequency(last, dt),
+            });
+        } else if a2 > a1 {
+            warnings.push("still growing at the end: no limit cycle yet (run longer)".into());
+        }
+    }
+    ctl.report(1.0);
+    out.warnings = warnings;
+    Ok(out)
+}
+
+/// One wind speed of a bifurcation diagram.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CycleRow {
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// Steady pitch amplitude (rad); zero when the motion died out; none when it did not
+    /// settle.
+    pub pitch_amplitude: Option<f64>,
+    /// Steady heave amplitude (m), as `pitch_amplitude`.
+    pub heave_amplitude: Option<f64>,
+    /// Limit-cycle frequency (Hz).
+    pub frequency: Option<f64>,
+    /// It settled: on a limit cycle, or at rest.
+    pub converged: bool,
+}
+
+/// The bifurcation diagram: a response per wind speed (in order) from the same start,
+/// each reduced to its steady amplitudes. Warnings name the speeds that did not settle.
+pub fn limit_cycles(
+    model: &SectionModel,
+    s: &Modal,
+    speeds: &[f64],
+    initial: [f64; 2],
+    duration: f64,
+    ctl: Control<'_>,
+) -> Result<(Vec<CycleRow>, Vec<String>), AeroError> {
+    let mut rows = Vec::with_capacity(speeds.len());
+    let mut warnings = Vec::new();
+    for (i, &u) in speeds.iter().enumerate() {
+        let sub = ctl.mapped(i as f64 / speeds.len() as f64, 1.0 / speeds.len() as f64);
+        let opts = ResponseOptions {
+            wind_speed: u,
+            duration,
+            initial,
+            dt: None,
+            every: usize::MAX,
+        };
+        let r = respond(model, s, &opts, ctl.with_progress(&sub)).map_err(|e| match e {
+            AeroError::Invalid { path, reason } if path == "wind_speed" => {
+                AeroError::invalid(format!("wind_speeds/{i}"), reason)
+            }
+            e => e,
+        })?;
+        let row = match (r.limit_cycle, r.at_rest) {
+            (Some(c), _) => CycleRow {
+                wind_speed: u,
+                pitch_amplitude: Some(c.pitch_amplitude),
+                heave_amplitude: Some(c.heave_amplitude),
+                frequency: c.frequency,
+                converged: true,
+            },
+            (None, true) => CycleRow {
+                wind_speed: u,
+                pitch_amplitude: Some(0.0),
+                heave_amplitude: Some(0.0),
+                frequency: None,
+                converged: true,
+            },
+            (None, false) => {
+                let why = if r.left_domain {
+                    "left the trained amplitudes"
+                } else {
+                    "did not settle"
+                };
+                warnings.push(format!("U = {u} m/s: {why} within {duration} s"));
+                CycleRow {
+                    wind_speed: u,
+                    pitch_amplitude: None,
+                    heave_amplitude: None,
+                    frequency: r.frequency,
+                    converged: false,
+                }
+            }
+        };
+        rows.push(row);
+    }
+    Ok((rows, warnings))
+}

@@ -1,0 +1,150 @@
+//! Response histories and bifurcation diagrams: requests and answers.
+
+use super::flutter::StructureDto;
+use crate::dynamics::response::{CycleRow, LimitCycle, Response};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// Initial displacements, at rest.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InitialDto {
+    /// h (m).
+    pub heave: f64,
+    /// a (rad).
+    pub pitch: f64,
+}
+
+/// `POST /models/{id}/response`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ResponseRequest {
+    /// The 2-DOF structure.
+    pub structure: StructureDto,
+    /// U (m/s).
+    #[schema(exclusive_minimum = 0)]
+    pub wind_speed: f64,
+    /// Simulated time (s).
+    #[schema(exclusive_minimum = 0)]
+    pub duration: f64,
+    /// Initial displacements (inside the trained amplitudes).
+    pub initial: InitialDto,
+    /// Time step (s); default T_a / 100.
+    pub dt: Option<f64>,
+    /// Keep every n-th step (default 1).
+    #[schema(minimum = 1)]
+    pub every: Option<usize>,
+}
+
+/// A limit cycle.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = LimitCycle)]
+pub struct LimitCycleDto {
+    /// Heave amplitude (m).
+    pub heave_amplitude: f64,
+    /// Pitch amplitude (rad).
+    pub pitch_amplitude: f64,
+    /// Frequency (Hz).
+    pub frequency: Option<f64>,
+}
+
+impl From<LimitCycle> for LimitCycleDto {
+    fn from(c: LimitCycle) -> Self {
+        Self {
+            heave_amplitude: c.heave_amplitude,
+            pitch_amplitude: c.pitch_amplitude,
+            frequency: c.frequency,
+        }
+    }
+}
+
+/// A response history.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ResponseDto {
+    /// Time (s).
+    pub time: Vec<f64>,
+    /// h (m).
+    pub heave: Vec<f64>,
+    /// a (rad).
+    pub pitch: Vec<f64>,
+    /// Lift (N/m, down).
+    pub lift: Vec<f64>,
+    /// Moment (N m/m, nose-up).
+    pub moment: Vec<f64>,
+    /// Growth rate (1/s) of the energy envelope over the run's second half.
+    pub growth_rate: f64,
+    /// Dominant pitch frequency over the second half (Hz).
+    pub frequency: Option<f64>,
+    /// The limit cycle the run settled on (the last two fifths' pitch peaks within 1 %),
+    /// or null.
+    pub limit_cycle: Option<LimitCycleDto>,
+    /// Explanations (left the trained amplitudes, still growing, ...).
+    pub warnings: Vec<String>,
+}
+
+impl From<Response> for ResponseDto {
+    fn from(r: Response) -> Self {
+        Self {
+            time: r.time,
+            heave: r.heave,
+            pitch: r.pitch,
+            lift: r.lift,
+            moment: r.moment,
+            growth_rate: r.growth_rate,
+            frequency: r.frequency,
+            limit_cycle: r.limit_cycle.map(Into::into),
+            warnings: r.warnings,
+        }
+    }
+}
+
+/// `POST /models/{id}/limit-cycles`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LimitCyclesRequest {
+    /// The 2-DOF structure.
+    pub structure: StructureDto,
+    /// Wind speeds (m/s), 1 to 50.
+    pub wind_speeds: Vec<f64>,
+    /// Initial displacements; default a quarter of the largest trained pitch amplitude.
+    pub initial: Option<InitialDto>,
+    /// Simulated time per speed (s); default 2,000.
+    pub duration: Option<f64>,
+}
+
+/// One row of the bifurcation diagram.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = LimitCycleRow)]
+pub struct CycleRowDto {
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// Steady pitch amplitude (rad): 0 below onset, null when it did not settle.
+    pub pitch_amplitude: Option<f64>,
+    /// Steady heave amplitude (m), as `pitch_amplitude`.
+    pub heave_amplitude: Option<f64>,
+    /// Frequency (Hz).
+    pub frequency: Option<f64>,
+    /// Settled (on a limit cycle or at rest).
+    pub converged: bool,
+}
+
+impl From<CycleRow> for CycleRowDto {
+    fn from(r: CycleRow) -> Self {
+        Self {
+            wind_speed: r.wind_speed,
+            pitch_amplitude: r.pitch_amplitude,
+            heave_amplitude: r.heave_amplitude,
+            frequency: r.frequency,
+            converged: r.converged,
+        }
+    }
+}
+
+/// The bifurcation diagram.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct LimitCyclesResponse {
+    /// One row per requested speed, in order.
+    pub limit_cycles: Vec<CycleRowDto>,
+    /// Speeds that did not settle, and why.
+    pub warnings: Vec<String>,
+}

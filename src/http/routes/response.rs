@@ -1,0 +1,158 @@
+//! Response histories and limit cycles of a model on a 2-DOF structure.
+
+use super::analysis::svg_response;
+use crate::dynamics::response::{ResponseOptions, limit_cycles, respond};
+use crate::dynamics::structure::Structure;
+use crate::http::dto::{LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest};
+use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
+use crate::http::extract::{Body, ModelId, wants_svg};
+use crate::http::figures;
+use crate::http::jobs::{JobView, Kind};
+use crate::http::state::AppState;
+use crate::http::work::{Outcome, TimeLimit};
+use axum::Json;
+use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::{IntoResponse, Response};
+use std::sync::Arc;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+pub fn router() -> OpenApiRouter<Arc<AppState>> {
+    OpenApiRouter::new()
+        .routes(routes!(response))
+        .routes(routes!(cycles))
+}
+
+/// Default simulated time per speed of a bifurcation diagram (s).
+const DEFAULT_DURATION: f64 = 2000.0;
+/// Speeds per diagram at most.
+const MAX_SPEEDS: usize = 50;
+
+/// The section's response history at one wind speed under the model's forces, and the
+/// limit cycle it settles on.
+#[utoipa::path(post, path = "/models/{id}/response", operation_id = "model_response", tag = "flutter",
+    params(
+        ModelId,
+        ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
+    ),
+    request_body = ResponseRequest,
+    responses(
+        (status = 200, description = "History (JSON; with Accept: image/svg+xml a plot of heave, pitch, lift and moment against time, the limit-cycle envelope marked)", content(
+            (ResponseDto = "application/json"),
+            (String = "image/svg+xml"),
+        )),
+        (status = 202, description = "Running as a job", body = JobView,
+            headers(("Location" = String, description = "/jobs/{id}"))),
+        BodyProblems,
+        ModelProblems,
+        HeavyProblems,
+    ))]
+async fn response(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+    headers: HeaderMap,
+    Body(req): Body<ResponseRequest>,
+) -> Result<Response, Problem> {
+    let m = st.models.get(&id)?;
+    let title = format!(
+        "{} v{}: response at U = {} m/s",
+        m.id, m.version, req.wind_speed
+    );
+    let s = Structure::from(req.structure).modal("structure")?;
+    let opts = ResponseOptions {
+        wind_speed: req.wind_speed,
+        duration: req.duration,
+        initial: [req.initial.heave, req.initial.pitch],
+        dt: req.dt,
+        every: req.every.unwrap_or(1),
+    };
+    opts.validate(&s)?;
+    let outcome = st
+        .maybe_async(&headers, Kind::Response, move |st, job| async move {
+            st.heavy(job, TimeLimit::Analysis, move |_, ctl| {
+                Ok(ResponseDto::from(respond(&m.model, &s, &opts, ctl)?))
+            })
+            .await
+        })
+        .await?;
+    match outcome {
+        Outcome::Done(r) if wants_svg(&headers) => svg_response(&figures::response(&r, title)),
+        Outcome::Done(r) => Ok(Json(r).into_response()),
+        Outcome::Accepted(r) => Ok(r),
+    }
+}
+
+/// The bifurcation diagram: steady amplitudes against wind speed (a response per speed).
+#[utoipa::path(post, path = "/models/{id}/limit-cycles", operation_id = "model_limit_cycles", tag = "flutter",
+    params(
+        ModelId,
+        ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job with progress (202 + Location: /jobs/{id})"),
+    ),
+    request_body = LimitCyclesRequest,
+    responses(
+        (status = 200, description = "One row per speed (JSON; with Accept: image/svg+xml the diagram)", content(
+            (LimitCyclesResponse = "application/json"),
+            (String = "image/svg+xml"),
+        )),
+        (status = 202, description = "Running as a job", body = JobView,
+            headers(("Location" = String, description = "/jobs/{id}"))),
+        BodyProblems,
+        ModelProblems,
+        HeavyProblems,
+    ))]
+async fn cycles(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+    headers: HeaderMap,
+    Body(req): Body<LimitCyclesRequest>,
+) -> Result<Response, Problem> {
+    let m = st.models.get(&id)?;
+    let title = format!("{} v{}: limit cycles", m.id, m.version);
+    let s = Structure::from(req.structure).modal("structure")?;
+    let speeds = req.wind_speeds;
+    if speeds.is_empty() || speeds.len() > MAX_SPEEDS {
+        return Err(Problem::invalid(
+            "/wind_speeds",
+            format!("give 1 to {MAX_SPEEDS} wind speeds"),
+        ));
+    }
+    let a_max = m.model.pitch.domain.amplitude[1];
+    let initial = req
+        .initial
+        .map_or([0.0, 0.25 * a_max], |i| [i.heave, i.pitch]);
+    let duration = req.duration.unwrap_or(DEFAULT_DURATION);
+    // Every speed's options are checked before any work.
+    for (i, &u) in speeds.iter().enumerate() {
+        let opts = ResponseOptions {
+            wind_speed: u,
+            duration,
+            initial,
+            dt: None,
+            every: usize::MAX,
+        };
+        opts.validate(&s).map_err(|e| match e {
+            crate::aero::AeroError::Invalid { path, reason } if path == "wind_speed" => {
+                Problem::invalid(format!("/wind_speeds/{i}"), reason)
+            }
+            e => e.into(),
+        })?;
+    }
+    let outcome = st
+        .maybe_async(&headers, Kind::LimitCycles, move |st, job| async move {
+            st.heavy(job, TimeLimit::Analysis, move |_, ctl| {
+                let (rows, warnings) = limit_cycles(&m.model, &s, &speeds, initial, duration, ctl)?;
+                Ok(LimitCyclesResponse {
+                    limit_cycles: rows.into_iter().map(Into::into).collect(),
+                    warnings,
+                })
+            })
+            .await
+        })
+        .await?;
+    match outcome {
+        Outcome::Done(r) if wants_svg(&headers) => svg_response(&figures::limit_cycles(&r, title)),
+        Outcome::Done(r) => Ok(Json(r).into_response()),
+        Outcome::Accepted(r) => Ok(r),
+    }
+}
