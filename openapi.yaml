@@ -850,6 +850,50 @@ paths:
           $ref: '#/components/responses/Problem'
 components:
   schemas:
+    AmplitudeTable:
+      allOf:
+      - $ref: '#/components/schemas/DerivativeTable'
+        description: The table, flattened.
+      - type: object
+        required:
+        - heave_amplitude
+        - pitch_amplitude
+        - fit_r2
+        properties:
+          bands:
+            oneOf:
+            - type: 'null'
+            - $ref: '#/components/schemas/DerivativeBands'
+              description: 90 % bands at this amplitude, when the model has them.
+          fit_r2:
+            $ref: '#/components/schemas/FitR2'
+            description: Fit quality.
+          heave_amplitude:
+            type: number
+            format: double
+            description: Heave amplitude used (m).
+          pitch_amplitude:
+            type: number
+            format: double
+            description: Pitch amplitude used (rad).
+      description: The derivatives at one amplitude pair.
+    Amplitudes:
+      type: object
+      description: One amplitude pair; a missing one is the middle of the trained range.
+      properties:
+        heave:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Heave amplitude (m), in [1e-6 B, B].
+        pitch:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Pitch amplitude (rad), in [1e-6, 0.5].
+      additionalProperties: false
     AutoOr_f64:
       oneOf:
       - type: number
@@ -1291,6 +1335,16 @@ components:
       required:
       - reduced_velocities
       properties:
+        amplitudes:
+          type:
+          - array
+          - 'null'
+          items:
+            $ref: '#/components/schemas/Amplitudes'
+          description: |-
+            Amplitude-dependent derivatives: a table per pair, in `by_amplitude` (1 to 20;
+            not with `heave_amplitude` or `pitch_amplitude`). A non-linear section's
+            derivatives change with the amplitude; a linear one's do not.
         heave_amplitude:
           type:
           - number
@@ -1332,6 +1386,15 @@ components:
               description: |-
                 90 % bands (models trained with a selection; absent for fixed hyper-parameters,
                 older model files and reference tables).
+          by_amplitude:
+            type:
+            - array
+            - 'null'
+            items:
+              $ref: '#/components/schemas/AmplitudeTable'
+            description: |-
+              A table per requested amplitude pair (`amplitudes`), in order; the top-level
+              table is then the first pair's.
           fit_r2:
             oneOf:
             - type: 'null'

@@ -9,7 +9,7 @@
 
 use super::dto::{AutoOr, AutoWord, RecordDto, SectionDto, TrainRequest, TrainingDto};
 use super::error::Problem;
-use crate::aero::derivatives::{Bands, DerivativeTable};
+use crate::aero::derivatives::{Bands, DerivativeTable, Extraction};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
@@ -303,6 +303,26 @@ pub fn table(t: &DerivativeTable, bands: Option<&Bands>) -> String {
             .collect();
         out.push_str(&row.join(","));
         out.push('\n');
+    }
+    out
+}
+
+/// Tables at several amplitudes stacked: `heave_amplitude,pitch_amplitude`, then the
+/// columns of [`table`] (bands included when every table has them).
+pub fn amplitude_tables(tables: &[Extraction]) -> String {
+    let with_bands = tables.iter().all(|e| e.bands.is_some());
+    let mut out = String::new();
+    for (k, e) in tables.iter().enumerate() {
+        let one = table(&e.table, e.bands.as_ref().filter(|_| with_bands));
+        let mut lines = one.lines();
+        let head = lines.next().unwrap_or_default();
+        if k == 0 {
+            out.push_str(&format!("heave_amplitude,pitch_amplitude,{head}\n"));
+        }
+        for line in lines {
+            let (h, a) = (e.heave_amplitude, e.pitch_amplitude);
+            out.push_str(&format!("{h:.10e},{a:.10e},{line}\n"));
+        }
     }
     out
 }

@@ -2,7 +2,7 @@
 //! image/svg+xml`): the same numbers the JSON answer carries, laid out as the field
 //! reads them.
 
-use crate::aero::derivatives::{Bands, DerivativeTable};
+use crate::aero::derivatives::{Bands, DerivativeTable, Extraction};
 use crate::elm::select::SelectionReport;
 use crate::http::dto::{
     FlutterResponse, LimitCyclesResponse, MetricsDto, PredictionDto, ResponseDto,
@@ -68,6 +68,30 @@ pub fn derivatives(
         panels,
         notes: Vec::new(),
     }
+}
+
+/// The eight derivatives at several amplitudes, a line each (the reference too, when
+/// given); no bands, which would hide each other.
+pub fn amplitude_derivatives(
+    tables: &[Extraction],
+    reference: Option<&DerivativeTable>,
+    title: String,
+) -> Figure {
+    let mut fig = derivatives(&tables[0].table, None, reference, title);
+    for (k, panel) in fig.panels.iter_mut().enumerate() {
+        panel.series.retain(|s| s.look == Look::Reference);
+        for (i, e) in tables.iter().enumerate() {
+            let label = format!(
+                "h = {:.3} m, a = {:.2} deg",
+                e.heave_amplitude,
+                e.pitch_amplitude.to_degrees()
+            );
+            let v = e.table.reduced_velocity.iter();
+            let pts = v.zip(e.table.columns()[k].1).map(|(a, b)| (*a, *b));
+            panel.series.push(series(&label, Look::Palette(i), pts));
+        }
+    }
+    fig
 }
 
 /// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g

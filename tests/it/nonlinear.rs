@@ -199,3 +199,146 @@ fn saturation_makes_higher_harmonics_at_large_amplitude() {
     let rule = 12f64.to_radians().tan() * 40.0 / (2.0 * std::f64::consts::PI * f);
     assert!((h / rule - 1.0).abs() < 0.01, "{h} vs {rule}");
 }
+
+/// The plate's own pitch derivatives (H2, H3, A2, A3) at one v_r and amplitude: a
+/// least-squares fit of Scanlan's model to its forced record (C = c0 + c1 K a'B/U +
+/// c2 K^2 a), the describing-function derivatives of the saturated section.
+fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
+    let spec = NonlinearPlateRecords {
+        plate: FlatPlateRecords {
+            reduced_velocities: vec![v_r],
+            heave_amplitudes: vec![0.1],
+            pitch_amplitudes: vec![amp],
+            points_per_cycle: 64,
+            ..NonlinearPlateRecords::default().plate
+        },
+        ..NonlinearPlateRecords::default()
+    };
+    let r = &spec.generate().unwrap()[1];
+    let (u, b) = (r.wind_speed, 31.0);
+    let kk = 2.0 * std::f64::consts::PI / v_r;
+    let sec = section();
+    let vel: Vec<f64> = r
+        .velocity
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|v| kk * v * b / u)
+        .collect();
+    let disp: Vec<f64> = r.displacement.iter().map(|a| kk * kk * a).collect();
+    let fit = |y: &[f64]| {
+        // Normal equations of y = c0 + c1 vel + c2 disp (3 x 3, by Cramer's rule).
+        let cols = [vec![1.0; y.len()], vel.clone(), disp.clone()];
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let m: Vec<Vec<f64>> = (0..3)
+            .map(|i| (0..3).map(|j| dot(&cols[i], &cols[j])).collect())
+            .collect();
+        let r: Vec<f64> = (0..3).map(|i| dot(&cols[i], y)).collect();
+        let det3 = |m: &[Vec<f64>]| {
+            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+        };
+        let d = det3(&m);
+        let solve = |k: usize| {
+            let mut mk = m.clone();
+            for i in 0..3 {
+                mk[i][k] = r[i];
+            }
+            det3(&mk) / d
+        };
+        [solve(1), solve(2)]
+    };
+    let cl: Vec<f64> = r
+        .lift
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|l| l / sec.lift_scale(u))
+        .collect();
+    let cm: Vec<f64> = r
+        .moment
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|m| m / sec.moment_scale(u))
+        .collect();
+    let ([h2, h3], [a2, a3]) = (fit(&cl), fit(&cm));
+    [h2, h3, a2, a3]
+}
+
+/// A model trained on the saturated plate's records gives amplitude-dependent
+/// derivatives (`amplitudes`) that follow the plate's own: the stiffness terms H3*, A3*
+/// fall with the amplitude as the circulatory input saturates (plate: to ~0.64 of their
+/// 2-degree value at 10 degrees). Measured (v_r 7 and 9, between the records): at 10
+/// degrees the model's H3*, A3* are the plate's within 0.3-1.1 %; at 2 degrees within
+/// 3.5-7 % (H2* up to 27 %): small-amplitude records carry small forces, so the
+/// standardised least squares weighs them little. Tolerances: 3 % at 10 degrees, 10 % on
+/// the ratio.
+#[test]
+fn amplitude_dependent_derivatives_follow_the_saturation() {
+    use crate::common::server::{config, start};
+    use serde_json::json;
+    let s = start(
+        &crate::common::fresh_dir("nonlinear-model"),
+        config(None, 64 << 20),
+    );
+    let deg = |d: f64| d.to_radians();
+    let req = json!({"reduced_velocities": [2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0],
+        "pitch_amplitudes": [deg(1.0), deg(3.0), deg(6.0), deg(9.0), deg(12.0)]});
+    let (st, body) = s.json("POST", "/reference/nonlinear-plate/records", &req);
+    assert_eq!(st, 200, "{body}");
+    let (st, m) = s.json("POST", "/models/nl/train", &body);
+    assert_eq!(st, 201, "{m}");
+    let amps = [deg(2.0), deg(10.0)];
+    let req = json!({"reduced_velocities": [7.0, 9.0],
+        "amplitudes": [{"pitch": amps[0]}, {"pitch": amps[1]}]});
+    let (st, d) = s.json("POST", "/models/nl/derivatives", &req);
+    assert_eq!(st, 200, "{d}");
+    let tables = d["by_amplitude"].as_array().unwrap();
+    assert_eq!(tables.len(), 2);
+    for (k, v_r) in [7.0, 9.0].into_iter().enumerate() {
+        let mut model = Vec::new();
+        for (t, amp) in tables.iter().zip(amps) {
+            assert_eq!(t["pitch_amplitude"], amp);
+            let plate = plate_pitch_derivatives(v_r, amp);
+            let got = ["H2", "H3", "A2", "A3"].map(|n| t[n][k].as_f64().unwrap());
+            model.push((got, plate));
+        }
+        // H3* and A3* (index 1, 3) fall with amplitude, in the model as in the plate.
+        for j in [1, 3] {
+            let (m_ratio, p_ratio) = (model[1].0[j] / model[0].0[j], model[1].1[j] / model[0].1[j]);
+            assert!(p_ratio < 0.9, "the plate saturates: {p_ratio}");
+            assert!(
+                (m_ratio / p_ratio - 1.0).abs() < 0.1,
+                "ratio {m_ratio} vs {p_ratio}"
+            );
+            let (got, plate) = (model[1].0[j], model[1].1[j]);
+            assert!(
+                (got / plate - 1.0).abs() < 0.03,
+                "10 deg [{j}]: {got} vs {plate}"
+            );
+        }
+    }
+    // A list and the single amplitudes together are refused by name.
+    let (st, p) = s.json("POST", "/models/nl/derivatives",
+        &json!({"reduced_velocities": [7.0], "pitch_amplitude": 0.01, "amplitudes": [{"pitch": 0.02}]}));
+    assert_eq!(st, 422);
+    assert!(
+        p["detail"].as_str().unwrap().starts_with("/amplitudes"),
+        "{p}"
+    );
+    let (st, p) = s.json(
+        "POST",
+        "/models/nl/derivatives",
+        &json!({"reduced_velocities": [7.0], "amplitudes": [{"pitch": 0.02}, {"pitch": -1.0}]}),
+    );
+    assert_eq!(st, 422);
+    assert!(
+        p["detail"]
+            .as_str()
+            .unwrap()
+            .starts_with("/amplitudes/1/pitch"),
+        "{p}"
+    );
+}

@@ -1,7 +1,7 @@
 //! Predictions, derivative tables and comparisons on the wire.
 
 use super::bounds;
-use crate::aero::derivatives::{Bands, DerivativeTable, FitQuality};
+use crate::aero::derivatives::{Bands, DerivativeTable, Extraction, FitQuality};
 use crate::aero::metrics::Metrics;
 use crate::aero::model::{Components, Prediction, PredictionInput};
 use serde::{Deserialize, Serialize};
@@ -106,6 +106,50 @@ pub struct DerivativesRequest {
     pub pitch_amplitude: Option<f64>,
     /// A reference to answer beside the model's table (and draw in the SVG plot).
     pub reference: Option<Reference>,
+    /// Amplitude-dependent derivatives: a table per pair, in `by_amplitude` (1 to 20;
+    /// not with `heave_amplitude` or `pitch_amplitude`). A non-linear section's
+    /// derivatives change with the amplitude; a linear one's do not.
+    pub amplitudes: Option<Vec<AmplitudeDto>>,
+}
+
+/// One amplitude pair; a missing one is the middle of the trained range.
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Amplitudes)]
+pub struct AmplitudeDto {
+    /// Heave amplitude (m), in [1e-6 B, B].
+    pub heave: Option<f64>,
+    /// Pitch amplitude (rad), in [1e-6, 0.5].
+    pub pitch: Option<f64>,
+}
+
+/// The derivatives at one amplitude pair.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct AmplitudeTable {
+    /// Heave amplitude used (m).
+    pub heave_amplitude: f64,
+    /// Pitch amplitude used (rad).
+    pub pitch_amplitude: f64,
+    /// The table, flattened.
+    #[serde(flatten)]
+    pub table: DerivativeTableDto,
+    /// Fit quality.
+    pub fit_r2: FitR2,
+    /// 90 % bands at this amplitude, when the model has them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bands: Option<DerivativeBands>,
+}
+
+impl From<Extraction> for AmplitudeTable {
+    fn from(e: Extraction) -> Self {
+        Self {
+            heave_amplitude: e.heave_amplitude,
+            pitch_amplitude: e.pitch_amplitude,
+            bands: e.bands.as_ref().map(Into::into),
+            table: e.table.into(),
+            fit_r2: e.fit_r2.into(),
+        }
+    }
 }
 
 /// Reference derivatives.
@@ -251,6 +295,10 @@ pub struct DerivativesResponse {
     /// velocities.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<DerivativeTableDto>,
+    /// A table per requested amplitude pair (`amplitudes`), in order; the top-level
+    /// table is then the first pair's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub by_amplitude: Option<Vec<AmplitudeTable>>,
     /// Warnings.
     pub warnings: Vec<String>,
 }

@@ -1,7 +1,8 @@
 //! Analyses on a stored model: forces for motion histories and flutter derivatives; and
 //! the comparison metrics of two histories.
 
-use crate::aero::derivatives::{Bands, DerivativeTable, extract};
+use crate::aero::AeroError;
+use crate::aero::derivatives::{Bands, DerivativeTable, Extraction, extract};
 use crate::aero::metrics::{CompareOptions, compare};
 use crate::aero::model::PredictionInput;
 use crate::http::csv;
@@ -95,16 +96,26 @@ pub(super) struct TableAnswer {
     pub warnings: Vec<String>,
     /// The plot's title (what the table is of).
     pub title: String,
+    /// Tables at several amplitudes (the first is `table`), when asked for.
+    pub by_amplitude: Vec<Extraction>,
 }
 
 /// A derivative table as JSON, CSV on `Accept: text/csv`, or an SVG plot on
 /// `Accept: image/svg+xml`.
 pub(super) fn table_response(headers: &HeaderMap, a: TableAnswer) -> Result<Response, Problem> {
     Ok(if wants_svg(headers) {
-        let fig = figures::derivatives(&a.table, a.bands.as_ref(), a.reference.as_ref(), a.title);
+        let fig = if a.by_amplitude.is_empty() {
+            figures::derivatives(&a.table, a.bands.as_ref(), a.reference.as_ref(), a.title)
+        } else {
+            figures::amplitude_derivatives(&a.by_amplitude, a.reference.as_ref(), a.title)
+        };
         svg_response(&fig)?
     } else if wants_csv(headers) {
-        let body = csv::table(&a.table, a.bands.as_ref());
+        let body = if a.by_amplitude.is_empty() {
+            csv::table(&a.table, a.bands.as_ref())
+        } else {
+            csv::amplitude_tables(&a.by_amplitude)
+        };
         ([(header::CONTENT_TYPE, "text/csv")], body).into_response()
     } else {
         Json(DerivativesResponse {
@@ -112,6 +123,8 @@ pub(super) fn table_response(headers: &HeaderMap, a: TableAnswer) -> Result<Resp
             fit_r2: a.fit_r2,
             bands: a.bands.as_ref().map(Into::into),
             reference: a.reference.map(Into::into),
+            by_amplitude: (!a.by_amplitude.is_empty())
+                .then(|| a.by_amplitude.into_iter().map(Into::into).collect()),
             warnings: a.warnings,
         })
         .into_response()
@@ -147,23 +160,42 @@ async fn derivatives(
     let m = st.models.get(&id)?;
     let title = format!("{} v{}: flutter derivatives", m.id, m.version);
     let reference = req.reference;
-    let ex = st
+    let (pairs, listed) = amplitude_pairs(&req)?;
+    let mut all = st
         .analysis(move |ctl| {
-            Ok(extract(
-                &m.model,
-                &req.reduced_velocities,
-                req.heave_amplitude,
-                req.pitch_amplitude,
-                ctl,
-            )?)
+            let v = &req.reduced_velocities;
+            pairs
+                .iter()
+                .enumerate()
+                .map(|(i, (h, a))| {
+                    extract(&m.model, v, *h, *a, ctl).map_err(|e| match &e {
+                        AeroError::Invalid { path, reason } if listed => {
+                            let field = path.trim_end_matches("_amplitude");
+                            AeroError::invalid(format!("amplitudes/{i}/{field}"), reason.clone())
+                        }
+                        _ => e,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(Problem::from)
         })
         .await?;
+    let by_amplitude = if listed { all.clone() } else { Vec::new() };
+    let ex = all.swap_remove(0);
     let reference = match reference {
         Some(Reference::FlatPlate) => {
             Some(DerivativeTable::flat_plate(&ex.table.reduced_velocity)?)
         }
         None => None,
     };
+    let mut warnings = ex.warnings.clone();
+    for e in &by_amplitude {
+        for w in &e.warnings {
+            if !warnings.contains(w) {
+                warnings.push(w.clone());
+            }
+        }
+    }
     table_response(
         &headers,
         TableAnswer {
@@ -171,10 +203,36 @@ async fn derivatives(
             bands: ex.bands,
             reference,
             fit_r2: Some(ex.fit_r2.into()),
-            warnings: ex.warnings,
+            warnings,
             title,
+            by_amplitude,
         },
     )
+}
+
+/// Amplitude pairs per request at most.
+const MAX_AMPLITUDES: usize = 20;
+
+/// The amplitude pairs to extract at: the list (`amplitudes`) or the one pair; and
+/// whether a list was given.
+#[allow(clippy::type_complexity)]
+fn amplitude_pairs(
+    req: &DerivativesRequest,
+) -> Result<(Vec<(Option<f64>, Option<f64>)>, bool), Problem> {
+    match &req.amplitudes {
+        None => Ok((vec![(req.heave_amplitude, req.pitch_amplitude)], false)),
+        Some(_) if req.heave_amplitude.is_some() || req.pitch_amplitude.is_some() => {
+            Err(Problem::invalid(
+                "/amplitudes",
+                "give amplitudes, or heave_amplitude and pitch_amplitude, not both",
+            ))
+        }
+        Some(list) if list.is_empty() || list.len() > MAX_AMPLITUDES => Err(Problem::invalid(
+            "/amplitudes",
+            format!("give 1 to {MAX_AMPLITUDES} amplitude pairs"),
+        )),
+        Some(list) => Ok((list.iter().map(|a| (a.heave, a.pitch)).collect(), true)),
+    }
 }
 
 /// Kavrakov-Kareem-Morgenthal comparison metrics of two time histories.

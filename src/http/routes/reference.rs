@@ -99,6 +99,7 @@ async fn flat_plate_derivatives(
             fit_r2: None,
             warnings: Vec::new(),
             title: "flat plate (Theodorsen): flutter derivatives".into(),
+            by_amplitude: Vec::new(),
         },
     )
 }
