@@ -135,6 +135,7 @@ async fn click(c: &Client, css: &str) {
 }
 
 async fn screenshot(c: &Client, name: &str) {
+    c.execute("window.scrollTo(0, 0)", vec![]).await.unwrap();
     let png = c.screenshot().await.unwrap();
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/browser");
     std::fs::create_dir_all(&out).unwrap();
@@ -199,7 +200,7 @@ fn the_page_trains_plots_and_runs_flutter_in_a_real_browser() {
             json!({"binary": CHROMIUM, "args": [
                 "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
                 "--disable-background-networking", "--disable-component-update",
-                "--disable-sync", "--no-first-run", "--window-size=1280,2200",
+                "--disable-sync", "--no-first-run", "--window-size=1280,2900",
                 format!("--user-data-dir={}", profile.display()),
             ]}),
         );
@@ -265,6 +266,20 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
         let (a, b) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
         assert_eq!(text(c, "#fl-ucr-iv").await, format!("[{a:.2}, {b:.2}]"));
     }
+    // A response history: the growth rate shown is the API's.
+    click(c, "#re-run").await;
+    c.wait()
+        .at_most(Duration::from_secs(120))
+        .for_element(Locator::Css("#re-plot img[data-loaded='1']"))
+        .await
+        .expect("response plot shown");
+    let rbody = json!({"structure": structure, "wind_speed": 70.0, "duration": 120.0,
+        "initial": {"heave": 0.0, "pitch": 0.02}, "every": 5});
+    let (st, r) = s.json("POST", "/models/browser-plate/response", &rbody);
+    assert_eq!(st, 200, "{r}");
+    let g = r["growth_rate"].as_f64().unwrap();
+    assert_eq!(text(c, "#re-growth").await, format!("{g:.3e}"));
+
     // Forces under a harmonic motion.
     click(c, "#fo-run").await;
     c.wait()
