@@ -397,6 +397,53 @@ paths:
           $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
+  /models/{id}/harmonics:
+    post:
+      tags:
+      - analysis
+      summary: |-
+        Harmonics 1..n of a forced record's C_L and C_M, of the model's prediction for it and
+        of Scanlan's linear model (the model's derivatives at the record's v_r and amplitude),
+        with the seven comparison metrics of both against the record.
+      operationId: model_harmonics
+      parameters:
+      - name: id
+        in: path
+        description: Model id.
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/HarmonicsRequest'
+        required: true
+      responses:
+        '200':
+          description: 'Comparison (JSON; with Accept: image/svg+xml the three force histories and harmonic amplitudes)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HarmonicsResponse'
+            image/svg+xml:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/Problem'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '408':
+          $ref: '#/components/responses/Problem'
+        '413':
+          $ref: '#/components/responses/Problem'
+        '415':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '504':
+          $ref: '#/components/responses/Problem'
   /models/{id}/limit-cycles:
     post:
       tags:
@@ -1664,6 +1711,134 @@ components:
         section:
           $ref: '#/components/schemas/Section'
           description: The section.
+    HarmonicCandidate:
+      type: object
+      description: A candidate against the record.
+      required:
+      - harmonics
+      - metrics_cl
+      - metrics_cm
+      - nrmse_cl
+      - nrmse_cm
+      - cl
+      - cm
+      properties:
+        cl:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Its C_L on the record's samples.
+        cm:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Its C_M.
+        harmonics:
+          $ref: '#/components/schemas/HarmonicContent'
+          description: Its harmonic amplitudes.
+        metrics_cl:
+          $ref: '#/components/schemas/Metrics'
+          description: The seven metrics of its C_L against the record's.
+        metrics_cm:
+          $ref: '#/components/schemas/Metrics'
+          description: Of its C_M.
+        nrmse_cl:
+          type: number
+          format: double
+          description: RMS error of C_L over the record's RMS.
+        nrmse_cm:
+          type: number
+          format: double
+          description: Of C_M.
+    HarmonicContent:
+      type: object
+      description: Amplitudes of harmonics 1..n.
+      required:
+      - cl
+      - cm
+      properties:
+        cl:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_L.
+        cm:
+          type: array
+          items:
+            type: number
+            format: double
+          description: C_M.
+    HarmonicsRequest:
+      type: object
+      description: '`POST /models/{id}/harmonics`.'
+      required:
+      - record
+      properties:
+        harmonics:
+          type:
+          - integer
+          - 'null'
+          description: Harmonics to report, 1 to 10 (default 5).
+          maximum: 10
+          minimum: 1
+        record:
+          $ref: '#/components/schemas/Record'
+          description: A forced heave or pitch record of the model's section, with its forces.
+      additionalProperties: false
+    HarmonicsResponse:
+      type: object
+      description: The comparison.
+      required:
+      - frequency
+      - reduced_velocity
+      - amplitude
+      - record
+      - model
+      - linear
+      - record_cl
+      - record_cm
+      - dt
+      properties:
+        amplitude:
+          type: number
+          format: double
+          description: First-harmonic amplitude of the motion (m or rad).
+        dt:
+          type: number
+          format: double
+          description: Sampling interval (s).
+        frequency:
+          type: number
+          format: double
+          description: f (Hz).
+        linear:
+          $ref: '#/components/schemas/HarmonicCandidate'
+          description: Scanlan's linear model with the model's derivatives at this v_r and amplitude.
+        model:
+          $ref: '#/components/schemas/HarmonicCandidate'
+          description: The model.
+        record:
+          $ref: '#/components/schemas/HarmonicContent'
+          description: The record's harmonic amplitudes.
+        record_cl:
+          type: array
+          items:
+            type: number
+            format: double
+          description: The record's C_L and C_M (for plots).
+        record_cm:
+          type: array
+          items:
+            type: number
+            format: double
+          description: See `record_cl`.
+        reduced_velocity:
+          type: number
+          format: double
+          description: v_r = U / (f B).
     InitialDto:
       type: object
       description: Initial displacements, at rest.

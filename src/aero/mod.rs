@@ -6,6 +6,7 @@ pub mod calibration;
 pub mod derivatives;
 pub mod error;
 pub mod flat_plate;
+pub mod harmonics;
 pub mod metrics;
 pub mod model;
 pub mod nonlinear_plate;

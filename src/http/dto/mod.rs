@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod bounds;
 pub mod flutter;
+pub mod harmonics;
 pub mod modal;
 pub mod models;
 pub mod records;
@@ -12,6 +13,7 @@ pub mod response;
 
 pub use analysis::*;
 pub use flutter::*;
+pub use harmonics::*;
 pub use modal::*;
 pub use models::*;
 pub use records::*;

@@ -5,6 +5,7 @@
 mod analysis;
 mod bridge;
 mod flutter;
+mod harmonics;
 mod health;
 mod jobs;
 mod models;
@@ -27,4 +28,5 @@ pub fn all() -> OpenApiRouter<Arc<AppState>> {
         .merge(reference::router())
         .merge(page::router())
         .merge(response::router())
+        .merge(harmonics::router())
 }

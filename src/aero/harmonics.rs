@@ -1,0 +1,206 @@
+//! Harmonic content of a forced record against the model and against Scanlan's linear
+//! model: what a non-linear section adds above the first harmonic, and how much of it the
+//! ELM captures (the paper's Great Belt comparison).
+//!
+//! Harmonic amplitudes come from a least-squares fit of a constant and cos/sin of k w t,
+//! k = 1..n, at the record's frequency: exact for whole cycles, and still unbiased for a
+//! record that does not end on one. The linear model is Scanlan's with the derivatives
+//! the model gives at the record's reduced velocity and amplitude (what a derivative
+//! table would predict for this record).
+
+use super::AeroError;
+use super::derivatives::harmonic_fit;
+use super::metrics::{CompareOptions, Metrics, compare};
+use super::model::SectionModel;
+use super::records::Record;
+use crate::elm::Scratch;
+use faer::Mat;
+use std::f64::consts::PI;
+
+/// Harmonics per comparison at most.
+pub const MAX_HARMONICS: usize = 10;
+
+/// Amplitudes of harmonics 1..=n of C_L and C_M.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Content {
+    /// C_L.
+    pub cl: Vec<f64>,
+    /// C_M.
+    pub cm: Vec<f64>,
+}
+
+/// One candidate (the model, or the linear model) against the record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Its harmonic content.
+    pub content: Content,
+    /// Its C_L history on the record's samples.
+    pub cl: Vec<f64>,
+    /// Its C_M history.
+    pub cm: Vec<f64>,
+    /// The seven metrics of its C_L against the record's.
+    pub metrics_cl: Metrics,
+    /// Of its C_M.
+    pub metrics_cm: Metrics,
+    /// RMS error of C_L over the record's RMS.
+    pub nrmse_cl: f64,
+    /// Of C_M.
+    pub nrmse_cm: f64,
+}
+
+/// The comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HarmonicComparison {
+    /// f (Hz).
+    pub frequency: f64,
+    /// v_r = U / (f B).
+    pub reduced_velocity: f64,
+    /// First-harmonic amplitude of the motion (m or rad).
+    pub amplitude: f64,
+    /// The record's content.
+    pub record: Content,
+    /// The model.
+    pub model: Candidate,
+    /// Scanlan's linear model at this v_r and amplitude.
+    pub linear: Candidate,
+}
+
+/// Amplitudes of harmonics 1..=n of `x` sampled at dt, at fundamental f.
+pub fn amplitudes(x: &[f64], dt: f64, f: f64, n: usize) -> Vec<f64> {
+    let w = 2.0 * PI * f;
+    let a = Mat::from_fn(x.len(), 2 * n + 1, |i, j| {
+        let t = i as f64 * dt;
+        match j {
+            0 => 1.0,
+            j => {
+                let k = j.div_ceil(2) as f64;
+                if j % 2 == 1 {
+                    (k * w * t).cos()
+                } else {
+                    (k * w * t).sin()
+                }
+            }
+        }
+    });
+    let b = Mat::from_fn(x.len(), 1, |i, _| x[i]);
+    let c = faer::linalg::solvers::SolveLstsq::solve_lstsq(&a.qr(), &b);
+    (1..=n)
+        .map(|k| c[(2 * k - 1, 0)].hypot(c[(2 * k, 0)]))
+        .collect()
+}
+
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+fn nrmse(candidate: &[f64], reference: &[f64]) -> f64 {
+    let e: Vec<f64> = candidate
+        .iter()
+        .zip(reference)
+        .map(|(a, b)| a - b)
+        .collect();
+    rms(&e) / rms(reference).max(f64::MIN_POSITIVE)
+}
+
+/// Harmonics 1..=n of the record, the model and the linear model, and the metrics of
+/// both candidates against the record.
+pub fn compare_record(
+    model: &SectionModel,
+    rec: &Record,
+    n: usize,
+) -> Result<HarmonicComparison, AeroError> {
+    if !(1..=MAX_HARMONICS).contains(&n) {
+        return Err(AeroError::invalid(
+            "harmonics",
+            format!("must be an integer in 1..={MAX_HARMONICS}"),
+        ));
+    }
+    let (b, u, f, dt) = (model.section.width, rec.wind_speed, rec.frequency, rec.dt);
+    let samples_per_cycle = 1.0 / (f * dt);
+    if samples_per_cycle < 2.5 * n as f64 {
+        return Err(AeroError::invalid(
+            "harmonics",
+            format!("{samples_per_cycle:.1} samples per cycle resolve fewer than {n} harmonics"),
+        ));
+    }
+    let v_r = u / (f * b);
+    let kk = 2.0 * PI / v_r;
+    let amplitude = amplitudes(&rec.displacement, dt, f, 1)[0];
+    let mm = model.motion(rec.motion);
+    let mut scratch = Scratch::default();
+    let features: Vec<[f64; 3]> = (0..rec.displacement.len())
+        .map(|i| {
+            let (x, v, a) = (rec.displacement[i], rec.velocity[i], rec.acceleration[i]);
+            rec.motion.features(b, u, x, v, a)
+        })
+        .collect();
+    let (mut cl, mut cm) = (Vec::new(), Vec::new());
+    for f in &features {
+        let (l, m) = mm.coefficients(f, &mut scratch);
+        cl.push(l);
+        cm.push(m);
+    }
+    // Scanlan's model with the derivatives at this v_r and amplitude: regressors K x the
+    // velocity feature and K^2 x the displacement feature (as the extraction's fit).
+    let (d, _) = harmonic_fit(mm, rec.motion, b, u, v_r, amplitude, &mut scratch);
+    let linear = |c_vel: f64, c_disp: f64| -> Vec<f64> {
+        (features.iter())
+            .map(|f| c_vel * kk * f[1] + c_disp * kk * kk * f[0])
+            .collect()
+    };
+    let (lin_cl, lin_cm) = (linear(d[0], d[1]), linear(d[2], d[3]));
+    let opts = CompareOptions::default();
+    let candidate = |cl: Vec<f64>, cm: Vec<f64>| -> Result<Candidate, AeroError> {
+        Ok(Candidate {
+            content: Content {
+                cl: amplitudes(&cl, dt, f, n),
+                cm: amplitudes(&cm, dt, f, n),
+            },
+            metrics_cl: compare(&rec.cl, &cl, dt, &opts)?,
+            metrics_cm: compare(&rec.cm, &cm, dt, &opts)?,
+            nrmse_cl: nrmse(&cl, &rec.cl),
+            nrmse_cm: nrmse(&cm, &rec.cm),
+            cl,
+            cm,
+        })
+    };
+    Ok(HarmonicComparison {
+        frequency: f,
+        reduced_velocity: v_r,
+        amplitude,
+        record: Content {
+            cl: amplitudes(&rec.cl, dt, f, n),
+            cm: amplitudes(&rec.cm, dt, f, n),
+        },
+        model: candidate(cl, cm)?,
+        linear: candidate(lin_cl, lin_cm)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn amplitudes_of_a_known_signal_whole_cycles_or_not() {
+        let (f, dt) = (0.5, 0.05);
+        for n in [400, 437] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    let t = i as f64 * dt;
+                    0.3 + 2.0 * (2.0 * PI * f * t).sin()
+                        + 0.1 * (3.0 * 2.0 * PI * f * t + 1.0).cos()
+                })
+                .collect();
+            let a = amplitudes(&x, dt, f, 5);
+            let want = [2.0, 0.0, 0.1, 0.0, 0.0];
+            for (k, (g, w)) in a.iter().zip(want).enumerate() {
+                assert!(
+                    (g - w).abs() < 1e-9,
+                    "n {n}, harmonic {}: {g} vs {w}",
+                    k + 1
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! Figures of the dynamics answers: flutter, response histories, limit cycles.
+
+use super::series;
+use crate::http::dto::{FlutterResponse, LimitCyclesResponse, ResponseDto};
+use crate::plot::{Figure, Look, Panel, Series};
+
+/// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g
+/// diagram) or, for a search, the evaluated growth rates and frequencies; U_cr marked and
+/// its interval shaded.
+pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
+    let marker = r
+        .critical_wind_speed
+        .map(|u| (u, format!("U_cr = {u:.2} m/s")));
+    let span = r
+        .critical_wind_speed_interval
+        .map(|i| (i, format!("90 % interval [{:.2}, {:.2}]", i[0], i[1])));
+    let panel = |caption: &str, y_label: &str, series: Vec<Series>, legend: bool| Panel {
+        caption: caption.into(),
+        x_label: "U (m/s)".into(),
+        y_label: y_label.into(),
+        series,
+        marker: marker.clone(),
+        span: span.clone(),
+        legend,
+        ..Panel::default()
+    };
+    let panels = match &r.diagram {
+        Some(d) => {
+            let curves = |pick: fn(usize, &crate::http::dto::ModeCurveDto) -> Option<f64>| {
+                (d.modes.iter().enumerate())
+                    .map(|(i, m)| Series {
+                        label: format!("mode {i}"),
+                        look: Look::Palette(i),
+                        points: (0..d.wind_speeds.len())
+                            .map(|k| pick(k, m).map(|y| (d.wind_speeds[k], y)))
+                            .collect(),
+                    })
+                    .collect()
+            };
+            vec![
+                panel("V-f", "f (Hz)", curves(|k, m| m.frequency[k]), true),
+                panel(
+                    "V-g",
+                    "damping ratio (-)",
+                    curves(|k, m| m.damping_ratio[k]),
+                    false,
+                ),
+            ]
+        }
+        None => {
+            let mut it = r.iterations.clone();
+            it.sort_by(|a, b| a.wind_speed.total_cmp(&b.wind_speed));
+            let growth = it.iter().map(|i| Some((i.wind_speed, i.growth_rate)));
+            let freq = it
+                .iter()
+                .map(|i| i.frequency.map(|f| (i.wind_speed, f)))
+                .collect();
+            vec![
+                panel(
+                    "growth rate of the least stable mode",
+                    "sigma (1/s)",
+                    vec![Series {
+                        label: "evaluated".into(),
+                        look: Look::Points,
+                        points: growth.collect(),
+                    }],
+                    true,
+                ),
+                panel(
+                    "its frequency",
+                    "f (Hz)",
+                    vec![Series {
+                        label: "evaluated".into(),
+                        look: Look::Points,
+                        points: freq,
+                    }],
+                    false,
+                ),
+            ]
+        }
+    };
+    Figure {
+        title,
+        columns: 2,
+        panels,
+        notes: Vec::new(),
+    }
+}
+
+/// A response history: heave, pitch, lift and moment against time, the limit cycle's
+/// envelope (+- its amplitudes) marked on the motions.
+pub fn response(r: &ResponseDto, title: String) -> Figure {
+    let trace = |x: &[f64]| {
+        r.time
+            .iter()
+            .zip(x)
+            .map(|(t, y)| (*t, *y))
+            .collect::<Vec<_>>()
+    };
+    let (t0, t1) = (
+        r.time.first().copied().unwrap_or(0.0),
+        r.time.last().copied().unwrap_or(0.0),
+    );
+    let envelope = |a: f64| Series {
+        label: "limit-cycle envelope".into(),
+        look: Look::Reference,
+        points: vec![
+            Some((t0, a)),
+            Some((t1, a)),
+            None,
+            Some((t0, -a)),
+            Some((t1, -a)),
+        ],
+    };
+    let lc = r.limit_cycle.as_ref();
+    let panel = |caption: &str, x: &[f64], env: Option<f64>, legend: bool| {
+        let mut series = vec![series("model forces", Look::Main, trace(x))];
+        series.extend(env.map(envelope));
+        Panel {
+            caption: caption.into(),
+            x_label: "t (s)".into(),
+            y_label: caption.into(),
+            series,
+            legend,
+            ..Panel::default()
+        }
+    };
+    Figure {
+        title,
+        columns: 2,
+        panels: vec![
+            panel("h (m)", &r.heave, lc.map(|c| c.heave_amplitude), false),
+            panel("alpha (rad)", &r.pitch, lc.map(|c| c.pitch_amplitude), true),
+            panel("L (N/m)", &r.lift, None, false),
+            panel("M (N m/m)", &r.moment, None, false),
+        ],
+        notes: vec![
+            format!("growth rate {:.3e} 1/s", r.growth_rate),
+            match lc {
+                Some(c) => format!(
+                    "limit cycle: pitch {:.4} rad, heave {:.3} m",
+                    c.pitch_amplitude, c.heave_amplitude
+                ),
+                None => "no limit cycle".into(),
+            },
+        ],
+    }
+}
+
+/// The bifurcation diagram: steady pitch and heave amplitudes against wind speed.
+pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
+    let pts = |pick: fn(&crate::http::dto::CycleRowDto) -> Option<f64>| {
+        r.limit_cycles
+            .iter()
+            .map(|c| pick(c).map(|y| (c.wind_speed, y)))
+            .collect()
+    };
+    let panel = |caption: &str, points, legend| Panel {
+        caption: caption.into(),
+        x_label: "U (m/s)".into(),
+        y_label: caption.into(),
+        series: vec![Series {
+            label: "steady amplitude (model)".into(),
+            look: Look::Points,
+            points,
+        }],
+        legend,
+        ..Panel::default()
+    };
+    Figure {
+        title,
+        columns: 2,
+        panels: vec![
+            panel("pitch amplitude (rad)", pts(|c| c.pitch_amplitude), true),
+            panel("heave amplitude (m)", pts(|c| c.heave_amplitude), false),
+        ],
+        notes: r.warnings.clone(),
+    }
+}

@@ -1,0 +1,174 @@
+//! Figures of force histories: predictions, comparisons and harmonic content.
+
+use super::series;
+use crate::http::dto::{HarmonicsResponse, MetricsDto, PredictionDto};
+use crate::plot::{Figure, Look, Panel, Series};
+
+/// Two histories against time, with their seven metric values.
+pub fn compare(reference: &[f64], candidate: &[f64], dt: f64, m: &MetricsDto) -> Figure {
+    let t = |k: usize| k as f64 * dt;
+    let notes = [
+        ("rms", m.rms),
+        ("peak", m.peak),
+        ("phase", m.phase),
+        ("correlation", m.correlation),
+        ("r2", m.r2),
+        ("wavelet", m.wavelet),
+        ("magnitude", m.magnitude),
+    ]
+    .iter()
+    .map(|(k, v)| format!("{k} {v:.3}"))
+    .collect();
+    let trace = |x: &[f64]| {
+        x.iter()
+            .enumerate()
+            .map(|(k, y)| (t(k), *y))
+            .collect::<Vec<_>>()
+    };
+    Figure {
+        title: "comparison metrics (Kavrakov-Kareem-Morgenthal)".into(),
+        columns: 1,
+        panels: vec![Panel {
+            caption: "reference and candidate".into(),
+            x_label: "t (s)".into(),
+            y_label: "value".into(),
+            series: vec![
+                series("reference", Look::Reference, trace(reference)),
+                series("candidate", Look::Main, trace(candidate)),
+            ],
+            legend: true,
+            ..Panel::default()
+        }],
+        notes,
+    }
+}
+
+/// A prediction: the motions given and the predicted C_L and C_M (with their heave and
+/// pitch components) against time.
+pub fn prediction(
+    motion: [(&str, Option<&[f64]>); 2],
+    dt: f64,
+    p: &PredictionDto,
+    title: String,
+) -> Figure {
+    let trace = |x: &[f64]| {
+        (x.iter().enumerate())
+            .map(|(k, y)| (k as f64 * dt, *y))
+            .collect::<Vec<_>>()
+    };
+    let panel = |caption: &str, y_label: &str, series: Vec<Series>, legend: bool| Panel {
+        caption: caption.into(),
+        x_label: "t (s)".into(),
+        y_label: y_label.into(),
+        series,
+        legend,
+        ..Panel::default()
+    };
+    let mut panels: Vec<Panel> = motion
+        .iter()
+        .filter_map(|(name, x)| {
+            x.map(|x| {
+                panel(
+                    name,
+                    name,
+                    vec![series("motion", Look::Reference, trace(x))],
+                    false,
+                )
+            })
+        })
+        .collect();
+    let c = &p.components;
+    for (name, total, from_h, from_a) in [
+        ("C_L", &p.cl, &c.cl_h, &c.cl_a),
+        ("C_M", &p.cm, &c.cm_h, &c.cm_a),
+    ] {
+        let legend = name == "C_L";
+        let s = vec![
+            series("from heave", Look::Palette(0), trace(from_h)),
+            series("from pitch", Look::Palette(1), trace(from_a)),
+            series("total", Look::Main, trace(total)),
+        ];
+        panels.push(panel(name, &format!("{name} (-)"), s, legend));
+    }
+    Figure {
+        title,
+        columns: 2,
+        panels,
+        notes: Vec::new(),
+    }
+}
+
+/// A record against the model and the linear model: C_L and C_M against time, and
+/// log10 of each harmonic's amplitude against its order.
+pub fn harmonics(r: &HarmonicsResponse, title: String) -> Figure {
+    let trace = |x: &[f64]| {
+        (x.iter().enumerate())
+            .map(|(k, y)| (k as f64 * r.dt, *y))
+            .collect::<Vec<_>>()
+    };
+    let orders = |x: &[f64]| {
+        (x.iter().enumerate())
+            .map(|(k, a)| (a > &0.0).then(|| ((k + 1) as f64, a.log10())))
+            .collect::<Vec<_>>()
+    };
+    let history = |name: &str, rec: &[f64], model: &[f64], linear: &[f64], legend| Panel {
+        caption: name.into(),
+        x_label: "t (s)".into(),
+        y_label: format!("{name} (-)"),
+        series: vec![
+            series("record", Look::Reference, trace(rec)),
+            series("Scanlan linear", Look::Palette(1), trace(linear)),
+            series("model", Look::Main, trace(model)),
+        ],
+        legend,
+        ..Panel::default()
+    };
+    let content = |name: &str, rec: &[f64], model: &[f64], linear: &[f64]| Panel {
+        caption: format!("{name} harmonics"),
+        x_label: "harmonic k".into(),
+        y_label: "log10 amplitude".into(),
+        series: vec![
+            Series {
+                label: "record".into(),
+                look: Look::Reference,
+                points: orders(rec).into_iter().collect(),
+            },
+            Series {
+                label: "Scanlan linear".into(),
+                look: Look::Palette(1),
+                points: orders(linear),
+            },
+            Series {
+                label: "model".into(),
+                look: Look::Main,
+                points: orders(model),
+            },
+        ],
+        ..Panel::default()
+    };
+    let (m, l) = (&r.model, &r.linear);
+    Figure {
+        title,
+        columns: 2,
+        panels: vec![
+            history("C_L", &r.record_cl, &m.cl, &l.cl, true),
+            history("C_M", &r.record_cm, &m.cm, &l.cm, false),
+            content("C_L", &r.record.cl, &m.harmonics.cl, &l.harmonics.cl),
+            content("C_M", &r.record.cm, &m.harmonics.cm, &l.harmonics.cm),
+        ],
+        notes: vec![
+            format!(
+                "v_r {:.2}, amplitude {:.4}",
+                r.reduced_velocity, r.amplitude
+            ),
+            format!(
+                "NRMSE C_M: model {:.3}, linear {:.3}",
+                m.nrmse_cm, l.nrmse_cm
+            ),
+            format!(
+                "R2 C_M: model {:.3}, linear {:.3}",
+                m.metrics_cm.r2, l.metrics_cm.r2
+            ),
+        ],
+    }
+}
