@@ -2015,7 +2015,9 @@ components:
           items:
             type: number
             format: double
-          description: Wind speeds (m/s), 1 to 50.
+          description: Wind speeds (m/s), 1 to 50 (at most 4 million integration steps in all).
+          maxItems: 50
+          minItems: 1
       additionalProperties: false
     LimitCyclesResponse:
       type: object

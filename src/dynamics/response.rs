@@ -20,6 +20,8 @@ use std::f64::consts::PI;
 pub const MAX_STEPS: usize = 2_000_000;
 /// Samples kept at most (raise `every` for longer runs).
 pub const MAX_SAMPLES: usize = 200_000;
+/// Largest time step (s).
+const MAX_DT: f64 = 10.0;
 /// Steps between cancellation checks.
 const CHECK_EVERY: usize = 4096;
 
@@ -88,8 +90,19 @@ impl ResponseOptions {
         )?;
         positive_at_most("duration", self.duration, 1e6)?;
         let dt = match self.dt {
-            Some(dt) => positive_at_most("dt", dt, 10.0)?,
-            None => 2.0 * PI / s.omega_a / 100.0,
+            Some(dt) => positive_at_most("dt", dt, MAX_DT)?,
+            None => {
+                let dt = 2.0 * PI / s.omega_a / 100.0;
+                if !(dt.is_finite() && dt <= MAX_DT) {
+                    return Err(AeroError::invalid(
+                        "dt",
+                        format!(
+                            "the default T_a / 100 = {dt:.3e} s is over {MAX_DT} s (a very low pitch frequency): give dt"
+                        ),
+                    ));
+                }
+                dt
+            }
         };
         for (i, x) in self.initial.iter().enumerate() {
             if !x.is_finite() {
@@ -245,6 +258,13 @@ pub fn respond(
         }
     }
     ctl.report(1.0);
+    let histories = [&out.time, &out.heave, &out.pitch, &out.lift, &out.moment];
+    if histories.iter().any(|h| h.iter().any(|v| !v.is_finite())) || !out.growth_rate.is_finite() {
+        return Err(AeroError::invalid(
+            "dt",
+            "the integration diverged (a non-finite state): give a smaller dt",
+        ));
+    }
     out.warnings = warnings;
     Ok(out)
 }

@@ -104,7 +104,8 @@ impl From<Response> for ResponseDto {
 pub struct LimitCyclesRequest {
     /// The 2-DOF structure.
     pub structure: StructureDto,
-    /// Wind speeds (m/s), 1 to 50.
+    /// Wind speeds (m/s), 1 to 50 (at most 4 million integration steps in all).
+    #[schema(min_items = 1, max_items = 50)]
     pub wind_speeds: Vec<f64>,
     /// Initial displacements; default a quarter of the largest trained pitch amplitude.
     pub initial: Option<InitialDto>,

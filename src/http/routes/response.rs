@@ -28,6 +28,9 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 const DEFAULT_DURATION: f64 = 2000.0;
 /// Speeds per diagram at most.
 const MAX_SPEEDS: usize = 50;
+/// Integration steps of a whole diagram at most (50 speeds of 2,000 s at T_a / 100 of
+/// the reference deck are 2.8 million; about a minute of an unoptimised build).
+const MAX_DIAGRAM_STEPS: f64 = 4e6;
 
 /// The section's response history at one wind speed under the model's forces, and the
 /// limit cycle it settles on.
@@ -122,7 +125,8 @@ async fn cycles(
         .initial
         .map_or([0.0, 0.25 * a_max], |i| [i.heave, i.pitch]);
     let duration = req.duration.unwrap_or(DEFAULT_DURATION);
-    // Every speed's options are checked before any work.
+    // Every speed's options are checked before any work, and the diagram's total.
+    let mut total = 0.0;
     for (i, &u) in speeds.iter().enumerate() {
         let opts = ResponseOptions {
             wind_speed: u,
@@ -131,12 +135,21 @@ async fn cycles(
             dt: None,
             every: usize::MAX,
         };
-        opts.validate(&s).map_err(|e| match e {
+        let dt = opts.validate(&s).map_err(|e| match e {
             crate::aero::AeroError::Invalid { path, reason } if path == "wind_speed" => {
                 Problem::invalid(format!("/wind_speeds/{i}"), reason)
             }
             e => e.into(),
         })?;
+        total += (duration / dt).ceil();
+    }
+    if total > MAX_DIAGRAM_STEPS {
+        return Err(Problem::invalid(
+            "/duration",
+            format!(
+                "{total:.0} steps over all speeds; at most {MAX_DIAGRAM_STEPS:.0}: fewer speeds or a shorter duration"
+            ),
+        ));
     }
     let outcome = st
         .maybe_async(&headers, Kind::LimitCycles, move |st, job| async move {
