@@ -6,7 +6,7 @@
 use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
 use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
-use aeroelm::dynamics::response::{ResponseOptions, respond};
+use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Structure;
 use aeroelm::dynamics::time_domain::SimulationOptions;
@@ -74,6 +74,47 @@ fn main() {
             "model TD onset from {:.2} deg: {u:.3} m/s ({:+.2} %)",
             fraction * model.pitch.domain.amplitude[1].to_degrees(),
             100.0 * (u / onset - 1.0)
+        );
+    }
+    // Speed: one 2,000 s response at T_a / 100, and a 10-speed diagram, on this model.
+    let t = Instant::now();
+    let opts = ResponseOptions {
+        wind_speed: 1.03 * onset,
+        duration: 2000.0,
+        initial: [0.0, 0.01],
+        dt: None,
+        every: 1,
+    };
+    respond(&model, &s, &opts, Control::none()).unwrap();
+    println!("one 2,000 s response: {:.2?}", t.elapsed());
+    let speeds: Vec<f64> = (0..10).map(|i| 74.0 + 1.5 * i as f64).collect();
+    let t = Instant::now();
+    let (rows, _) = limit_cycles(
+        &model,
+        &s,
+        &speeds,
+        [0.0, 0.01],
+        2000.0,
+        Par::rayon(0),
+        Control::none(),
+    )
+    .unwrap();
+    println!("10-speed diagram: {:.2?}", t.elapsed());
+    for r in rows {
+        let reference = plate.respond(&s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
+        let peak = |x: &[f64]| {
+            x[x.len() - 8000..]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        println!(
+            "  U {:.1}: model pitch {:?} deg heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
+            r.wind_speed,
+            r.pitch_amplitude.map(f64::to_degrees),
+            r.heave_amplitude,
+            r.converged,
+            peak(&reference.pitch).to_degrees(),
+            peak(&reference.heave)
         );
     }
     for factor in [1.03, 1.08] {

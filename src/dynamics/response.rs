@@ -14,7 +14,10 @@ use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;
 use crate::aero::model::SectionModel;
 use crate::control::Control;
+use faer::Par;
+use rayon::prelude::*;
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Steps per response at most (2,000 s at T_a / 100 of a 0.278 Hz pitch mode is 56,000).
 pub const MAX_STEPS: usize = 2_000_000;
@@ -286,19 +289,19 @@ pub struct CycleRow {
 }
 
 /// The bifurcation diagram: a response per wind speed (in order) from the same start,
-/// each reduced to its steady amplitudes. Warnings name the speeds that did not settle.
+/// each reduced to its steady amplitudes; the speeds run in parallel on `par`'s threads.
+/// Warnings name the speeds that did not settle.
 pub fn limit_cycles(
     model: &SectionModel,
     s: &Modal,
     speeds: &[f64],
     initial: [f64; 2],
     duration: f64,
+    par: Par,
     ctl: Control<'_>,
 ) -> Result<(Vec<CycleRow>, Vec<String>), AeroError> {
-    let mut rows = Vec::with_capacity(speeds.len());
-    let mut warnings = Vec::new();
-    for (i, &u) in speeds.iter().enumerate() {
-        let sub = ctl.mapped(i as f64 / speeds.len() as f64, 1.0 / speeds.len() as f64);
+    let done = AtomicUsize::new(0);
+    let one = |(i, &u): (usize, &f64)| -> Result<(CycleRow, Option<String>), AeroError> {
         let opts = ResponseOptions {
             wind_speed: u,
             duration,
@@ -306,44 +309,68 @@ pub fn limit_cycles(
             dt: None,
             every: usize::MAX,
         };
-        let r = respond(model, s, &opts, ctl.with_progress(&sub)).map_err(|e| match e {
+        // Progress per finished speed (parallel runs have no common sub-progress).
+        let r = respond(model, s, &opts, ctl.with_progress(&|_| {})).map_err(|e| match e {
             AeroError::Invalid { path, reason } if path == "wind_speed" => {
                 AeroError::invalid(format!("wind_speeds/{i}"), reason)
             }
             e => e,
         })?;
-        let row = match (r.limit_cycle, r.at_rest) {
-            (Some(c), _) => CycleRow {
-                wind_speed: u,
-                pitch_amplitude: Some(c.pitch_amplitude),
-                heave_amplitude: Some(c.heave_amplitude),
-                frequency: c.frequency,
-                converged: true,
-            },
-            (None, true) => CycleRow {
-                wind_speed: u,
-                pitch_amplitude: Some(0.0),
-                heave_amplitude: Some(0.0),
-                frequency: None,
-                converged: true,
-            },
+        ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / speeds.len() as f64);
+        Ok(match (r.limit_cycle, r.at_rest) {
+            (Some(c), _) => (
+                CycleRow {
+                    wind_speed: u,
+                    pitch_amplitude: Some(c.pitch_amplitude),
+                    heave_amplitude: Some(c.heave_amplitude),
+                    frequency: c.frequency,
+                    converged: true,
+                },
+                None,
+            ),
+            (None, true) => (
+                CycleRow {
+                    wind_speed: u,
+                    pitch_amplitude: Some(0.0),
+                    heave_amplitude: Some(0.0),
+                    frequency: None,
+                    converged: true,
+                },
+                None,
+            ),
             (None, false) => {
                 let why = if r.left_domain {
                     "left the trained amplitudes"
                 } else {
                     "did not settle"
                 };
-                warnings.push(format!("U = {u} m/s: {why} within {duration} s"));
-                CycleRow {
+                let row = CycleRow {
                     wind_speed: u,
                     pitch_amplitude: None,
                     heave_amplitude: None,
                     frequency: r.frequency,
                     converged: false,
-                }
+                };
+                (row, Some(format!("U = {u} m/s: {why} within {duration} s")))
             }
-        };
+        })
+    };
+    let results: Vec<_> = match par {
+        Par::Seq => speeds.iter().enumerate().map(one).collect(),
+        Par::Rayon(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n.get())
+                .build()
+                .map_err(|e| AeroError::invalid("wind_speeds", format!("no threads: {e}")))?;
+            pool.install(|| speeds.par_iter().enumerate().map(one).collect())
+        }
+    };
+    let mut rows = Vec::with_capacity(speeds.len());
+    let mut warnings = Vec::new();
+    for r in results {
+        let (row, warning) = r?;
         rows.push(row);
+        warnings.extend(warning);
     }
     Ok((rows, warnings))
 }

@@ -153,8 +153,9 @@ async fn cycles(
     }
     let outcome = st
         .maybe_async(&headers, Kind::LimitCycles, move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, move |_, ctl| {
-                let (rows, warnings) = limit_cycles(&m.model, &s, &speeds, initial, duration, ctl)?;
+            st.heavy(job, TimeLimit::Analysis, move |par, ctl| {
+                let (rows, warnings) =
+                    limit_cycles(&m.model, &s, &speeds, initial, duration, par, ctl)?;
                 Ok(LimitCyclesResponse {
                     limit_cycles: rows.into_iter().map(Into::into).collect(),
                     warnings,
