@@ -5,14 +5,16 @@
 //! * [`elm`]: the learning engine, pure numerics (hidden layer, streaming QR/Gram,
 //!   Tikhonov-SVD solve, grouped K-fold selection).
 //! * [`aero`]: section models — records, features, the four component ELMs, prediction,
-//!   Scanlan derivatives, and the flat-plate oracles (Theodorsen, Wagner).
+//!   Scanlan derivatives (per amplitude), harmonic content, and the oracles: the flat
+//!   plate (Theodorsen, Wagner) and the non-linear plate (saturated Jones-Wagner).
 //! * [`dynamics`]: the 2-DOF structure, time-domain flutter (Newmark with ELM forces) and
-//!   its critical-speed search, frequency-domain flutter from derivative tables.
+//!   its critical-speed search, response histories and limit cycles, frequency-domain
+//!   flutter from derivative tables, multimode flutter of whole bridges.
 //! * [`control`]: cancellation and progress handed into the long computations above.
 //! * [`store`]: model files (own header + bincode 2) and the folder store — the only I/O.
 //! * [`http`]: the service edge — axum routes, problem details, jobs, metrics, the
 //!   accept loop; the only module that knows JSON and status codes.
-//! * [`plot`]: SVG plots of analysis results (an answer format, like CSV).
+//! * [`plot`]: the SVG renderer every plot goes through (an answer format, like CSV).
 //! * [`bundled`]: how the bundled flat-plate model is built.
 //!
 //! The binary (`src/main.rs`) only parses flags and wires these together.
