@@ -897,6 +897,22 @@ paths:
           $ref: '#/components/responses/Problem'
 components:
   schemas:
+    AmplitudeFlutter:
+      type: object
+      description: U_cr of the model's derivatives at one pitch amplitude.
+      required:
+      - pitch_amplitude
+      properties:
+        critical_wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: U_cr (m/s), null when no flutter in range.
+        pitch_amplitude:
+          type: number
+          format: double
+          description: Pitch amplitude (rad).
     AmplitudeTable:
       allOf:
       - $ref: '#/components/schemas/DerivativeTable'
@@ -1967,6 +1983,14 @@ components:
         converged:
           type: boolean
           description: Settled (on a limit cycle or at rest).
+        describing_function_pitch_amplitude:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The describing-function estimate of the pitch amplitude (rad), a cross-check: 0
+            below its onset, null where U_cr(a) does not cross this speed.
         frequency:
           type:
           - number
@@ -2024,8 +2048,16 @@ components:
       description: The bifurcation diagram.
       required:
       - limit_cycles
+      - describing_function
       - warnings
       properties:
+        describing_function:
+          type: array
+          items:
+            $ref: '#/components/schemas/AmplitudeFlutter'
+          description: |-
+            The describing-function estimate: U_cr of the derivatives at pitch amplitudes
+            over the trained range (the rows' `describing_function_pitch_amplitude` inverts it).
         limit_cycles:
           type: array
           items:

@@ -6,6 +6,7 @@
 use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
 use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
+use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Structure;
@@ -100,6 +101,7 @@ fn main() {
     )
     .unwrap();
     println!("10-speed diagram: {:.2?}", t.elapsed());
+    let df = flutter_by_amplitude(&model, &s, Control::none()).unwrap();
     for r in rows {
         let reference = plate.respond(&s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
         let peak = |x: &[f64]| {
@@ -108,9 +110,10 @@ fn main() {
                 .fold(0.0f64, |m, v| m.max(v.abs()))
         };
         println!(
-            "  U {:.1}: model pitch {:?} deg heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
+            "  U {:.1}: model pitch {:?} deg (describing function {:?}) heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
             r.wind_speed,
             r.pitch_amplitude.map(f64::to_degrees),
+            amplitude_at(&df, r.wind_speed).map(f64::to_degrees),
             r.heave_amplitude,
             r.converged,
             peak(&reference.pitch).to_degrees(),

@@ -3,6 +3,7 @@
 //! flutter of whole bridges in modal space.
 
 pub mod bridge;
+pub mod describing;
 pub mod frequency;
 pub mod interval;
 pub mod modal;

@@ -1,6 +1,7 @@
 //! Response histories and bifurcation diagrams: requests and answers.
 
 use super::flutter::StructureDto;
+use crate::dynamics::describing::AmplitudeFlutter;
 use crate::dynamics::response::{CycleRow, LimitCycle, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -127,16 +128,40 @@ pub struct CycleRowDto {
     pub frequency: Option<f64>,
     /// Settled (on a limit cycle or at rest).
     pub converged: bool,
+    /// The describing-function estimate of the pitch amplitude (rad), a cross-check: 0
+    /// below its onset, null where U_cr(a) does not cross this speed.
+    pub describing_function_pitch_amplitude: Option<f64>,
 }
 
-impl From<CycleRow> for CycleRowDto {
-    fn from(r: CycleRow) -> Self {
+impl CycleRowDto {
+    /// A row and its describing-function estimate.
+    pub fn new(r: CycleRow, describing: Option<f64>) -> Self {
         Self {
             wind_speed: r.wind_speed,
             pitch_amplitude: r.pitch_amplitude,
             heave_amplitude: r.heave_amplitude,
             frequency: r.frequency,
             converged: r.converged,
+            describing_function_pitch_amplitude: describing,
+        }
+    }
+}
+
+/// U_cr of the model's derivatives at one pitch amplitude.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = AmplitudeFlutter)]
+pub struct AmplitudeFlutterDto {
+    /// Pitch amplitude (rad).
+    pub pitch_amplitude: f64,
+    /// U_cr (m/s), null when no flutter in range.
+    pub critical_wind_speed: Option<f64>,
+}
+
+impl From<AmplitudeFlutter> for AmplitudeFlutterDto {
+    fn from(a: AmplitudeFlutter) -> Self {
+        Self {
+            pitch_amplitude: a.pitch_amplitude,
+            critical_wind_speed: a.critical_wind_speed,
         }
     }
 }
@@ -146,6 +171,9 @@ impl From<CycleRow> for CycleRowDto {
 pub struct LimitCyclesResponse {
     /// One row per requested speed, in order.
     pub limit_cycles: Vec<CycleRowDto>,
+    /// The describing-function estimate: U_cr of the derivatives at pitch amplitudes
+    /// over the trained range (the rows' `describing_function_pitch_amplitude` inverts it).
+    pub describing_function: Vec<AmplitudeFlutterDto>,
     /// Speeds that did not settle, and why.
     pub warnings: Vec<String>,
 }

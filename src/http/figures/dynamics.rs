@@ -155,15 +155,16 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
             .map(|c| pick(c).map(|y| (c.wind_speed, y)))
             .collect()
     };
-    let panel = |caption: &str, points, legend| Panel {
+    let dots = |points| Series {
+        label: "steady amplitude (time domain)".into(),
+        look: Look::Points,
+        points,
+    };
+    let panel = |caption: &str, series: Vec<Series>, legend| Panel {
         caption: caption.into(),
         x_label: "U (m/s)".into(),
         y_label: caption.into(),
-        series: vec![Series {
-            label: "steady amplitude (model)".into(),
-            look: Look::Points,
-            points,
-        }],
+        series,
         legend,
         ..Panel::default()
     };
@@ -171,8 +172,23 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
         title,
         columns: 2,
         panels: vec![
-            panel("pitch amplitude (rad)", pts(|c| c.pitch_amplitude), true),
-            panel("heave amplitude (m)", pts(|c| c.heave_amplitude), false),
+            panel(
+                "pitch amplitude (rad)",
+                vec![
+                    Series {
+                        label: "describing function (derivatives per amplitude)".into(),
+                        look: Look::Reference,
+                        points: pts(|c| c.describing_function_pitch_amplitude),
+                    },
+                    dots(pts(|c| c.pitch_amplitude)),
+                ],
+                true,
+            ),
+            panel(
+                "heave amplitude (m)",
+                vec![dots(pts(|c| c.heave_amplitude))],
+                false,
+            ),
         ],
         notes: r.warnings.clone(),
     }

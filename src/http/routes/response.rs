@@ -1,9 +1,13 @@
 //! Response histories and limit cycles of a model on a 2-DOF structure.
 
 use super::analysis::svg_response;
+use crate::control::Control;
+use crate::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use crate::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use crate::dynamics::structure::Structure;
-use crate::http::dto::{LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest};
+use crate::http::dto::{
+    CycleRowDto, LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest,
+};
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
 use crate::http::extract::{Body, ModelId, wants_svg};
 use crate::http::figures;
@@ -156,8 +160,12 @@ async fn cycles(
             st.heavy(job, TimeLimit::Analysis, move |par, ctl| {
                 let (rows, warnings) =
                     limit_cycles(&m.model, &s, &speeds, initial, duration, par, ctl)?;
+                let df = flutter_by_amplitude(&m.model, &s, Control::none())?;
                 Ok(LimitCyclesResponse {
-                    limit_cycles: rows.into_iter().map(Into::into).collect(),
+                    limit_cycles: (rows.into_iter())
+                        .map(|r| CycleRowDto::new(r, amplitude_at(&df, r.wind_speed)))
+                        .collect(),
+                    describing_function: df.into_iter().map(Into::into).collect(),
                     warnings,
                 })
             })
