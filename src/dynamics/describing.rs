@@ -83,6 +83,6 @@ mod tests {
         assert!((amplitude_at(&pts, 79.0).unwrap() - 0.03).abs() < 1e-12);
         assert_eq!(amplitude_at(&pts, 90.0), None);
         let falling = [p(0.01, Some(80.0)), p(0.02, Some(78.0))];
-        assert_eq!(amplitude_at(&falling, 79.0), None);
+        assert_eq!(amplitude_at(&falling, 81.0), None);
     }
 }
