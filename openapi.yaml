@@ -1712,6 +1712,44 @@ components:
           items:
             type: string
           description: Explanations (no flutter in range, extrapolation, ...).
+    ForcedMotionDto:
+      type: object
+      description: A forced harmonic motion x = amplitude sin(2 pi f t).
+      required:
+      - motion
+      - amplitude
+      - reduced_velocity
+      properties:
+        amplitude:
+          type: number
+          format: double
+          description: Amplitude (m for heave, in [1e-6 B, B]; rad for pitch, in [1e-6, 0.5]).
+        cycles:
+          type:
+          - integer
+          - 'null'
+          description: Cycles, 1 to 100 (default 2).
+          minimum: 0
+        motion:
+          type: string
+          description: '`heave` or `pitch`.'
+        points_per_cycle:
+          type:
+          - integer
+          - 'null'
+          description: Samples per cycle, 8 to 10,000 (default 64).
+          minimum: 0
+        reduced_velocity:
+          type: number
+          format: double
+          description: v_r = U / (f B).
+        wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: U (m/s); default the model's training wind speed.
+      additionalProperties: false
     GeneratedRecords:
       type: object
       description: A train body without options, as the record generator answers it.
@@ -1732,10 +1770,6 @@ components:
       description: A candidate against the record.
       required:
       - harmonics
-      - metrics_cl
-      - metrics_cm
-      - nrmse_cl
-      - nrmse_cm
       - cl
       - cm
       properties:
@@ -1755,17 +1789,25 @@ components:
           $ref: '#/components/schemas/HarmonicContent'
           description: Its harmonic amplitudes.
         metrics_cl:
-          $ref: '#/components/schemas/Metrics'
-          description: The seven metrics of its C_L against the record's.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Metrics'
+            description: The seven metrics of its C_L against the record's (absent for a forced motion).
         metrics_cm:
-          $ref: '#/components/schemas/Metrics'
-          description: Of its C_M.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Metrics'
+            description: Of its C_M.
         nrmse_cl:
-          type: number
+          type:
+          - number
+          - 'null'
           format: double
           description: RMS error of C_L over the record's RMS.
         nrmse_cm:
-          type: number
+          type:
+          - number
+          - 'null'
           format: double
           description: Of C_M.
     HarmonicContent:
@@ -1789,9 +1831,7 @@ components:
           description: C_M.
     HarmonicsRequest:
       type: object
-      description: '`POST /models/{id}/harmonics`.'
-      required:
-      - record
+      description: '`POST /models/{id}/harmonics`: a record, or a forced motion (exactly one).'
       properties:
         harmonics:
           type:
@@ -1800,9 +1840,16 @@ components:
           description: Harmonics to report, 1 to 10 (default 5).
           maximum: 10
           minimum: 1
+        motion:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ForcedMotionDto'
+            description: Or a forced harmonic motion (then there is nothing to score against).
         record:
-          $ref: '#/components/schemas/Record'
-          description: A forced heave or pitch record of the model's section, with its forces.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Record'
+            description: A forced heave or pitch record of the model's section, with its forces.
       additionalProperties: false
     HarmonicsResponse:
       type: object
@@ -1811,11 +1858,8 @@ components:
       - frequency
       - reduced_velocity
       - amplitude
-      - record
       - model
       - linear
-      - record_cl
-      - record_cm
       - dt
       properties:
         amplitude:
@@ -1837,16 +1881,22 @@ components:
           $ref: '#/components/schemas/HarmonicCandidate'
           description: The model.
         record:
-          $ref: '#/components/schemas/HarmonicContent'
-          description: The record's harmonic amplitudes.
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/HarmonicContent'
+            description: The record's harmonic amplitudes (absent for a forced motion).
         record_cl:
-          type: array
+          type:
+          - array
+          - 'null'
           items:
             type: number
             format: double
-          description: The record's C_L and C_M (for plots).
+          description: The record's C_L and C_M (for plots; absent for a forced motion).
         record_cm:
-          type: array
+          type:
+          - array
+          - 'null'
           items:
             type: number
             format: double

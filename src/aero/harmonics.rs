@@ -9,10 +9,11 @@
 //! table would predict for this record).
 
 use super::AeroError;
-use super::derivatives::harmonic_fit;
+use super::derivatives::{PITCH_AMPLITUDE_RANGE, harmonic_fit};
+use super::error::{MAX_WIND_SPEED, REDUCED_VELOCITY_RANGE, positive_at_most, within};
 use super::metrics::{CompareOptions, Metrics, compare};
 use super::model::SectionModel;
-use super::records::Record;
+use super::records::{Motion, Record};
 use crate::elm::Scratch;
 use faer::Mat;
 use std::f64::consts::PI;
@@ -38,6 +39,13 @@ pub struct Candidate {
     pub cl: Vec<f64>,
     /// Its C_M history.
     pub cm: Vec<f64>,
+    /// Against the record (none for a forced motion without one).
+    pub scores: Option<Scores>,
+}
+
+/// A candidate's scores against the record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scores {
     /// The seven metrics of its C_L against the record's.
     pub metrics_cl: Metrics,
     /// Of its C_M.
@@ -46,6 +54,23 @@ pub struct Candidate {
     pub nrmse_cl: f64,
     /// Of C_M.
     pub nrmse_cm: f64,
+}
+
+/// A forced harmonic motion to analyse without a record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForcedMotion {
+    /// Heave or pitch.
+    pub motion: Motion,
+    /// Amplitude (m or rad).
+    pub amplitude: f64,
+    /// v_r = U / (f B).
+    pub reduced_velocity: f64,
+    /// U (m/s).
+    pub wind_speed: f64,
+    /// Samples per cycle.
+    pub points_per_cycle: usize,
+    /// Cycles.
+    pub cycles: usize,
 }
 
 /// The comparison.
@@ -57,8 +82,8 @@ pub struct HarmonicComparison {
     pub reduced_velocity: f64,
     /// First-harmonic amplitude of the motion (m or rad).
     pub amplitude: f64,
-    /// The record's content.
-    pub record: Content,
+    /// The record's content (none for a forced motion).
+    pub record: Option<Content>,
     /// The model.
     pub model: Candidate,
     /// Scanlan's linear model at this v_r and amplitude.
@@ -102,6 +127,22 @@ fn nrmse(candidate: &[f64], reference: &[f64]) -> f64 {
     rms(&e) / rms(reference).max(f64::MIN_POSITIVE)
 }
 
+fn check_harmonics(n: usize, samples_per_cycle: f64) -> Result<(), AeroError> {
+    if !(1..=MAX_HARMONICS).contains(&n) {
+        return Err(AeroError::invalid(
+            "harmonics",
+            format!("must be an integer in 1..={MAX_HARMONICS}"),
+        ));
+    }
+    if samples_per_cycle < 2.5 * n as f64 {
+        return Err(AeroError::invalid(
+            "harmonics",
+            format!("{samples_per_cycle:.1} samples per cycle resolve fewer than {n} harmonics"),
+        ));
+    }
+    Ok(())
+}
+
 /// Harmonics 1..=n of the record, the model and the linear model, and the metrics of
 /// both candidates against the record.
 pub fn compare_record(
@@ -109,30 +150,86 @@ pub fn compare_record(
     rec: &Record,
     n: usize,
 ) -> Result<HarmonicComparison, AeroError> {
-    if !(1..=MAX_HARMONICS).contains(&n) {
+    let k = Kinematics {
+        motion: rec.motion,
+        wind_speed: rec.wind_speed,
+        dt: rec.dt,
+        frequency: rec.frequency,
+        x: &rec.displacement,
+        v: &rec.velocity,
+        a: &rec.acceleration,
+    };
+    compare_kinematics(model, &k, Some((&rec.cl, &rec.cm)), n)
+}
+
+/// Harmonics 1..=n of the model and the linear model for a forced harmonic motion.
+pub fn compare_motion(
+    model: &SectionModel,
+    m: &ForcedMotion,
+    n: usize,
+) -> Result<HarmonicComparison, AeroError> {
+    let b = model.section.width;
+    let u = positive_at_most("motion/wind_speed", m.wind_speed, MAX_WIND_SPEED)?;
+    within(
+        "motion/reduced_velocity",
+        m.reduced_velocity,
+        REDUCED_VELOCITY_RANGE,
+    )?;
+    match m.motion {
+        Motion::Heave => within("motion/amplitude", m.amplitude, [1e-6 * b, b])?,
+        Motion::Pitch => within("motion/amplitude", m.amplitude, PITCH_AMPLITUDE_RANGE)?,
+    };
+    if !(8..=10_000).contains(&m.points_per_cycle) || !(1..=100).contains(&m.cycles) {
         return Err(AeroError::invalid(
-            "harmonics",
-            format!("must be an integer in 1..={MAX_HARMONICS}"),
+            "motion/points_per_cycle",
+            "points_per_cycle must be in 8..=10000 and cycles in 1..=100",
         ));
     }
-    let (b, u, f, dt) = (model.section.width, rec.wind_speed, rec.frequency, rec.dt);
-    let samples_per_cycle = 1.0 / (f * dt);
-    if samples_per_cycle < 2.5 * n as f64 {
-        return Err(AeroError::invalid(
-            "harmonics",
-            format!("{samples_per_cycle:.1} samples per cycle resolve fewer than {n} harmonics"),
-        ));
-    }
+    let f = u / (m.reduced_velocity * b);
+    let w = 2.0 * PI * f;
+    let dt = 1.0 / (f * m.points_per_cycle as f64);
+    let t = (0..m.points_per_cycle * m.cycles).map(|i| i as f64 * dt);
+    let x: Vec<f64> = t.clone().map(|t| m.amplitude * (w * t).sin()).collect();
+    let v: Vec<f64> = t.clone().map(|t| m.amplitude * w * (w * t).cos()).collect();
+    let a: Vec<f64> = x.iter().map(|x| -w * w * x).collect();
+    let k = Kinematics {
+        motion: m.motion,
+        wind_speed: u,
+        dt,
+        frequency: f,
+        x: &x,
+        v: &v,
+        a: &a,
+    };
+    compare_kinematics(model, &k, None, n)
+}
+
+/// A sampled motion of one kind.
+struct Kinematics<'a> {
+    motion: Motion,
+    wind_speed: f64,
+    dt: f64,
+    frequency: f64,
+    x: &'a [f64],
+    v: &'a [f64],
+    a: &'a [f64],
+}
+
+fn compare_kinematics(
+    model: &SectionModel,
+    k: &Kinematics<'_>,
+    reference: Option<(&[f64], &[f64])>,
+    n: usize,
+) -> Result<HarmonicComparison, AeroError> {
+    let (b, u, f, dt) = (model.section.width, k.wind_speed, k.frequency, k.dt);
+    check_harmonics(n, 1.0 / (f * dt))?;
     let v_r = u / (f * b);
     let kk = 2.0 * PI / v_r;
-    let amplitude = amplitudes(&rec.displacement, dt, f, 1)[0];
-    let mm = model.motion(rec.motion);
+    let amplitude = amplitudes(k.x, dt, f, 1)[0];
+    let mm = model.motion(k.motion);
     let mut scratch = Scratch::default();
-    let features: Vec<[f64; 3]> = (0..rec.displacement.len())
-        .map(|i| {
-            let (x, v, a) = (rec.displacement[i], rec.velocity[i], rec.acceleration[i]);
-            rec.motion.features(b, u, x, v, a)
-        })
+    let features: Vec<[f64; 3]> = (0..k.x.len())
+        .map(|i| k.motion.features(b, u, k.x[i], k.v[i], k.a[i]))
         .collect();
     let (mut cl, mut cm) = (Vec::new(), Vec::new());
     for f in &features {
@@ -142,7 +239,7 @@ pub fn compare_record(
     }
     // Scanlan's model with the derivatives at this v_r and amplitude: regressors K x the
     // velocity feature and K^2 x the displacement feature (as the extraction's fit).
-    let (d, _) = harmonic_fit(mm, rec.motion, b, u, v_r, amplitude, &mut scratch);
+    let (d, _) = harmonic_fit(mm, k.motion, b, u, v_r, amplitude, &mut scratch);
     let linear = |c_vel: f64, c_disp: f64| -> Vec<f64> {
         (features.iter())
             .map(|f| c_vel * kk * f[1] + c_disp * kk * kk * f[0])
@@ -151,15 +248,21 @@ pub fn compare_record(
     let (lin_cl, lin_cm) = (linear(d[0], d[1]), linear(d[2], d[3]));
     let opts = CompareOptions::default();
     let candidate = |cl: Vec<f64>, cm: Vec<f64>| -> Result<Candidate, AeroError> {
+        let scores = match reference {
+            Some((rcl, rcm)) => Some(Scores {
+                metrics_cl: compare(rcl, &cl, dt, &opts)?,
+                metrics_cm: compare(rcm, &cm, dt, &opts)?,
+                nrmse_cl: nrmse(&cl, rcl),
+                nrmse_cm: nrmse(&cm, rcm),
+            }),
+            None => None,
+        };
         Ok(Candidate {
             content: Content {
                 cl: amplitudes(&cl, dt, f, n),
                 cm: amplitudes(&cm, dt, f, n),
             },
-            metrics_cl: compare(&rec.cl, &cl, dt, &opts)?,
-            metrics_cm: compare(&rec.cm, &cm, dt, &opts)?,
-            nrmse_cl: nrmse(&cl, &rec.cl),
-            nrmse_cm: nrmse(&cm, &rec.cm),
+            scores,
             cl,
             cm,
         })
@@ -168,10 +271,10 @@ pub fn compare_record(
         frequency: f,
         reduced_velocity: v_r,
         amplitude,
-        record: Content {
-            cl: amplitudes(&rec.cl, dt, f, n),
-            cm: amplitudes(&rec.cm, dt, f, n),
-        },
+        record: reference.map(|(rcl, rcm)| Content {
+            cl: amplitudes(rcl, dt, f, n),
+            cm: amplitudes(rcm, dt, f, n),
+        }),
         model: candidate(cl, cm)?,
         linear: candidate(lin_cl, lin_cm)?,
     })

@@ -364,6 +364,34 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
         "a linear model has no third harmonic: {lin3}"
     );
 
+    // The same motion given as a forced motion (no record): the model's harmonics are
+    // the same (amplitudes do not depend on the start phase), and nothing is scored.
+    let motion = json!({"motion": "pitch", "amplitude": deg(9.0), "reduced_velocity": 9.0,
+        "wind_speed": 40.0});
+    let (st, f) = s.json("POST", "/models/nl/harmonics", &json!({"motion": motion}));
+    assert_eq!(st, 200, "{f}");
+    assert!(f["record"].is_null() && f["model"]["metrics_cm"].is_null());
+    let forced = third(&f["model"]["harmonics"]);
+    assert!((forced / mod3 - 1.0).abs() < 0.01, "{forced} vs {mod3}");
+    for (body, pointer) in [
+        (json!({"motion": motion, "record": record}), "/record"),
+        (
+            json!({"motion": {"motion": "pitch", "amplitude": 2.0, "reduced_velocity": 9.0}}),
+            "/motion/amplitude",
+        ),
+        (
+            json!({"motion": {"motion": "roll", "amplitude": 0.1, "reduced_velocity": 9.0}}),
+            "/motion/motion",
+        ),
+    ] {
+        let (st, p) = s.json("POST", "/models/nl/harmonics", &body);
+        assert_eq!(st, 422, "{p}");
+        assert!(
+            p["detail"].as_str().unwrap().starts_with(pointer),
+            "{pointer}: {p}"
+        );
+    }
+
     // A list and the single amplitudes together are refused by name.
     let (st, p) = s.json("POST", "/models/nl/derivatives",
         &json!({"reduced_velocities": [7.0], "pitch_amplitude": 0.01, "amplitudes": [{"pitch": 0.02}]}));

@@ -98,8 +98,8 @@ pub fn prediction(
     }
 }
 
-/// A record against the model and the linear model: C_L and C_M against time, and
-/// log10 of each harmonic's amplitude against its order.
+/// A record (when given) against the model and the linear model: C_L and C_M against
+/// time, and log10 of each harmonic's amplitude against its order.
 pub fn harmonics(r: &HarmonicsResponse, title: String) -> Figure {
     let trace = |x: &[f64]| {
         (x.iter().enumerate())
@@ -111,64 +111,60 @@ pub fn harmonics(r: &HarmonicsResponse, title: String) -> Figure {
             .map(|(k, a)| (a > &0.0).then(|| ((k + 1) as f64, a.log10())))
             .collect::<Vec<_>>()
     };
-    let history = |name: &str, rec: &[f64], model: &[f64], linear: &[f64], legend| Panel {
-        caption: name.into(),
-        x_label: "t (s)".into(),
-        y_label: format!("{name} (-)"),
-        series: vec![
-            series("record", Look::Reference, trace(rec)),
-            series("Scanlan linear", Look::Palette(1), trace(linear)),
-            series("model", Look::Main, trace(model)),
-        ],
-        legend,
-        ..Panel::default()
+    // Record, linear, model: the record only when there is one.
+    let three = |rec: Option<Series>, linear: Series, model: Series| {
+        rec.into_iter().chain([linear, model]).collect::<Vec<_>>()
     };
-    let content = |name: &str, rec: &[f64], model: &[f64], linear: &[f64]| Panel {
+    let history =
+        |name: &str, rec: Option<&Vec<f64>>, model: &[f64], linear: &[f64], legend| Panel {
+            caption: name.into(),
+            x_label: "t (s)".into(),
+            y_label: format!("{name} (-)"),
+            series: three(
+                rec.map(|x| series("record", Look::Reference, trace(x))),
+                series("Scanlan linear", Look::Palette(1), trace(linear)),
+                series("model", Look::Main, trace(model)),
+            ),
+            legend,
+            ..Panel::default()
+        };
+    let spectrum = |label: &str, look, x: &[f64]| Series {
+        label: label.into(),
+        look,
+        points: orders(x),
+    };
+    let content = |name: &str, rec: Option<&Vec<f64>>, model: &[f64], linear: &[f64]| Panel {
         caption: format!("{name} harmonics"),
         x_label: "harmonic k".into(),
         y_label: "log10 amplitude".into(),
-        series: vec![
-            Series {
-                label: "record".into(),
-                look: Look::Reference,
-                points: orders(rec).into_iter().collect(),
-            },
-            Series {
-                label: "Scanlan linear".into(),
-                look: Look::Palette(1),
-                points: orders(linear),
-            },
-            Series {
-                label: "model".into(),
-                look: Look::Main,
-                points: orders(model),
-            },
-        ],
+        series: three(
+            rec.map(|x| spectrum("record", Look::Reference, x)),
+            spectrum("Scanlan linear", Look::Palette(1), linear),
+            spectrum("model", Look::Main, model),
+        ),
         ..Panel::default()
     };
     let (m, l) = (&r.model, &r.linear);
+    let rec = r.record.as_ref();
+    let mut notes = vec![format!(
+        "v_r {:.2}, amplitude {:.4}",
+        r.reduced_velocity, r.amplitude
+    )];
+    if let (Some(me), Some(le), Some(mm), Some(lm)) =
+        (m.nrmse_cm, l.nrmse_cm, &m.metrics_cm, &l.metrics_cm)
+    {
+        notes.push(format!("NRMSE C_M: model {me:.3}, linear {le:.3}"));
+        notes.push(format!("R2 C_M: model {:.3}, linear {:.3}", mm.r2, lm.r2));
+    }
     Figure {
         title,
         columns: 2,
         panels: vec![
-            history("C_L", &r.record_cl, &m.cl, &l.cl, true),
-            history("C_M", &r.record_cm, &m.cm, &l.cm, false),
-            content("C_L", &r.record.cl, &m.harmonics.cl, &l.harmonics.cl),
-            content("C_M", &r.record.cm, &m.harmonics.cm, &l.harmonics.cm),
+            history("C_L", r.record_cl.as_ref(), &m.cl, &l.cl, true),
+            history("C_M", r.record_cm.as_ref(), &m.cm, &l.cm, false),
+            content("C_L", rec.map(|c| &c.cl), &m.harmonics.cl, &l.harmonics.cl),
+            content("C_M", rec.map(|c| &c.cm), &m.harmonics.cm, &l.harmonics.cm),
         ],
-        notes: vec![
-            format!(
-                "v_r {:.2}, amplitude {:.4}",
-                r.reduced_velocity, r.amplitude
-            ),
-            format!(
-                "NRMSE C_M: model {:.3}, linear {:.3}",
-                m.nrmse_cm, l.nrmse_cm
-            ),
-            format!(
-                "R2 C_M: model {:.3}, linear {:.3}",
-                m.metrics_cm.r2, l.metrics_cm.r2
-            ),
-        ],
+        notes,
     }
 }

@@ -3,9 +3,9 @@
 
 use super::analysis::svg_response;
 use crate::aero::AeroError;
-use crate::aero::harmonics::compare_record;
-use crate::aero::records::RecordInput;
-use crate::http::dto::{HarmonicsRequest, HarmonicsResponse};
+use crate::aero::harmonics::{ForcedMotion, compare_motion, compare_record};
+use crate::aero::records::{Motion, RecordInput};
+use crate::http::dto::{ForcedMotionDto, HarmonicsRequest, HarmonicsResponse};
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
 use crate::http::extract::{Body, ModelId, wants_svg};
 use crate::http::figures;
@@ -17,6 +17,35 @@ use axum::response::{IntoResponse, Response};
 use std::sync::Arc;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
+
+/// What to analyse.
+enum Input {
+    Record(RecordInput),
+    Motion(ForcedMotion),
+}
+
+/// The forced motion with its defaults (the model's training wind speed, 64 points per
+/// cycle, 2 cycles).
+fn forced_motion(
+    m: ForcedMotionDto,
+    model: &crate::store::StoredModel,
+) -> Result<ForcedMotion, Problem> {
+    let motion = match m.motion.as_str() {
+        "heave" => Motion::Heave,
+        "pitch" => Motion::Pitch,
+        _ => return Err(Problem::invalid("/motion/motion", "must be heave or pitch")),
+    };
+    Ok(ForcedMotion {
+        motion,
+        amplitude: m.amplitude,
+        reduced_velocity: m.reduced_velocity,
+        wind_speed: m
+            .wind_speed
+            .unwrap_or(model.model.heave.domain.mean_wind_speed),
+        points_per_cycle: m.points_per_cycle.unwrap_or(64),
+        cycles: m.cycles.unwrap_or(2),
+    })
+}
 
 pub fn router() -> OpenApiRouter<Arc<AppState>> {
     OpenApiRouter::new().routes(routes!(harmonics))
@@ -46,19 +75,40 @@ async fn harmonics(
     let m = st.models.get(&id)?;
     let title = format!("{} v{}: harmonics", m.id, m.version);
     let n = req.harmonics.unwrap_or(5);
-    let input = RecordInput::from(req.record);
+    let input = match (req.record, req.motion) {
+        (Some(r), None) => Input::Record(RecordInput::from(r)),
+        (None, Some(f)) => Input::Motion(forced_motion(f, &m)?),
+        _ => {
+            return Err(Problem::invalid(
+                "/record",
+                "give a record or a forced motion, exactly one",
+            ));
+        }
+    };
     let answer = st
-        .analysis(move |_| {
-            // The record is validated as a train body's record 0 would be; its paths
-            // are this body's.
-            let rec = input.validate(0, &m.model.section).map_err(|e| match e {
-                AeroError::Invalid { path, reason } => {
-                    AeroError::invalid(path.replacen("records/0", "record", 1), reason)
-                }
-                e => e,
-            })?;
-            let c = compare_record(&m.model, &rec, n)?;
-            Ok(HarmonicsResponse::new(c, rec.cl, rec.cm, rec.dt))
+        .analysis(move |_| match input {
+            Input::Record(input) => {
+                // The record is validated as a train body's record 0 would be; its
+                // paths are this body's.
+                let rec = input.validate(0, &m.model.section).map_err(|e| match e {
+                    AeroError::Invalid { path, reason } => {
+                        AeroError::invalid(path.replacen("records/0", "record", 1), reason)
+                    }
+                    e => e,
+                })?;
+                let c = compare_record(&m.model, &rec, n)?;
+                Ok(HarmonicsResponse::new(
+                    c,
+                    Some(rec.cl),
+                    Some(rec.cm),
+                    rec.dt,
+                ))
+            }
+            Input::Motion(f) => {
+                let c = compare_motion(&m.model, &f, n)?;
+                let dt = 1.0 / (c.frequency * f.points_per_cycle as f64);
+                Ok(HarmonicsResponse::new(c, None, None, dt))
+            }
         })
         .await?;
     if wants_svg(&headers) {
