@@ -106,11 +106,15 @@ async fn text(c: &Client, css: &str) -> String {
         .unwrap()
 }
 
-/// Waits until the element's text satisfies `ok` (the page works asynchronously).
+/// Waits until the element exists and its text satisfies `ok` (the page works
+/// asynchronously: a status may read "succeeded" before the list shows the model).
 async fn wait_text(c: &Client, css: &str, secs: u64, ok: impl Fn(&str) -> bool) -> String {
     let until = Instant::now() + Duration::from_secs(secs);
     loop {
-        let t = text(c, css).await;
+        let t = match c.find(Locator::Css(css)).await {
+            Ok(e) => e.text().await.unwrap_or_default(),
+            Err(_) => String::new(),
+        };
         if ok(&t) {
             return t;
         }
