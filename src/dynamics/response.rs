@@ -288,6 +288,40 @@ pub struct CycleRow {
     pub converged: bool,
 }
 
+/// One speed's run of a bifurcation diagram (no samples kept but the start).
+fn diagram_run(wind_speed: f64, initial: [f64; 2], duration: f64) -> ResponseOptions {
+    ResponseOptions {
+        wind_speed,
+        duration,
+        initial,
+        dt: None,
+        every: usize::MAX,
+    }
+}
+
+/// Checks every speed's run of a diagram (a bad speed is named `wind_speeds/i`); the
+/// integration steps of all runs together.
+pub fn check_diagram(
+    s: &Modal,
+    speeds: &[f64],
+    initial: [f64; 2],
+    duration: f64,
+) -> Result<f64, AeroError> {
+    let mut total = 0.0;
+    for (i, &u) in speeds.iter().enumerate() {
+        let dt = diagram_run(u, initial, duration)
+            .validate(s)
+            .map_err(|e| match e {
+                AeroError::Invalid { path, reason } if path == "wind_speed" => {
+                    AeroError::invalid(format!("wind_speeds/{i}"), reason)
+                }
+                e => e,
+            })?;
+        total += (duration / dt).ceil();
+    }
+    Ok(total)
+}
+
 /// The bifurcation diagram: a response per wind speed (in order) from the same start,
 /// each reduced to its steady amplitudes; the speeds run in parallel on `par`'s threads.
 /// Warnings name the speeds that did not settle.
@@ -300,22 +334,12 @@ pub fn limit_cycles(
     par: Par,
     ctl: Control<'_>,
 ) -> Result<(Vec<CycleRow>, Vec<String>), AeroError> {
+    check_diagram(s, speeds, initial, duration)?;
     let done = AtomicUsize::new(0);
-    let one = |(i, &u): (usize, &f64)| -> Result<(CycleRow, Option<String>), AeroError> {
-        let opts = ResponseOptions {
-            wind_speed: u,
-            duration,
-            initial,
-            dt: None,
-            every: usize::MAX,
-        };
+    let one = |&u: &f64| -> Result<(CycleRow, Option<String>), AeroError> {
+        let opts = diagram_run(u, initial, duration);
         // Progress per finished speed (parallel runs have no common sub-progress).
-        let r = respond(model, s, &opts, ctl.with_progress(&|_| {})).map_err(|e| match e {
-            AeroError::Invalid { path, reason } if path == "wind_speed" => {
-                AeroError::invalid(format!("wind_speeds/{i}"), reason)
-            }
-            e => e,
-        })?;
+        let r = respond(model, s, &opts, ctl.with_progress(&|_| {}))?;
         ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / speeds.len() as f64);
         Ok(match (r.limit_cycle, r.at_rest) {
             (Some(c), _) => (
@@ -356,13 +380,13 @@ pub fn limit_cycles(
         })
     };
     let results: Vec<_> = match par {
-        Par::Seq => speeds.iter().enumerate().map(one).collect(),
+        Par::Seq => speeds.iter().map(one).collect(),
         Par::Rayon(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n.get())
                 .build()
                 .map_err(|e| AeroError::invalid("wind_speeds", format!("no threads: {e}")))?;
-            pool.install(|| speeds.par_iter().enumerate().map(one).collect())
+            pool.install(|| speeds.par_iter().map(one).collect())
         }
     };
     let mut rows = Vec::with_capacity(speeds.len());

@@ -3,7 +3,7 @@
 use super::analysis::svg_response;
 use crate::control::Control;
 use crate::dynamics::describing::{amplitude_at, flutter_by_amplitude};
-use crate::dynamics::response::{ResponseOptions, limit_cycles, respond};
+use crate::dynamics::response::{ResponseOptions, check_diagram, limit_cycles, respond};
 use crate::dynamics::structure::Structure;
 use crate::http::dto::{
     CycleRowDto, LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest,
@@ -14,10 +14,13 @@ use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
 use crate::http::work::{Outcome, TimeLimit};
+use crate::plot::Figure;
 use axum::Json;
 use axum::extract::State;
 use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
+use faer::Par;
+use serde::Serialize;
 use std::sync::Arc;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -35,6 +38,28 @@ const MAX_SPEEDS: usize = 50;
 /// Integration steps of a whole diagram at most (50 speeds of 2,000 s at T_a / 100 of
 /// the reference deck are 2.8 million; about a minute of an unoptimised build).
 const MAX_DIAGRAM_STEPS: f64 = 4e6;
+
+/// Runs heavy work on a worker, or as a job; the synchronous answer as JSON, or as its
+/// figure (built by `figure`, titled `title`) on `Accept: image/svg+xml`.
+async fn run_plotted<T: Serialize + Send + 'static>(
+    st: &Arc<AppState>,
+    headers: &HeaderMap,
+    kind: Kind,
+    title: String,
+    figure: fn(&T, String) -> Figure,
+    work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
+) -> Result<Response, Problem> {
+    let outcome = st
+        .maybe_async(headers, kind, move |st, job| async move {
+            st.heavy(job, TimeLimit::Analysis, work).await
+        })
+        .await?;
+    match outcome {
+        Outcome::Done(r) if wants_svg(headers) => svg_response(&figure(&r, title)),
+        Outcome::Done(r) => Ok(Json(r).into_response()),
+        Outcome::Accepted(r) => Ok(r),
+    }
+}
 
 /// The section's response history at one wind speed under the model's forces, and the
 /// limit cycle it settles on.
@@ -75,19 +100,17 @@ async fn response(
         every: req.every.unwrap_or(1),
     };
     opts.validate(&s)?;
-    let outcome = st
-        .maybe_async(&headers, Kind::Response, move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, move |_, ctl| {
-                Ok(ResponseDto::from(respond(&m.model, &s, &opts, ctl)?))
-            })
-            .await
-        })
-        .await?;
-    match outcome {
-        Outcome::Done(r) if wants_svg(&headers) => svg_response(&figures::response(&r, title)),
-        Outcome::Done(r) => Ok(Json(r).into_response()),
-        Outcome::Accepted(r) => Ok(r),
-    }
+    let work =
+        move |_: Par, ctl: Control<'_>| Ok(ResponseDto::from(respond(&m.model, &s, &opts, ctl)?));
+    run_plotted(
+        &st,
+        &headers,
+        Kind::Response,
+        title,
+        figures::response,
+        work,
+    )
+    .await
 }
 
 /// The bifurcation diagram: steady amplitudes against wind speed (a response per speed).
@@ -130,23 +153,7 @@ async fn cycles(
         .map_or([0.0, 0.25 * a_max], |i| [i.heave, i.pitch]);
     let duration = req.duration.unwrap_or(DEFAULT_DURATION);
     // Every speed's options are checked before any work, and the diagram's total.
-    let mut total = 0.0;
-    for (i, &u) in speeds.iter().enumerate() {
-        let opts = ResponseOptions {
-            wind_speed: u,
-            duration,
-            initial,
-            dt: None,
-            every: usize::MAX,
-        };
-        let dt = opts.validate(&s).map_err(|e| match e {
-            crate::aero::AeroError::Invalid { path, reason } if path == "wind_speed" => {
-                Problem::invalid(format!("/wind_speeds/{i}"), reason)
-            }
-            e => e.into(),
-        })?;
-        total += (duration / dt).ceil();
-    }
+    let total = check_diagram(&s, &speeds, initial, duration)?;
     if total > MAX_DIAGRAM_STEPS {
         return Err(Problem::invalid(
             "/duration",
@@ -155,26 +162,24 @@ async fn cycles(
             ),
         ));
     }
-    let outcome = st
-        .maybe_async(&headers, Kind::LimitCycles, move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, move |par, ctl| {
-                let (rows, warnings) =
-                    limit_cycles(&m.model, &s, &speeds, initial, duration, par, ctl)?;
-                let df = flutter_by_amplitude(&m.model, &s, Control::none())?;
-                Ok(LimitCyclesResponse {
-                    limit_cycles: (rows.into_iter())
-                        .map(|r| CycleRowDto::new(r, amplitude_at(&df, r.wind_speed)))
-                        .collect(),
-                    describing_function: df.into_iter().map(Into::into).collect(),
-                    warnings,
-                })
-            })
-            .await
+    let work = move |par: Par, ctl: Control<'_>| {
+        let (rows, warnings) = limit_cycles(&m.model, &s, &speeds, initial, duration, par, ctl)?;
+        let df = flutter_by_amplitude(&m.model, &s, Control::none())?;
+        Ok(LimitCyclesResponse {
+            limit_cycles: (rows.into_iter())
+                .map(|r| CycleRowDto::new(r, amplitude_at(&df, r.wind_speed)))
+                .collect(),
+            describing_function: df.into_iter().map(Into::into).collect(),
+            warnings,
         })
-        .await?;
-    match outcome {
-        Outcome::Done(r) if wants_svg(&headers) => svg_response(&figures::limit_cycles(&r, title)),
-        Outcome::Done(r) => Ok(Json(r).into_response()),
-        Outcome::Accepted(r) => Ok(r),
-    }
+    };
+    run_plotted(
+        &st,
+        &headers,
+        Kind::LimitCycles,
+        title,
+        figures::limit_cycles,
+        work,
+    )
+    .await
 }
