@@ -738,6 +738,12 @@ paths:
         schema:
           type: integer
           minimum: 0
+      - name: form
+        in: query
+        description: '`superposed` or `coupled` (default coupled when any record is coupled).'
+        required: false
+        schema:
+          $ref: '#/components/schemas/ModelForm'
       requestBody:
         content:
           application/json:
@@ -2307,6 +2313,12 @@ components:
             format: double
           description: Wind-speed bracket [lo, hi] (m/s); default from the structure and the model.
       additionalProperties: false
+    ModelForm:
+      type: string
+      description: How the networks make the forces.
+      enum:
+      - superposed
+      - coupled
     ModelList:
       type: object
       description: '`GET /models`.'
@@ -2326,6 +2338,7 @@ components:
       - version
       - created_at
       - section
+      - form
       - components
       - rows
       - domain
@@ -2342,7 +2355,9 @@ components:
               model files).
         components:
           $ref: '#/components/schemas/ComponentSummaries'
-          description: The four components.
+          description: |-
+            The four components' networks (in the coupled form one network gives C_L and C_M
+            of both motions: `cl_h` equals `cl_a`, `cm_h` equals `cm_a`).
         created_at:
           type: string
           format: date-time
@@ -2354,12 +2369,17 @@ components:
           type: integer
           description: Networks per motion (their mean is the prediction).
           minimum: 0
+        form:
+          $ref: '#/components/schemas/ModelForm'
+          description: The model form.
         id:
           type: string
           description: Id.
         rows:
           $ref: '#/components/schemas/Rows'
-          description: Training rows per motion.
+          description: |-
+            Training rows of each motion's network (in the coupled form both count the one
+            network's rows).
         section:
           $ref: '#/components/schemas/Section'
           description: Section.
@@ -2396,6 +2416,26 @@ components:
           - 'null'
           format: double
           description: rho (kg/m^3).
+        coupled_heave_ratios:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            Heave amplitudes of the coupled records as fractions of the paper's rule for their
+            pitch amplitude (default 0.5).
+        coupled_phases:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            Phases (rad) by which heave leads pitch in the coupled records (default 0, pi/2,
+            pi, 3 pi/2; empty: no coupled records).
         cycles:
           type:
           - integer
@@ -2582,13 +2622,14 @@ components:
     Record:
       type: object
       description: |-
-        One forced-oscillation record. Exactly one force pair: `lift` + `moment` (N/m,
-        N m/m) or `cl` + `cm`; velocity, acceleration and frequency are estimated when absent.
+        One forced-oscillation record. A single-motion record (`heave` or `pitch`) gives
+        `displacement`; a `coupled` record gives both motions at once, `heave` and `pitch`.
+        Exactly one force pair: `lift` + `moment` (N/m, N m/m) or `cl` + `cm`; velocities,
+        accelerations and frequency are estimated when absent.
       required:
       - motion
       - wind_speed
       - dt
-      - displacement
       properties:
         acceleration:
           type:
@@ -2597,7 +2638,7 @@ components:
           items:
             type: number
             format: double
-          description: Acceleration; estimated when absent.
+          description: Acceleration of a single-motion record; estimated when absent.
         cl:
           type:
           - array
@@ -2615,7 +2656,9 @@ components:
             format: double
           description: Moment coefficient M / (0.5 rho U^2 B^2), with `cl`.
         displacement:
-          type: array
+          type:
+          - array
+          - 'null'
           items:
             type: number
           minItems: 16
@@ -2630,6 +2673,29 @@ components:
           - 'null'
           format: double
           description: Oscillation frequency (Hz); estimated from the displacement spectrum when absent.
+        heave:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+          minItems: 16
+        heave_acceleration:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: h''(t) of a coupled record; estimated when absent.
+        heave_velocity:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: h'(t) of a coupled record; estimated when absent.
         lift:
           type:
           - array
@@ -2648,8 +2714,31 @@ components:
           description: Moment (N m/m), with `lift`.
         motion:
           type: string
-          description: '`heave` or `pitch`.'
-          pattern: ^(heave|pitch)$
+          description: '`heave`, `pitch` or `coupled`.'
+          pattern: ^(heave|pitch|coupled)$
+        pitch:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+          minItems: 16
+        pitch_acceleration:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: a''(t) of a coupled record; estimated when absent.
+        pitch_velocity:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: a'(t) of a coupled record; estimated when absent.
         velocity:
           type:
           - array
@@ -2657,7 +2746,7 @@ components:
           items:
             type: number
             format: double
-          description: Velocity; estimated when absent.
+          description: Velocity of a single-motion record; estimated when absent.
         wind_speed:
           type: number
           description: Wind speed U (m/s)
@@ -2846,18 +2935,25 @@ components:
           description: Equivalence tolerance of the selection rule.
     Selections:
       type: object
-      description: Selections per motion (a motion whose hyper-parameters were fixed has none).
+      description: |-
+        Selections per network: each motion's in the superposed form, the one network's in
+        the coupled form (a network whose hyper-parameters were fixed has none).
       properties:
+        coupled:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Selection'
+            description: The network on both motions (coupled).
         heave:
           oneOf:
           - type: 'null'
           - $ref: '#/components/schemas/Selection'
-            description: Heave model.
+            description: Heave network (superposed).
         pitch:
           oneOf:
           - type: 'null'
           - $ref: '#/components/schemas/Selection'
-            description: Pitch model.
+            description: Pitch network (superposed).
     SkippedFile:
       type: object
       description: A model file the store could not load.
@@ -3134,6 +3230,13 @@ components:
           - 'null'
           description: Cross-validation folds (default 5).
           minimum: 0
+        form:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ModelForm'
+            description: |-
+              `superposed` (a network per motion, forces added) or `coupled` (one network on
+              both motions); default coupled when any record is coupled, else superposed.
         neuron_grid:
           type:
           - array

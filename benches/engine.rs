@@ -11,7 +11,7 @@
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::records::{Motion, Record, Sampling};
-use aeroelm::aero::training::training_arrays;
+use aeroelm::aero::training::{Inputs, training_arrays};
 use aeroelm::control::Control;
 use aeroelm::elm::{self, Dataset, FitParams, PathChoice, SelectionParams, SolvePath};
 use faer::{MatRef, Par};
@@ -79,10 +79,10 @@ fn bench_training(par: Par) {
         let default = t.elapsed().as_secs_f64();
         println!(
             "{} rows/motion: fixed 1000 {one:.2} s, default {default:.2} s ({:.1}x; ensemble {}, bands {})",
-            m.heave.rows,
+            m.form.networks()[0].1.rows,
             default / one,
-            m.heave.members.len(),
-            m.heave.calibration.is_some()
+            m.ensemble(),
+            m.calibration.is_some()
         );
     }
 }
@@ -118,7 +118,7 @@ fn bench_fit(par: Par) {
     };
     let mut arrays = Vec::new();
     for m in Motion::ALL {
-        let a = training_arrays(&section, &recs, m, &Sampling::default()).unwrap();
+        let a = training_arrays(&section, &recs, Inputs::Single(m), &Sampling::default()).unwrap();
         let (x, y, g) = (a.inputs, a.targets, a.groups);
         let layer = elm::hidden::HiddenLayer::random(3, p.neurons, p.seed);
         write_npy(&dir.join(format!("{}_x.npy", m.name())), x.as_ref());
@@ -189,7 +189,13 @@ fn bench_fit(par: Par) {
 fn bench_select(par: Par) {
     let spec = spec(32, 3, 50, 10);
     let recs = records(&spec);
-    let a = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let a = training_arrays(
+        &spec.section(),
+        &recs,
+        Inputs::Single(Motion::Heave),
+        &Sampling::default(),
+    )
+    .unwrap();
     let (x, y, g) = (a.inputs, a.targets, a.groups);
     let data = Dataset::new(x.as_ref(), y.as_ref(), &g).unwrap();
     let p = FitParams {
@@ -243,7 +249,13 @@ fn paper_scale_child(par: Par) {
     // 40 v_r x 3 amplitudes x 1000 samples = 120,000 rows per motion type.
     let spec = spec(40, 3, 100, 10);
     let recs = records(&spec);
-    let a = training_arrays(&spec.section(), &recs, Motion::Heave, &Sampling::default()).unwrap();
+    let a = training_arrays(
+        &spec.section(),
+        &recs,
+        Inputs::Single(Motion::Heave),
+        &Sampling::default(),
+    )
+    .unwrap();
     let (x, y) = (a.inputs, a.targets);
     drop(recs);
     let data = Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap();

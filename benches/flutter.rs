@@ -18,7 +18,8 @@ mod common;
 use common::{data_dir, peak_rss_mib, python, write_npy};
 
 fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
-    for (name, mm) in [("heave", &model.heave), ("pitch", &model.pitch)] {
+    // The numpy reference implements the superposed form (the bundled model's).
+    for (name, mm) in model.form.networks() {
         let e = &mm.members[0];
         let n = e.hidden.neurons();
         write_npy(
@@ -60,8 +61,8 @@ fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
         "width": model.section.width, "air_density": model.section.air_density,
         "mass": st.mass, "inertia": st.inertia, "heave_frequency": st.heave_frequency,
         "pitch_frequency": st.pitch_frequency, "damping_ratio": st.damping_ratio,
-        "heave_amplitude_max": model.heave.domain.amplitude[1],
-        "pitch_amplitude_max": model.pitch.domain.amplitude[1],
+        "heave_amplitude_max": model.heave.amplitude[1],
+        "pitch_amplitude_max": model.pitch.amplitude[1],
     });
     std::fs::write(dir.join("structure.json"), json.to_string()).unwrap();
 }

@@ -67,8 +67,8 @@ fn main() {
         Par::rayon(0),
     )
     .unwrap();
-    for mm in [&m.heave, &m.pitch] {
-        for t in &mm.selection.as_ref().unwrap().targets {
+    for (_, n) in m.form.networks() {
+        for t in &n.selection.as_ref().unwrap().targets {
             print!(
                 "n {} l {:e} mse {:.2e}; ",
                 t.neurons, t.regularization, t.validation_mse
@@ -126,7 +126,7 @@ fn main() {
     println!("FD U_cr {:?} (oracle 79.078)", fd.critical_wind_speed);
     println!(
         "rows {} train {:.1}s median {:.4} max {:.4}",
-        m.heave.rows,
+        m.form.networks()[0].1.rows,
         m.training_seconds,
         errs[errs.len() / 2],
         errs.last().unwrap()

@@ -1,14 +1,18 @@
-//! The non-linear reference section against models trained on its records (issue 12):
+//! The non-linear reference section against models trained on its records (issue 12),
+//! both forms side by side (superposed on the single-motion records, coupled on all):
 //! the linear onset of the model's time-domain search, limit cycles at 1.03 and 1.08 x
 //! the reference onset, against the section's own coupled integration.
-//! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6).
+//! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
+//! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5).
 
-use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
-use aeroelm::aero::training::{TrainingOptions, train};
+use aeroelm::aero::model::SectionModel;
+use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
+use aeroelm::aero::training::{FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::structure::Modal;
 use aeroelm::dynamics::structure::Structure;
 use aeroelm::dynamics::time_domain::SimulationOptions;
 use faer::Par;
@@ -19,8 +23,13 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(6.0);
+    let ratio: f64 = std::env::var("NL_HEAVE_RATIO")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.5);
     let spec = NonlinearPlateRecords {
         saturation: Some(a_s.to_radians()),
+        coupled_heave_ratios: vec![ratio],
         ..NonlinearPlateRecords::default()
     };
     let s = Structure {
@@ -40,26 +49,38 @@ fn main() {
     let t = Instant::now();
     let records = spec.generate().unwrap();
     println!("{} records in {:.2?}", records.len(), t.elapsed());
-    let t = Instant::now();
-    let model = train(
-        &plate.section,
-        &records,
-        &TrainingOptions::default(),
-        Control::none(),
-        Par::rayon(0),
-    )
-    .unwrap();
-    let sel = |m: &aeroelm::aero::model::MotionModel| {
-        m.selection
-            .as_ref()
-            .map(|r| (r.targets[0].neurons, r.targets[0].regularization))
-    };
-    println!(
-        "trained in {:.2?}: heave {:?}, pitch {:?}",
-        t.elapsed(),
-        sel(&model.heave),
-        sel(&model.pitch)
-    );
+    let forms = std::env::var("NL_FORMS").unwrap_or("superposed,coupled".into());
+    for form in forms.split(',') {
+        let (choice, recs) = match form {
+            "superposed" => {
+                let single = records.iter().filter(|r| r.motion != "coupled");
+                (FormChoice::Superposed, single.cloned().collect::<Vec<_>>())
+            }
+            _ => (FormChoice::Coupled, records.clone()),
+        };
+        let t = Instant::now();
+        let opts = TrainingOptions {
+            form: Some(choice),
+            ..TrainingOptions::default()
+        };
+        let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();
+        let sel: Vec<_> = (model.form.networks().iter())
+            .map(|(name, n)| {
+                let r = n.selection.as_ref().map(|r| &r.targets[0]);
+                (name.to_string(), r.map(|t| (t.neurons, t.regularization)))
+            })
+            .collect();
+        println!(
+            "## {form}: {} records, trained in {:.2?}: {sel:?}",
+            recs.len(),
+            t.elapsed()
+        );
+        measure(&model, &plate, &s, onset);
+    }
+}
+
+/// The onset, the speed figures, the diagram and the two limit cycles of one model.
+fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) {
     for fraction in [0.05, 0.5] {
         let opts = SearchOptions {
             range: Some([60.0, 100.0]),
@@ -69,11 +90,11 @@ fn main() {
             },
             ..SearchOptions::default()
         };
-        let r = time_domain_search(&model, &s, &opts, Control::none(), Par::Seq).unwrap();
+        let r = time_domain_search(model, s, &opts, Control::none(), Par::Seq).unwrap();
         let u = r.critical_wind_speed.unwrap_or(f64::NAN);
         println!(
             "model TD onset from {:.2} deg: {u:.3} m/s ({:+.2} %)",
-            fraction * model.pitch.domain.amplitude[1].to_degrees(),
+            fraction * model.pitch.amplitude[1].to_degrees(),
             100.0 * (u / onset - 1.0)
         );
     }
@@ -86,13 +107,13 @@ fn main() {
         dt: None,
         every: 1,
     };
-    respond(&model, &s, &opts, Control::none()).unwrap();
+    respond(model, s, &opts, Control::none()).unwrap();
     println!("one 2,000 s response: {:.2?}", t.elapsed());
     let speeds: Vec<f64> = (0..10).map(|i| 74.0 + 1.5 * i as f64).collect();
     let t = Instant::now();
     let (rows, _) = limit_cycles(
-        &model,
-        &s,
+        model,
+        s,
         &speeds,
         [0.0, 0.01],
         2000.0,
@@ -101,9 +122,9 @@ fn main() {
     )
     .unwrap();
     println!("10-speed diagram: {:.2?}", t.elapsed());
-    let df = flutter_by_amplitude(&model, &s, Control::none()).unwrap();
+    let df = flutter_by_amplitude(model, s, Control::none()).unwrap();
     for r in rows {
-        let reference = plate.respond(&s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
+        let reference = plate.respond(s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
         let peak = |x: &[f64]| {
             x[x.len() - 8000..]
                 .iter()
@@ -123,7 +144,7 @@ fn main() {
     for factor in [1.03, 1.08] {
         let u = factor * onset;
         let start = [0.0, 0.5f64.to_radians()];
-        let reference = plate.respond(&s, u, start, 4000.0, 0.025, 1);
+        let reference = plate.respond(s, u, start, 4000.0, 0.025, 1);
         let peak = |x: &[f64]| {
             x[x.len() - 8000..]
                 .iter()
@@ -138,7 +159,7 @@ fn main() {
             dt: None,
             every: 100,
         };
-        let r = respond(&model, &s, &opts, Control::none()).unwrap();
+        let r = respond(model, s, &opts, Control::none()).unwrap();
         let secs = t.elapsed().as_secs_f64();
         match r.limit_cycle {
             Some(c) => println!(

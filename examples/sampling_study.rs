@@ -51,8 +51,9 @@ struct Scores {
 
 fn truncated(model: &SectionModel, members: usize) -> SectionModel {
     let mut m = model.clone();
-    m.heave.members.truncate(members);
-    m.pitch.members.truncate(members);
+    for n in m.form.networks_mut() {
+        n.members.truncate(members);
+    }
     m
 }
 
@@ -93,9 +94,8 @@ fn run(case: &StudyCase, options: &TrainingOptions, time_domain: bool) -> Vec<Sc
             let model = truncated(&full, size);
             let mut s = Scores {
                 seconds: full.training_seconds,
-                choice: [&full.heave, &full.pitch]
-                    .iter()
-                    .flat_map(|m| m.selection.iter().flat_map(|r| &r.targets))
+                choice: (full.form.networks().iter())
+                    .flat_map(|(_, m)| m.selection.iter().flat_map(|r| &r.targets))
                     .map(|t| format!("{}/{:.0e}", t.neurons, t.regularization))
                     .collect::<Vec<_>>()
                     .join(" "),

@@ -16,8 +16,8 @@
 //! (the same force error is a larger derivative error there).
 
 use super::derivatives::{harmonic_fit, scanlan_fit};
-use super::model::{MotionDomain, MotionModel};
-use super::records::Motion;
+use super::model::MotionDomain;
+use super::records::{Motion, RecordKind};
 use crate::control::Control;
 use crate::elm::select::{TargetGrid, assign_folds, refit_member};
 use crate::elm::{Dataset, ElmError, Scratch};
@@ -75,10 +75,23 @@ fn conformal_quantile(mut scores: Vec<f64>, level: f64) -> f64 {
     scores[rank - 1]
 }
 
-/// What [`calibrate`] needs of a motion's training set.
+/// A motion whose single-motion records are scored.
+pub struct Scored<'a> {
+    /// The motion.
+    pub motion: Motion,
+    /// The data's column of its first feature (0 for a one-motion network, 0 or 3 for a
+    /// coupled one).
+    pub column: usize,
+    /// Where it was trained (amplitude and wind speed of the fold models' motion).
+    pub domain: &'a MotionDomain,
+}
+
+/// What [`calibrate`] needs of a network's training set.
 pub struct CalibrationInput<'a> {
     /// Every training row.
     pub data: &'a Dataset<'a>,
+    /// The kind of record of each row.
+    pub kinds: &'a [RecordKind],
     /// Reduced velocity of each group id.
     pub group_reduced_velocity: &'a [f64],
     /// Groups that never leave the training rows.
@@ -91,41 +104,33 @@ pub struct CalibrationInput<'a> {
     pub targets: &'a [TargetGrid],
     /// Chord B (m).
     pub width: f64,
-    /// The motion.
-    pub motion: Motion,
-    /// The trained domain (amplitude and wind speed of the fold models' motion).
-    pub domain: &'a MotionDomain,
+    /// The motions to calibrate.
+    pub scored: &'a [Scored<'a>],
     /// Most rows a fold network is fitted on (thinned by a whole stride above).
     pub max_rows: usize,
 }
 
-/// The calibration of one motion (see the module documentation).
+/// The calibration of each scored motion (see the module documentation), from the same
+/// fold networks: a held-out group's single-motion records of a motion are scored on it.
 pub fn calibrate(
     input: &CalibrationInput<'_>,
     control: Control<'_>,
     par: Par,
-) -> Result<Calibration, ElmError> {
+) -> Result<Vec<Calibration>, ElmError> {
     let data = input.data;
     let fold_of_row = assign_folds(data.groups(), input.folds, input.seed, input.train_only)?;
-    let (b, u) = (input.width, input.domain.mean_wind_speed);
-    let amplitude = 0.5 * (input.domain.amplitude[0] + input.domain.amplitude[1]);
-    let mut scores: [Vec<f64>; 4] = Default::default();
+    let b = input.width;
+    let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
     let mut scratch = Scratch::default();
+    let mut x = vec![0.0; data.inputs().ncols()];
     for k in 0..input.folds {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         let train: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] != k).collect();
         let stride = train.len().div_ceil(input.max_rows);
         let rows: Vec<usize> = train.into_iter().step_by(stride).collect();
-        let (x, y, groups) = data.take_rows(&rows);
-        let fold_data = Dataset::new(x.as_ref(), y.as_ref(), &groups)?;
+        let (xt, yt, groups) = data.take_rows(&rows);
+        let fold_data = Dataset::new(xt.as_ref(), yt.as_ref(), &groups)?;
         let elm = refit_member(&fold_data, input.targets, input.seed, control, par)?;
-        let model = MotionModel {
-            members: vec![elm],
-            domain: input.domain.clone(),
-            selection: None,
-            calibration: None,
-            rows: rows.len(),
-        };
         let mut held: Vec<usize> = (0..data.rows())
             .filter(|&r| fold_of_row[r] == k)
             .map(|r| data.groups()[r])
@@ -134,39 +139,63 @@ pub fn calibrate(
         held.dedup();
         for g in held {
             let v_r = input.group_reduced_velocity[g];
-            let members: Vec<usize> = (0..data.rows())
-                .filter(|&r| data.groups()[r] == g)
-                .collect();
-            let features: Vec<[f64; 3]> = members
-                .iter()
-                .map(|&r| std::array::from_fn(|d| data.inputs()[(r, d)]))
-                .collect();
-            let cl: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 0)]).collect();
-            let cm: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 1)]).collect();
-            let (measured, _) = scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r);
-            let (fold, _) = harmonic_fit(&model, input.motion, b, u, v_r, amplitude, &mut scratch);
-            let m = magnitudes(measured);
-            for j in 0..4 {
-                scores[j].push((fold[j] - measured[j]).abs() / m[j].max(f64::MIN_POSITIVE));
+            for (s, scores) in input.scored.iter().zip(scores.iter_mut()) {
+                let members: Vec<usize> = (0..data.rows())
+                    .filter(|&r| data.groups()[r] == g && input.kinds[r].single() == Some(s.motion))
+                    .collect();
+                if members.is_empty() {
+                    continue;
+                }
+                let features: Vec<[f64; 3]> = members
+                    .iter()
+                    .map(|&r| std::array::from_fn(|d| data.inputs()[(r, s.column + d)]))
+                    .collect();
+                let cl: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 0)]).collect();
+                let cm: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 1)]).collect();
+                let (measured, _) = scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r);
+                let (u, amplitude) = (s.domain.mean_wind_speed, mid(s.domain));
+                let mut forces = |f: &[f64; 3]| {
+                    x[s.column..s.column + 3].copy_from_slice(f);
+                    let mut out = [0.0; 2];
+                    elm.predict_one(&x, &mut scratch, &mut out);
+                    (out[0], out[1])
+                };
+                let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, amplitude);
+                let m = magnitudes(measured);
+                for j in 0..4 {
+                    scores[j].push((fold[j] - measured[j]).abs() / m[j].max(f64::MIN_POSITIVE));
+                }
             }
         }
     }
-    let groups = scores[0].len();
-    if groups == 0 {
-        return Err(ElmError::Empty {
-            what: "held-out record groups for the derivative bands",
-        });
-    }
-    // A component's velocity and displacement coefficients share their magnitude and
-    // their error source; pooling them doubles the scores behind each quantile.
-    let [a, b, c, d] = scores;
-    let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
-    let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
-    Ok(Calibration {
-        scale: [lift, lift, moment, moment],
-        groups,
-        amplitude,
-    })
+    input
+        .scored
+        .iter()
+        .zip(scores)
+        .map(|(s, scores)| {
+            let groups = scores[0].len();
+            if groups == 0 {
+                return Err(ElmError::Empty {
+                    what: "held-out record groups for the derivative bands",
+                });
+            }
+            // A component's velocity and displacement coefficients share their magnitude
+            // and their error source; pooling them doubles the scores behind each quantile.
+            let [a, b, c, d] = scores;
+            let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
+            let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
+            Ok(Calibration {
+                scale: [lift, lift, moment, moment],
+                groups,
+                amplitude: mid(s.domain),
+            })
+        })
+        .collect()
+}
+
+/// The middle of a motion's trained amplitudes: where the fold models are evaluated.
+fn mid(d: &MotionDomain) -> f64 {
+    0.5 * (d.amplitude[0] + d.amplitude[1])
 }
 
 #[cfg(test)]

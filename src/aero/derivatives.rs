@@ -3,7 +3,7 @@
 
 use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
-use super::model::{MotionModel, SectionModel};
+use super::model::{Calibrations, SectionModel};
 use super::records::Motion;
 use super::theodorsen::Derivatives;
 use crate::control::Control;
@@ -204,18 +204,17 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
     (x[(1, 0)], x[(2, 0)], r2v)
 }
 
-/// One motion model's four derivatives at `v_r` from forces predicted for harmonic motion
-/// of amplitude `amp` at wind speed `u`: (velocity, displacement) coefficients of C_L, then
-/// of C_M, i.e. (H1, H4, A1, A4) for heave and (H2, H3, A2, A3) for pitch; and the two
-/// fits' R^2.
+/// Four derivatives of motion `m` at `v_r` from `forces` (C_L, C_M of the motion's
+/// non-dimensional state) for harmonic motion of amplitude `amp` at wind speed `u`:
+/// (velocity, displacement) coefficients of C_L, then of C_M, i.e. (H1, H4, A1, A4) for
+/// heave and (H2, H3, A2, A3) for pitch; and the two fits' R^2.
 pub(crate) fn harmonic_fit(
-    mm: &MotionModel,
+    forces: &mut dyn FnMut(&[f64; 3]) -> (f64, f64),
     m: Motion,
     b: f64,
     u: f64,
     v_r: f64,
     amp: f64,
-    scratch: &mut Scratch,
 ) -> ([f64; 4], [f64; 2]) {
     let kk = 2.0 * PI / v_r;
     let w = kk * u / b;
@@ -226,7 +225,7 @@ pub(crate) fn harmonic_fit(
     for i in 0..n {
         let (s, c) = (w * i as f64 * dt).sin_cos();
         let f = m.features(b, u, amp * s, amp * w * c, -amp * w * w * s);
-        let (l, mo) = mm.coefficients(&f, scratch);
+        let (l, mo) = forces(&f);
         features.push(f);
         cl.push(l);
         cm.push(mo);
@@ -282,7 +281,7 @@ pub fn extract(
     check_reduced_velocities(reduced_velocities)?;
     let b = model.section.width;
     let mid = |m: Motion| {
-        let a = model.motion(m).domain.amplitude;
+        let a = model.domain(m).amplitude;
         0.5 * (a[0] + a[1])
     };
     // Sanity bounds (the trained range only warns): below 1e-6 the motion is lost in the
@@ -304,7 +303,7 @@ pub fn extract(
         ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
         ctl.report(i as f64 / reduced_velocities.len() as f64);
         for m in Motion::ALL {
-            let d = &model.motion(m).domain;
+            let d = model.domain(m);
             if v_r < d.reduced_velocity[0] || v_r > d.reduced_velocity[1] {
                 warnings.push(format!(
                     "v_r = {v_r} is outside the {} model's trained range [{:.3}, {:.3}]",
@@ -314,11 +313,12 @@ pub fn extract(
                 ));
             }
         }
-        let u = model.heave.domain.mean_wind_speed;
+        let u = model.heave.mean_wind_speed;
         let mut out = Derivatives::default();
         for m in Motion::ALL {
             let amp = if m == Motion::Heave { h0 } else { a0 };
-            let (d, r2) = harmonic_fit(model.motion(m), m, b, u, v_r, amp, &mut scratch);
+            let mut forces = |f: &[f64; 3]| model.single(m, f, &mut scratch);
+            let (d, r2) = harmonic_fit(&mut forces, m, b, u, v_r, amp);
             match m {
                 Motion::Heave => {
                     (out.H1, out.H4, out.A1, out.A4) = (d[0], d[1], d[2], d[3]);
@@ -343,8 +343,8 @@ pub fn extract(
             ));
         }
     }
-    let bands = match (&model.heave.calibration, &model.pitch.calibration) {
-        (Some(h), Some(p)) => {
+    let bands = match &model.calibration {
+        Some(Calibrations { heave: h, pitch: p }) => {
             for (name, c) in [("heave", h), ("pitch", p)] {
                 if !c.is_conformal() {
                     warnings.push(format!(
@@ -356,7 +356,7 @@ pub fn extract(
             }
             Some(Bands::around(&table, h, p, h0, a0))
         }
-        _ => None,
+        None => None,
     };
     Ok(Extraction {
         table,

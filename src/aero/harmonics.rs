@@ -150,14 +150,21 @@ pub fn compare_record(
     rec: &Record,
     n: usize,
 ) -> Result<HarmonicComparison, AeroError> {
+    let motion = rec.kind.single().ok_or_else(|| {
+        AeroError::invalid(
+            "record/motion",
+            "harmonics compare single-motion records (heave or pitch): the linear model's harmonics of a coupled record are not implemented",
+        )
+    })?;
+    let s = rec.state(motion);
     let k = Kinematics {
-        motion: rec.motion,
+        motion,
         wind_speed: rec.wind_speed,
         dt: rec.dt,
         frequency: rec.frequency,
-        x: &rec.displacement,
-        v: &rec.velocity,
-        a: &rec.acceleration,
+        x: &s.displacement,
+        v: &s.velocity,
+        a: &s.acceleration,
     };
     compare_kinematics(model, &k, Some((&rec.cl, &rec.cm)), n)
 }
@@ -226,20 +233,20 @@ fn compare_kinematics(
     let v_r = u / (f * b);
     let kk = 2.0 * PI / v_r;
     let amplitude = amplitudes(k.x, dt, f, 1)[0];
-    let mm = model.motion(k.motion);
     let mut scratch = Scratch::default();
     let features: Vec<[f64; 3]> = (0..k.x.len())
         .map(|i| k.motion.features(b, u, k.x[i], k.v[i], k.a[i]))
         .collect();
     let (mut cl, mut cm) = (Vec::new(), Vec::new());
     for f in &features {
-        let (l, m) = mm.coefficients(f, &mut scratch);
+        let (l, m) = model.single(k.motion, f, &mut scratch);
         cl.push(l);
         cm.push(m);
     }
     // Scanlan's model with the derivatives at this v_r and amplitude: regressors K x the
     // velocity feature and K^2 x the displacement feature (as the extraction's fit).
-    let (d, _) = harmonic_fit(mm, k.motion, b, u, v_r, amplitude, &mut scratch);
+    let mut forces = |f: &[f64; 3]| model.single(k.motion, f, &mut scratch);
+    let (d, _) = harmonic_fit(&mut forces, k.motion, b, u, v_r, amplitude);
     let linear = |c_vel: f64, c_disp: f64| -> Vec<f64> {
         (features.iter())
             .map(|f| c_vel * kk * f[1] + c_disp * kk * kk * f[0])

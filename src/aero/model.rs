@@ -1,6 +1,7 @@
-//! The section model: two ELMs (heave, pitch), each with outputs (C_L, C_M), i.e. the
-//! four components C_Lh, C_Mh, C_La, C_Ma, and prediction for arbitrary motion histories
-//! (training is in [`super::training`]).
+//! The section model: where each motion was trained, and the networks of its form:
+//! superposed (an ensemble per motion, outputs (C_L, C_M): the four components C_Lh, C_Mh,
+//! C_La, C_Ma added) or coupled (one ensemble on both motions); prediction for arbitrary
+//! motion histories (training is in [`super::training`]).
 
 use super::calculus::{derivative, dominant_frequency};
 use super::calibration::Calibration;
@@ -10,7 +11,8 @@ use super::training::engine;
 use crate::elm::{Elm, Scratch, SelectionReport};
 use faer::{Mat, Par};
 
-/// Where a motion model was trained: what it may be asked without extrapolating.
+/// Where a motion was trained (the records that move in it): what it may be asked
+/// without extrapolating.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionDomain {
     /// Reduced velocities U / (f B) of the records, [lo, hi].
@@ -19,40 +21,92 @@ pub struct MotionDomain {
     pub amplitude: [f64; 2],
     /// Non-dimensional amplitudes (h/B or a), [lo, hi].
     pub amplitude_nondimensional: [f64; 2],
-    /// Per feature, the smallest and largest training value.
-    pub feature_min: [f64; 3],
-    /// See `feature_min`.
-    pub feature_max: [f64; 3],
     /// Mean wind speed of the records (m/s).
     pub mean_wind_speed: f64,
 }
 
-/// One motion type's ELM (targets C_L, C_M) and its training facts.
+/// An ensemble of ELMs with one input set (one motion's three features, or both motions'
+/// six) and targets C_L, C_M, and its training facts.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MotionModel {
-    /// The networks (at least one; inputs the three features, targets C_L, C_M): member 0
-    /// from the training seed, the others from [`member_seed`]. Predictions are their mean.
+pub struct Networks {
+    /// The networks (at least one): member 0 from the training seed, the others from
+    /// [`super::training::member_seed`]. Predictions are their mean.
     pub members: Vec<Elm>,
-    /// Training domain.
-    pub domain: MotionDomain,
     /// The cross-validation grid and choice (absent when both hyper-parameters were fixed).
     pub selection: Option<SelectionReport>,
-    /// The derivative bands' calibration (absent with fixed hyper-parameters and in files
-    /// written before bands existed).
-    pub calibration: Option<Calibration>,
     /// Training rows.
     pub rows: usize,
+    /// Per input, the smallest and largest training value.
+    pub feature_min: Vec<f64>,
+    /// See `feature_min`.
+    pub feature_max: Vec<f64>,
 }
 
-/// A trained section: the four component models.
+/// How the networks make the section's forces.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Form {
+    /// One ensemble per motion (inputs its three features), forces added: the paper's
+    /// four components C_Lh, C_Mh, C_La, C_Ma. Linear in the sense of superposition.
+    Superposed {
+        /// Heave's networks.
+        heave: Networks,
+        /// Pitch's networks.
+        pitch: Networks,
+    },
+    /// One ensemble on both motions' six features: interaction between the motions (a
+    /// non-linear section's) is learnt, not assumed away.
+    Coupled(Networks),
+}
+
+impl Form {
+    /// `superposed` or `coupled`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Form::Superposed { .. } => "superposed",
+            Form::Coupled(_) => "coupled",
+        }
+    }
+
+    /// The ensembles, mutably (superposed: heave's, then pitch's).
+    pub fn networks_mut(&mut self) -> Vec<&mut Networks> {
+        match self {
+            Form::Superposed { heave, pitch } => vec![heave, pitch],
+            Form::Coupled(n) => vec![n],
+        }
+    }
+
+    /// The ensembles with their names (`heave`, `pitch`; or `coupled`).
+    pub fn networks(&self) -> Vec<(&'static str, &Networks)> {
+        match self {
+            Form::Superposed { heave, pitch } => vec![("heave", heave), ("pitch", pitch)],
+            Form::Coupled(n) => vec![("coupled", n)],
+        }
+    }
+}
+
+/// The derivative bands' calibration of both motions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibrations {
+    /// H1, H4, A1, A4.
+    pub heave: Calibration,
+    /// H2, H3, A2, A3.
+    pub pitch: Calibration,
+}
+
+/// A trained section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionModel {
     /// The section.
     pub section: Section,
-    /// C_Lh, C_Mh.
-    pub heave: MotionModel,
-    /// C_La, C_Ma.
-    pub pitch: MotionModel,
+    /// Where heave was trained.
+    pub heave: MotionDomain,
+    /// Where pitch was trained.
+    pub pitch: MotionDomain,
+    /// The networks.
+    pub form: Form,
+    /// The derivative bands' calibration (absent with fixed hyper-parameters and in files
+    /// written before bands existed).
+    pub calibration: Option<Calibrations>,
     /// Seed used.
     pub seed: u64,
     /// Wall time of training (s).
@@ -110,14 +164,14 @@ struct Sampled {
     dt: f64,
 }
 
-impl MotionModel {
-    /// (C_L, C_M) for one non-dimensional state; allocation-free with a reused scratch.
+impl Networks {
+    /// (C_L, C_M) for one input vector; allocation-free with a reused scratch.
     #[inline]
-    pub fn coefficients(&self, features: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
+    pub fn coefficients(&self, x: &[f64], scratch: &mut Scratch) -> (f64, f64) {
         let (mut cl, mut cm) = (0.0, 0.0);
         let mut out = [0.0; 2];
         for m in &self.members {
-            m.predict_one(features, scratch, &mut out);
+            m.predict_one(x, scratch, &mut out);
             cl += out[0];
             cm += out[1];
         }
@@ -125,89 +179,103 @@ impl MotionModel {
         (cl / k, cm / k)
     }
 
-    /// Predicts (C_L, C_M) for a history and collects domain warnings.
-    fn history(
+    /// (C_L, C_M) for rows of inputs.
+    fn predict(
         &self,
-        motion: Motion,
-        at: Sampled,
-        x: &[f64],
+        x: faer::MatRef<'_, f64>,
         par: Par,
-        warnings: &mut Vec<String>,
+        name: &str,
     ) -> Result<(Vec<f64>, Vec<f64>), AeroError> {
-        let Sampled { b, u, dt } = at;
-        let xd = derivative(x, dt, 1);
-        let xdd = derivative(x, dt, 2);
-        let feats = Mat::from_fn(x.len(), 3, |i, d| {
-            motion.features(b, u, x[i], xd[i], xdd[i])[d]
-        });
-        let (mut cl, mut cm) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        let n = x.nrows();
+        let (mut cl, mut cm) = (vec![0.0; n], vec![0.0; n]);
         for m in &self.members {
             let out = m
-                .predict(feats.as_ref(), par)
-                .map_err(engine(format!("predict/{}", motion.name())))?;
-            for i in 0..x.len() {
+                .predict(x, par)
+                .map_err(engine(format!("predict/{name}")))?;
+            for i in 0..n {
                 cl[i] += out[(i, 0)];
                 cm[i] += out[(i, 1)];
             }
         }
         let k = self.members.len() as f64;
         cl.iter_mut().chain(cm.iter_mut()).for_each(|v| *v /= k);
-        self.check_domain(motion, at, x, feats.as_ref(), warnings);
         Ok((cl, cm))
     }
 
-    fn check_domain(
-        &self,
-        motion: Motion,
-        at: Sampled,
-        x: &[f64],
-        feats: faer::MatRef<'_, f64>,
-        warnings: &mut Vec<String>,
-    ) {
+    /// Rows of `x` outside the training inputs' box (5 % slack on each side).
+    fn outside(&self, x: faer::MatRef<'_, f64>) -> usize {
+        (0..x.nrows())
+            .filter(|&i| {
+                (0..x.ncols()).any(|k| {
+                    let (lo, hi) = (self.feature_min[k], self.feature_max[k]);
+                    let span = (hi - lo).max(f64::MIN_POSITIVE);
+                    x[(i, k)] < lo - 0.05 * span || x[(i, k)] > hi + 0.05 * span
+                })
+            })
+            .count()
+    }
+}
+
+impl MotionDomain {
+    /// Warnings for a history `x` of `motion` beyond the trained amplitudes and reduced
+    /// velocities.
+    fn check(&self, motion: Motion, at: Sampled, x: &[f64], warnings: &mut Vec<String>) {
         let Sampled { b, u, dt } = at;
-        let d = &self.domain;
         let name = motion.name();
         let amp = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // 5% slack: amplitudes between trained ones are interpolation, not extrapolation.
-        if amp > d.amplitude[1] * 1.05 {
+        if amp > self.amplitude[1] * 1.05 {
             warnings.push(format!(
                 "{name} amplitude {amp:.4e} exceeds the trained range [{:.4e}, {:.4e}]: extrapolation",
-                d.amplitude[0], d.amplitude[1]
+                self.amplitude[0], self.amplitude[1]
             ));
         }
         if let Some(f) = dominant_frequency(x, dt) {
             let v = u / (f * b);
-            if v < d.reduced_velocity[0] * 0.95 || v > d.reduced_velocity[1] * 1.05 {
+            if v < self.reduced_velocity[0] * 0.95 || v > self.reduced_velocity[1] * 1.05 {
                 warnings.push(format!(
                     "{name} dominant reduced velocity {v:.3} is outside the trained range [{:.3}, {:.3}]",
-                    d.reduced_velocity[0], d.reduced_velocity[1]
+                    self.reduced_velocity[0], self.reduced_velocity[1]
                 ));
             }
-        }
-        let outside = (0..feats.nrows())
-            .filter(|&i| {
-                (0..3).any(|k| {
-                    let span = (d.feature_max[k] - d.feature_min[k]).max(f64::MIN_POSITIVE);
-                    feats[(i, k)] < d.feature_min[k] - 0.05 * span
-                        || feats[(i, k)] > d.feature_max[k] + 0.05 * span
-                })
-            })
-            .count();
-        if outside > 0 {
-            warnings.push(format!(
-                "{outside} of {} {name} samples lie outside the trained motion states (displacement, velocity, acceleration)",
-                feats.nrows()
-            ));
         }
     }
 }
 
 impl SectionModel {
-    /// The motion model of `motion`.
-    pub fn motion(&self, motion: Motion) -> &MotionModel {
-        match motion {
+    /// Where motion `m` was trained.
+    pub fn domain(&self, m: Motion) -> &MotionDomain {
+        match m {
             Motion::Heave => &self.heave,
             Motion::Pitch => &self.pitch,
+        }
+    }
+
+    /// Members per ensemble.
+    pub fn ensemble(&self) -> usize {
+        self.form.networks()[0].1.members.len()
+    }
+
+    /// (C_L, C_M) for the non-dimensional states of heave `h` and pitch `a` (see
+    /// [`Motion::features`]); allocation-free with a reused scratch.
+    #[inline]
+    pub fn coefficients(&self, h: &[f64; 3], a: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
+        match &self.form {
+            Form::Superposed { heave, pitch } => {
+                let (l1, m1) = heave.coefficients(h, scratch);
+                let (l2, m2) = pitch.coefficients(a, scratch);
+                (l1 + l2, m1 + m2)
+            }
+            Form::Coupled(n) => n.coefficients(&[h[0], h[1], h[2], a[0], a[1], a[2]], scratch),
+        }
+    }
+
+    /// (C_L, C_M) for the state `x` of motion `m` alone (the other at rest).
+    #[inline]
+    pub fn single(&self, m: Motion, x: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
+        match m {
+            Motion::Heave => self.coefficients(x, &[0.0; 3], scratch),
+            Motion::Pitch => self.coefficients(&[0.0; 3], x, scratch),
         }
     }
 
@@ -249,35 +317,62 @@ impl SectionModel {
             dt,
         };
         let mut warnings = Vec::new();
-        let mut comps = Components::default();
-        if let Some(h) = &input.heave {
-            finite_all("heave", h)?;
-            (comps.cl_h, comps.cm_h) =
-                self.heave
-                    .history(Motion::Heave, at, h, par, &mut warnings)?;
-        } else {
-            (comps.cl_h, comps.cm_h) = (vec![0.0; n], vec![0.0; n]);
+        // Per motion, its features (zero when absent).
+        let mut feats = [Mat::zeros(n, 3), Mat::zeros(n, 3)];
+        for (k, m) in Motion::ALL.into_iter().enumerate() {
+            let x = match m {
+                Motion::Heave => &input.heave,
+                Motion::Pitch => &input.pitch,
+            };
+            if let Some(x) = x {
+                finite_all(m.name(), x)?;
+                let (xd, xdd) = (derivative(x, dt, 1), derivative(x, dt, 2));
+                feats[k] = Mat::from_fn(n, 3, |i, d| m.features(at.b, u, x[i], xd[i], xdd[i])[d]);
+                self.domain(m).check(m, at, x, &mut warnings);
+            }
         }
-        if let Some(a) = &input.pitch {
-            finite_all("pitch", a)?;
-            (comps.cl_a, comps.cm_a) =
-                self.pitch
-                    .history(Motion::Pitch, at, a, par, &mut warnings)?;
-        } else {
-            (comps.cl_a, comps.cm_a) = (vec![0.0; n], vec![0.0; n]);
-        }
-        let cl: Vec<f64> = comps
-            .cl_h
-            .iter()
-            .zip(&comps.cl_a)
-            .map(|(a, b)| a + b)
-            .collect();
-        let cm: Vec<f64> = comps
-            .cm_h
-            .iter()
-            .zip(&comps.cm_a)
-            .map(|(a, b)| a + b)
-            .collect();
+        let [fh, fa] = &feats;
+        let (comps, cl, cm) = match &self.form {
+            Form::Superposed { heave, pitch } => {
+                // An absent motion contributes nothing (not its network's offset at rest).
+                let mut part = |name: &str, net: &Networks, x: &Mat<f64>, given: bool| {
+                    if !given {
+                        return Ok((vec![0.0; n], vec![0.0; n]));
+                    }
+                    outside_warning(name, net.outside(x.as_ref()), n, &mut warnings);
+                    net.predict(x.as_ref(), par, name)
+                };
+                let (cl_h, cm_h) = part("heave", heave, fh, input.heave.is_some())?;
+                let (cl_a, cm_a) = part("pitch", pitch, fa, input.pitch.is_some())?;
+                let cl = cl_h.iter().zip(&cl_a).map(|(a, b)| a + b).collect();
+                let cm = cm_h.iter().zip(&cm_a).map(|(a, b)| a + b).collect();
+                let comps = Components {
+                    cl_h,
+                    cm_h,
+                    cl_a,
+                    cm_a,
+                };
+                (comps, cl, cm)
+            }
+            Form::Coupled(net) => {
+                let both =
+                    Mat::from_fn(n, 6, |i, d| if d < 3 { fh[(i, d)] } else { fa[(i, d - 3)] });
+                let alone = |k: usize| {
+                    Mat::from_fn(n, 6, |i, d| if d / 3 == k { both[(i, d)] } else { 0.0 })
+                };
+                let (cl, cm) = net.predict(both.as_ref(), par, "coupled")?;
+                let (cl_h, cm_h) = net.predict(alone(0).as_ref(), par, "coupled")?;
+                let (cl_a, cm_a) = net.predict(alone(1).as_ref(), par, "coupled")?;
+                outside_warning("coupled", net.outside(both.as_ref()), n, &mut warnings);
+                let comps = Components {
+                    cl_h,
+                    cm_h,
+                    cl_a,
+                    cm_a,
+                };
+                (comps, cl, cm)
+            }
+        };
         let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
         Ok(Prediction {
             lift: cl.iter().map(|c| c * ls).collect(),
@@ -287,5 +382,13 @@ impl SectionModel {
             components: comps,
             warnings,
         })
+    }
+}
+
+fn outside_warning(name: &str, outside: usize, n: usize, warnings: &mut Vec<String>) {
+    if outside > 0 {
+        warnings.push(format!(
+            "{outside} of {n} {name} samples lie outside the trained motion states (displacement, velocity, acceleration)"
+        ));
     }
 }

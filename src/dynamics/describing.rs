@@ -31,8 +31,8 @@ pub fn flutter_by_amplitude(
     s: &Modal,
     ctl: Control<'_>,
 ) -> Result<Vec<AmplitudeFlutter>, AeroError> {
-    let [lo, hi] = model.pitch.domain.amplitude;
-    let [v0, v1] = model.pitch.domain.reduced_velocity;
+    let [lo, hi] = model.pitch.amplitude;
+    let [v0, v1] = model.pitch.reduced_velocity;
     let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
     (0..AMPLITUDES)
         .map(|k| {

@@ -150,10 +150,7 @@ pub fn respond(
 ) -> Result<Response, AeroError> {
     let dt = opts.validate(s)?;
     let steps = (opts.duration / dt).ceil() as usize;
-    let (h_max, a_max) = (
-        model.heave.domain.amplitude[1],
-        model.pitch.domain.amplitude[1],
-    );
+    let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
     let mut warnings = Vec::new();
     if opts.initial[0].abs() > h_max || opts.initial[1].abs() > a_max {
         return Err(AeroError::invalid(

@@ -44,8 +44,8 @@ impl Default for SearchOptions {
 /// velocity inside both motion models' trained range (flutter frequencies lie at or below
 /// f_a, so the flutter point's own v_r is inside or above; above is reported).
 pub fn default_range(model: &SectionModel, s: &Modal) -> [f64; 2] {
-    let lo = model.heave.domain.reduced_velocity[0].max(model.pitch.domain.reduced_velocity[0]);
-    let hi = model.heave.domain.reduced_velocity[1].min(model.pitch.domain.reduced_velocity[1]);
+    let lo = model.heave.reduced_velocity[0].max(model.pitch.reduced_velocity[0]);
+    let hi = model.heave.reduced_velocity[1].min(model.pitch.reduced_velocity[1]);
     let f_a = s.omega_a / (2.0 * std::f64::consts::PI);
     [
         lo * f_a * model.section.width,
@@ -195,7 +195,7 @@ pub fn time_domain_search(
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
     if let Some(v) = reduced_velocity {
-        let d = &model.pitch.domain.reduced_velocity;
+        let d = &model.pitch.reduced_velocity;
         if v < d[0] || v > d[1] {
             warnings.push(format!(
                 "the flutter reduced velocity {v:.2} lies outside the trained range [{:.2}, {:.2}]",
@@ -204,7 +204,7 @@ pub fn time_domain_search(
         }
     }
     for m in Motion::ALL {
-        let [lo, hi] = model.motion(m).domain.amplitude;
+        let [lo, hi] = model.domain(m).amplitude;
         // One amplitude (to 5 %): the network saw one motion ellipse per v_r and the
         // simulation's amplitude drifts off it (the sampling study: U_cr 2-53 % off on
         // such records while the frequency domain at that amplitude stayed within 1 %).

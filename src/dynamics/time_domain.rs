@@ -20,7 +20,7 @@
 
 use super::structure::Modal;
 use crate::aero::calculus::dominant_frequency;
-use crate::aero::model::{MotionModel, SectionModel};
+use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
 use std::f64::consts::PI;
@@ -85,29 +85,25 @@ impl Simulation {
 
 /// The self-excited forces of a section model at one wind speed.
 struct Aero<'m> {
-    heave: &'m MotionModel,
-    pitch: &'m MotionModel,
+    model: &'m SectionModel,
     b: f64,
     u: f64,
     lift_scale: f64,
     moment_scale: f64,
     offset: [f64; 2],
-    sh: Scratch,
-    sa: Scratch,
+    scratch: Scratch,
 }
 
 impl<'m> Aero<'m> {
     fn new(model: &'m SectionModel, u: f64) -> Self {
         let mut a = Self {
-            heave: &model.heave,
-            pitch: &model.pitch,
+            model,
             b: model.section.width,
             u,
             lift_scale: model.section.lift_scale(u),
             moment_scale: model.section.moment_scale(u),
             offset: [0.0; 2],
-            sh: Scratch::default(),
-            sa: Scratch::default(),
+            scratch: Scratch::default(),
         };
         a.offset = a.coefficients([0.0; 3], [0.0; 3]);
         a
@@ -116,9 +112,8 @@ impl<'m> Aero<'m> {
     fn coefficients(&mut self, h: [f64; 3], a: [f64; 3]) -> [f64; 2] {
         let fh = Motion::Heave.features(self.b, self.u, h[0], h[1], h[2]);
         let fa = Motion::Pitch.features(self.b, self.u, a[0], a[1], a[2]);
-        let (l1, m1) = self.heave.coefficients(&fh, &mut self.sh);
-        let (l2, m2) = self.pitch.coefficients(&fa, &mut self.sa);
-        [l1 + l2, m1 + m2]
+        let (l, m) = self.model.coefficients(&fh, &fa, &mut self.scratch);
+        [l, m]
     }
 
     /// Lift (N/m) and moment (N m/m).
@@ -186,8 +181,8 @@ impl<'m> Integrator<'m> {
     ) -> Self {
         let mut aero = Aero::new(model, u);
         let (hs, as_) = (
-            model.heave.domain.amplitude[1].max(1e-12),
-            model.pitch.domain.amplitude[1].max(1e-12),
+            model.heave.amplitude[1].max(1e-12),
+            model.pitch.amplitude[1].max(1e-12),
         );
         let dofs = [
             (
@@ -315,11 +310,8 @@ pub fn energy(s: &Modal, scale: [f64; 2], x: [f64; 2], v: [f64; 2]) -> f64 {
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
     let dt = opts.dt.unwrap_or(2.0 * PI / s.omega_a / 100.0);
     let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
-    let (h_max, a_max) = (
-        model.heave.domain.amplitude[1],
-        model.pitch.domain.amplitude[1],
-    );
-    let a_min = model.pitch.domain.amplitude[0];
+    let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
+    let a_min = model.pitch.amplitude[0];
     let scale = [h_max.max(1e-12), a_max.max(1e-12)];
     let a0 = opts.initial_fraction * a_max;
     let mut it = Integrator::new(model, s, u, dt, [0.0, a0], opts);

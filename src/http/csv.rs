@@ -1,13 +1,16 @@
 //! The CSV edge: train bodies in (through the `csv` crate: quoting, header-named
 //! columns, errors with line and column), derivative tables out.
 //!
-//! Train body header (any order): `record,motion,wind_speed,time,displacement` plus
-//! either `lift,moment` or `cl,cm`, optionally `velocity,acceleration`. One row per
-//! sample, the rows of a record contiguous; `time` advances uniformly within a record (its
-//! step is the record's dt). Section and training options come as query parameters
+//! Train body header (any order): `record,motion,wind_speed,time` plus either
+//! `lift,moment` or `cl,cm`, and the motion columns: `displacement` (optionally
+//! `velocity,acceleration`) for single-motion records (`heave`, `pitch`), `heave,pitch`
+//! (optionally `heave_velocity,heave_acceleration,pitch_velocity,pitch_acceleration`) for
+//! `coupled` ones; a row reads the motion columns of its record's kind only (the others
+//! may be empty). One row per sample, the rows of a record contiguous; `time` advances
+//! uniformly within a record (its step is the record's dt). Section and training options come as query parameters
 //! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
 
-use super::dto::{AutoOr, AutoWord, RecordDto, SectionDto, TrainRequest, TrainingDto};
+use super::dto::{AutoOr, AutoWord, ModelForm, RecordDto, SectionDto, TrainRequest, TrainingDto};
 use super::error::Problem;
 use crate::aero::derivatives::{Bands, DerivativeTable, Extraction};
 use serde::Deserialize;
@@ -38,6 +41,8 @@ pub struct CsvQuery {
     pub skip_cycles: Option<usize>,
     /// Networks per motion differing by seed (1..=32).
     pub ensemble: Option<usize>,
+    /// `superposed` or `coupled` (default coupled when any record is coupled).
+    pub form: Option<ModelForm>,
 }
 
 impl CsvQuery {
@@ -91,9 +96,10 @@ struct Columns {
     motion: usize,
     wind_speed: usize,
     time: usize,
-    displacement: usize,
-    velocity: Option<usize>,
-    acceleration: Option<usize>,
+    /// Single-motion records: displacement, velocity, acceleration.
+    single: [Option<usize>; 3],
+    /// Coupled records: heave, its velocity, acceleration; pitch, its velocity, acceleration.
+    coupled: [Option<usize>; 6],
     /// (lift or cl, moment or cm, true for lift/moment).
     forces: (usize, usize, bool),
 }
@@ -109,14 +115,29 @@ impl Columns {
             (None, None, Some(l), Some(m)) => (l, m, false),
             _ => return Err(bad(1, "header needs either lift,moment or cl,cm")),
         };
+        let single = ["displacement", "velocity", "acceleration"].map(find);
+        let coupled = [
+            "heave",
+            "heave_velocity",
+            "heave_acceleration",
+            "pitch",
+            "pitch_velocity",
+            "pitch_acceleration",
+        ]
+        .map(find);
+        if single[0].is_none() && (coupled[0].is_none() || coupled[3].is_none()) {
+            return Err(bad(
+                1,
+                "header lacks the motion: a \"displacement\" column, or \"heave\" and \"pitch\" columns for coupled records",
+            ));
+        }
         Ok(Self {
             record: need("record")?,
             motion: need("motion")?,
             wind_speed: need("wind_speed")?,
             time: need("time")?,
-            displacement: need("displacement")?,
-            velocity: find("velocity"),
-            acceleration: find("acceleration"),
+            single,
+            coupled,
             forces,
         })
     }
@@ -146,6 +167,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         cycles: query.cycles,
         skip_cycles: query.skip_cycles,
         ensemble: query.ensemble,
+        form: query.form,
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()
@@ -208,9 +230,15 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
                     motion: motion.to_string(),
                     wind_speed: u,
                     dt: 0.0,
-                    displacement: Vec::new(),
-                    velocity: cols.velocity.map(|_| Vec::new()),
-                    acceleration: cols.acceleration.map(|_| Vec::new()),
+                    displacement: None,
+                    velocity: None,
+                    acceleration: None,
+                    heave: None,
+                    heave_velocity: None,
+                    heave_acceleration: None,
+                    pitch: None,
+                    pitch_velocity: None,
+                    pitch_acceleration: None,
                     lift: None,
                     moment: None,
                     cl: None,
@@ -227,12 +255,43 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
             ));
         }
         p.time.push(num(cols.time)?);
-        p.rec.displacement.push(num(cols.displacement)?);
-        if let (Some(c), Some(v)) = (cols.velocity, p.rec.velocity.as_mut()) {
-            v.push(num(c)?);
-        }
-        if let (Some(c), Some(v)) = (cols.acceleration, p.rec.acceleration.as_mut()) {
-            v.push(num(c)?);
+        let r = &mut p.rec;
+        let (columns, histories): (&[Option<usize>], Vec<&mut Option<Vec<f64>>>) = if motion
+            == "coupled"
+        {
+            if cols.coupled[0].is_none() || cols.coupled[3].is_none() {
+                return Err(bad(
+                    line,
+                    format!("record {name:?} is coupled: the header needs heave and pitch columns"),
+                ));
+            }
+            let h = [
+                &mut r.heave,
+                &mut r.heave_velocity,
+                &mut r.heave_acceleration,
+            ];
+            let a = [
+                &mut r.pitch,
+                &mut r.pitch_velocity,
+                &mut r.pitch_acceleration,
+            ];
+            (&cols.coupled, h.into_iter().chain(a).collect())
+        } else {
+            if cols.single[0].is_none() {
+                return Err(bad(
+                    line,
+                    format!(
+                        "record {name:?} has one motion: the header needs a displacement column"
+                    ),
+                ));
+            }
+            let x = [&mut r.displacement, &mut r.velocity, &mut r.acceleration];
+            (&cols.single, x.into_iter().collect())
+        };
+        for (c, v) in columns.iter().zip(histories) {
+            if let Some(c) = c {
+                v.get_or_insert_with(Vec::new).push(num(*c)?);
+            }
         }
         let (l, m, dimensional) = cols.forces;
         let (l, m) = (num(l)?, num(m)?);
@@ -354,7 +413,7 @@ mod tests {
         let req = parse(text.as_bytes(), &query()).unwrap();
         assert_eq!(req.records.len(), 1);
         let r = &req.records[0];
-        assert_eq!(r.displacement, [0.0, 0.1, 0.2]);
+        assert_eq!(r.displacement.as_deref(), Some(&[0.0, 0.1, 0.2][..]));
         assert_eq!(r.cm.as_deref(), Some(&[0.5, 0.6, 0.7][..]));
         assert!((r.dt - 0.1).abs() < 1e-12);
         assert_eq!(req.training.seed, Some(3));

@@ -60,7 +60,7 @@ fn errors(m: &SectionModel) -> (f64, f64) {
 fn the_mean_of_eight_seeds_beats_the_typical_single_seed() {
     let mut singles: Vec<(f64, f64)> = (0..8).map(|s| errors(&model(100 + s, 1))).collect();
     let ens = model(100, 8);
-    assert_eq!(ens.heave.members.len(), 8);
+    assert_eq!(ens.ensemble(), 8);
     let (med, max) = errors(&ens);
     singles.sort_by(|a, b| a.1.total_cmp(&b.1));
     let single_max = singles[singles.len() / 2].1;
@@ -87,11 +87,9 @@ fn the_mean_of_eight_seeds_beats_the_typical_single_seed() {
 #[test]
 fn an_ensemble_survives_the_model_file() {
     let m = model(7, 3);
-    assert_eq!(m.pitch.members.len(), 3);
-    assert_ne!(
-        m.pitch.members[0], m.pitch.members[1],
-        "members differ by seed"
-    );
+    assert_eq!(m.ensemble(), 3);
+    let pitch = &m.form.networks()[1].1.members;
+    assert_ne!(pitch[0], pitch[1], "members differ by seed");
     let stored = StoredModel {
         id: "ens".into(),
         version: 1,

@@ -8,6 +8,7 @@ mod bands;
 mod browser;
 mod container;
 mod contract;
+mod coupled;
 mod crash;
 mod ensemble;
 mod flutter_bundled;

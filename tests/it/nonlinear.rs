@@ -109,6 +109,8 @@ fn linear_records_are_theodorsens_within_jones_accuracy() {
             ..NonlinearPlateRecords::default().plate
         },
         saturation: None,
+        coupled_phases: Vec::new(),
+        ..NonlinearPlateRecords::default()
     };
     let recs = spec.generate().unwrap();
     assert_eq!(recs.len(), 6);
@@ -181,6 +183,7 @@ fn saturation_makes_higher_harmonics_at_large_amplitude() {
             points_per_cycle: 64,
             ..NonlinearPlateRecords::default().plate
         },
+        coupled_phases: Vec::new(),
         ..NonlinearPlateRecords::default()
     };
     let recs = spec.generate().unwrap();
@@ -285,9 +288,13 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
         config(None, 64 << 20),
     );
     let deg = |d: f64| d.to_radians();
-    // The default records: v_r 2..15.5 in steps of 1.5, pitch 0.5-12 degrees, heave by
-    // the paper's rule (11,200 rows).
-    let (st, body) = s.json("POST", "/reference/nonlinear-plate/records", &json!({}));
+    // The default single-motion records: v_r 2..15.5 in steps of 1.5, pitch 0.5-12
+    // degrees, heave by the paper's rule (11,200 rows): a superposed model.
+    let (st, body) = s.json(
+        "POST",
+        "/reference/nonlinear-plate/records",
+        &json!({"coupled_phases": []}),
+    );
     assert_eq!(st, 200, "{body}");
     let (st, m) = s.json("POST", "/models/nl/train", &body);
     assert_eq!(st, 201, "{m}");

@@ -39,7 +39,7 @@ proptest! {
         }
         if let Ok(req) = csv::parse(text.as_bytes(), &query()) {
             for r in &req.records {
-                prop_assert!(r.displacement.iter().all(|v| v.is_finite()));
+                prop_assert!(r.displacement.iter().flatten().all(|v| v.is_finite()));
                 prop_assert!(r.wind_speed.is_finite());
             }
         }
@@ -73,8 +73,9 @@ proptest! {
         let s = Section { width: 31.0, air_density: 1.2, description: None };
         if let Ok(v) = r.validate(0, &s) {
             prop_assert!(v.wind_speed > 0.0 && v.dt > 0.0 && v.frequency > 0.0);
-            let len = v.displacement.len();
-            for col in [&v.velocity, &v.acceleration, &v.cl, &v.cm] {
+            let len = v.len();
+            let (h, a) = (&v.heave, &v.pitch);
+            for col in [&h.displacement, &h.velocity, &h.acceleration, &a.displacement, &a.velocity, &a.acceleration, &v.cl, &v.cm] {
                 prop_assert_eq!(col.len(), len);
                 prop_assert!(col.iter().all(|c| c.is_finite()));
             }

@@ -159,6 +159,7 @@ fn missing_derivatives_and_frequency_are_estimated_accurately() {
     let w = 2.0 * PI * f;
     let amp = 0.5;
     let e1 = valid
+        .heave
         .velocity
         .iter()
         .zip(&v)
@@ -166,6 +167,7 @@ fn missing_derivatives_and_frequency_are_estimated_accurately() {
         .fold(0.0, f64::max)
         / (amp * w);
     let e2 = valid
+        .heave
         .acceleration
         .iter()
         .zip(&a)

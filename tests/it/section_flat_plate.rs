@@ -224,10 +224,11 @@ fn small_fixed_model_trains_deterministically_and_warns_outside_its_domain() {
     };
     let a = train(&spec.section(), &records, &opts, Control::none(), Par::Seq).unwrap();
     let b = train(&spec.section(), &records, &opts, Control::none(), Par::Seq).unwrap();
-    assert_eq!(a.heave.members, b.heave.members);
-    assert!(a.heave.selection.is_none());
-    assert_eq!(a.heave.rows, 12 * 2 * 40);
-    assert!((a.heave.domain.reduced_velocity[0] - 3.0).abs() < 1e-9);
+    assert_eq!(a.form, b.form);
+    let heave = a.form.networks()[0].1;
+    assert!(heave.selection.is_none());
+    assert_eq!(heave.rows, 12 * 2 * 40);
+    assert!((a.heave.reduced_velocity[0] - 3.0).abs() < 1e-9);
     // Ten times the trained amplitude at v_r 30: two warnings, never a silent answer.
     let u = 40.0;
     let f = u / (30.0 * 31.0);

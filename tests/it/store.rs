@@ -142,7 +142,7 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(format::open(&v2).unwrap().0, 2);
     let old = record::decode(&v1).unwrap();
     assert_eq!(old, record::decode(&v2).unwrap());
-    assert!(old.model.heave.calibration.is_none() && old.model.pitch.calibration.is_none());
+    assert!(old.model.calibration.is_none());
     let current = record::encode(&old).unwrap();
     assert_eq!(format::open(&current).unwrap().0, record::CURRENT_VERSION);
     let new = record::decode(&current).unwrap();
@@ -151,7 +151,7 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
     assert_eq!(format::open(&bundled).unwrap().0, record::CURRENT_VERSION);
     let bundled = record::decode(&bundled).unwrap();
-    assert!(bundled.model.heave.calibration.is_some() && bundled.model.pitch.calibration.is_some());
+    assert!(bundled.model.calibration.is_some());
     let input = PredictionInput {
         wind_speed: 40.0,
         dt: 0.2,

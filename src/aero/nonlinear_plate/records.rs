@@ -1,14 +1,15 @@
 //! Forced-oscillation records of the non-linear plate, in their periodic steady state.
 
 use super::{Kinematics, NonlinearPlate};
-use crate::aero::error::{AeroError, positive_at_most};
+use crate::aero::error::{AeroError, positive_at_most, within};
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::records::{Motion, RecordInput, Section};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Forced records of the non-linear plate: one heave record per (v_r, heave amplitude)
-/// and one pitch record per (v_r, pitch amplitude), in their periodic steady state. The
-/// sampling options and their checks are the flat-plate generator's.
+/// Forced records of the non-linear plate, in their periodic steady state: one heave
+/// record per (v_r, heave amplitude), one pitch record per (v_r, pitch amplitude), and
+/// coupled records (both motions at once) per (v_r, pitch amplitude, heave ratio, phase).
+/// The sampling options and their checks are the flat-plate generator's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NonlinearPlateRecords {
     /// Section, wind speed, reduced velocities, amplitudes and sampling. Empty heave
@@ -16,12 +17,23 @@ pub struct NonlinearPlateRecords {
     pub plate: FlatPlateRecords,
     /// a_s (rad); none: linear.
     pub saturation: Option<f64>,
+    /// Phases (rad) by which heave leads pitch in the coupled records; none: no coupled
+    /// records.
+    pub coupled_phases: Vec<f64>,
+    /// Heave amplitudes of the coupled records as fractions of the paper's rule for their
+    /// pitch amplitude.
+    pub coupled_heave_ratios: Vec<f64>,
 }
+
+/// Most coupled phases and heave ratios each.
+pub const MAX_COUPLED_OPTIONS: usize = 8;
 
 impl Default for NonlinearPlateRecords {
     /// Ten reduced velocities 2..15.5 (step 1.5), pitch amplitudes 0.5, 1.5, 3, 5, 7.5,
     /// 10.5 and 12 degrees with heave amplitudes by the paper's rule, 40 points per cycle,
-    /// 2 cycles, a_s = 6 degrees.
+    /// 2 cycles, a_s = 6 degrees; coupled records with heave at half the rule, leading
+    /// pitch by 0, 90, 180 and 270 degrees (the interaction spans reinforcing and
+    /// cancelling downwash).
     fn default() -> Self {
         Self {
             plate: FlatPlateRecords {
@@ -35,6 +47,8 @@ impl Default for NonlinearPlateRecords {
                 ..FlatPlateRecords::default()
             },
             saturation: Some(6f64.to_radians()),
+            coupled_phases: (0..4).map(|k| FRAC_PI_2 * k as f64).collect(),
+            coupled_heave_ratios: vec![0.5],
         }
     }
 }
@@ -62,10 +76,33 @@ impl NonlinearPlateRecords {
         }
         p.validate()?;
         if let Some(a_s) = self.saturation {
-            positive_at_most("saturation_angle", a_s, std::f64::consts::FRAC_PI_2)?;
+            positive_at_most("saturation_angle", a_s, FRAC_PI_2)?;
+        }
+        for (name, list, range) in [
+            (
+                "coupled_phases",
+                &self.coupled_phases,
+                [-2.0 * PI, 2.0 * PI],
+            ),
+            (
+                "coupled_heave_ratios",
+                &self.coupled_heave_ratios,
+                [1e-3, 2.0],
+            ),
+        ] {
+            if list.len() > MAX_COUPLED_OPTIONS {
+                return Err(AeroError::invalid(
+                    name,
+                    format!("at most {MAX_COUPLED_OPTIONS} values"),
+                ));
+            }
+            for (i, &v) in list.iter().enumerate() {
+                within(&format!("{name}/{i}"), v, range)?;
+            }
         }
         let plate = self.section();
-        let per_amplitude = p.heave_amplitudes.len() + p.pitch_amplitudes.len();
+        let per_amplitude =
+            p.heave_amplitudes.len() + p.pitch_amplitudes.len() * (1 + self.coupled_count());
         let steps: f64 = (p.reduced_velocities.iter())
             .map(|v_r| {
                 let f = p.wind_speed / (v_r * p.width);
@@ -85,6 +122,15 @@ impl NonlinearPlateRecords {
         Ok(())
     }
 
+    /// Coupled records per (v_r, pitch amplitude).
+    fn coupled_count(&self) -> usize {
+        if self.coupled_phases.is_empty() {
+            0
+        } else {
+            self.coupled_phases.len() * self.coupled_heave_ratios.len()
+        }
+    }
+
     /// The section model of the plate.
     pub fn section(&self) -> NonlinearPlate {
         NonlinearPlate {
@@ -96,8 +142,8 @@ impl NonlinearPlateRecords {
         }
     }
 
-    /// The records (heave first), start phases spread as the flat plate's, dimensional
-    /// forces, exact velocity and acceleration. Each record starts after a warm-up from
+    /// The records (heave, pitch, then coupled), start phases spread as the flat plate's,
+    /// dimensional forces, exact velocity and acceleration. Each record starts after a warm-up from
     /// rest of whole cycles, at least three and ten time constants of the slower lag, so
     /// the lags are periodic to e^-10.
     pub fn generate(&self) -> Result<Vec<RecordInput>, AeroError> {
@@ -105,26 +151,48 @@ impl NonlinearPlateRecords {
         let plate = self.section();
         let p = &self.plate;
         let (b, u) = (p.width, p.wind_speed);
-        let mut out = Vec::new();
+        let rule = |a: f64, f: f64| a.tan() * u / (2.0 * PI * f);
+        // (f, heave amplitude, pitch amplitude, heave's lead) of every record.
+        let mut motions = Vec::new();
         for motion in [Motion::Heave, Motion::Pitch] {
             for &v_r in &p.reduced_velocities {
                 let f = u / (v_r * b);
                 let amps: Vec<f64> = match motion {
                     Motion::Pitch => p.pitch_amplitudes.clone(),
                     Motion::Heave if p.heave_amplitudes.is_empty() => {
-                        let rule = |a: &f64| a.tan() * u / (2.0 * PI * f);
-                        p.pitch_amplitudes.iter().map(rule).collect()
+                        p.pitch_amplitudes.iter().map(|&a| rule(a, f)).collect()
                     }
                     Motion::Heave => p.heave_amplitudes.clone(),
                 };
                 for amp in amps {
-                    let golden = 0.618_033_988_749_894_9;
-                    let phase = 2.0 * PI * ((out.len() as f64 * golden).fract())
-                        / p.points_per_cycle as f64;
-                    out.push(forced(&plate, motion, u, f, amp, phase, p));
+                    motions.push(match motion {
+                        Motion::Heave => (f, amp, 0.0, 0.0),
+                        Motion::Pitch => (f, 0.0, amp, 0.0),
+                    });
                 }
             }
         }
+        if self.coupled_count() > 0 {
+            for &v_r in &p.reduced_velocities {
+                let f = u / (v_r * b);
+                for &a in &p.pitch_amplitudes {
+                    for &ratio in &self.coupled_heave_ratios {
+                        for &lead in &self.coupled_phases {
+                            motions.push((f, ratio * rule(a, f), a, lead));
+                        }
+                    }
+                }
+            }
+        }
+        let golden = 0.618_033_988_749_894_9;
+        let out = motions
+            .into_iter()
+            .enumerate()
+            .map(|(k, (f, h, a, lead))| {
+                let phase = 2.0 * PI * ((k as f64 * golden).fract()) / p.points_per_cycle as f64;
+                forced(&plate, u, f, [h, a], lead, phase, p)
+            })
+            .collect();
         Ok(out)
     }
 }
@@ -143,65 +211,76 @@ fn warm_up(plate: &NonlinearPlate, u: f64, f: f64, dt: f64) -> (f64, usize) {
     (cycles / f, sub)
 }
 
-/// One forced record in its periodic steady state.
+/// One forced record in its periodic steady state: heave and pitch amplitudes `amp`
+/// (a zero one is at rest: a single-motion record), heave leading pitch by `lead`.
 fn forced(
     plate: &NonlinearPlate,
-    motion: Motion,
     u: f64,
     f: f64,
-    amp: f64,
+    amp: [f64; 2],
+    lead: f64,
     phase: f64,
     p: &FlatPlateRecords,
 ) -> RecordInput {
     let w = 2.0 * PI * f;
-    let at = |t: f64| {
-        let (s, c) = (w * t + phase).sin_cos();
-        let x = [amp * s, amp * w * c, -amp * w * w * s];
-        match motion {
-            Motion::Heave => Kinematics {
-                heave: x,
-                pitch: [0.0; 3],
-            },
-            Motion::Pitch => Kinematics {
-                heave: [0.0; 3],
-                pitch: x,
-            },
-        }
+    let sine = |a: f64, ph: f64, t: f64| {
+        let (s, c) = (w * t + ph).sin_cos();
+        [a * s, a * w * c, -a * w * w * s]
+    };
+    let at = |t: f64| Kinematics {
+        heave: sine(amp[0], phase + lead, t),
+        pitch: sine(amp[1], phase, t),
     };
     let dt = 1.0 / (f * p.points_per_cycle as f64);
     let (t0, sub) = warm_up(plate, u, f, dt);
     let h = dt / sub as f64;
     let mut x = plate.lags_after(u, at, t0, h);
     let n = p.points_per_cycle * p.cycles;
-    let (mut disp, mut vel, mut acc, mut lift, mut moment) =
-        (vec![], vec![], vec![], vec![], vec![]);
+    let mut states: [[Vec<f64>; 3]; 2] = Default::default();
+    let (mut lift, mut moment) = (vec![], vec![]);
     for i in 0..n {
         let t = t0 + i as f64 * dt;
         let k = at(t);
         let (l, m) = plate.forces(u, &k, x);
-        let d = match motion {
-            Motion::Heave => k.heave,
-            Motion::Pitch => k.pitch,
-        };
-        disp.push(d[0]);
-        vel.push(d[1]);
-        acc.push(d[2]);
+        for (state, d) in states.iter_mut().zip([k.heave, k.pitch]) {
+            for (s, v) in state.iter_mut().zip(d) {
+                s.push(v);
+            }
+        }
         lift.push(l);
         moment.push(m);
         for j in 0..sub {
             x = plate.advance_lags(u, at, t + j as f64 * h, x, h);
         }
     }
-    RecordInput {
-        motion: motion.name().into(),
+    let [[h, hv, ha], [a, av, aa]] = states;
+    let base = RecordInput {
         wind_speed: u,
         dt,
-        displacement: disp,
-        velocity: Some(vel),
-        acceleration: Some(acc),
         lift: Some(lift),
         moment: Some(moment),
         frequency: Some(f),
         ..Default::default()
+    };
+    let single = |motion: Motion, x, v, a| RecordInput {
+        motion: motion.name().into(),
+        displacement: x,
+        velocity: Some(v),
+        acceleration: Some(a),
+        ..base.clone()
+    };
+    match amp {
+        [_, 0.0] => single(Motion::Heave, h, hv, ha),
+        [0.0, _] => single(Motion::Pitch, a, av, aa),
+        _ => RecordInput {
+            motion: "coupled".into(),
+            heave: Some(h),
+            heave_velocity: Some(hv),
+            heave_acceleration: Some(ha),
+            pitch: Some(a),
+            pitch_velocity: Some(av),
+            pitch_acceleration: Some(aa),
+            ..base
+        },
     }
 }

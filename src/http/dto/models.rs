@@ -2,10 +2,10 @@
 
 use super::records::SectionDto;
 use crate::aero::calibration::BAND_LEVEL;
-use crate::aero::model::MotionModel;
+use crate::aero::model::{Form, Networks};
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::store::{Skipped, StoredModel};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 /// One component (target) of a motion model.
@@ -89,15 +89,30 @@ impl From<&SelectionReport> for Selection {
     }
 }
 
-/// Selections per motion (a motion whose hyper-parameters were fixed has none).
+/// Selections per network: each motion's in the superposed form, the one network's in
+/// the coupled form (a network whose hyper-parameters were fixed has none).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct Selections {
-    /// Heave model.
+    /// Heave network (superposed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heave: Option<Selection>,
-    /// Pitch model.
+    /// Pitch network (superposed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch: Option<Selection>,
+    /// The network on both motions (coupled).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coupled: Option<Selection>,
+}
+
+/// How the networks make the forces.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelForm {
+    /// One network per motion (inputs its displacement, velocity, acceleration), forces
+    /// added: the four components C_Lh, C_Mh, C_La, C_Ma.
+    Superposed,
+    /// One network on both motions' six inputs: their interaction is learnt.
+    Coupled,
 }
 
 /// A count per motion (training rows, held-out groups).
@@ -160,12 +175,16 @@ pub struct ModelSummary {
     pub created_at: String,
     /// Section.
     pub section: SectionDto,
-    /// The four components.
+    /// The model form.
+    pub form: ModelForm,
+    /// The four components' networks (in the coupled form one network gives C_L and C_M
+    /// of both motions: `cl_h` equals `cl_a`, `cm_h` equals `cm_a`).
     pub components: ComponentSummaries,
     /// Selection grids and choices per motion (absent when nothing was cross-validated).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub selection: Option<Selections>,
-    /// Training rows per motion.
+    /// Training rows of each motion's network (in the coupled form both count the one
+    /// network's rows).
     pub rows: Rows,
     /// Training domain.
     pub domain: TrainingDomain,
@@ -181,12 +200,12 @@ pub struct ModelSummary {
     pub bands: Option<BandSummary>,
 }
 
-fn component(mm: &MotionModel, j: usize) -> ComponentSummary {
-    let fit = &mm.members[0].fits[j];
+fn component(n: &Networks, j: usize) -> ComponentSummary {
+    let fit = &n.members[0].fits[j];
     ComponentSummary {
         neurons: fit.neurons,
         regularization: fit.regularization,
-        validation_mse: mm.selection.as_ref().map(|s| s.targets[j].validation_mse),
+        validation_mse: n.selection.as_ref().map(|s| s.targets[j].validation_mse),
     }
 }
 
@@ -195,39 +214,54 @@ impl ModelSummary {
     pub fn of(m: &StoredModel) -> Self {
         let sm = &m.model;
         let (h, p) = (&sm.heave, &sm.pitch);
-        let selection = (h.selection.is_some() || p.selection.is_some()).then(|| Selections {
-            heave: h.selection.as_ref().map(Selection::from),
-            pitch: p.selection.as_ref().map(Selection::from),
-        });
+        let (form, nh, np) = match &sm.form {
+            Form::Superposed { heave, pitch } => (ModelForm::Superposed, heave, pitch),
+            Form::Coupled(n) => (ModelForm::Coupled, n, n),
+        };
+        let selection = match &sm.form {
+            Form::Superposed { heave, pitch } => Selections {
+                heave: heave.selection.as_ref().map(Selection::from),
+                pitch: pitch.selection.as_ref().map(Selection::from),
+                coupled: None,
+            },
+            Form::Coupled(n) => Selections {
+                heave: None,
+                pitch: None,
+                coupled: n.selection.as_ref().map(Selection::from),
+            },
+        };
+        let any = selection.heave.is_some() || selection.pitch.is_some();
         Self {
             id: m.id.clone(),
             version: m.version,
             created_at: m.created_at.clone(),
             section: SectionDto::from(&sm.section),
+            form,
             components: ComponentSummaries {
-                cl_h: component(h, 0),
-                cm_h: component(h, 1),
-                cl_a: component(p, 0),
-                cm_a: component(p, 1),
+                cl_h: component(nh, 0),
+                cm_h: component(nh, 1),
+                cl_a: component(np, 0),
+                cm_a: component(np, 1),
             },
-            selection,
+            selection: (any || selection.coupled.is_some()).then_some(selection),
             rows: Rows {
-                heave: h.rows,
-                pitch: p.rows,
+                heave: nh.rows,
+                pitch: np.rows,
             },
             domain: TrainingDomain {
                 reduced_velocity: [
-                    h.domain.reduced_velocity[0].max(p.domain.reduced_velocity[0]),
-                    h.domain.reduced_velocity[1].min(p.domain.reduced_velocity[1]),
+                    h.reduced_velocity[0].max(p.reduced_velocity[0]),
+                    h.reduced_velocity[1].min(p.reduced_velocity[1]),
                 ],
-                heave_amplitude: h.domain.amplitude,
-                pitch_amplitude: p.domain.amplitude,
+                heave_amplitude: h.amplitude,
+                pitch_amplitude: p.amplitude,
             },
             training_seconds: sm.training_seconds,
             seed: sm.seed,
-            ensemble: h.members.len(),
-            bands: match (&h.calibration, &p.calibration) {
-                (Some(ch), Some(cp)) => Some(BandSummary {
+            ensemble: sm.ensemble(),
+            bands: sm.calibration.as_ref().map(|c| {
+                let (ch, cp) = (&c.heave, &c.pitch);
+                BandSummary {
                     level: BAND_LEVEL,
                     held_out_groups: Rows {
                         heave: ch.groups,
@@ -240,9 +274,8 @@ impl ModelSummary {
                         cl_a: cp.scale[0],
                         cm_a: cp.scale[2],
                     },
-                }),
-                _ => None,
-            },
+                }
+            }),
         }
     }
 }

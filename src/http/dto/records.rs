@@ -2,10 +2,11 @@
 //! domain's unchecked forms (the domain validates those).
 
 use super::bounds;
+use super::models::ModelForm;
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::nonlinear_plate::NonlinearPlateRecords;
 use crate::aero::records::{RecordInput, Sampling, Section};
-use crate::aero::training::{Choice, TrainingOptions};
+use crate::aero::training::{Choice, FormChoice, TrainingOptions};
 use crate::http::error::Problem;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -46,14 +47,16 @@ impl From<&Section> for SectionDto {
     }
 }
 
-/// One forced-oscillation record. Exactly one force pair: `lift` + `moment` (N/m,
-/// N m/m) or `cl` + `cm`; velocity, acceleration and frequency are estimated when absent.
+/// One forced-oscillation record. A single-motion record (`heave` or `pitch`) gives
+/// `displacement`; a `coupled` record gives both motions at once, `heave` and `pitch`.
+/// Exactly one force pair: `lift` + `moment` (N/m, N m/m) or `cl` + `cm`; velocities,
+/// accelerations and frequency are estimated when absent.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(as = Record)]
 pub struct RecordDto {
-    /// `heave` or `pitch`.
-    #[schema(pattern = "^(heave|pitch)$")]
+    /// `heave`, `pitch` or `coupled`.
+    #[schema(pattern = "^(heave|pitch|coupled)$")]
     pub motion: String,
     /// Wind speed U (m/s).
     #[schema(schema_with = bounds::wind_speed)]
@@ -61,15 +64,36 @@ pub struct RecordDto {
     /// Sampling interval (s).
     #[schema(schema_with = bounds::dt)]
     pub dt: f64,
-    /// Displacement (m for heave, rad for pitch).
-    #[schema(schema_with = bounds::history)]
-    pub displacement: Vec<f64>,
-    /// Velocity; estimated when absent.
+    /// Displacement of a single-motion record (m for heave, rad for pitch).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(schema_with = bounds::optional_history)]
+    pub displacement: Option<Vec<f64>>,
+    /// Velocity of a single-motion record; estimated when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity: Option<Vec<f64>>,
-    /// Acceleration; estimated when absent.
+    /// Acceleration of a single-motion record; estimated when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub acceleration: Option<Vec<f64>>,
+    /// h(t) (m) of a coupled record.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(schema_with = bounds::optional_history)]
+    pub heave: Option<Vec<f64>>,
+    /// h'(t) of a coupled record; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heave_velocity: Option<Vec<f64>>,
+    /// h''(t) of a coupled record; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heave_acceleration: Option<Vec<f64>>,
+    /// a(t) (rad) of a coupled record, same length as `heave`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(schema_with = bounds::optional_history)]
+    pub pitch: Option<Vec<f64>>,
+    /// a'(t) of a coupled record; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_velocity: Option<Vec<f64>>,
+    /// a''(t) of a coupled record; estimated when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_acceleration: Option<Vec<f64>>,
     /// Lift (N/m), with `moment`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lift: Option<Vec<f64>>,
@@ -93,9 +117,15 @@ impl From<RecordDto> for RecordInput {
             motion: r.motion,
             wind_speed: r.wind_speed,
             dt: r.dt,
-            displacement: r.displacement,
+            displacement: r.displacement.unwrap_or_default(),
             velocity: r.velocity,
             acceleration: r.acceleration,
+            heave: r.heave,
+            heave_velocity: r.heave_velocity,
+            heave_acceleration: r.heave_acceleration,
+            pitch: r.pitch,
+            pitch_velocity: r.pitch_velocity,
+            pitch_acceleration: r.pitch_acceleration,
             lift: r.lift,
             moment: r.moment,
             cl: r.cl,
@@ -111,9 +141,15 @@ impl From<RecordInput> for RecordDto {
             motion: r.motion,
             wind_speed: r.wind_speed,
             dt: r.dt,
-            displacement: r.displacement,
+            displacement: (!r.displacement.is_empty()).then_some(r.displacement),
             velocity: r.velocity,
             acceleration: r.acceleration,
+            heave: r.heave,
+            heave_velocity: r.heave_velocity,
+            heave_acceleration: r.heave_acceleration,
+            pitch: r.pitch,
+            pitch_velocity: r.pitch_velocity,
+            pitch_acceleration: r.pitch_acceleration,
             lift: r.lift,
             moment: r.moment,
             cl: r.cl,
@@ -178,6 +214,10 @@ pub struct TrainingDto {
     /// Networks per motion differing by seed, 1..=32 (default 1); the model predicts
     /// their mean.
     pub ensemble: Option<usize>,
+    /// `superposed` (a network per motion, forces added) or `coupled` (one network on
+    /// both motions); default coupled when any record is coupled, else superposed.
+    #[serde(default)]
+    pub form: Option<ModelForm>,
 }
 
 impl TrainingDto {
@@ -185,6 +225,10 @@ impl TrainingDto {
     pub fn options(&self) -> TrainingOptions {
         let d = TrainingOptions::default();
         TrainingOptions {
+            form: self.form.map(|f| match f {
+                ModelForm::Superposed => FormChoice::Superposed,
+                ModelForm::Coupled => FormChoice::Coupled,
+            }),
             neurons: self.neurons.map_or(d.neurons, AutoOr::choice),
             regularization: self.regularization.map_or(d.regularization, AutoOr::choice),
             seed: self.seed.unwrap_or(d.seed),
@@ -290,6 +334,12 @@ pub struct NonlinearPlateRecordsRequest {
     pub saturation_angle: Option<f64>,
     /// `true`: no saturation (the linear Jones-Wagner plate); not with `saturation_angle`.
     pub linear: Option<bool>,
+    /// Phases (rad) by which heave leads pitch in the coupled records (default 0, pi/2,
+    /// pi, 3 pi/2; empty: no coupled records).
+    pub coupled_phases: Option<Vec<f64>>,
+    /// Heave amplitudes of the coupled records as fractions of the paper's rule for their
+    /// pitch amplitude (default 0.5).
+    pub coupled_heave_ratios: Option<Vec<f64>>,
 }
 
 impl NonlinearPlateRecordsRequest {
@@ -320,6 +370,8 @@ impl NonlinearPlateRecordsRequest {
         Ok(NonlinearPlateRecords {
             plate: plate.into(),
             saturation,
+            coupled_phases: self.coupled_phases.unwrap_or(d.coupled_phases),
+            coupled_heave_ratios: self.coupled_heave_ratios.unwrap_or(d.coupled_heave_ratios),
         })
     }
 }

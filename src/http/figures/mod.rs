@@ -102,16 +102,18 @@ pub fn amplitude_derivatives(
 }
 
 /// The selection's validation error against lambda, one line per neuron count, the
-/// chosen cell marked: per motion and target.
+/// chosen cell marked: per network (a motion's, or the coupled one) and target.
 pub fn selection(m: &StoredModel) -> Figure {
-    let motions = [("heave", &m.model.heave), ("pitch", &m.model.pitch)];
     let mut panels = Vec::new();
-    for (motion, mm) in motions {
-        let Some(report) = &mm.selection else {
+    for (name, networks) in m.model.form.networks() {
+        let Some(report) = &networks.selection else {
             continue;
         };
         for (j, target) in ["C_L", "C_M"].iter().enumerate() {
-            let caption = format!("{target} from {motion}");
+            let caption = match name {
+                "coupled" => format!("{target}, coupled network"),
+                motion => format!("{target} from {motion}"),
+            };
             let first = panels.is_empty();
             panels.push(selection_panel(report, j, caption, first));
         }

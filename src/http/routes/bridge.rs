@@ -168,7 +168,7 @@ impl BridgePlan {
                     // A model on several sections is extracted once.
                     Some(t) => ScanlanTable::clone(t),
                     None => {
-                        let [lo, hi] = m.model.pitch.domain.reduced_velocity;
+                        let [lo, hi] = m.model.pitch.reduced_velocity;
                         let grid: Vec<f64> =
                             (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
                         let ex = extract(&m.model, &grid, None, None, Control::none())?;

@@ -262,7 +262,7 @@ fn section_flutter(
     let t = Instant::now();
     // The derivatives on the model's range: the frequency-domain solution, and the bands
     // the intervals of either method come from.
-    let [lo, hi] = m.model.pitch.domain.reduced_velocity;
+    let [lo, hi] = m.model.pitch.reduced_velocity;
     let n = 60;
     let grid: Vec<f64> = (0..=n)
         .map(|i| lo + (hi - lo) * i as f64 / n as f64)

@@ -20,7 +20,7 @@ use utoipa_axum::routes;
 
 /// What to analyse.
 enum Input {
-    Record(RecordInput),
+    Record(Box<RecordInput>),
     Motion(ForcedMotion),
 }
 
@@ -39,9 +39,7 @@ fn forced_motion(
         motion,
         amplitude: m.amplitude,
         reduced_velocity: m.reduced_velocity,
-        wind_speed: m
-            .wind_speed
-            .unwrap_or(model.model.heave.domain.mean_wind_speed),
+        wind_speed: m.wind_speed.unwrap_or(model.model.heave.mean_wind_speed),
         points_per_cycle: m.points_per_cycle.unwrap_or(64),
         cycles: m.cycles.unwrap_or(2),
     })
@@ -76,7 +74,7 @@ async fn harmonics(
     let title = format!("{} v{}: harmonics", m.id, m.version);
     let n = req.harmonics.unwrap_or(5);
     let input = match (req.record, req.motion) {
-        (Some(r), None) => Input::Record(RecordInput::from(r)),
+        (Some(r), None) => Input::Record(Box::new(RecordInput::from(r))),
         (None, Some(f)) => Input::Motion(forced_motion(f, &m)?),
         _ => {
             return Err(Problem::invalid(

@@ -39,7 +39,8 @@ async fn selection_plot(
     ModelId(id): ModelId,
 ) -> Result<Response, Problem> {
     let m = st.models.get(&id)?;
-    if m.model.heave.selection.is_none() && m.model.pitch.selection.is_none() {
+    let networks = m.model.form.networks();
+    if networks.iter().all(|(_, n)| n.selection.is_none()) {
         return Err(Problem::new(
             StatusCode::NOT_FOUND,
             "no-selection",

@@ -147,7 +147,7 @@ async fn cycles(
             format!("give 1 to {MAX_SPEEDS} wind speeds"),
         ));
     }
-    let a_max = m.model.pitch.domain.amplitude[1];
+    let a_max = m.model.pitch.amplitude[1];
     let initial = req
         .initial
         .map_or([0.0, 0.25 * a_max], |i| [i.heave, i.pitch]);

@@ -9,13 +9,15 @@
 //!   the networks under a `form` tag, so that other model forms (a coupled model of both
 //!   motions) extend the enum instead of breaking old readers' layout, and holds an
 //!   ensemble of networks per motion (a version-1 file loads as a one-member ensemble).
-//! - Version 3 (written now) adds each motion's band calibration; version-2 files load
-//!   without bands.
+//! - Version 3 adds each motion's band calibration; version-2 files load without bands.
+//! - Version 4 (written now, [`current`]) keeps each motion's domain beside the networks
+//!   of the form, which is `Superposed` (an ensemble per motion) or `Coupled` (one ensemble
+//!   on both motions); versions 1-3 load as superposed models.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
 use crate::aero::calibration::Calibration;
-use crate::aero::model::{MotionDomain, MotionModel, SectionModel};
+use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::aero::records::Section;
 use crate::elm::hidden::HiddenLayer;
 use crate::elm::scaling::Standardizer;
@@ -23,7 +25,10 @@ use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::elm::{Elm, SolvePath, TargetFit};
 use serde::{Deserialize, Serialize};
 
+mod current;
 mod parts;
+
+pub use current::{CURRENT_VERSION, encode};
 
 /// The section of a model file.
 #[derive(Serialize, Deserialize)]
@@ -158,23 +163,57 @@ impl<F> FileV2<F> {
     /// The stored model, with the two motion models of the form.
     fn into_stored(
         self,
-        motions: impl FnOnce(F) -> Result<(MotionModel, MotionModel), FormatError>,
+        motions: impl FnOnce(F) -> Result<(OldMotion, OldMotion), FormatError>,
     ) -> Result<StoredModel, FormatError> {
         let (heave, pitch) = motions(self.form)?;
         Ok(StoredModel {
             id: self.id,
             version: self.version,
             created_at: self.created_at,
-            model: SectionModel {
-                section: self.section.into(),
+            model: superposed(
+                self.section.into(),
                 heave,
                 pitch,
-                seed: self.seed,
-                training_seconds: self.training_seconds,
-            },
+                self.seed,
+                self.training_seconds,
+            ),
         })
     }
 }
+
+/// One motion's networks and facts as versions 1-3 kept them together.
+struct OldMotion {
+    domain: MotionDomain,
+    networks: Networks,
+    calibration: Option<Calibration>,
+}
+
+/// A superposed section model from the two motions of a version 1-3 file.
+fn superposed(
+    section: Section,
+    heave: OldMotion,
+    pitch: OldMotion,
+    seed: u64,
+    training_seconds: f64,
+) -> SectionModel {
+    let calibration = match (heave.calibration, pitch.calibration) {
+        (Some(heave), Some(pitch)) => Some(Calibrations { heave, pitch }),
+        _ => None,
+    };
+    SectionModel {
+        section,
+        heave: heave.domain,
+        pitch: pitch.domain,
+        form: Form::Superposed {
+            heave: heave.networks,
+            pitch: pitch.networks,
+        },
+        calibration,
+        seed,
+        training_seconds,
+    }
+}
+
 /// The band calibration of one motion (version 3).
 #[derive(Serialize, Deserialize)]
 struct CalibrationV3 {
@@ -197,27 +236,6 @@ enum FormV3 {
     Superposed { heave: MotionV3, pitch: MotionV3 },
 }
 
-/// The format version [`encode`] writes.
-pub const CURRENT_VERSION: u32 = 3;
-
-/// A complete file image of `m` in the current version.
-pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
-    let sm = &m.model;
-    let file = FileV2 {
-        id: m.id.clone(),
-        version: m.version,
-        created_at: m.created_at.clone(),
-        section: (&sm.section).into(),
-        seed: sm.seed,
-        training_seconds: sm.training_seconds,
-        form: FormV3::Superposed {
-            heave: (&sm.heave).into(),
-            pitch: (&sm.pitch).into(),
-        },
-    };
-    format::encode(CURRENT_VERSION, &file)
-}
-
 /// Reads a file image of any supported version.
 pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
     let (version, payload) = format::open(bytes)?;
@@ -228,13 +246,13 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
                 id: f.id,
                 version: f.version,
                 created_at: f.created_at,
-                model: SectionModel {
-                    section: f.model.section.into(),
-                    heave: f.model.heave.try_into()?,
-                    pitch: f.model.pitch.try_into()?,
-                    seed: f.model.seed,
-                    training_seconds: f.model.training_seconds,
-                },
+                model: superposed(
+                    f.model.section.into(),
+                    f.model.heave.try_into()?,
+                    f.model.pitch.try_into()?,
+                    f.model.seed,
+                    f.model.training_seconds,
+                ),
             })
         }
         2 => format::decode_payload::<FileV2<FormV2>>(payload)?.into_stored(|form| {
@@ -245,78 +263,78 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
+        4 => current::decode(payload),
         v => Err(FormatError::Version(v)),
     }
 }
 
-impl From<&MotionModel> for MotionV2 {
-    fn from(m: &MotionModel) -> Self {
-        Self {
-            members: m.members.iter().map(ElmV1::from).collect(),
-            domain: (&m.domain).into(),
-            selection: m.selection.as_ref().map(SelectionV1::from),
-            rows: m.rows,
-        }
+/// The members of an ensemble, checked: at least one.
+fn members(m: Vec<ElmV1>) -> Result<Vec<Elm>, FormatError> {
+    if m.is_empty() {
+        return Err(FormatError::Decode(
+            "a motion model without networks".into(),
+        ));
+    }
+    m.into_iter().map(Elm::try_from).collect()
+}
+
+/// Splits a version-1 domain into the domain and the network's feature bounds.
+fn old_motion(
+    members: Vec<Elm>,
+    d: MotionDomainV1,
+    selection: Option<SelectionV1>,
+    rows: usize,
+    calibration: Option<Calibration>,
+) -> OldMotion {
+    OldMotion {
+        domain: MotionDomain {
+            reduced_velocity: d.reduced_velocity,
+            amplitude: d.amplitude,
+            amplitude_nondimensional: d.amplitude_nondimensional,
+            mean_wind_speed: d.mean_wind_speed,
+        },
+        networks: Networks {
+            members,
+            selection: selection.map(SelectionReport::from),
+            rows,
+            feature_min: d.feature_min.to_vec(),
+            feature_max: d.feature_max.to_vec(),
+        },
+        calibration,
     }
 }
 
-impl TryFrom<MotionV2> for MotionModel {
+impl TryFrom<MotionV2> for OldMotion {
     type Error = FormatError;
     fn try_from(m: MotionV2) -> Result<Self, FormatError> {
-        if m.members.is_empty() {
-            return Err(FormatError::Decode(
-                "a motion model without networks".into(),
-            ));
-        }
-        Ok(Self {
-            members: m
-                .members
-                .into_iter()
-                .map(Elm::try_from)
-                .collect::<Result<_, _>>()?,
-            domain: m.domain.into(),
-            selection: m.selection.map(SelectionReport::from),
-            calibration: None,
-            rows: m.rows,
-        })
+        Ok(old_motion(
+            members(m.members)?,
+            m.domain,
+            m.selection,
+            m.rows,
+            None,
+        ))
     }
 }
 
-impl TryFrom<MotionV1> for MotionModel {
+impl TryFrom<MotionV1> for OldMotion {
     type Error = FormatError;
     fn try_from(m: MotionV1) -> Result<Self, FormatError> {
-        Ok(Self {
-            members: vec![m.elm.try_into()?],
-            domain: m.domain.into(),
-            selection: m.selection.map(SelectionReport::from),
-            calibration: None,
-            rows: m.rows,
-        })
+        Ok(old_motion(
+            vec![m.elm.try_into()?],
+            m.domain,
+            m.selection,
+            m.rows,
+            None,
+        ))
     }
 }
 
-impl From<&MotionModel> for MotionV3 {
-    fn from(m: &MotionModel) -> Self {
-        Self {
-            motion: m.into(),
-            calibration: m.calibration.as_ref().map(|c| CalibrationV3 {
-                scale: c.scale,
-                groups: c.groups,
-                amplitude: c.amplitude,
-            }),
-        }
-    }
-}
-
-impl TryFrom<MotionV3> for MotionModel {
+impl TryFrom<MotionV3> for OldMotion {
     type Error = FormatError;
     fn try_from(m: MotionV3) -> Result<Self, FormatError> {
-        let calibration = m.calibration.map(|c| Calibration {
-            scale: c.scale,
-            groups: c.groups,
-            amplitude: c.amplitude,
-        });
-        Ok(Self {
+        let calibration = m.calibration.map(Calibration::from);
+        Ok(OldMotion {
             calibration,
             ..m.motion.try_into()?
         })

@@ -149,28 +149,22 @@ impl From<SelectionV1> for SelectionReport {
     }
 }
 
-impl From<&MotionDomain> for MotionDomainV1 {
-    fn from(d: &MotionDomain) -> Self {
+impl From<&Calibration> for CalibrationV3 {
+    fn from(c: &Calibration) -> Self {
         Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            feature_min: d.feature_min,
-            feature_max: d.feature_max,
-            mean_wind_speed: d.mean_wind_speed,
+            scale: c.scale,
+            groups: c.groups,
+            amplitude: c.amplitude,
         }
     }
 }
 
-impl From<MotionDomainV1> for MotionDomain {
-    fn from(d: MotionDomainV1) -> Self {
+impl From<CalibrationV3> for Calibration {
+    fn from(c: CalibrationV3) -> Self {
         Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            feature_min: d.feature_min,
-            feature_max: d.feature_max,
-            mean_wind_speed: d.mean_wind_speed,
+            scale: c.scale,
+            groups: c.groups,
+            amplitude: c.amplitude,
         }
     }
 }

@@ -1,14 +1,18 @@
-//! Training a section model: options, the training arrays of each motion, selection,
-//! ensemble members.
+//! Training a section model: options, the networks of its form (selection, ensemble
+//! members), the bands' calibration. The training arrays are in [`arrays`].
 
-use super::calibration::{CalibrationInput, calibrate};
+use super::calibration::{CalibrationInput, Scored, calibrate};
 use super::error::AeroError;
-use super::model::{MotionDomain, MotionModel, SectionModel};
-use super::records::{Motion, Record, RecordInput, Sampling, Section};
+use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
+use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
 use crate::control::Control;
 use crate::elm::{self, Dataset, ElmError, FitParams, SelectionParams};
-use faer::{Mat, Par};
+use faer::Par;
 use std::time::Instant;
+
+mod arrays;
+
+pub use arrays::{Inputs, TrainingArrays, motion_domain, training_arrays};
 /// A hyper-parameter that is either chosen by cross-validation or fixed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Choice<T> {
@@ -19,9 +23,20 @@ pub enum Choice<T> {
     Fixed(T),
 }
 
+/// The model form to train (see [`Form`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FormChoice {
+    /// An ensemble per motion, forces added.
+    Superposed,
+    /// One ensemble on both motions.
+    Coupled,
+}
+
 /// How to train.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainingOptions {
+    /// The form; default coupled when any record is coupled, else superposed.
+    pub form: Option<FormChoice>,
     /// Neurons per motion type.
     pub neurons: Choice<usize>,
     /// Tikhonov lambda.
@@ -69,6 +84,7 @@ pub fn member_seed(seed: u64, k: usize) -> u64 {
 impl Default for TrainingOptions {
     fn default() -> Self {
         Self {
+            form: None,
             neurons: Choice::Auto,
             regularization: Choice::Auto,
             seed: 0,
@@ -80,110 +96,6 @@ impl Default for TrainingOptions {
             tolerance: None,
         }
     }
-}
-
-/// The training arrays of one motion type.
-pub struct TrainingArrays {
-    /// Features, rows x 3.
-    pub inputs: Mat<f64>,
-    /// Targets, rows x 2: C_L, C_M.
-    pub targets: Mat<f64>,
-    /// Cross-validation group of each row.
-    pub groups: Vec<usize>,
-    /// The reduced velocity of each group.
-    pub group_reduced_velocity: Vec<f64>,
-    /// The domain the rows span.
-    pub domain: MotionDomain,
-}
-
-/// Applies sampling to validated records and returns the training arrays of one motion.
-pub fn training_arrays(
-    section: &Section,
-    records: &[Record],
-    motion: Motion,
-    sampling: &Sampling,
-) -> Result<TrainingArrays, AeroError> {
-    let b = section.width;
-    let mut feats: Vec<[f64; 3]> = Vec::new();
-    let mut targets: Vec<[f64; 2]> = Vec::new();
-    let mut groups = Vec::new();
-    let (mut vr, mut amp) = (
-        [f64::INFINITY, f64::NEG_INFINITY],
-        [f64::INFINITY, f64::NEG_INFINITY],
-    );
-    let (mut fmin, mut fmax) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    let (mut u_sum, mut count) = (0.0, 0usize);
-    // Cross-validation groups: records at the same reduced velocity (to 0.5%) form one
-    // group. For a linear section they are scaled copies of each other, so holding out
-    // one while training on its twin would measure amplitude interpolation only and
-    // reward fitting noise between frequencies.
-    let mut group_vr: Vec<f64> = Vec::new();
-    for (index, r) in records
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.motion == motion)
-    {
-        let keep = sampling.indices(r, index)?;
-        let v = r.wind_speed / (r.frequency * b);
-        let group = match group_vr.iter().position(|g| (g - v).abs() <= 5e-3 * v) {
-            Some(g) => g,
-            None => {
-                group_vr.push(v);
-                group_vr.len() - 1
-            }
-        };
-        let a = keep
-            .iter()
-            .map(|&i| r.displacement[i].abs())
-            .fold(0.0, f64::max);
-        vr = [vr[0].min(v), vr[1].max(v)];
-        amp = [amp[0].min(a), amp[1].max(a)];
-        u_sum += r.wind_speed;
-        count += 1;
-        for i in keep {
-            let f = motion.features(
-                b,
-                r.wind_speed,
-                r.displacement[i],
-                r.velocity[i],
-                r.acceleration[i],
-            );
-            for d in 0..3 {
-                fmin[d] = fmin[d].min(f[d]);
-                fmax[d] = fmax[d].max(f[d]);
-            }
-            feats.push(f);
-            targets.push([r.cl[i], r.cm[i]]);
-            groups.push(group);
-        }
-    }
-    if count == 0 {
-        return Err(AeroError::invalid(
-            "records",
-            format!(
-                "no {} records: a section model needs both heave and pitch records",
-                motion.name()
-            ),
-        ));
-    }
-    let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
-    let x = Mat::from_fn(feats.len(), 3, |i, d| feats[i][d]);
-    let y = Mat::from_fn(targets.len(), 2, |i, j| targets[i][j]);
-    let domain = MotionDomain {
-        reduced_velocity: vr,
-        amplitude: amp,
-        amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
-        feature_min: fmin,
-        feature_max: fmax,
-        mean_wind_speed: u_sum / count as f64,
-    };
-    Ok(TrainingArrays {
-        inputs: x,
-        targets: y,
-        groups,
-        group_reduced_velocity: group_vr,
-        domain,
-    })
 }
 
 pub(crate) fn engine(context: String) -> impl FnOnce(ElmError) -> AeroError {
@@ -218,28 +130,67 @@ pub fn train(
         .enumerate()
         .map(|(i, r)| r.validate(i, section))
         .collect::<Result<Vec<_>, _>>()?;
-    let arrays = Motion::ALL
-        .into_iter()
-        .map(|motion| training_arrays(section, &records, motion, &options.sampling))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut models = Vec::with_capacity(2);
-    for (m, (motion, arr)) in Motion::ALL.into_iter().zip(arrays).enumerate() {
-        let sub = control.mapped(0.5 * m as f64, 0.5);
-        models.push(train_motion(
+    let coupled = records.iter().position(|r| r.kind == RecordKind::Coupled);
+    let form = match (options.form, coupled) {
+        (Some(FormChoice::Superposed), Some(i)) => {
+            return Err(AeroError::invalid(
+                "training/form",
+                format!(
+                    "a superposed model learns from single-motion records only, and records/{i} is coupled: train the coupled form or leave the coupled records out"
+                ),
+            ));
+        }
+        (Some(f), _) => f,
+        (None, Some(_)) => FormChoice::Coupled,
+        (None, None) => FormChoice::Superposed,
+    };
+    let sampling = &options.sampling;
+    let heave = motion_domain(section, &records, Motion::Heave, sampling)?;
+    let pitch = motion_domain(section, &records, Motion::Pitch, sampling)?;
+    let fit = |inputs: Inputs, ctl: Control<'_>| {
+        let arr = training_arrays(section, &records, inputs, sampling)?;
+        train_networks(
             section.width,
-            motion,
-            arr,
+            inputs,
+            &arr,
+            [&heave, &pitch],
             options,
-            control.with_progress(&sub),
+            ctl,
             par,
-        )?);
-    }
-    let pitch = models.pop().expect("two motions");
-    let heave = models.pop().expect("two motions");
+        )
+    };
+    let (form, calibration) = match form {
+        FormChoice::Superposed => {
+            let half = |k: usize| control.mapped(0.5 * k as f64, 0.5);
+            let (h, ch) = fit(
+                Inputs::Single(Motion::Heave),
+                control.with_progress(&half(0)),
+            )?;
+            let (p, cp) = fit(
+                Inputs::Single(Motion::Pitch),
+                control.with_progress(&half(1)),
+            )?;
+            let calibration = match (ch.into_iter().next(), cp.into_iter().next()) {
+                (Some(heave), Some(pitch)) => Some(Calibrations { heave, pitch }),
+                _ => None,
+            };
+            (Form::Superposed { heave: h, pitch: p }, calibration)
+        }
+        FormChoice::Coupled => {
+            let (n, c) = fit(Inputs::Both, control)?;
+            let calibration = match <[_; 2]>::try_from(c) {
+                Ok([heave, pitch]) => Some(Calibrations { heave, pitch }),
+                Err(_) => None,
+            };
+            (Form::Coupled(n), calibration)
+        }
+    };
     Ok(SectionModel {
         section: section.clone(),
         heave,
         pitch,
+        form,
+        calibration,
         seed: options.seed,
         training_seconds: start.elapsed().as_secs_f64(),
     })
@@ -258,25 +209,26 @@ fn edge_groups(group_vr: &[f64]) -> Vec<usize> {
     }
 }
 
-/// One motion's networks: the selection (on at most [`SELECTION_ROWS`] rows) or the
-/// fixed fit, then the ensemble's members on every row.
-fn train_motion(
+/// A network's ensemble: the selection (on at most [`SELECTION_ROWS`] rows) or the fixed
+/// fit, then the members on every row; and, after a selection, the bands' calibration of
+/// each motion the network's single-motion records show (`domains`: heave's, pitch's).
+fn train_networks(
     section_width: f64,
-    motion: Motion,
-    arr: TrainingArrays,
+    inputs: Inputs,
+    arr: &TrainingArrays,
+    domains: [&MotionDomain; 2],
     options: &TrainingOptions,
     ctl: Control<'_>,
     par: Par,
-) -> Result<MotionModel, AeroError> {
-    let TrainingArrays {
-        inputs: x,
-        targets: y,
-        groups,
-        group_reduced_velocity,
-        domain,
-    } = arr;
-    let context = format!("training/{}", motion.name());
-    let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).map_err(engine(context.clone()))?;
+) -> Result<(Networks, Vec<super::calibration::Calibration>), AeroError> {
+    let (x, y) = (&arr.inputs, &arr.targets);
+    let group_reduced_velocity = &arr.group_reduced_velocity;
+    let context = match inputs {
+        Inputs::Single(m) => format!("training/{}", m.name()),
+        Inputs::Both => "training/coupled".to_string(),
+    };
+    let data =
+        Dataset::new(x.as_ref(), y.as_ref(), &arr.groups).map_err(engine(context.clone()))?;
     let (first, selection) = match (options.neurons, options.regularization) {
         (Choice::Fixed(n), Choice::Fixed(l)) => {
             let p = FitParams {
@@ -292,7 +244,7 @@ fn train_motion(
             let thin: Vec<usize> = (0..x.nrows()).step_by(stride).collect();
             let (xs, ys, gs) = data.take_rows(&thin);
             let mut p = SelectionParams::default_for(xs.nrows(), options.seed);
-            let train_only = edge_groups(&group_reduced_velocity);
+            let train_only = edge_groups(group_reduced_velocity);
             let held = group_reduced_velocity.len() - train_only.len();
             p.folds = options.folds.min(held.max(2));
             p.train_only = train_only;
@@ -315,27 +267,44 @@ fn train_motion(
             ((stride == 1).then_some(elm), Some((report, p)))
         }
     };
+    // The motions whose single-motion records the bands are calibrated on, with the
+    // column of their first feature.
+    let scored: Vec<Scored<'_>> = match inputs {
+        Inputs::Single(m) => vec![Scored {
+            motion: m,
+            column: 0,
+            domain: domains[m as usize],
+        }],
+        Inputs::Both => Motion::ALL
+            .into_iter()
+            .map(|m| Scored {
+                motion: m,
+                column: 3 * m as usize,
+                domain: domains[m as usize],
+            })
+            .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
+            .collect(),
+    };
     let calibration = match &selection {
-        Some((report, p)) => Some(
-            calibrate(
-                &CalibrationInput {
-                    data: &data,
-                    group_reduced_velocity: &group_reduced_velocity,
-                    train_only: &p.train_only,
-                    folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - p.train_only.len()),
-                    seed: options.seed,
-                    targets: &report.targets,
-                    width: section_width,
-                    motion,
-                    domain: &domain,
-                    max_rows: SELECTION_ROWS,
-                },
-                ctl,
-                par,
-            )
-            .map_err(engine(format!("{context} (band calibration)")))?,
-        ),
-        None => None,
+        // A coupled network's bands need single-motion records of both motions.
+        Some((report, p)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
+            &CalibrationInput {
+                data: &data,
+                kinds: &arr.kinds,
+                group_reduced_velocity,
+                train_only: &p.train_only,
+                folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - p.train_only.len()),
+                seed: options.seed,
+                targets: &report.targets,
+                width: section_width,
+                scored: &scored,
+                max_rows: SELECTION_ROWS,
+            },
+            ctl,
+            par,
+        )
+        .map_err(engine(format!("{context} (band calibration)")))?,
+        _ => Vec::new(),
     };
     let selection = selection.map(|(report, _)| report);
     // Member 0 has the training seed: the selection's own network when it saw every row.
@@ -357,11 +326,13 @@ fn train_motion(
         };
         members.push(member.map_err(engine(context.clone()))?);
     }
-    Ok(MotionModel {
+    let (feature_min, feature_max) = arr.feature_bounds();
+    let networks = Networks {
         members,
-        domain,
         selection,
-        calibration,
         rows: x.nrows(),
-    })
+        feature_min,
+        feature_max,
+    };
+    Ok((networks, calibration))
 }

@@ -1,0 +1,153 @@
+//! The training arrays of a network: the features and targets of the records it learns
+//! from, their cross-validation groups, and where each motion was trained.
+
+use crate::aero::error::AeroError;
+use crate::aero::model::MotionDomain;
+use crate::aero::records::{Motion, Record, RecordKind, Sampling, Section};
+use faer::Mat;
+
+/// The training arrays of one network.
+pub struct TrainingArrays {
+    /// Features, rows x 3 (one motion's) or rows x 6 (heave's, then pitch's).
+    pub inputs: Mat<f64>,
+    /// Targets, rows x 2: C_L, C_M.
+    pub targets: Mat<f64>,
+    /// Cross-validation group of each row.
+    pub groups: Vec<usize>,
+    /// The kind of record each row comes from.
+    pub kinds: Vec<RecordKind>,
+    /// The reduced velocity of each group.
+    pub group_reduced_velocity: Vec<f64>,
+}
+
+impl TrainingArrays {
+    /// Per input, the smallest and the largest value.
+    pub fn feature_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let x = &self.inputs;
+        (0..x.ncols())
+            .map(|d| {
+                (0..x.nrows()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
+                    (lo.min(x[(i, d)]), hi.max(x[(i, d)]))
+                })
+            })
+            .unzip()
+    }
+}
+
+/// Which records a network learns from, and its inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inputs {
+    /// The single-motion records of one motion; its three features.
+    Single(Motion),
+    /// Every record; both motions' six features.
+    Both,
+}
+
+/// Applies sampling to validated records and returns the training arrays of a network.
+pub fn training_arrays(
+    section: &Section,
+    records: &[Record],
+    inputs: Inputs,
+    sampling: &Sampling,
+) -> Result<TrainingArrays, AeroError> {
+    let b = section.width;
+    let cols = if inputs == Inputs::Both { 6 } else { 3 };
+    let (mut feats, mut targets): (Vec<f64>, Vec<[f64; 2]>) = (Vec::new(), Vec::new());
+    let (mut groups, mut kinds) = (Vec::new(), Vec::new());
+    // Cross-validation groups: records at the same reduced velocity (to 0.5%) form one
+    // group. For a linear section they are scaled copies of each other, so holding out
+    // one while training on its twin would measure amplitude interpolation only and
+    // reward fitting noise between frequencies.
+    let mut group_vr: Vec<f64> = Vec::new();
+    let chosen = records.iter().enumerate().filter(|(_, r)| match inputs {
+        Inputs::Single(m) => r.kind.single() == Some(m),
+        Inputs::Both => true,
+    });
+    for (index, r) in chosen {
+        let keep = sampling.indices(r, index)?;
+        let v = r.wind_speed / (r.frequency * b);
+        let group = match group_vr.iter().position(|g| (g - v).abs() <= 5e-3 * v) {
+            Some(g) => g,
+            None => {
+                group_vr.push(v);
+                group_vr.len() - 1
+            }
+        };
+        for i in keep {
+            let f = r.features(b, i);
+            match inputs {
+                Inputs::Single(Motion::Heave) => feats.extend_from_slice(&f[..3]),
+                Inputs::Single(Motion::Pitch) => feats.extend_from_slice(&f[3..]),
+                Inputs::Both => feats.extend_from_slice(&f),
+            }
+            targets.push([r.cl[i], r.cm[i]]);
+            groups.push(group);
+            kinds.push(r.kind);
+        }
+    }
+    if targets.is_empty() {
+        let what = match inputs {
+            Inputs::Single(m) => format!(
+                "no {} records: a superposed model needs both heave and pitch records",
+                m.name()
+            ),
+            Inputs::Both => "no records".to_string(),
+        };
+        return Err(AeroError::invalid("records", what));
+    }
+    Ok(TrainingArrays {
+        inputs: Mat::from_fn(targets.len(), cols, |i, d| feats[i * cols + d]),
+        targets: Mat::from_fn(targets.len(), 2, |i, j| targets[i][j]),
+        groups,
+        kinds,
+        group_reduced_velocity: group_vr,
+    })
+}
+
+/// Where `motion` was trained: over the records (after sampling) that move in it.
+pub fn motion_domain(
+    section: &Section,
+    records: &[Record],
+    motion: Motion,
+    sampling: &Sampling,
+) -> Result<MotionDomain, AeroError> {
+    let b = section.width;
+    let (mut vr, mut amp) = (
+        [f64::INFINITY, f64::NEG_INFINITY],
+        [f64::INFINITY, f64::NEG_INFINITY],
+    );
+    let (mut u_sum, mut count) = (0.0, 0usize);
+    for (index, r) in records.iter().enumerate() {
+        if !r.kind.moves(motion) {
+            continue;
+        }
+        let keep = sampling.indices(r, index)?;
+        let x = &r.state(motion).displacement;
+        let a = keep.iter().map(|&i| x[i].abs()).fold(0.0, f64::max);
+        // A coupled record with this motion at rest does not train it.
+        if a == 0.0 && r.kind == RecordKind::Coupled {
+            continue;
+        }
+        let v = r.wind_speed / (r.frequency * b);
+        vr = [vr[0].min(v), vr[1].max(v)];
+        amp = [amp[0].min(a), amp[1].max(a)];
+        u_sum += r.wind_speed;
+        count += 1;
+    }
+    if count == 0 {
+        return Err(AeroError::invalid(
+            "records",
+            format!(
+                "no {} records: a section model needs records that move in heave and in pitch",
+                motion.name()
+            ),
+        ));
+    }
+    let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
+    Ok(MotionDomain {
+        reduced_velocity: vr,
+        amplitude: amp,
+        amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
+        mean_wind_speed: u_sum / count as f64,
+    })
+}

@@ -1,0 +1,172 @@
+//! Version 4, the layout written now: the training facts and each motion's domain at
+//! the top, the networks under the form tag (an ensemble per motion, or one on both
+//! motions), the bands' calibration of both motions.
+
+use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
+use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
+use crate::elm::select::SelectionReport;
+use crate::store::StoredModel;
+use crate::store::format::{self, FormatError};
+use serde::{Deserialize, Serialize};
+
+/// The format version [`encode`] writes.
+pub const CURRENT_VERSION: u32 = 4;
+
+#[derive(Serialize, Deserialize)]
+struct MotionDomainV4 {
+    reduced_velocity: [f64; 2],
+    amplitude: [f64; 2],
+    amplitude_nondimensional: [f64; 2],
+    mean_wind_speed: f64,
+}
+
+/// An ensemble and its training facts.
+#[derive(Serialize, Deserialize)]
+struct NetworksV4 {
+    members: Vec<ElmV1>,
+    selection: Option<SelectionV1>,
+    rows: usize,
+    feature_min: Vec<f64>,
+    feature_max: Vec<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+enum FormV4 {
+    /// An ensemble per motion (three inputs each), forces added.
+    Superposed {
+        heave: NetworksV4,
+        pitch: NetworksV4,
+    },
+    /// One ensemble on both motions (six inputs).
+    Coupled(NetworksV4),
+}
+
+#[derive(Serialize, Deserialize)]
+struct CalibrationsV4 {
+    heave: CalibrationV3,
+    pitch: CalibrationV3,
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV4 {
+    id: String,
+    version: u64,
+    created_at: String,
+    section: SectionV1,
+    seed: u64,
+    training_seconds: f64,
+    heave: MotionDomainV4,
+    pitch: MotionDomainV4,
+    form: FormV4,
+    calibration: Option<CalibrationsV4>,
+}
+
+/// A complete file image of `m` in the current version.
+pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
+    let sm = &m.model;
+    let form = match &sm.form {
+        Form::Superposed { heave, pitch } => FormV4::Superposed {
+            heave: heave.into(),
+            pitch: pitch.into(),
+        },
+        Form::Coupled(n) => FormV4::Coupled(n.into()),
+    };
+    let file = FileV4 {
+        id: m.id.clone(),
+        version: m.version,
+        created_at: m.created_at.clone(),
+        section: (&sm.section).into(),
+        seed: sm.seed,
+        training_seconds: sm.training_seconds,
+        heave: (&sm.heave).into(),
+        pitch: (&sm.pitch).into(),
+        form,
+        calibration: sm.calibration.as_ref().map(|c| CalibrationsV4 {
+            heave: (&c.heave).into(),
+            pitch: (&c.pitch).into(),
+        }),
+    };
+    format::encode(CURRENT_VERSION, &file)
+}
+
+/// A version-4 payload.
+pub(super) fn decode(payload: &[u8]) -> Result<StoredModel, FormatError> {
+    let f: FileV4 = format::decode_payload(payload)?;
+    let form = match f.form {
+        FormV4::Superposed { heave, pitch } => Form::Superposed {
+            heave: networks(heave, 3)?,
+            pitch: networks(pitch, 3)?,
+        },
+        FormV4::Coupled(n) => Form::Coupled(networks(n, 6)?),
+    };
+    Ok(StoredModel {
+        id: f.id,
+        version: f.version,
+        created_at: f.created_at,
+        model: SectionModel {
+            section: f.section.into(),
+            heave: f.heave.into(),
+            pitch: f.pitch.into(),
+            form,
+            calibration: f.calibration.map(|c| Calibrations {
+                heave: c.heave.into(),
+                pitch: c.pitch.into(),
+            }),
+            seed: f.seed,
+            training_seconds: f.training_seconds,
+        },
+    })
+}
+
+/// An ensemble whose networks all take `inputs` inputs and give C_L, C_M.
+fn networks(n: NetworksV4, inputs: usize) -> Result<Networks, FormatError> {
+    let members = members(n.members)?;
+    let shaped = |e: &crate::elm::Elm| e.inputs() == inputs && e.targets() == 2;
+    if !members.iter().all(shaped) || n.feature_min.len() != inputs || n.feature_max.len() != inputs
+    {
+        return Err(FormatError::Decode(format!(
+            "an ensemble of this form takes {inputs} inputs and gives C_L, C_M"
+        )));
+    }
+    Ok(Networks {
+        members,
+        selection: n.selection.map(SelectionReport::from),
+        rows: n.rows,
+        feature_min: n.feature_min,
+        feature_max: n.feature_max,
+    })
+}
+
+impl From<&Networks> for NetworksV4 {
+    fn from(n: &Networks) -> Self {
+        Self {
+            members: n.members.iter().map(ElmV1::from).collect(),
+            selection: n.selection.as_ref().map(SelectionV1::from),
+            rows: n.rows,
+            feature_min: n.feature_min.clone(),
+            feature_max: n.feature_max.clone(),
+        }
+    }
+}
+
+impl From<&MotionDomain> for MotionDomainV4 {
+    fn from(d: &MotionDomain) -> Self {
+        Self {
+            reduced_velocity: d.reduced_velocity,
+            amplitude: d.amplitude,
+            amplitude_nondimensional: d.amplitude_nondimensional,
+            mean_wind_speed: d.mean_wind_speed,
+        }
+    }
+}
+
+impl From<MotionDomainV4> for MotionDomain {
+    fn from(d: MotionDomainV4) -> Self {
+        Self {
+            reduced_velocity: d.reduced_velocity,
+            amplitude: d.amplitude,
+            amplitude_nondimensional: d.amplitude_nondimensional,
+            mean_wind_speed: d.mean_wind_speed,
+        }
+    }
+}
