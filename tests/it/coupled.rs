@@ -259,7 +259,8 @@ fn the_coupled_form_learns_a_linear_section_and_survives_its_file() {
 }
 
 /// The default non-linear records (single-motion and coupled, a_s 6 degrees) over HTTP:
-/// a coupled model by default, said so in its summary; its limit cycle at 1.08 x the
+/// a coupled model by default, said so in its summary; a held-out pitch record; its
+/// limit cycle at 1.08 x the
 /// reference onset against the section's own integration. Measured (BENCHMARKS.md,
 /// "Non-linear plate"): pitch +15.9 %, heave -0.1 % (the superposed form on the
 /// single-motion records: +33.5 %, +4.3 %); asserted at the heave target and
@@ -293,6 +294,29 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     assert_eq!(st, 200, "{d}");
     assert!(d["bands"]["H1"]["lower"].is_array());
 
+    // The held-out 9-degree pitch record at v_r 9 (as tests/it/nonlinear.rs for the
+    // superposed form).
+    let req = json!({"reduced_velocities": [9.0], "heave_amplitudes": [0.5],
+        "pitch_amplitudes": [9f64.to_radians()], "points_per_cycle": 64, "cycles": 2,
+        "coupled_phases": []});
+    let (_, held) = s.json("POST", "/reference/nonlinear-plate/records", &req);
+    let record = held["records"][1].clone();
+    let (st, h) = s.json("POST", "/models/nlc/harmonics", &json!({"record": record}));
+    assert_eq!(st, 200, "{h}");
+    let third = |x: &serde_json::Value| x["cm"][2].as_f64().unwrap();
+    let model = &h["model"];
+    let (e_cl, e_cm) = (
+        model["nrmse_cl"].as_f64().unwrap(),
+        model["nrmse_cm"].as_f64().unwrap(),
+    );
+    eprintln!(
+        "coupled, held-out 9 deg pitch record: NRMSE C_L {e_cl:.4} C_M {e_cm:.4}, third C_M harmonic {:.4} vs {:.4}",
+        third(&model["harmonics"]),
+        third(&h["record"])
+    );
+    // Measured 4.65 % and 4.63 % (the superposed form: 3.19 %, 2.81 %): the coupled
+    // network spends its capacity on the coupled states too. A regression guard.
+    assert!(e_cl < 0.05 && e_cm < 0.05, "NRMSE {e_cl} {e_cm}");
     let st_json = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
         "pitch_frequency": 0.278, "damping_ratio": 0.005});
     let plate = aeroelm::aero::nonlinear_plate::NonlinearPlateRecords::default().section();
