@@ -3,7 +3,7 @@
 //! ```text
 //! offset size
 //!  0      8   magic  b"AEROELM\0"
-//!  8      4   format version (u32 LE): 1 or 2 (see `record`)
+//!  8      4   format version (u32 LE): 1 to 4 (see `record`)
 //! 12      4   codec (u32 LE): 1 = bincode 2, serde, standard configuration
 //! 16      8   payload length in bytes (u64 LE)
 //! 24      4   CRC-32 (IEEE) of the payload (u32 LE)
