@@ -349,3 +349,44 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
     assert!((a / ra - 1.0).abs() <= 0.2, "pitch {a} vs {ra}");
 }
+
+/// A CSV body may mix record kinds: each row reads the motion columns of its record's
+/// kind (the others may be empty), and a coupled record without the columns is refused
+/// with its line.
+#[test]
+fn csv_bodies_carry_coupled_records() {
+    use aeroelm::http::csv::{CsvQuery, parse};
+    let q = CsvQuery::parse(Some("width=31&air_density=1.2&form=coupled")).unwrap();
+    let text = "record,motion,wind_speed,time,displacement,heave,pitch,pitch_velocity,cl,cm\n\
+                h1,heave,40,0,0.1,,,,0.5,0.1\n\
+                h1,heave,40,0.1,0.2,,,,0.6,0.2\n\
+                c1,coupled,40,0,,0.3,0.01,0.5,0.7,0.3\n\
+                c1,coupled,40,0.1,,0.4,0.02,0.6,0.8,0.4\n";
+    let req = parse(text.as_bytes(), &q).unwrap();
+    assert_eq!(req.records.len(), 2);
+    let (h, c) = (&req.records[0], &req.records[1]);
+    assert_eq!(h.displacement.as_deref(), Some(&[0.1, 0.2][..]));
+    assert!(h.heave.is_none() && h.pitch.is_none());
+    assert!(c.displacement.is_none());
+    assert_eq!(c.heave.as_deref(), Some(&[0.3, 0.4][..]));
+    assert_eq!(c.pitch.as_deref(), Some(&[0.01, 0.02][..]));
+    assert_eq!(c.pitch_velocity.as_deref(), Some(&[0.5, 0.6][..]));
+    assert!(c.heave_velocity.is_none());
+    assert!((c.dt - 0.1).abs() < 1e-12);
+    assert!(matches!(
+        req.training.form,
+        Some(aeroelm::http::dto::ModelForm::Coupled)
+    ));
+    let single_only = "record,motion,wind_speed,time,displacement,cl,cm\n\
+                       c1,coupled,40,0,0.1,0.5,0.1\n";
+    let p = parse(single_only.as_bytes(), &q).unwrap_err();
+    assert!(
+        p.detail.contains("CSV line 2") && p.detail.contains("heave and pitch columns"),
+        "{}",
+        p.detail
+    );
+    let coupled_only = "record,motion,wind_speed,time,heave,pitch,cl,cm\n\
+                        h1,heave,40,0,0.1,0.1,0.5,0.1\n";
+    let p = parse(coupled_only.as_bytes(), &q).unwrap_err();
+    assert!(p.detail.contains("displacement column"), "{}", p.detail);
+}
