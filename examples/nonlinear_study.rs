@@ -3,7 +3,8 @@
 //! the linear onset of the model's time-domain search, limit cycles at 1.03 and 1.08 x
 //! the reference onset, against the section's own coupled integration.
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
-//! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5).
+//! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
+//! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5).
 
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
@@ -27,11 +28,22 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(0.5);
-    let spec = NonlinearPlateRecords {
+    let vr_max: f64 = std::env::var("NL_VR_MAX")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(15.5);
+    let mut spec = NonlinearPlateRecords {
         saturation: Some(a_s.to_radians()),
         coupled_heave_ratios: vec![ratio],
         ..NonlinearPlateRecords::default()
     };
+    let count: usize = std::env::var("NL_VR_COUNT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10);
+    spec.plate.reduced_velocities = (0..count)
+        .map(|i| 2.0 + (vr_max - 2.0) * i as f64 / (count - 1) as f64)
+        .collect();
     let s = Structure {
         mass: 22740.0,
         inertia: 2.47e6,

@@ -8,7 +8,7 @@
 //! the motion has not died out (to under 1 % of its start).
 
 use super::structure::Modal;
-use super::time_domain::{Integrator, SimulationOptions, energy, slope};
+use super::time_domain::{Integrator, SimulationOptions, energy, mode_warnings, slope};
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;
@@ -151,7 +151,7 @@ pub fn respond(
     let dt = opts.validate(s)?;
     let steps = (opts.duration / dt).ceil() as usize;
     let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
-    let mut warnings = Vec::new();
+    let mut warnings = mode_warnings(model, s, opts.wind_speed);
     if opts.initial[0].abs() > h_max || opts.initial[1].abs() > a_max {
         return Err(AeroError::invalid(
             "initial",

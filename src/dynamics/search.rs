@@ -8,7 +8,7 @@
 
 use super::frequency::{FlutterResult, Iteration, check_range};
 use super::structure::Modal;
-use super::time_domain::{Simulation, SimulationOptions, simulate};
+use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
 use crate::aero::AeroError;
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
@@ -194,6 +194,9 @@ pub fn time_domain_search(
     let reduced_velocity = result
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
+    if let Some(u) = result {
+        warnings.extend(mode_warnings(model, s, u));
+    }
     if let Some(v) = reduced_velocity {
         let d = &model.pitch.reduced_velocity;
         if v < d[0] || v > d[1] {

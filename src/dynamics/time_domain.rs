@@ -126,6 +126,28 @@ impl<'m> Aero<'m> {
     }
 }
 
+/// Warnings for the still-air modes whose reduced velocity U / (f B) at wind speed `u`
+/// lies outside the trained range of their motion: a time history holding that mode (the
+/// heave branch near onset) evaluates the model there, extrapolating.
+pub fn mode_warnings(model: &SectionModel, s: &Modal, u: f64) -> Vec<String> {
+    let b = model.section.width;
+    [(Motion::Heave, s.omega_h), (Motion::Pitch, s.omega_a)]
+        .into_iter()
+        .filter_map(|(m, w)| {
+            let f = w / (2.0 * PI);
+            let v = u / (f * b);
+            let [lo, hi] = model.domain(m).reduced_velocity;
+            // 5 % slack, as the history checks of a prediction.
+            (v < 0.95 * lo || v > 1.05 * hi).then(|| {
+                format!(
+                    "at {u:.2} m/s the still-air {} mode ({f:.3} Hz) sits at v_r {v:.2}, outside the trained [{lo:.2}, {hi:.2}]: where the motion holds it, the forces are extrapolated",
+                    m.name()
+                )
+            })
+        })
+        .collect()
+}
+
 /// Least-squares slope of y on x and its standard error.
 pub fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;

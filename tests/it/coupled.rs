@@ -346,6 +346,15 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
         100.0 * (a / ra - 1.0),
         100.0 * (h / rh - 1.0)
     );
+    // The heave mode (0.1 Hz) sits at v_r 27 at this speed, beyond the records' 15.5:
+    // said, not hidden (BENCHMARKS.md: records to v_r 26 bring this limit cycle within
+    // the targets).
+    let w = r["warnings"].to_string();
+    assert!(
+        w.contains("still-air heave mode") && w.contains("v_r 27.04"),
+        "{w}"
+    );
+    assert!(!w.contains("pitch mode"), "{w}");
     assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
     assert!((a / ra - 1.0).abs() <= 0.2, "pitch {a} vs {ra}");
 }
