@@ -110,6 +110,22 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
             100.0 * (u / onset - 1.0)
         );
     }
+    // The frequency-domain onset from the derivatives at the smallest trained amplitudes
+    // of both motions, and with heave at the middle of its range (as the describing
+    // function takes it).
+    let [v0, v1] = model.pitch.reduced_velocity;
+    let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
+    for (name, h) in [("smallest", Some(model.heave.amplitude[0])), ("middle", None)] {
+        let a = Some(model.pitch.amplitude[0]);
+        let ex = aeroelm::aero::derivatives::extract(model, &grid, h, a, Control::none()).unwrap();
+        let fd = aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)
+            .unwrap();
+        let u = fd.critical_wind_speed.unwrap_or(f64::NAN);
+        println!(
+            "model FD onset at the smallest pitch, {name} heave amplitude: {u:.3} m/s ({:+.2} %)",
+            100.0 * (u / onset - 1.0)
+        );
+    }
     // Speed: one 2,000 s response at T_a / 100, and a 10-speed diagram, on this model.
     let t = Instant::now();
     let opts = ResponseOptions {
