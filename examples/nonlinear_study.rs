@@ -4,7 +4,8 @@
 //! the reference onset, against the section's own coupled integration.
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
-//! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5).
+//! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
+//! NL_NEURON_GRID, comma-separated).
 
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
@@ -71,8 +72,14 @@ fn main() {
             _ => (FormChoice::Coupled, records.clone()),
         };
         let t = Instant::now();
+        let grid = std::env::var("NL_NEURON_GRID").ok().map(|g| {
+            g.split(',')
+                .map(|n| n.parse().expect("neuron counts"))
+                .collect()
+        });
         let opts = TrainingOptions {
             form: Some(choice),
+            neuron_grid: grid,
             ..TrainingOptions::default()
         };
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();
@@ -115,7 +122,10 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
     // function takes it).
     let [v0, v1] = model.pitch.reduced_velocity;
     let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
-    for (name, h) in [("smallest", Some(model.heave.amplitude[0])), ("middle", None)] {
+    for (name, h) in [
+        ("smallest", Some(model.heave.amplitude[0])),
+        ("middle", None),
+    ] {
         let a = Some(model.pitch.amplitude[0]);
         let ex = aeroelm::aero::derivatives::extract(model, &grid, h, a, Control::none()).unwrap();
         let fd = aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)

@@ -1,12 +1,14 @@
 //! Describing-function estimate of limit cycles, the cross-check of the time-domain
 //! diagram: the frequency-domain flutter speed of the derivatives the model gives at each
-//! pitch amplitude (heave at the middle of its trained range). Where U_cr(a) grows with
-//! the amplitude the cycle is stable, and its amplitude at a wind speed U is the a with
-//! U_cr(a) = U (interpolated linearly between the grid's amplitudes). It treats the
-//! motion as one harmonic and ignores the heave amplitude's own effect, so it is a check,
-//! not the answer.
+//! pitch amplitude a, with heave at the flutter mode's own amplitude (the mode's
+//! heave-to-pitch ratio times a, found by [`MODE_PASSES`] passes from the smallest
+//! trained heave amplitude). Where U_cr(a) grows with the amplitude the cycle is stable,
+//! and its amplitude at a wind speed U is the a with U_cr(a) = U (interpolated linearly
+//! between the grid's amplitudes). It treats the motion as one harmonic, so it is a
+//! check, not the answer. (Heave at the middle of its trained range, as first built,
+//! agreed with the onset by compensation of saturated heave derivatives: BENCHMARKS.md.)
 
-use super::frequency::frequency_domain;
+use super::frequency::{frequency_domain, mode_ratio};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::extract;
@@ -15,6 +17,10 @@ use crate::control::Control;
 
 /// Pitch amplitudes of the estimate.
 const AMPLITUDES: usize = 8;
+
+/// Passes of the heave amplitude to the flutter mode's: the ratio moves by a few per
+/// cent between the first and the second, by less than 1 % after.
+pub const MODE_PASSES: usize = 3;
 
 /// U_cr of the derivatives at one pitch amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,14 +40,27 @@ pub fn flutter_by_amplitude(
     let [lo, hi] = model.pitch.amplitude;
     let [v0, v1] = model.pitch.reduced_velocity;
     let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
+    let [h_lo, h_hi] = model.heave.amplitude;
     (0..AMPLITUDES)
         .map(|k| {
             let a = lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64);
-            let ex = extract(model, &grid, None, Some(a), ctl)?;
-            let r = frequency_domain(&ex.table, &model.section, s, None)?;
+            let mut h = h_lo;
+            let mut u_cr = None;
+            for _ in 0..MODE_PASSES {
+                let ex = extract(model, &grid, Some(h), Some(a), ctl)?;
+                let r = frequency_domain(&ex.table, &model.section, s, None)?;
+                u_cr = r.critical_wind_speed;
+                let Some(v_r) = r.reduced_velocity else {
+                    break;
+                };
+                match mode_ratio(&ex.table, &model.section, s, v_r)? {
+                    Some(ratio) => h = (ratio * a).clamp(h_lo, h_hi),
+                    None => break,
+                }
+            }
             Ok(AmplitudeFlutter {
                 pitch_amplitude: a,
-                critical_wind_speed: r.critical_wind_speed,
+                critical_wind_speed: u_cr,
             })
         })
         .collect()

@@ -126,17 +126,26 @@ fn quartic_roots(c: &[C; 5]) -> [C; 4] {
     z
 }
 
-/// The physical roots (Re x > 0) at v_r, sorted by Re x.
-fn modes(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> Vec<C> {
+/// The 2x2 flutter matrix at v_r as polynomials in x = omega / omega_a (coefficients low
+/// to high), rows heave (h / B) and pitch: [a11, a12, a21, a22].
+fn matrix(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> [[C; 3]; 4] {
     let [h41, h32, a41, a32] = curves.at(v_r);
     let p = section.air_density * section.width.powi(2) / (2.0 * s.mass);
     let q = section.air_density * section.width.powi(4) / (2.0 * s.inertia);
     let r = s.omega_h / s.omega_a;
     let i = C::new(0.0, 1.0);
-    let a11 = [C::new(r * r, 0.0), i * 2.0 * s.zeta_h * r, -(1.0 + p * h41)];
-    let a12 = [C::new(0.0, 0.0), C::new(0.0, 0.0), -p * h32];
-    let a21 = [C::new(0.0, 0.0), C::new(0.0, 0.0), -q * a41];
-    let a22 = [C::new(1.0, 0.0), i * 2.0 * s.zeta_a, -(1.0 + q * a32)];
+    let zero = C::new(0.0, 0.0);
+    [
+        [C::new(r * r, 0.0), i * 2.0 * s.zeta_h * r, -(1.0 + p * h41)],
+        [zero, zero, -p * h32],
+        [zero, zero, -q * a41],
+        [C::new(1.0, 0.0), i * 2.0 * s.zeta_a, -(1.0 + q * a32)],
+    ]
+}
+
+/// The physical roots (Re x > 0) at v_r, sorted by Re x.
+fn modes(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> Vec<C> {
+    let [a11, a12, a21, a22] = matrix(curves, section, s, v_r);
     let d1 = poly_mul(&a11, &a22);
     let d2 = poly_mul(&a12, &a21);
     let det: [C; 5] = std::array::from_fn(|k| d1[k] - d2[k]);
@@ -148,7 +157,28 @@ fn modes(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> V
     roots
 }
 
-/// Checks a wind-speed bracket: two finite speeds > 0, increasing.
+/// The heave-to-pitch amplitude ratio |h| / |a| (m/rad) of the least damped mode at
+/// reduced velocity `v_r` (at the critical v_r: the flutter mode), from the heave row of
+/// the flutter matrix; none without a physical root.
+pub fn mode_ratio(
+    table: &DerivativeTable,
+    section: &Section,
+    s: &Modal,
+    v_r: f64,
+) -> Result<Option<f64>, AeroError> {
+    let curves = DerivativeCurves::new(table, "derivatives")?;
+    let Some(x) = modes(&curves, section, s, v_r)
+        .into_iter()
+        .min_by(|a, b| a.im.abs().total_cmp(&b.im.abs()))
+    else {
+        return Ok(None);
+    };
+    let [a11, a12, ..] = matrix(&curves, section, s, v_r);
+    let at = |c: &[C; 3]| c[0] + c[1] * x + c[2] * x * x;
+    let ratio = (at(&a12) / at(&a11)).norm() * section.width;
+    Ok(ratio.is_finite().then_some(ratio))
+}
+
 pub fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
     let [lo, hi] = range;
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {

@@ -113,3 +113,21 @@ fn a_table_that_stops_below_the_flutter_point_reports_no_flutter() {
     assert!(r.warnings[0].contains("no flutter"), "{:?}", r.warnings);
     assert!(r.iterations.iter().all(|i| i.stable));
 }
+
+/// The flutter mode's heave-to-pitch ratio at U_cr against the non-linear reference
+/// section's own limit cycle just above its onset (a_s 6 degrees, 78.5 m/s: 0.616 m at
+/// 1.661 degrees, 21.25 m/rad; at that amplitude the saturation is within 1 % of linear):
+/// within 5 % (Jones' C(k) against Theodorsen's, and the 1 % above onset).
+#[test]
+fn the_flutter_mode_ratio_is_the_reference_limit_cycles() {
+    use aeroelm::dynamics::frequency::mode_ratio;
+    let s = structure(0.005).modal("structure").unwrap();
+    let t = theodorsen_table();
+    let r = frequency_domain(&t, &section(), &s, None).unwrap();
+    let ratio = mode_ratio(&t, &section(), &s, r.reduced_velocity.unwrap())
+        .unwrap()
+        .unwrap();
+    let want = 0.616 / 1.661f64.to_radians();
+    eprintln!("flutter mode: {ratio:.3} m/rad (reference limit cycle {want:.3})");
+    assert!((ratio / want - 1.0).abs() < 0.05, "{ratio} vs {want}");
+}

@@ -10,6 +10,7 @@ mod container;
 mod contract;
 mod coupled;
 mod crash;
+mod describing;
 mod ensemble;
 mod flutter_bundled;
 mod flutter_oracle;
