@@ -1871,7 +1871,7 @@ components:
         amplitude:
           type: number
           format: double
-          description: First-harmonic amplitude of the motion (m or rad).
+          description: First-harmonic amplitude of the motion (m or rad; pitch's for a coupled record).
         dt:
           type: number
           format: double

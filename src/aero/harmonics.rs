@@ -6,7 +6,8 @@
 //! k = 1..n, at the record's frequency: exact for whole cycles, and still unbiased for a
 //! record that does not end on one. The linear model is Scanlan's with the derivatives
 //! the model gives at the record's reduced velocity and amplitude (what a derivative
-//! table would predict for this record).
+//! table would predict for this record; for a coupled record each motion's derivatives
+//! at its own amplitude, superposed).
 
 use super::AeroError;
 use super::derivatives::{PITCH_AMPLITUDE_RANGE, harmonic_fit};
@@ -80,7 +81,7 @@ pub struct HarmonicComparison {
     pub frequency: f64,
     /// v_r = U / (f B).
     pub reduced_velocity: f64,
-    /// First-harmonic amplitude of the motion (m or rad).
+    /// First-harmonic amplitude of the motion (m or rad; pitch's for a coupled record).
     pub amplitude: f64,
     /// The record's content (none for a forced motion).
     pub record: Option<Content>,
@@ -150,21 +151,19 @@ pub fn compare_record(
     rec: &Record,
     n: usize,
 ) -> Result<HarmonicComparison, AeroError> {
-    let motion = rec.kind.single().ok_or_else(|| {
-        AeroError::invalid(
-            "record/motion",
-            "harmonics compare single-motion records (heave or pitch): the linear model's harmonics of a coupled record are not implemented",
-        )
-    })?;
-    let s = rec.state(motion);
+    let motions = Motion::ALL
+        .into_iter()
+        .filter(|&m| rec.kind.moves(m))
+        .map(|m| {
+            let s = rec.state(m);
+            (m, &s.displacement[..], &s.velocity[..], &s.acceleration[..])
+        })
+        .collect();
     let k = Kinematics {
-        motion,
+        motions,
         wind_speed: rec.wind_speed,
         dt: rec.dt,
         frequency: rec.frequency,
-        x: &s.displacement,
-        v: &s.velocity,
-        a: &s.acceleration,
     };
     compare_kinematics(model, &k, Some((&rec.cl, &rec.cm)), n)
 }
@@ -200,26 +199,23 @@ pub fn compare_motion(
     let v: Vec<f64> = t.clone().map(|t| m.amplitude * w * (w * t).cos()).collect();
     let a: Vec<f64> = x.iter().map(|x| -w * w * x).collect();
     let k = Kinematics {
-        motion: m.motion,
+        motions: vec![(m.motion, &x, &v, &a)],
         wind_speed: u,
         dt,
         frequency: f,
-        x: &x,
-        v: &v,
-        a: &a,
     };
     compare_kinematics(model, &k, None, n)
 }
 
-/// A sampled motion of one kind.
+/// One moving motion's displacement, velocity and acceleration.
+type History<'a> = (Motion, &'a [f64], &'a [f64], &'a [f64]);
+
+/// A sampled motion: the moving motions' histories (one, or both for a coupled record).
 struct Kinematics<'a> {
-    motion: Motion,
+    motions: Vec<History<'a>>,
     wind_speed: f64,
     dt: f64,
     frequency: f64,
-    x: &'a [f64],
-    v: &'a [f64],
-    a: &'a [f64],
 }
 
 fn compare_kinematics(
@@ -232,27 +228,35 @@ fn compare_kinematics(
     check_harmonics(n, 1.0 / (f * dt))?;
     let v_r = u / (f * b);
     let kk = 2.0 * PI / v_r;
-    let amplitude = amplitudes(k.x, dt, f, 1)[0];
+    let len = k.motions[0].1.len();
     let mut scratch = Scratch::default();
-    let features: Vec<[f64; 3]> = (0..k.x.len())
-        .map(|i| k.motion.features(b, u, k.x[i], k.v[i], k.a[i]))
-        .collect();
+    // Per motion its features on every sample (zero for a motion at rest).
+    let mut features = [vec![[0.0; 3]; len], vec![[0.0; 3]; len]];
+    for &(m, x, v, a) in &k.motions {
+        features[m as usize] = (0..len)
+            .map(|i| m.features(b, u, x[i], v[i], a[i]))
+            .collect();
+    }
     let (mut cl, mut cm) = (Vec::new(), Vec::new());
-    for f in &features {
-        let (l, m) = model.single(k.motion, f, &mut scratch);
+    for (h, a) in features[0].iter().zip(&features[1]) {
+        let (l, m) = model.coefficients(h, a, &mut scratch);
         cl.push(l);
         cm.push(m);
     }
-    // Scanlan's model with the derivatives at this v_r and amplitude: regressors K x the
-    // velocity feature and K^2 x the displacement feature (as the extraction's fit).
-    let mut forces = |f: &[f64; 3]| model.single(k.motion, f, &mut scratch);
-    let (d, _) = harmonic_fit(&mut forces, k.motion, b, u, v_r, amplitude);
-    let linear = |c_vel: f64, c_disp: f64| -> Vec<f64> {
-        (features.iter())
-            .map(|f| c_vel * kk * f[1] + c_disp * kk * kk * f[0])
-            .collect()
-    };
-    let (lin_cl, lin_cm) = (linear(d[0], d[1]), linear(d[2], d[3]));
+    // Scanlan's model with the derivatives at this v_r and each motion's amplitude,
+    // superposed: regressors K x the velocity feature and K^2 x the displacement feature
+    // (as the extraction's fit).
+    let (mut lin_cl, mut lin_cm) = (vec![0.0; len], vec![0.0; len]);
+    let mut amplitude = 0.0;
+    for &(m, x, _, _) in &k.motions {
+        amplitude = amplitudes(x, dt, f, 1)[0];
+        let mut forces = |s: &[f64; 3]| model.single(m, s, &mut scratch);
+        let (d, _) = harmonic_fit(&mut forces, m, b, u, v_r, amplitude);
+        for (i, s) in features[m as usize].iter().enumerate() {
+            lin_cl[i] += d[0] * kk * s[1] + d[1] * kk * kk * s[0];
+            lin_cm[i] += d[2] * kk * s[1] + d[3] * kk * kk * s[0];
+        }
+    }
     let opts = CompareOptions::default();
     let candidate = |cl: Vec<f64>, cm: Vec<f64>| -> Result<Candidate, AeroError> {
         let scores = match reference {

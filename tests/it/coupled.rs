@@ -317,6 +317,26 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     // Measured 4.65 % and 4.63 % (the superposed form: 3.19 %, 2.81 %): the coupled
     // network spends its capacity on the coupled states too. A regression guard.
     assert!(e_cl < 0.05 && e_cm < 0.05, "NRMSE {e_cl} {e_cm}");
+    // A held-out coupled record (9 degrees, heave at half the rule leading by 60 degrees,
+    // v_r 9): the coupled model against Scanlan's linear model superposing each motion's
+    // derivatives at its amplitude.
+    let req = json!({"reduced_velocities": [9.0], "heave_amplitudes": [0.5],
+        "pitch_amplitudes": [9f64.to_radians()], "points_per_cycle": 64, "cycles": 2,
+        "coupled_phases": [std::f64::consts::FRAC_PI_3]});
+    let (_, held) = s.json("POST", "/reference/nonlinear-plate/records", &req);
+    let record = held["records"][2].clone();
+    assert_eq!(record["motion"], "coupled");
+    let (st, h) = s.json("POST", "/models/nlc/harmonics", &json!({"record": record}));
+    assert_eq!(st, 200, "{h}");
+    for c in ["cl", "cm"] {
+        let key = format!("nrmse_{c}");
+        let (m, l) = (
+            h["model"][&key].as_f64().unwrap(),
+            h["linear"][&key].as_f64().unwrap(),
+        );
+        eprintln!("coupled record, {c}: NRMSE model {m:.4}, linear {l:.4}");
+        assert!(m < l, "{c}: model {m} vs linear {l}");
+    }
     let st_json = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
         "pitch_frequency": 0.278, "damping_ratio": 0.005});
     let plate = aeroelm::aero::nonlinear_plate::NonlinearPlateRecords::default().section();

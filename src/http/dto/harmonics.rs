@@ -98,7 +98,7 @@ pub struct HarmonicsResponse {
     pub frequency: f64,
     /// v_r = U / (f B).
     pub reduced_velocity: f64,
-    /// First-harmonic amplitude of the motion (m or rad).
+    /// First-harmonic amplitude of the motion (m or rad; pitch's for a coupled record).
     pub amplitude: f64,
     /// The record's harmonic amplitudes (absent for a forced motion).
     #[serde(skip_serializing_if = "Option::is_none")]
