@@ -9,6 +9,7 @@ mod browser;
 mod container;
 mod contract;
 mod coupled;
+mod coupled_http;
 mod crash;
 mod describing;
 mod ensemble;

@@ -1,0 +1,123 @@
+//! A coupled model over HTTP on the non-linear plate: its summary, derivatives, harmonics
+//! of held-out records, and its limit cycle against the section's own integration.
+
+/// The default non-linear records (single-motion and coupled, a_s 6 degrees) over HTTP:
+/// a coupled model by default, said so in its summary; a held-out pitch record; its
+/// limit cycle at 1.08 x the
+/// reference onset against the section's own integration. Measured (BENCHMARKS.md,
+/// "Non-linear plate"): pitch +15.9 %, heave -0.1 % (the superposed form on the
+/// single-motion records: +33.5 %, +4.3 %); asserted at the heave target and
+/// at the measured pitch level plus a margin, so a regression fails.
+#[test]
+fn a_coupled_model_over_http_and_its_limit_cycle() {
+    use crate::common::server::{config, start};
+    use serde_json::json;
+    let s = start(
+        &crate::common::fresh_dir("coupled-model"),
+        config(None, 64 << 20),
+    );
+    let (st, body) = s.json("POST", "/reference/nonlinear-plate/records", &json!({}));
+    assert_eq!(st, 200, "{body}");
+    let kinds: Vec<&str> = (body["records"].as_array().unwrap().iter())
+        .map(|r| r["motion"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds.iter().filter(|k| **k == "coupled").count(), 280);
+    let (st, m) = s.json("POST", "/models/nlc/train", &body);
+    assert_eq!(st, 201, "{m}");
+    assert_eq!(m["form"], "coupled");
+    assert!(m["selection"]["coupled"]["targets"].is_array(), "{m}");
+    assert!(m["selection"]["heave"].is_null());
+    assert_eq!(m["components"]["cl_h"], m["components"]["cl_a"]);
+    assert!(m["bands"]["held_out_groups"]["pitch"].as_u64().unwrap() >= 5);
+    let (st, d) = s.json(
+        "POST",
+        "/models/nlc/derivatives",
+        &json!({"reduced_velocities": [6.0, 9.0]}),
+    );
+    assert_eq!(st, 200, "{d}");
+    assert!(d["bands"]["H1"]["lower"].is_array());
+
+    // The held-out 9-degree pitch record at v_r 9 (as tests/it/nonlinear.rs for the
+    // superposed form).
+    let req = json!({"reduced_velocities": [9.0], "heave_amplitudes": [0.5],
+        "pitch_amplitudes": [9f64.to_radians()], "points_per_cycle": 64, "cycles": 2,
+        "coupled_phases": []});
+    let (_, held) = s.json("POST", "/reference/nonlinear-plate/records", &req);
+    let record = held["records"][1].clone();
+    let (st, h) = s.json("POST", "/models/nlc/harmonics", &json!({"record": record}));
+    assert_eq!(st, 200, "{h}");
+    let third = |x: &serde_json::Value| x["cm"][2].as_f64().unwrap();
+    let model = &h["model"];
+    let (e_cl, e_cm) = (
+        model["nrmse_cl"].as_f64().unwrap(),
+        model["nrmse_cm"].as_f64().unwrap(),
+    );
+    eprintln!(
+        "coupled, held-out 9 deg pitch record: NRMSE C_L {e_cl:.4} C_M {e_cm:.4}, third C_M harmonic {:.4} vs {:.4}",
+        third(&model["harmonics"]),
+        third(&h["record"])
+    );
+    // Measured 4.65 % and 4.63 % (the superposed form: 3.19 %, 2.81 %): the coupled
+    // network spends its capacity on the coupled states too. A regression guard.
+    assert!(e_cl < 0.05 && e_cm < 0.05, "NRMSE {e_cl} {e_cm}");
+    // A held-out coupled record (9 degrees, heave at half the rule leading by 60 degrees,
+    // v_r 9): the coupled model against Scanlan's linear model superposing each motion's
+    // derivatives at its amplitude.
+    let req = json!({"reduced_velocities": [9.0], "heave_amplitudes": [0.5],
+        "pitch_amplitudes": [9f64.to_radians()], "points_per_cycle": 64, "cycles": 2,
+        "coupled_phases": [std::f64::consts::FRAC_PI_3]});
+    let (_, held) = s.json("POST", "/reference/nonlinear-plate/records", &req);
+    let record = held["records"][2].clone();
+    assert_eq!(record["motion"], "coupled");
+    let (st, h) = s.json("POST", "/models/nlc/harmonics", &json!({"record": record}));
+    assert_eq!(st, 200, "{h}");
+    for c in ["cl", "cm"] {
+        let key = format!("nrmse_{c}");
+        let (m, l) = (
+            h["model"][&key].as_f64().unwrap(),
+            h["linear"][&key].as_f64().unwrap(),
+        );
+        eprintln!("coupled record, {c}: NRMSE model {m:.4}, linear {l:.4}");
+        assert!(m < l, "{c}: model {m} vs linear {l}");
+    }
+    let st_json = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
+        "pitch_frequency": 0.278, "damping_ratio": 0.005});
+    let plate = aeroelm::aero::nonlinear_plate::NonlinearPlateRecords::default().section();
+    let modal = crate::common::structure(0.005).modal("structure").unwrap();
+    let u = 1.08 * plate.linear_onset(&modal, 50.0, 100.0, 1e-4).unwrap();
+    let start_at = [0.0, 0.5f64.to_radians()];
+    let reference = plate.respond(&modal, u, start_at, 4000.0, 0.025, 1);
+    let peak = |x: &[f64]| {
+        x[x.len() - 8000..]
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+    };
+    let (ra, rh) = (peak(&reference.pitch), peak(&reference.heave));
+    let req = json!({"structure": st_json, "wind_speed": u, "duration": 4000.0,
+        "initial": {"heave": 0.0, "pitch": start_at[1]}, "every": 100});
+    let (st, r) = s.json("POST", "/models/nlc/response", &req);
+    assert_eq!(st, 200, "{r}");
+    let c = &r["limit_cycle"];
+    let (a, h) = (
+        c["pitch_amplitude"].as_f64().unwrap(),
+        c["heave_amplitude"].as_f64().unwrap(),
+    );
+    eprintln!(
+        "coupled limit cycle at {u:.2} m/s: pitch {:.3} deg vs {:.3} ({:+.1} %), heave {h:.3} m vs {rh:.3} ({:+.1} %)",
+        a.to_degrees(),
+        ra.to_degrees(),
+        100.0 * (a / ra - 1.0),
+        100.0 * (h / rh - 1.0)
+    );
+    // The heave mode (0.1 Hz) sits at v_r 27 at this speed, beyond the records' 15.5:
+    // said, not hidden (BENCHMARKS.md: records to v_r 26 bring this limit cycle within
+    // the targets).
+    let w = r["warnings"].to_string();
+    assert!(
+        w.contains("still-air heave mode") && w.contains("v_r 27.04"),
+        "{w}"
+    );
+    assert!(!w.contains("pitch mode"), "{w}");
+    assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
+    assert!((a / ra - 1.0).abs() <= 0.2, "pitch {a} vs {ra}");
+}
