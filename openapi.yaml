@@ -2279,6 +2279,16 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/DiagramRequest'
             description: A V-f / V-g diagram at these wind speeds (frequency domain).
+        initial_pitch:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Time domain: the initial pitch displacement (rad) of every run, at most the
+            largest trained pitch amplitude; default half of it. For an amplitude-dependent
+            (non-linear) section the onset found depends on it: a small one gives the linear
+            onset (see also `/models/{id}/limit-cycles`).
         method:
           oneOf:
           - type: 'null'
@@ -3023,6 +3033,12 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/DiagramRequest'
             description: A V-f / V-g diagram at these wind speeds.
+        initial_pitch:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'Time domain: the initial pitch displacement (rad); see the model route.'
         method:
           oneOf:
           - type: 'null'

@@ -95,6 +95,48 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     let (ra, rh) = (peak(&reference.pitch), peak(&reference.heave));
     let req = json!({"structure": st_json, "wind_speed": u, "duration": 4000.0,
         "initial": {"heave": 0.0, "pitch": start_at[1]}, "every": 100});
+    // Flutter of the coupled model (time domain, from a small pitch): the model's onset,
+    // measured 74.1 m/s (-4.5 % against the section's; BENCHMARKS.md), with its interval
+    // and the heave mode's extrapolation said. From the default initial pitch (half the
+    // largest trained, 6 degrees) the onset is the amplitude-dependent one, 83.9 m/s.
+    let body = json!({"structure": st_json, "initial_pitch": 0.6f64.to_radians()});
+    let (st, f) = s.json("POST", "/models/nlc/flutter", &body);
+    assert_eq!(st, 200, "{f}");
+    let u_cr = f["critical_wind_speed"].as_f64().unwrap();
+    let onset = u / 1.08;
+    assert!(
+        (0.94..1.0).contains(&(u_cr / onset)),
+        "{u_cr} vs {onset}: {f}"
+    );
+    // The interval, or why there is none (the bands may allow no flutter in the range).
+    let w = f["warnings"].to_string();
+    match serde_json::from_value::<[f64; 2]>(f["critical_wind_speed_interval"].clone()) {
+        Ok([lo, hi]) => assert!(lo <= u_cr && u_cr <= hi, "{u_cr} in [{lo}, {hi}]"),
+        Err(_) => assert!(w.contains("no interval"), "{w}"),
+    }
+    eprintln!(
+        "coupled flutter from 0.6 degrees: {u_cr:.2} m/s, interval {}, {w}",
+        f["critical_wind_speed_interval"]
+    );
+    assert!(
+        w.contains("still-air heave mode") && w.contains("initial pitch of 0.0105"),
+        "{w}"
+    );
+    let (st, f) = s.json(
+        "POST",
+        "/models/nlc/flutter",
+        &json!({"structure": st_json}),
+    );
+    assert_eq!(st, 200, "{f}");
+    let high = f["critical_wind_speed"].as_f64().unwrap();
+    assert!(high > 1.05 * u_cr, "from 6 degrees: {high} vs {u_cr}");
+    let bad = json!({"structure": st_json, "initial_pitch": 1.0});
+    let (st, p) = s.json("POST", "/models/nlc/flutter", &bad);
+    assert_eq!(st, 422, "{p}");
+    assert!(
+        p["detail"].as_str().unwrap().starts_with("/initial_pitch"),
+        "{p}"
+    );
     let (st, r) = s.json("POST", "/models/nlc/response", &req);
     assert_eq!(st, 200, "{r}");
     let c = &r["limit_cycle"];

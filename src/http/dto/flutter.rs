@@ -83,6 +83,11 @@ pub struct ModelFlutterRequest {
     pub tolerance: Option<f64>,
     /// A V-f / V-g diagram at these wind speeds (frequency domain).
     pub diagram: Option<DiagramRequest>,
+    /// Time domain: the initial pitch displacement (rad) of every run, at most the
+    /// largest trained pitch amplitude; default half of it. For an amplitude-dependent
+    /// (non-linear) section the onset found depends on it: a small one gives the linear
+    /// onset (see also `/models/{id}/limit-cycles`).
+    pub initial_pitch: Option<f64>,
 }
 
 /// `POST /flutter` on a stored model.
@@ -104,6 +109,8 @@ pub struct StoredModelFlutterRequest {
     pub tolerance: Option<f64>,
     /// A V-f / V-g diagram at these wind speeds.
     pub diagram: Option<DiagramRequest>,
+    /// Time domain: the initial pitch displacement (rad); see the model route.
+    pub initial_pitch: Option<f64>,
 }
 
 impl StoredModelFlutterRequest {
@@ -118,6 +125,7 @@ impl StoredModelFlutterRequest {
                 wind_speed_range: self.wind_speed_range,
                 tolerance: self.tolerance,
                 diagram: self.diagram,
+                initial_pitch: self.initial_pitch,
             },
         )
     }

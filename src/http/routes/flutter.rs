@@ -181,11 +181,29 @@ async fn run_model_flutter(
         Frame::Section(s) => {
             // The 2-DOF section without a diagram: the paper's methods.
             let method = req.method.unwrap_or_default();
-            let opts = SearchOptions {
+            let mut opts = SearchOptions {
                 range: req.wind_speed_range,
                 tolerance: req.tolerance.unwrap_or(SearchOptions::default().tolerance),
                 ..SearchOptions::default()
             };
+            let a_max = m.model.pitch.amplitude[1];
+            if let Some(a) = req.initial_pitch {
+                if method == Method::FrequencyDomain {
+                    return Err(Problem::invalid(
+                        "/initial_pitch",
+                        "is the time domain's initial displacement; the frequency domain has none",
+                    ));
+                }
+                if !(a.is_finite() && a > 0.0 && a <= a_max) {
+                    return Err(Problem::invalid(
+                        "/initial_pitch",
+                        format!(
+                            "must be in (0, {a_max:.4}] rad, the largest trained pitch amplitude"
+                        ),
+                    ));
+                }
+                opts.simulation.initial_fraction = a / a_max;
+            }
             check_options(&opts)?;
             return run_heavy(st, headers, title, move |par, ctl| {
                 section_flutter(&m, &s, &opts, method, ctl, par)
@@ -193,6 +211,12 @@ async fn run_model_flutter(
             .await;
         }
     };
+    if req.initial_pitch.is_some() {
+        return Err(Problem::invalid(
+            "/initial_pitch",
+            "is the time domain's initial displacement; a bridge (modal) or a diagram is solved in the frequency domain",
+        ));
+    }
     if req.method == Some(Method::TimeDomain) {
         return Err(Problem::invalid(
             "/method",
@@ -276,6 +300,17 @@ fn section_flutter(
         Some(b) => intervals(&ex.table, b, &m.model.section, s, opts.range, &mut result)?,
         None => None,
     };
+    // Which amplitudes the answer is at: for an amplitude-dependent section it matters.
+    result.warnings.push(match method {
+        Method::TimeDomain => format!(
+            "time domain from an initial pitch of {:.4} rad: for an amplitude-dependent section the onset depends on it (initial_pitch)",
+            opts.simulation.initial_fraction * m.model.pitch.amplitude[1]
+        ),
+        Method::FrequencyDomain => format!(
+            "derivatives at heave {:.4} m and pitch {:.4} rad (the middle of the trained amplitudes); for an amplitude-dependent section see /derivatives with amplitudes",
+            ex.heave_amplitude, ex.pitch_amplitude
+        ),
+    });
     let mut answer = FlutterResponse::new(result, method, t.elapsed().as_secs_f64());
     answer.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
     answer.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
