@@ -5,11 +5,11 @@
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
 //! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
-//! NL_NEURON_GRID, comma-separated).
+//! NL_NEURON_GRID, comma-separated; NL_LAMBDA, a fixed lambda).
 
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
-use aeroelm::aero::training::{FormChoice, TrainingOptions, train};
+use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
@@ -77,9 +77,11 @@ fn main() {
                 .map(|n| n.parse().expect("neuron counts"))
                 .collect()
         });
+        let lambda: Option<f64> = std::env::var("NL_LAMBDA").ok().and_then(|v| v.parse().ok());
         let opts = TrainingOptions {
             form: Some(choice),
             neuron_grid: grid,
+            regularization: lambda.map_or(Choice::Auto, Choice::Fixed),
             ..TrainingOptions::default()
         };
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();
