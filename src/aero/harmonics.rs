@@ -247,6 +247,7 @@ fn compare_kinematics(
     // superposed: regressors K x the velocity feature and K^2 x the displacement feature
     // (as the extraction's fit).
     let (mut lin_cl, mut lin_cm) = (vec![0.0; len], vec![0.0; len]);
+    // The reported amplitude is the last moving motion's: pitch's for a coupled record.
     let mut amplitude = 0.0;
     for &(m, x, _, _) in &k.motions {
         amplitude = amplitudes(x, dt, f, 1)[0];

@@ -332,7 +332,8 @@ impl SectionModel {
             }
         }
         let [fh, fa] = &feats;
-        let (comps, cl, cm) = match &self.form {
+        // The four components (each motion alone for a coupled model) and the totals.
+        let (parts, cl, cm) = match &self.form {
             Form::Superposed { heave, pitch } => {
                 // An absent motion contributes nothing (not its network's offset at rest).
                 let mut part = |name: &str, net: &Networks, x: &Mat<f64>, given: bool| {
@@ -346,13 +347,7 @@ impl SectionModel {
                 let (cl_a, cm_a) = part("pitch", pitch, fa, input.pitch.is_some())?;
                 let cl = cl_h.iter().zip(&cl_a).map(|(a, b)| a + b).collect();
                 let cm = cm_h.iter().zip(&cm_a).map(|(a, b)| a + b).collect();
-                let comps = Components {
-                    cl_h,
-                    cm_h,
-                    cl_a,
-                    cm_a,
-                };
-                (comps, cl, cm)
+                ([cl_h, cm_h, cl_a, cm_a], cl, cm)
             }
             Form::Coupled(net) => {
                 let both =
@@ -364,14 +359,15 @@ impl SectionModel {
                 let (cl_h, cm_h) = net.predict(alone(0).as_ref(), par, "coupled")?;
                 let (cl_a, cm_a) = net.predict(alone(1).as_ref(), par, "coupled")?;
                 outside_warning("coupled", net.outside(both.as_ref()), n, &mut warnings);
-                let comps = Components {
-                    cl_h,
-                    cm_h,
-                    cl_a,
-                    cm_a,
-                };
-                (comps, cl, cm)
+                ([cl_h, cm_h, cl_a, cm_a], cl, cm)
             }
+        };
+        let [cl_h, cm_h, cl_a, cm_a] = parts;
+        let comps = Components {
+            cl_h,
+            cm_h,
+            cl_a,
+            cm_a,
         };
         let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
         Ok(Prediction {

@@ -13,6 +13,17 @@ struct HistoryFields<'a> {
     acceleration: Option<&'a Vec<f64>>,
 }
 
+/// `v` at `path` has the record's `n` samples (those of its field `reference`), all finite.
+fn same_length(path: &str, v: &[f64], n: usize, reference: &str) -> Result<(), AeroError> {
+    if v.len() != n {
+        return Err(AeroError::invalid(
+            path,
+            format!("has {} samples but {reference} has {n}", v.len()),
+        ));
+    }
+    finite_all(path, v)
+}
+
 impl RecordInput {
     /// Validates record `index` of a section into a [`Record`].
     pub fn validate(&self, index: usize, section: &Section) -> Result<Record, AeroError> {
@@ -196,15 +207,7 @@ impl RecordInput {
             ));
         }
         let first = if x_name == "pitch" { "heave" } else { x_name };
-        let same_len = |name: &str, v: &[f64]| -> Result<(), AeroError> {
-            if v.len() != n {
-                return Err(AeroError::invalid(
-                    p(name),
-                    format!("has {} samples but {first} has {n}", v.len()),
-                ));
-            }
-            finite_all(&p(name), v)
-        };
+        let same_len = |name: &str, v: &[f64]| same_length(&p(name), v, n, first);
         same_len(x_name, x)?;
         // Estimated derivatives are checked too: extreme (if individually valid) values
         // can still overflow or underflow them.
@@ -240,15 +243,7 @@ impl RecordInput {
         reference: &str,
     ) -> Result<(Vec<f64>, Vec<f64>), AeroError> {
         let p = |f: &str| format!("records/{index}/{f}");
-        let same_len = |name: &str, v: &Vec<f64>| -> Result<(), AeroError> {
-            if v.len() != n {
-                return Err(AeroError::invalid(
-                    p(name),
-                    format!("has {} samples but {reference} has {n}", v.len()),
-                ));
-            }
-            finite_all(&p(name), v)
-        };
+        let same_len = |name: &str, v: &[f64]| same_length(&p(name), v, n, reference);
         match (&self.lift, &self.moment, &self.cl, &self.cm) {
             (Some(l), Some(m), None, None) => {
                 same_len("lift", l)?;
