@@ -63,6 +63,14 @@ paths:
         `derivatives`, frequency domain), of a 2-DOF section or a whole bridge.
       operationId: flutter
       parameters:
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       - name: Prefer
         in: header
         description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
@@ -130,7 +138,9 @@ paths:
     get:
       tags:
       - health
-      summary: 'Readiness: 503 before the store is loaded and while draining.'
+      summary: |-
+        Readiness: 503 before the store is loaded, while draining, and while the database
+        (when there is one) does not answer, with the reason.
       operationId: ready
       responses:
         '200':
@@ -158,6 +168,8 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobList'
+        '503':
+          $ref: '#/components/responses/Problem'
   /jobs/{id}:
     get:
       tags:
@@ -179,6 +191,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/JobView'
         '404':
+          $ref: '#/components/responses/Problem'
+        '503':
           $ref: '#/components/responses/Problem'
     delete:
       tags:
@@ -202,6 +216,8 @@ paths:
         '401':
           $ref: '#/components/responses/Problem'
         '404':
+          $ref: '#/components/responses/Problem'
+        '503':
           $ref: '#/components/responses/Problem'
       security:
       - bearer: []
@@ -246,6 +262,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       responses:
         '200':
           description: Summary
@@ -279,6 +303,8 @@ paths:
           $ref: '#/components/responses/Problem'
         '422':
           $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
       security:
       - bearer: []
       - {}
@@ -296,6 +322,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       requestBody:
         content:
           application/json:
@@ -343,6 +377,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       - name: Prefer
         in: header
         description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
@@ -414,6 +456,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       requestBody:
         content:
           application/json:
@@ -458,6 +508,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       - name: Prefer
         in: header
         description: '`respond-async` runs it as a job with progress (202 + Location: /jobs/{id})'
@@ -523,6 +581,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       requestBody:
         content:
           application/json:
@@ -569,6 +635,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       - name: Prefer
         in: header
         description: '`respond-async` runs it as a job (202 + Location: /jobs/{id})'
@@ -634,6 +708,14 @@ paths:
         schema:
           type: string
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      - name: version
+        in: query
+        description: A committed version (`GET /models/{id}/versions`); the latest when absent.
+        required: false
+        schema:
+          type: integer
+          format: int64
+          minimum: 1
       responses:
         '200':
           description: Validation MSE against lambda, a line per neuron count, per motion and target
@@ -791,6 +873,33 @@ paths:
       security:
       - bearer: []
       - {}
+  /models/{id}/versions:
+    get:
+      tags:
+      - models
+      summary: Every committed version of a model, oldest first.
+      operationId: model_versions
+      parameters:
+      - name: id
+        in: path
+        description: Model id.
+        required: true
+        schema:
+          type: string
+          pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+      responses:
+        '200':
+          description: Versions
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelVersions'
+        '404':
+          $ref: '#/components/responses/Problem'
+        '422':
+          $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
   /openapi.yaml:
     get:
       tags:
@@ -1993,6 +2102,11 @@ components:
           description: Fraction done, in [0, 1].
           maximum: 1
           minimum: 0
+        replica:
+          type:
+          - string
+          - 'null'
+          description: The replica that runs (or ran) it, with the database store.
         result:
           type:
           - object
@@ -2412,6 +2526,19 @@ components:
           format: int64
           description: 'Version: 1 for a new id, +1 on every retraining.'
           minimum: 0
+    ModelVersions:
+      type: object
+      description: '`GET /models/{id}/versions`.'
+      required:
+      - versions
+      properties:
+        versions:
+          type: array
+          items:
+            $ref: '#/components/schemas/VersionDto'
+          description: |-
+            Every committed version the store keeps, oldest first (the file store keeps
+            only the latest).
     NonlinearPlateRecordsRequest:
       type: object
       description: |-
@@ -2583,7 +2710,9 @@ components:
       additionalProperties: false
     Problem:
       type: object
-      description: A problem response (RFC 9457 problem details, `application/problem+json`).
+      description: |-
+        A problem response (RFC 9457 problem details, `application/problem+json`). It is
+        also read back: a shared job's problem is stored as JSON.
       required:
       - type
       - title
@@ -2624,6 +2753,11 @@ components:
         ready:
           type: boolean
           description: Loaded and not draining.
+        reason:
+          type:
+          - string
+          - 'null'
+          description: Why the replica is not ready although loaded (the database store unreachable).
         skipped:
           type: array
           items:
@@ -3325,6 +3459,26 @@ components:
             type: number
             format: double
           description: Reduced velocities both motions were trained on, [lo, hi].
+    VersionDto:
+      type: object
+      description: One committed version of a model.
+      required:
+      - version
+      - created_at
+      - checksum
+      properties:
+        checksum:
+          type: string
+          description: '`sha256:<hex>` of the stored model bytes.'
+        created_at:
+          type: string
+          format: date-time
+          description: RFC 3339 time of training.
+        version:
+          type: integer
+          format: int64
+          description: The version (`?version=N` on the analysis routes).
+          minimum: 1
   responses:
     Problem:
       description: Problem details (RFC 9457)

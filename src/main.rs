@@ -1,11 +1,15 @@
 //! The `aeroelm` binary: thin command-line front end over the library.
 
 use aeroelm::bundled;
+use aeroelm::http::AppState;
+use aeroelm::http::replicas::ReplicaOptions;
 use aeroelm::store::ModelStore;
 use aeroelm::store::fs::{self, FsStore};
+use aeroelm::store::pg::PgStore;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 #[derive(Parser)]
 #[command(
@@ -21,7 +25,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Serves the HTTP API (the default when no subcommand is given).
-    Serve(ServeArgs),
+    Serve(Box<ServeArgs>),
     /// Exits 0 when GET /health/live answers 200 (the container's HEALTHCHECK; the slim
     /// runtime image has no curl).
     Healthcheck {
@@ -53,6 +57,10 @@ struct ServeArgs {
     /// Largest request body in bytes.
     #[arg(long, env = "AEROELM_BODY_LIMIT", default_value_t = 128 << 20)]
     body_limit: usize,
+    /// Cores this replica's computations may use; default: what the system gives the
+    /// process (a container's CPU quota included).
+    #[arg(long, env = "AEROELM_CORES")]
+    cores: Option<usize>,
     /// Heavy jobs (training, flutter) at once; default: the number of cores.
     #[arg(long, env = "AEROELM_WORKERS")]
     workers: Option<usize>,
@@ -76,13 +84,30 @@ struct ServeArgs {
     #[arg(long = "cors-origin", env = "AEROELM_CORS_ORIGINS", value_delimiter = ',',
           value_parser = aeroelm::http::cors_origin)]
     cors_origins: Vec<axum::http::HeaderValue>,
+    /// PostgreSQL URL (`postgres://user:password@host:port/db`): models (every version)
+    /// and jobs in the database, shared by every replica on it. Without it the models
+    /// folder is the store and jobs live in this process.
+    #[arg(long, env = "AEROELM_DATABASE_URL", hide_env_values = true)]
+    database_url: Option<String>,
+    /// This replica's name in the job table; default: host name and process id.
+    #[arg(long, env = "AEROELM_REPLICA")]
+    replica: Option<String>,
+    /// With the database: a running job whose replica sent no heartbeat for this long is
+    /// failed (its replica is presumed dead); e.g. `15s`.
+    #[arg(long, env = "AEROELM_JOB_HEARTBEAT_TIMEOUT", default_value = "15s",
+          value_parser = humantime::parse_duration)]
+    job_heartbeat_timeout: std::time::Duration,
+    /// With the database: how long finished jobs stay visible; e.g. `24h`.
+    #[arg(long, env = "AEROELM_JOB_RETENTION", default_value = "24h",
+          value_parser = humantime::parse_duration)]
+    job_retention: std::time::Duration,
 }
 
 impl Default for ServeArgs {
     fn default() -> Self {
         // The same defaults as the flags, environment included.
         match Cli::try_parse_from(["aeroelm", "serve"]).map(|c| c.command) {
-            Ok(Some(Command::Serve(a))) => a,
+            Ok(Some(Command::Serve(a))) => *a,
             _ => unreachable!("`serve` parses with its defaults"),
         }
     }
@@ -102,10 +127,11 @@ fn init_logging() {
 
 fn serve(args: ServeArgs) -> ExitCode {
     init_logging();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = args.cores.unwrap_or(available).clamp(1, available.max(1));
     let workers = args.workers.unwrap_or(cores).max(1);
     let config = aeroelm::http::Config {
-        token: args.token.filter(|t| !t.is_empty()),
+        token: args.token.clone().filter(|t| !t.is_empty()),
         body_limit: args.body_limit,
         workers,
         queue: 4 * workers,
@@ -115,14 +141,7 @@ fn serve(args: ServeArgs) -> ExitCode {
         solo_threads: cores,
         analysis_timeout: args.analysis_timeout,
         client_timeout: args.client_timeout,
-        cors_origins: args.cors_origins,
-    };
-    let store = match FsStore::open(&args.models) {
-        Ok(s) => std::sync::Arc::new(s),
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
+        cors_origins: args.cors_origins.clone(),
     };
     let rt = match tokio::runtime::Runtime::new() {
         Ok(rt) => rt,
@@ -140,11 +159,22 @@ fn serve(args: ServeArgs) -> ExitCode {
             }
         };
         let head_timeout = config.client_timeout;
-        let state = aeroelm::http::AppState::new(store, config);
-        tracing::info!(addr = %args.addr, models = %args.models.display(), "listening");
-        let loader = state.clone();
-        tokio::spawn(async move { loader.load().await });
+        let state = match state(&args, config) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
         let app = aeroelm::http::router(state.clone());
+        let (loader, runner) = (state.clone(), app.clone());
+        tokio::spawn(async move {
+            loader.load().await;
+            // Jobs are taken only once this replica holds the models.
+            if let Some(shared) = &loader.shared {
+                shared.start(loader.clone(), runner);
+            }
+        });
         let grace = std::time::Duration::from_secs_f64(args.drain_seconds.clamp(0.0, 3600.0));
         let shutdown = async move {
             shutdown_signal().await;
@@ -158,6 +188,29 @@ fn serve(args: ServeArgs) -> ExitCode {
         aeroelm::http::serve(listener, app, head_timeout, shutdown).await;
         ExitCode::SUCCESS
     })
+}
+
+/// The server's state over the database when one is configured, else over the folder.
+fn state(args: &ServeArgs, config: aeroelm::http::Config) -> Result<Arc<AppState>, String> {
+    let Some(url) = &args.database_url else {
+        let store = FsStore::open(&args.models).map_err(|e| e.to_string())?;
+        tracing::info!(addr = %args.addr, models = %args.models.display(), "listening");
+        return Ok(AppState::new(Arc::new(store), config));
+    };
+    let db = PgStore::new(url, 2 * config.workers + 4).map_err(|e| e.to_string())?;
+    let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+    let replica = (args.replica.clone()).unwrap_or_else(|| {
+        format!("{}-{}", host.trim(), std::process::id())
+            .trim_start_matches('-')
+            .to_string()
+    });
+    tracing::info!(addr = %args.addr, replica = %replica, "listening; store: database");
+    let options = ReplicaOptions {
+        replica,
+        heartbeat_timeout: args.job_heartbeat_timeout,
+        job_retention: args.job_retention,
+    };
+    Ok(AppState::replicated(db, config, options))
 }
 
 async fn shutdown_signal() {
@@ -195,7 +248,7 @@ fn healthcheck(addr: &str) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Some(Command::Serve(args)) => serve(args),
+        Some(Command::Serve(args)) => serve(*args),
         Some(Command::Healthcheck { addr }) => healthcheck(&addr),
         Some(Command::Openapi) => {
             print!("{}", aeroelm::http::openapi::yaml());

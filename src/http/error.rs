@@ -8,11 +8,11 @@ use crate::store::StoreError;
 use axum::Json;
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 /// One field-level fault.
-#[derive(Debug, Clone, Serialize, PartialEq, ToSchema)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, ToSchema)]
 pub struct FieldError {
     /// JSON pointer into the request body (`/records/3/dt`).
     pub pointer: String,
@@ -20,8 +20,9 @@ pub struct FieldError {
     pub detail: String,
 }
 
-/// A problem response (RFC 9457 problem details, `application/problem+json`).
-#[derive(Debug, Clone, Serialize, ToSchema)]
+/// A problem response (RFC 9457 problem details, `application/problem+json`). It is
+/// also read back: a shared job's problem is stored as JSON.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct Problem {
     /// Problem type URI (a stable tag).
     #[serde(rename = "type")]
@@ -33,7 +34,7 @@ pub struct Problem {
     /// Human-readable detail naming the field.
     pub detail: String,
     /// Field errors.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub errors: Vec<FieldError>,
     #[serde(skip)]
     #[schema(ignore)]
@@ -104,6 +105,15 @@ impl Problem {
         p
     }
 
+    /// 503 with Retry-After: the database cannot be reached now.
+    pub fn unavailable(detail: impl Into<String>) -> Self {
+        let detail = detail.into();
+        tracing::warn!(%detail, "storage unavailable");
+        let mut p = Self::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", detail);
+        p.retry_after = Some(5);
+        p
+    }
+
     /// 500: a fault of the server, logged.
     pub fn internal(detail: impl Into<String>) -> Self {
         let detail = detail.into();
@@ -151,6 +161,9 @@ impl From<StoreError> for Problem {
                 format!("model id {id:?} must match ^[A-Za-z0-9][A-Za-z0-9._-]{{0,63}}$"),
             ),
             StoreError::Io(m) => Self::internal(m),
+            // Short: a replica's store recovers by itself when the database returns.
+            StoreError::Unavailable(m) => Self::unavailable(m),
+            StoreError::Conflict(m) => Self::new(StatusCode::CONFLICT, "conflict", m),
         }
     }
 }
@@ -268,4 +281,8 @@ problem_set!(
 problem_set!(
     /// A write without the server's token (401).
     AuthProblems: 401
+);
+problem_set!(
+    /// With the database store: the database cannot be reached now (503 + Retry-After).
+    StorageProblems: 503
 );

@@ -3,11 +3,14 @@
 //! the token check, and its signature shows that it needs one.
 
 use super::error::Problem;
+use super::jobs::Job;
+use super::limit::RawBody;
 use super::state::AppState;
 use crate::store::{StoreError, valid_id};
+use axum::body::Bytes;
 use axum::extract::{FromRequest, FromRequestParts, Path, Request};
 use axum::http::request::Parts;
-use axum::http::{HeaderMap, StatusCode, header};
+use axum::http::{HeaderMap, Method, StatusCode, header};
 use serde::de::DeserializeOwned;
 use std::sync::Arc;
 use subtle::ConstantTimeEq;
@@ -140,6 +143,10 @@ impl FromRequestParts<Arc<AppState>> for Authorized {
         let Some(token) = &st.config.token else {
             return Ok(Authorized);
         };
+        // A job of the shared queue run here: its request was authorised when submitted.
+        if parts.extensions.get::<Replay>().is_some() {
+            return Ok(Authorized);
+        }
         let given = parts
             .headers
             .get(header::AUTHORIZATION)
@@ -172,4 +179,76 @@ pub fn wants_csv(headers: &HeaderMap) -> bool {
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())
         .is_some_and(|v| v.contains("text/csv"))
+}
+
+/// Marks a request as the run of a job taken from the shared queue (set only by this
+/// replica's runner, never by a client: extensions do not cross the wire).
+#[derive(Clone)]
+pub struct Replay(pub Arc<Job>);
+
+/// What [`AppState::maybe_async`] needs of a request: its headers (`Prefer`, `Accept`);
+/// for a job of the shared queue, the request as it arrived (kept to be run by any
+/// replica); and when the request is such a job being run here, the job.
+pub struct Submission {
+    /// The request's headers.
+    pub headers: HeaderMap,
+    /// Method.
+    pub method: Method,
+    /// Path and query.
+    pub target: String,
+    /// The body (`Prefer: respond-async` requests only).
+    pub body: Option<Bytes>,
+    /// The job this request runs (a replayed job of the shared queue).
+    pub replay: Option<Arc<Job>>,
+}
+
+impl<S: Send + Sync> FromRequestParts<S> for Submission {
+    type Rejection = Problem;
+
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Self::Rejection> {
+        Ok(Submission {
+            headers: parts.headers.clone(),
+            method: parts.method.clone(),
+            target: parts
+                .uri
+                .path_and_query()
+                .map_or_else(|| parts.uri.path().to_string(), |p| p.as_str().to_string()),
+            body: parts.extensions.get::<RawBody>().map(|b| b.0.clone()),
+            replay: parts.extensions.get::<Replay>().map(|r| r.0.clone()),
+        })
+    }
+}
+
+/// `?version=N`: a committed version of the model instead of the latest (kept by the
+/// database store; the file store keeps only the latest). Other query keys are left to
+/// the route.
+#[derive(utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct ModelVersion {
+    /// A committed version (`GET /models/{id}/versions`); the latest when absent.
+    #[param(minimum = 1)]
+    pub version: Option<u64>,
+}
+
+impl<S: Send + Sync> FromRequestParts<S> for ModelVersion {
+    type Rejection = Problem;
+
+    async fn from_request_parts(parts: &mut Parts, _: &S) -> Result<Self, Self::Rejection> {
+        let query = parts.uri.query().unwrap_or("");
+        let mut version = None;
+        for (k, v) in form_urlencoded::parse(query.as_bytes()) {
+            if k == "version" {
+                match v.parse::<u64>() {
+                    Ok(n) if n >= 1 => version = Some(n),
+                    _ => {
+                        return Err(Problem::invalid(
+                            "/query/version",
+                            format!("{v:?} is not a version (a whole number from 1)"),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(ModelVersion { version })
+    }
 }

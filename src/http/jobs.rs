@@ -7,6 +7,7 @@ use serde_json::Value;
 use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
+use tokio::sync::OwnedSemaphorePermit;
 use utoipa::ToSchema;
 
 /// Finished jobs kept for polling.
@@ -40,6 +41,44 @@ pub enum Kind {
     Response,
     /// A bifurcation diagram.
     LimitCycles,
+}
+
+impl Kind {
+    /// The wire name (as in the API).
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Train => "train",
+            Kind::Flutter => "flutter",
+            Kind::Response => "response",
+            Kind::LimitCycles => "limit-cycles",
+        }
+    }
+
+    /// The kind of a wire name.
+    pub fn parse(name: &str) -> Option<Kind> {
+        [
+            Kind::Train,
+            Kind::Flutter,
+            Kind::Response,
+            Kind::LimitCycles,
+        ]
+        .into_iter()
+        .find(|k| k.name() == name)
+    }
+}
+
+impl Status {
+    /// The status of a wire name.
+    pub fn parse(name: &str) -> Option<Status> {
+        Some(match name {
+            "queued" => Status::Queued,
+            "running" => Status::Running,
+            "succeeded" => Status::Succeeded,
+            "failed" => Status::Failed,
+            "cancelled" => Status::Cancelled,
+            _ => return None,
+        })
+    }
 }
 
 /// A job's state: the outcome lives in the variant that has one.
@@ -76,6 +115,9 @@ pub struct Job {
     progress: AtomicU64,
     /// Set by DELETE; polled by the computation.
     pub cancel: Arc<AtomicBool>,
+    /// The worker permit of a job taken from the shared queue: taken while a worker was
+    /// free, handed to the work (see `Workers::run`).
+    permit: Mutex<Option<OwnedSemaphorePermit>>,
 }
 
 /// The job as the API shows it.
@@ -98,6 +140,36 @@ pub struct JobView {
     /// Why it failed (failed jobs).
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<Problem>,
+    /// The replica that runs (or ran) it, with the database store.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    replica: Option<String>,
+}
+
+impl JobView {
+    /// The view of a job of the shared queue (`replica`: its owner, once taken).
+    pub fn stored(
+        (id, kind, status): (String, Kind, Status),
+        progress: f64,
+        created_at: String,
+        (result, error): (Option<Value>, Option<Problem>),
+        replica: Option<String>,
+    ) -> JobView {
+        JobView {
+            id,
+            kind,
+            status,
+            progress,
+            created_at,
+            result,
+            error,
+            replica,
+        }
+    }
+
+    /// Its id.
+    pub fn id(&self) -> &str {
+        &self.id
+    }
 }
 
 /// `GET /jobs`.
@@ -108,6 +180,35 @@ pub struct JobList {
 }
 
 impl Job {
+    fn new(id: String, kind: Kind, created_at: String, state: State) -> Job {
+        Job {
+            id,
+            kind,
+            created_at,
+            state: Mutex::new(state),
+            progress: AtomicU64::new(0),
+            cancel: Arc::new(AtomicBool::new(false)),
+            permit: Mutex::new(None),
+        }
+    }
+
+    /// A job of the shared queue that this replica took, holding the worker `permit`.
+    pub fn taken(id: String, kind: Kind, created_at: String, permit: OwnedSemaphorePermit) -> Job {
+        let job = Job::new(id, kind, created_at, State::Running);
+        *job.permit.lock().expect("lock") = Some(permit);
+        job
+    }
+
+    /// The worker permit the job holds, once.
+    pub fn take_permit(&self) -> Option<OwnedSemaphorePermit> {
+        self.permit.lock().expect("lock").take()
+    }
+
+    /// Progress in [0, 1].
+    pub fn progress(&self) -> f64 {
+        f64::from_bits(self.progress.load(Ordering::Relaxed))
+    }
+
     /// Reports progress in [0, 1].
     pub fn set_progress(&self, f: f64) {
         self.progress
@@ -152,10 +253,11 @@ impl Job {
             id: self.id.clone(),
             kind: self.kind,
             status: s.status(),
-            progress: f64::from_bits(self.progress.load(Ordering::Relaxed)),
+            progress: self.progress(),
             created_at: self.created_at.clone(),
             result,
             error,
+            replica: None,
         }
     }
 
@@ -185,14 +287,13 @@ impl Jobs {
         let mut g = self.inner.lock().expect("lock");
         g.counter += 1;
         let id = format!("job-{}-{}", g.counter, std::process::id());
-        let job = Arc::new(Job {
-            id: id.clone(),
+        let created_at = humantime::format_rfc3339_seconds(std::time::SystemTime::now());
+        let job = Arc::new(Job::new(
+            id.clone(),
             kind,
-            created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
-            state: Mutex::new(State::Queued),
-            progress: AtomicU64::new(0),
-            cancel: Arc::new(AtomicBool::new(false)),
-        });
+            created_at.to_string(),
+            State::Queued,
+        ));
         g.by_id.insert(id.clone(), job.clone());
         g.order.push_back(id);
         // Forget the oldest finished jobs beyond the limit.

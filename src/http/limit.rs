@@ -85,5 +85,17 @@ pub async fn read_body(State(limit): State<usize>, req: Request, next: Next) -> 
         }
         buf.extend_from_slice(data);
     }
-    next.run(Request::from_parts(parts, Body::from(buf))).await
+    let bytes = Bytes::from(buf);
+    let mut parts = parts;
+    if super::work::prefers_async(&parts.headers) {
+        // Kept for a job of the shared queue, which stores the request as it arrived
+        // (the same bytes, not a copy).
+        parts.extensions.insert(RawBody(bytes.clone()));
+    }
+    next.run(Request::from_parts(parts, Body::from(bytes)))
+        .await
 }
+
+/// The body of a `Prefer: respond-async` request, as read.
+#[derive(Clone)]
+pub struct RawBody(pub Bytes);

@@ -20,6 +20,7 @@ pub mod jobs;
 mod limit;
 pub mod metrics;
 pub mod openapi;
+pub mod replicas;
 mod routes;
 mod serve;
 pub mod state;

@@ -7,9 +7,11 @@ use super::dto::ModelSummary;
 use super::error::Problem;
 use super::jobs::Jobs;
 use super::metrics::Metrics;
+use super::replicas::{ReplicaOptions, Shared};
 use super::work::Workers;
 use crate::aero::model::SectionModel;
-use crate::store::{ModelStore, Skipped, StoredModel};
+use crate::store::pg::{PgStore, checksum_of};
+use crate::store::{ModelStore, Skipped, StoreError, StoredModel, VersionInfo, record};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, RwLock};
@@ -43,6 +45,11 @@ impl Models {
     /// Removes a model.
     pub fn remove(&self, id: &str) {
         self.map.write().expect("lock").remove(id);
+    }
+
+    /// The ids held.
+    pub fn ids(&self) -> Vec<String> {
+        self.map.read().expect("lock").keys().cloned().collect()
     }
 
     /// The version the next training of `id` gets.
@@ -95,12 +102,26 @@ pub struct AppState {
     pub jobs: Jobs,
     /// Request metrics.
     pub metrics: Metrics,
+    /// With the database: what replicas share (the job queue, model propagation).
+    pub shared: Option<Arc<Shared>>,
 }
 
 impl AppState {
     /// State over `store`; not ready until [`AppState::load`].
     pub fn new(store: Arc<dyn ModelStore>, config: Config) -> Arc<Self> {
+        Self::build(store, config, None)
+    }
+
+    /// State over the database store, shared with other replicas; not ready until
+    /// [`AppState::load`], and replicating once [`Shared::start`] runs.
+    pub fn replicated(db: PgStore, config: Config, options: ReplicaOptions) -> Arc<Self> {
+        let shared = Arc::new(Shared::new(db.clone(), options));
+        Self::build(Arc::new(db), config, Some(shared))
+    }
+
+    fn build(store: Arc<dyn ModelStore>, config: Config, shared: Option<Arc<Shared>>) -> Arc<Self> {
         Arc::new(Self {
+            shared,
             models: Models::default(),
             store,
             workers: Workers::new(&config),
@@ -113,8 +134,14 @@ impl AppState {
         })
     }
 
-    /// Loads the store (blocking I/O off the async threads) and becomes ready.
+    /// Loads the store (blocking I/O off the async threads) and becomes ready. With the
+    /// database: once the schema is migrated and the models read, retrying until then.
     pub async fn load(self: &Arc<Self>) {
+        if let Some(shared) = &self.shared {
+            shared.load(self).await;
+            self.ready.store(true, Ordering::SeqCst);
+            return;
+        }
         let store = self.store.clone();
         let report = tokio::task::spawn_blocking(move || store.load_all())
             .await
@@ -134,9 +161,63 @@ impl AppState {
         self.ready.store(false, Ordering::SeqCst);
     }
 
-    /// Ready to serve (loaded, not draining).
+    /// Ready to serve (loaded, not draining, and the database answering when there is one).
     pub fn is_ready(&self) -> bool {
-        self.ready.load(Ordering::SeqCst)
+        self.ready.load(Ordering::SeqCst) && self.unready_reason().is_none()
+    }
+
+    /// Why the database makes this replica unready, if it does.
+    pub fn unready_reason(&self) -> Option<String> {
+        self.shared.as_ref().and_then(|s| s.database_fault())
+    }
+
+    /// 503 at once when stored state cannot be written now (the database is down), so a
+    /// training is not run only to be lost.
+    pub fn writable(&self) -> Result<(), Problem> {
+        match self.unready_reason() {
+            Some(reason) => Err(Problem::unavailable(reason)),
+            None => Ok(()),
+        }
+    }
+
+    /// Model `id` at `version` (the latest when None): a version other than the one in
+    /// memory is read from the store (404 when it keeps no such version).
+    pub async fn model_at(
+        &self,
+        id: &str,
+        version: Option<u64>,
+    ) -> Result<Arc<StoredModel>, Problem> {
+        let latest = self.models.get(id)?;
+        let Some(v) = version.filter(|v| *v != latest.version) else {
+            return Ok(latest);
+        };
+        let (store, sid) = (self.store.clone(), id.to_string());
+        let found = tokio::task::spawn_blocking(move || store.version(&sid, v)).await??;
+        found
+            .map(Arc::new)
+            .ok_or_else(|| Problem::not_found("model version", &format!("{id} v{v}")))
+    }
+
+    /// Every version of `id` the store keeps, oldest first (the file store: the latest).
+    pub async fn versions(&self, id: &str) -> Result<Vec<VersionInfo>, Problem> {
+        let latest = self.models.get(id)?;
+        let (store, sid) = (self.store.clone(), id.to_string());
+        let kept = tokio::task::spawn_blocking(move || -> Result<_, StoreError> {
+            Ok(match store.versions(&sid)? {
+                Some(v) => v,
+                None => {
+                    let bytes =
+                        record::encode(&latest).map_err(|e| StoreError::Io(e.to_string()))?;
+                    vec![VersionInfo {
+                        version: latest.version,
+                        created_at: latest.created_at.clone(),
+                        checksum: checksum_of(&bytes),
+                    }]
+                }
+            })
+        })
+        .await?;
+        kept.map_err(Problem::from)
     }
 
     /// Files the store could not load.
@@ -153,16 +234,34 @@ impl AppState {
     ) -> Result<ModelSummary, Problem> {
         to_completion(async move {
             let _w = self.writes.lock().await;
-            let stored = StoredModel {
+            let mut stored = StoredModel {
                 version: self.models.next_version(&id),
                 id,
                 created_at: humantime::format_rfc3339_seconds(std::time::SystemTime::now())
                     .to_string(),
                 model,
             };
-            let store = self.store.clone();
-            let stored =
-                tokio::task::spawn_blocking(move || store.put(&stored).map(|()| stored)).await??;
+            // Another replica may have committed a newer version this one has not heard
+            // of yet: read it, then take the version after it.
+            let mut attempts = 0;
+            let stored = loop {
+                let store = self.store.clone();
+                let out = tokio::task::spawn_blocking(move || {
+                    let r = store.put(&stored);
+                    (stored, r)
+                })
+                .await?;
+                stored = match out {
+                    (s, Ok(())) => break s,
+                    (s, Err(StoreError::Conflict(_))) if attempts < 3 => s,
+                    (_, Err(e)) => return Err(e.into()),
+                };
+                attempts += 1;
+                if let Some(shared) = &self.shared {
+                    shared.refresh(&self.models, &stored.id).await?;
+                }
+                stored.version = self.models.next_version(&stored.id).max(stored.version + 1);
+            };
             let summary = ModelSummary::of(&stored);
             // Readers hold an Arc of the old model or get the new one: never a mix.
             self.models.put(stored);

@@ -3,7 +3,8 @@
 
 use super::config::Config;
 use super::error::Problem;
-use super::jobs::{Job, Kind};
+use super::extract::Submission;
+use super::jobs::{Job, JobView, Kind};
 use super::state::AppState;
 use crate::control::Control;
 use axum::Json;
@@ -14,7 +15,7 @@ use std::future::Future;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
-use tokio::sync::Semaphore;
+use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
 /// How long synchronous work may take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,18 +54,25 @@ impl Workers {
         self.waiting.load(Ordering::SeqCst)
     }
 
+    /// A worker permit if one is free now (the shared queue's runner takes jobs with it).
+    pub fn try_permit(&self) -> Option<OwnedSemaphorePermit> {
+        self.permits.clone().try_acquire_owned().ok()
+    }
+
     /// Whether a new job could wait for a worker now.
     fn has_capacity(&self) -> bool {
         self.permits.available_permits() > 0 || self.waiting() < self.queue
     }
 
     /// Runs `work` on the blocking pool once a worker is free; 503 when the queue is full.
+    /// A job taken from the shared queue brings the permit it was taken with (`held`).
     async fn run<T: Send + 'static>(
         &self,
+        held: Option<OwnedSemaphorePermit>,
         cancel: &Arc<AtomicBool>,
         work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
     ) -> Result<T, Problem> {
-        let permit = match self.permits.clone().try_acquire_owned() {
+        let permit = match held.map_or_else(|| self.permits.clone().try_acquire_owned(), Ok) {
             Ok(p) => p,
             Err(_) => {
                 if self.waiting.fetch_add(1, Ordering::SeqCst) >= self.queue {
@@ -99,7 +107,7 @@ impl Workers {
     }
 }
 
-fn busy() -> Problem {
+pub(super) fn busy() -> Problem {
     Problem::busy("all workers are busy and the queue is full", 5)
 }
 
@@ -122,7 +130,7 @@ impl Drop for CancelOnDrop {
 }
 
 /// Whether the request says `Prefer: respond-async`.
-fn prefers_async(headers: &HeaderMap) -> bool {
+pub(super) fn prefers_async(headers: &HeaderMap) -> bool {
     headers
         .get_all("prefer")
         .iter()
@@ -147,7 +155,7 @@ impl AppState {
             Some(job) => {
                 let cancel = job.cancel.clone();
                 self.workers
-                    .run(&cancel, move |par, ctl| {
+                    .run(job.take_permit(), &cancel, move |par, ctl| {
                         job.start();
                         let progress = |f: f64| job.set_progress(f);
                         work(par, ctl.with_progress(&progress))
@@ -158,7 +166,7 @@ impl AppState {
                 let limit = (limit == TimeLimit::Analysis).then_some(self.config.analysis_timeout);
                 let hint = "send `Prefer: respond-async` to run it as a job";
                 timed(limit, hint, |flag| async move {
-                    self.workers.run(&flag, work).await
+                    self.workers.run(None, &flag, work).await
                 })
                 .await
             }
@@ -180,18 +188,31 @@ impl AppState {
     }
 
     /// Runs `work` as a job when the request says `Prefer: respond-async` (202 +
-    /// Location: [`Outcome::Accepted`]), else waits for it ([`Outcome::Done`]).
+    /// Location: [`Outcome::Accepted`]), else waits for it ([`Outcome::Done`]). With the
+    /// database, the job goes to the shared queue and any replica with a free worker
+    /// runs the request as it arrived; the replayed request (`sub.replay`) then runs
+    /// `work` here with the job's progress and cancellation.
     pub async fn maybe_async<T: serde::Serialize + Send + 'static, F>(
         self: &Arc<Self>,
-        headers: &HeaderMap,
+        sub: &Submission,
         kind: Kind,
         work: impl FnOnce(Arc<Self>, Option<Arc<Job>>) -> F + Send + 'static,
     ) -> Result<Outcome<T>, Problem>
     where
         F: Future<Output = Result<T, Problem>> + Send + 'static,
     {
-        if !prefers_async(headers) {
+        if let Some(job) = &sub.replay {
+            return Ok(Outcome::Done(work(self.clone(), Some(job.clone())).await?));
+        }
+        if kind == Kind::Train {
+            // A training's answer is stored: refuse it now rather than after the work.
+            self.writable()?;
+        }
+        if !prefers_async(&sub.headers) {
             return Ok(Outcome::Done(work(self.clone(), None).await?));
+        }
+        if let Some(shared) = &self.shared {
+            return Ok(Outcome::Accepted(accepted(shared.submit(sub, kind).await?)));
         }
         if !self.workers.has_capacity() {
             return Err(busy());
@@ -205,16 +226,19 @@ impl AppState {
                 serde_json::to_value(v).map_err(|e| Problem::internal(e.to_string()))
             }));
         });
-        let location = format!("/jobs/{}", job.id);
-        Ok(Outcome::Accepted(
-            (
-                StatusCode::ACCEPTED,
-                [(header::LOCATION, location)],
-                Json(view),
-            )
-                .into_response(),
-        ))
+        Ok(Outcome::Accepted(accepted(view)))
     }
+}
+
+/// 202 with the job's view and its Location.
+fn accepted(view: JobView) -> Response {
+    let location = format!("/jobs/{}", view.id());
+    (
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, location)],
+        Json(view),
+    )
+        .into_response()
 }
 
 /// What [`AppState::maybe_async`] gives back.

@@ -1,10 +1,11 @@
 //! Model persistence: the file format (pure) and the stores behind a small trait.
 //!
-//! The filesystem store is the embedded default; replicas behind a gateway share a volume
-//! today and could share an object store later by implementing [`ModelStore`].
+//! The filesystem store is the embedded default (one process, the latest version of each
+//! model); the PostgreSQL store ([`pg`]) keeps every version and is shared by replicas.
 
 pub mod format;
 pub mod fs;
+pub mod pg;
 pub mod record;
 
 use crate::aero::model::SectionModel;
@@ -43,6 +44,23 @@ pub enum StoreError {
     /// The backing storage failed.
     #[error("storage: {0}")]
     Io(String),
+    /// The backing storage cannot be reached now (try again later).
+    #[error("storage unavailable: {0}")]
+    Unavailable(String),
+    /// A newer version was committed meanwhile (by another replica).
+    #[error("conflict: {0}")]
+    Conflict(String),
+}
+
+/// One committed version of a model, as `GET /models/{id}/versions` lists it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VersionInfo {
+    /// The version.
+    pub version: u64,
+    /// RFC 3339 time of training.
+    pub created_at: String,
+    /// `sha256:<hex>` of the stored bytes.
+    pub checksum: String,
 }
 
 /// A file the store could not load, and why.
@@ -67,8 +85,18 @@ pub struct LoadReport {
 pub trait ModelStore: Send + Sync {
     /// Every readable model; unreadable entries are reported, never fatal.
     fn load_all(&self) -> LoadReport;
-    /// Writes (or atomically replaces) a model.
+    /// Writes a model as its version: atomically replaces the file (file store), or
+    /// commits a new immutable version, [`StoreError::Conflict`] when that version or a
+    /// newer one exists (database store).
     fn put(&self, model: &StoredModel) -> Result<(), StoreError>;
-    /// Removes a model; false when it was absent.
+    /// Removes a model (every version); false when it was absent.
     fn delete(&self, id: &str) -> Result<bool, StoreError>;
+    /// Every version kept of `id`, oldest first; None: this store keeps only the latest.
+    fn versions(&self, _id: &str) -> Result<Option<Vec<VersionInfo>>, StoreError> {
+        Ok(None)
+    }
+    /// Version `version` of `id` when kept.
+    fn version(&self, _id: &str, _version: u64) -> Result<Option<StoredModel>, StoreError> {
+        Ok(None)
+    }
 }

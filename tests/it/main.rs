@@ -24,6 +24,7 @@ mod parsers_prop;
 mod plots;
 mod process;
 mod records_validation;
+mod replicas;
 mod response_http;
 mod section_flat_plate;
 mod store;

@@ -12,7 +12,7 @@ use crate::http::dto::{
     PredictionRequest,
 };
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
-use crate::http::extract::{Body, ModelId, wants_csv, wants_svg};
+use crate::http::extract::{Body, ModelId, ModelVersion, wants_csv, wants_svg};
 use crate::http::figures;
 use crate::http::state::AppState;
 use crate::plot;
@@ -37,7 +37,7 @@ const INLINE_SAMPLES: usize = 20_000;
 
 /// Forces for motion histories.
 #[utoipa::path(post, path = "/models/{id}/predict", operation_id = "predict", tag = "analysis",
-    params(ModelId),
+    params(ModelId, ModelVersion),
     request_body = PredictionRequest,
     responses(
         (status = 200, description = "Forces (JSON; with Accept: image/svg+xml a plot of the motions and the predicted C_L and C_M with their components against time)", content(
@@ -51,10 +51,11 @@ const INLINE_SAMPLES: usize = 20_000;
 async fn predict(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    ModelVersion { version }: ModelVersion,
     headers: HeaderMap,
     Body(req): Body<PredictionRequest>,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let title = format!("{} v{}: forces", m.id, m.version);
     let req = PredictionInput::from(req);
     let n = req
@@ -139,7 +140,7 @@ pub(super) fn svg_response(fig: &plot::Figure) -> Result<Response, Problem> {
 
 /// Scanlan's flutter derivatives H1*..A4* extracted from the model.
 #[utoipa::path(post, path = "/models/{id}/derivatives", operation_id = "model_derivatives", tag = "analysis",
-    params(ModelId),
+    params(ModelId, ModelVersion),
     request_body = DerivativesRequest,
     responses(
         (status = 200, description = "Derivative table (JSON; CSV with Accept: text/csv; an SVG plot of the eight derivatives with their bands with Accept: image/svg+xml)", content(
@@ -154,10 +155,11 @@ pub(super) fn svg_response(fig: &plot::Figure) -> Result<Response, Problem> {
 async fn derivatives(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    ModelVersion { version }: ModelVersion,
     headers: HeaderMap,
     Body(req): Body<DerivativesRequest>,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let title = format!("{} v{}: flutter derivatives", m.id, m.version);
     let reference = req.reference;
     let (pairs, listed) = amplitude_pairs(&req)?;

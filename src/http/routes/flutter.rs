@@ -16,7 +16,7 @@ use crate::http::dto::{
     StructureDto, TableFlutterRequest, parse_model_flutter,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
-use crate::http::extract::{Body, ModelId, wants_csv, wants_svg};
+use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_csv, wants_svg};
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
@@ -43,6 +43,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 #[utoipa::path(post, path = "/models/{id}/flutter", operation_id = "model_flutter", tag = "flutter",
     params(
         ModelId,
+        ModelVersion,
         ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
     ),
     request_body = ModelFlutterRequest,
@@ -61,18 +62,19 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 async fn model_flutter(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
-    headers: HeaderMap,
+    ModelVersion { version }: ModelVersion,
+    sub: Submission,
     Body(body): Body<Value>,
 ) -> Result<Response, Problem> {
     let req = parse_model_flutter(body)?;
-    let m = st.models.get(&id)?;
-    run_model_flutter(&st, &headers, m, req).await
+    let m = st.model_at(&id, version).await?;
+    run_model_flutter(&st, &sub, m, req).await
 }
 
 /// Flutter on a stored model (`model`) or on a derivative table (`section` +
 /// `derivatives`, frequency domain), of a 2-DOF section or a whole bridge.
 #[utoipa::path(post, path = "/flutter", operation_id = "flutter", tag = "flutter",
-    params(("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})")),
+    params(ModelVersion, ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})")),
     request_body = FlutterRequest,
     responses(
         (status = 200, description = "Result (the diagram as CSV with Accept: text/csv; with Accept: image/svg+xml a plot: V-f / V-g of the diagram, or the search's growth rates and frequencies, U_cr marked and its interval shaded)", content(
@@ -88,7 +90,8 @@ async fn model_flutter(
     ))]
 async fn flutter(
     State(st): State<Arc<AppState>>,
-    headers: HeaderMap,
+    ModelVersion { version }: ModelVersion,
+    sub: Submission,
     Body(body): Body<Value>,
 ) -> Result<Response, Problem> {
     match FlutterRequest::parse(body)? {
@@ -97,10 +100,10 @@ async fn flutter(
             if !valid_id(&id) {
                 return Err(Problem::invalid("/model", "is not a valid model id"));
             }
-            let m = st.models.get(&id)?;
-            run_model_flutter(&st, &headers, m, req).await
+            let m = st.model_at(&id, version).await?;
+            run_model_flutter(&st, &sub, m, req).await
         }
-        FlutterRequest::Table(req) => table_flutter(&st, &headers, *req).await,
+        FlutterRequest::Table(req) => table_flutter(&st, &sub, *req).await,
     }
 }
 
@@ -151,24 +154,24 @@ fn answer(headers: &HeaderMap, r: FlutterResponse, title: String) -> Result<Resp
 /// Runs heavy flutter work on a worker, or as a job; renders the synchronous answer.
 async fn run_heavy(
     st: &Arc<AppState>,
-    headers: &HeaderMap,
+    sub: &Submission,
     title: String,
     work: impl FnOnce(Par, Control<'_>) -> Result<FlutterResponse, Problem> + Send + 'static,
 ) -> Result<Response, Problem> {
     let outcome = st
-        .maybe_async(headers, Kind::Flutter, move |st, job| async move {
+        .maybe_async(sub, Kind::Flutter, move |st, job| async move {
             st.heavy(job, TimeLimit::Analysis, work).await
         })
         .await?;
     match outcome {
-        Outcome::Done(r) => answer(headers, r, title),
+        Outcome::Done(r) => answer(&sub.headers, r, title),
         Outcome::Accepted(r) => Ok(r),
     }
 }
 
 async fn run_model_flutter(
     st: &Arc<AppState>,
-    headers: &HeaderMap,
+    sub: &Submission,
     m: Arc<StoredModel>,
     req: ModelFlutterRequest,
 ) -> Result<Response, Problem> {
@@ -205,7 +208,7 @@ async fn run_model_flutter(
                 opts.simulation.initial_fraction = a / a_max;
             }
             check_options(&opts)?;
-            return run_heavy(st, headers, title, move |par, ctl| {
+            return run_heavy(st, sub, title, move |par, ctl| {
                 section_flutter(&m, &s, &opts, method, ctl, par)
             })
             .await;
@@ -232,12 +235,12 @@ async fn run_model_flutter(
         req.tolerance,
         diagram,
     )?;
-    run_heavy(st, headers, title, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
 }
 
 async fn table_flutter(
     st: &Arc<AppState>,
-    headers: &HeaderMap,
+    sub: &Submission,
     req: TableFlutterRequest,
 ) -> Result<Response, Problem> {
     let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
@@ -257,7 +260,7 @@ async fn table_flutter(
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
             return answer(
-                headers,
+                &sub.headers,
                 FlutterResponse::new(result, Method::FrequencyDomain, seconds),
                 title,
             );
@@ -272,7 +275,7 @@ async fn table_flutter(
         None,
         diagram,
     )?;
-    run_heavy(st, headers, title, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
 }
 
 fn section_flutter(

@@ -7,7 +7,7 @@ use crate::aero::harmonics::{ForcedMotion, compare_motion, compare_record};
 use crate::aero::records::{Motion, RecordInput};
 use crate::http::dto::{ForcedMotionDto, HarmonicsRequest, HarmonicsResponse};
 use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
-use crate::http::extract::{Body, ModelId, wants_svg};
+use crate::http::extract::{Body, ModelId, ModelVersion, wants_svg};
 use crate::http::figures;
 use crate::http::state::AppState;
 use axum::Json;
@@ -53,7 +53,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 /// of Scanlan's linear model (the model's derivatives at the record's v_r and amplitude),
 /// with the seven comparison metrics of both against the record.
 #[utoipa::path(post, path = "/models/{id}/harmonics", operation_id = "model_harmonics", tag = "analysis",
-    params(ModelId),
+    params(ModelId, ModelVersion),
     request_body = HarmonicsRequest,
     responses(
         (status = 200, description = "Comparison (JSON; with Accept: image/svg+xml the three force histories and harmonic amplitudes)", content(
@@ -67,10 +67,11 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 async fn harmonics(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    ModelVersion { version }: ModelVersion,
     headers: HeaderMap,
     Body(req): Body<HarmonicsRequest>,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let title = format!("{} v{}: harmonics", m.id, m.version);
     let n = req.harmonics.unwrap_or(5);
     let input = match (req.record, req.motion) {

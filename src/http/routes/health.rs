@@ -26,7 +26,8 @@ async fn live() -> StatusCode {
     StatusCode::OK
 }
 
-/// Readiness: 503 before the store is loaded and while draining.
+/// Readiness: 503 before the store is loaded, while draining, and while the database
+/// (when there is one) does not answer, with the reason.
 #[utoipa::path(get, path = "/health/ready", operation_id = "ready", tag = "health",
     responses(
         (status = 200, description = "Ready", body = Readiness),
@@ -37,6 +38,7 @@ async fn ready(State(st): State<Arc<AppState>>) -> Response {
         ready: st.is_ready(),
         models: st.models.len(),
         skipped: st.skipped().into_iter().map(SkippedFile::from).collect(),
+        reason: st.unready_reason(),
     };
     let status = if body.ready {
         StatusCode::OK

@@ -1,6 +1,6 @@
 //! `/jobs`: background jobs, polled and cancelled.
 
-use crate::http::error::{AuthProblems, Problem, ProblemResponse};
+use crate::http::error::{AuthProblems, Problem, ProblemResponse, StorageProblems};
 use crate::http::extract::Authorized;
 use crate::http::jobs::{JobList, JobView};
 use crate::http::state::AppState;
@@ -19,11 +19,16 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 
 /// Recent jobs, newest first.
 #[utoipa::path(get, path = "/jobs", operation_id = "list_jobs", tag = "jobs",
-    responses((status = 200, description = "Jobs", body = JobList)))]
-async fn list_jobs(State(st): State<Arc<AppState>>) -> Json<JobList> {
-    Json(JobList {
-        jobs: st.jobs.list(),
-    })
+    responses(
+        (status = 200, description = "Jobs", body = JobList),
+        StorageProblems,
+    ))]
+async fn list_jobs(State(st): State<Arc<AppState>>) -> Result<Json<JobList>, Problem> {
+    let jobs = match &st.shared {
+        Some(shared) => shared.jobs().await?,
+        None => st.jobs.list(),
+    };
+    Ok(Json(JobList { jobs }))
 }
 
 /// One job.
@@ -32,15 +37,17 @@ async fn list_jobs(State(st): State<Arc<AppState>>) -> Json<JobList> {
     responses(
         (status = 200, description = "Job", body = JobView),
         (status = 404, response = ProblemResponse),
+        StorageProblems,
     ))]
 async fn get_job(
     State(st): State<Arc<AppState>>,
     Path(id): Path<String>,
 ) -> Result<Json<JobView>, Problem> {
-    st.jobs
-        .get(&id)
-        .map(|j| Json(j.view()))
-        .ok_or_else(|| Problem::not_found("job", &id))
+    let view = match &st.shared {
+        Some(shared) => shared.job(&id).await?,
+        None => st.jobs.get(&id).map(|j| j.view()),
+    };
+    view.map(Json).ok_or_else(|| Problem::not_found("job", &id))
 }
 
 /// Cancel a job (needs the bearer token when the server has one).
@@ -51,12 +58,17 @@ async fn get_job(
         (status = 200, description = "Cancellation requested", body = JobView),
         (status = 404, response = ProblemResponse),
         AuthProblems,
+        StorageProblems,
     ))]
 async fn cancel_job(
     _: Authorized,
     State(st): State<Arc<AppState>>,
     Path(id): Path<String>,
 ) -> Result<Json<JobView>, Problem> {
+    if let Some(shared) = &st.shared {
+        let view = shared.cancel(&id).await?;
+        return view.map(Json).ok_or_else(|| Problem::not_found("job", &id));
+    }
     let job = st
         .jobs
         .get(&id)

@@ -4,9 +4,11 @@ use super::analysis::svg_response;
 use crate::aero::records::RecordInput;
 use crate::aero::training::train;
 use crate::http::csv::{self, CsvQuery};
-use crate::http::dto::{ModelList, ModelSummary, TrainRequest};
-use crate::http::error::{AuthProblems, BodyProblems, BusyProblems, ModelProblems, Problem};
-use crate::http::extract::{Authorized, Body, ModelId};
+use crate::http::dto::{ModelList, ModelSummary, ModelVersions, TrainRequest, VersionDto};
+use crate::http::error::{
+    AuthProblems, BodyProblems, BusyProblems, ModelProblems, Problem, StorageProblems,
+};
+use crate::http::extract::{Authorized, Body, ModelId, ModelVersion, Submission};
 use crate::http::figures;
 use crate::http::jobs::{Job, JobView, Kind};
 use crate::http::state::AppState;
@@ -25,11 +27,30 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(get_model, delete_model))
         .routes(routes!(train_model))
         .routes(routes!(selection_plot))
+        .routes(routes!(model_versions))
+}
+
+/// Every committed version of a model, oldest first.
+#[utoipa::path(get, path = "/models/{id}/versions", operation_id = "model_versions", tag = "models",
+    params(ModelId),
+    responses(
+        (status = 200, description = "Versions", body = ModelVersions),
+        ModelProblems,
+        StorageProblems,
+    ))]
+async fn model_versions(
+    State(st): State<Arc<AppState>>,
+    ModelId(id): ModelId,
+) -> Result<Json<ModelVersions>, Problem> {
+    let versions = st.versions(&id).await?;
+    Ok(Json(ModelVersions {
+        versions: versions.into_iter().map(VersionDto::from).collect(),
+    }))
 }
 
 /// The selection's validation error over neurons x lambda, the choice marked (SVG).
 #[utoipa::path(get, path = "/models/{id}/selection.svg", operation_id = "selection_plot", tag = "models",
-    params(ModelId),
+    params(ModelId, ModelVersion),
     responses(
         (status = 200, description = "Validation MSE against lambda, a line per neuron count, per motion and target", body = String, content_type = "image/svg+xml"),
         ModelProblems,
@@ -37,8 +58,9 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
 async fn selection_plot(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    ModelVersion { version }: ModelVersion,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let networks = m.model.form.networks();
     if networks.iter().all(|(_, n)| n.selection.is_none()) {
         return Err(Problem::new(
@@ -61,7 +83,7 @@ async fn list_models(State(st): State<Arc<AppState>>) -> Json<ModelList> {
 
 /// One model.
 #[utoipa::path(get, path = "/models/{id}", operation_id = "get_model", tag = "models",
-    params(ModelId),
+    params(ModelId, ModelVersion),
     responses(
         (status = 200, description = "Summary", body = ModelSummary),
         ModelProblems,
@@ -69,8 +91,9 @@ async fn list_models(State(st): State<Arc<AppState>>) -> Json<ModelList> {
 async fn get_model(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
+    ModelVersion { version }: ModelVersion,
 ) -> Result<Json<ModelSummary>, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     Ok(Json(ModelSummary::of(&m)))
 }
 
@@ -82,6 +105,7 @@ async fn get_model(
         (status = 204, description = "Deleted"),
         AuthProblems,
         ModelProblems,
+        StorageProblems,
     ))]
 async fn delete_model(
     _: Authorized,
@@ -125,11 +149,11 @@ async fn train_model(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
     RawQuery(raw): RawQuery,
-    headers: HeaderMap,
+    sub: Submission,
     request: Request,
 ) -> Result<Response, Problem> {
     let query = CsvQuery::parse(raw.as_deref())?;
-    let req = if is_csv(&headers) {
+    let req = if is_csv(&sub.headers) {
         // Already buffered under the body limit (see `limit::read_body`).
         let bytes = axum::body::to_bytes(request.into_body(), usize::MAX)
             .await
@@ -146,7 +170,7 @@ async fn train_model(
         req
     };
     let outcome = st
-        .maybe_async(&headers, Kind::Train, move |st, job| {
+        .maybe_async(&sub, Kind::Train, move |st, job| {
             train_and_store(st, id, req, job)
         })
         .await?;

@@ -9,7 +9,7 @@ use crate::http::dto::{
     CycleRowDto, LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
-use crate::http::extract::{Body, ModelId, wants_svg};
+use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_svg};
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
@@ -17,7 +17,6 @@ use crate::http::work::{Outcome, TimeLimit};
 use crate::plot::Figure;
 use axum::Json;
 use axum::extract::State;
-use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use faer::Par;
 use serde::Serialize;
@@ -43,19 +42,19 @@ const MAX_DIAGRAM_STEPS: f64 = 4e6;
 /// figure (built by `figure`, titled `title`) on `Accept: image/svg+xml`.
 async fn run_plotted<T: Serialize + Send + 'static>(
     st: &Arc<AppState>,
-    headers: &HeaderMap,
+    sub: &Submission,
     kind: Kind,
     title: String,
     figure: fn(&T, String) -> Figure,
     work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
 ) -> Result<Response, Problem> {
     let outcome = st
-        .maybe_async(headers, kind, move |st, job| async move {
+        .maybe_async(sub, kind, move |st, job| async move {
             st.heavy(job, TimeLimit::Analysis, work).await
         })
         .await?;
     match outcome {
-        Outcome::Done(r) if wants_svg(headers) => svg_response(&figure(&r, title)),
+        Outcome::Done(r) if wants_svg(&sub.headers) => svg_response(&figure(&r, title)),
         Outcome::Done(r) => Ok(Json(r).into_response()),
         Outcome::Accepted(r) => Ok(r),
     }
@@ -66,6 +65,7 @@ async fn run_plotted<T: Serialize + Send + 'static>(
 #[utoipa::path(post, path = "/models/{id}/response", operation_id = "model_response", tag = "flutter",
     params(
         ModelId,
+        ModelVersion,
         ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job (202 + Location: /jobs/{id})"),
     ),
     request_body = ResponseRequest,
@@ -83,10 +83,11 @@ async fn run_plotted<T: Serialize + Send + 'static>(
 async fn response(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
-    headers: HeaderMap,
+    ModelVersion { version }: ModelVersion,
+    sub: Submission,
     Body(req): Body<ResponseRequest>,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let title = format!(
         "{} v{}: response at U = {} m/s",
         m.id, m.version, req.wind_speed
@@ -102,21 +103,14 @@ async fn response(
     opts.validate(&s)?;
     let work =
         move |_: Par, ctl: Control<'_>| Ok(ResponseDto::from(respond(&m.model, &s, &opts, ctl)?));
-    run_plotted(
-        &st,
-        &headers,
-        Kind::Response,
-        title,
-        figures::response,
-        work,
-    )
-    .await
+    run_plotted(&st, &sub, Kind::Response, title, figures::response, work).await
 }
 
 /// The bifurcation diagram: steady amplitudes against wind speed (a response per speed).
 #[utoipa::path(post, path = "/models/{id}/limit-cycles", operation_id = "model_limit_cycles", tag = "flutter",
     params(
         ModelId,
+        ModelVersion,
         ("Prefer" = Option<String>, Header, description = "`respond-async` runs it as a job with progress (202 + Location: /jobs/{id})"),
     ),
     request_body = LimitCyclesRequest,
@@ -134,10 +128,11 @@ async fn response(
 async fn cycles(
     State(st): State<Arc<AppState>>,
     ModelId(id): ModelId,
-    headers: HeaderMap,
+    ModelVersion { version }: ModelVersion,
+    sub: Submission,
     Body(req): Body<LimitCyclesRequest>,
 ) -> Result<Response, Problem> {
-    let m = st.models.get(&id)?;
+    let m = st.model_at(&id, version).await?;
     let title = format!("{} v{}: limit cycles", m.id, m.version);
     let s = Structure::from(req.structure).modal("structure")?;
     let speeds = req.wind_speeds;
@@ -175,7 +170,7 @@ async fn cycles(
     };
     run_plotted(
         &st,
-        &headers,
+        &sub,
         Kind::LimitCycles,
         title,
         figures::limit_cycles,

@@ -1,5 +1,6 @@
 //! Shared fixtures of the integration tests: the bundled model and the reference case.
 
+pub mod pg;
 pub mod process;
 pub mod server;
 

@@ -1,0 +1,181 @@
+//! Several replicas on one database: what they share and how each learns of it.
+//!
+//! - Models: a commit or delete notifies [`MODELS_CHANNEL`]; every replica listens
+//!   ([`listen`]) and re-reads that model. A tick every [`TICK`] compares the database's
+//!   latest versions with what this replica holds (by commit sequence number) and heals
+//!   any missed notification; the same query is the database health check that
+//!   readiness reports.
+//! - Jobs ([`queue`]): submitted to the shared table by any replica, taken by whichever
+//!   has a free worker, run as the request that arrived, renewed by heartbeats.
+//!
+//! Invariant: this replica's in-memory models only ever move to what the database holds
+//! (a refresh reads the committed row); refreshes are serialised, so an older read never
+//! replaces a newer one.
+
+mod listen;
+mod queue;
+
+use super::jobs::Job;
+use super::state::{AppState, Models};
+use crate::store::StoreError;
+use crate::store::pg::{Head, MODELS_CHANNEL, PgStore};
+use axum::Router;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, RwLock};
+use std::time::Duration;
+use tokio::sync::Notify;
+
+/// How often a replica re-syncs its models, checks the database, and reaps dead jobs.
+const TICK: Duration = Duration::from_secs(1);
+
+/// Settings of a replica.
+#[derive(Debug, Clone)]
+pub struct ReplicaOptions {
+    /// This replica's name in the job table (`owner`): host name and process id.
+    pub replica: String,
+    /// A running job whose owner has not heartbeated for this long is failed.
+    pub heartbeat_timeout: Duration,
+    /// How long finished jobs stay visible.
+    pub job_retention: Duration,
+}
+
+/// What this replica shares with the others, and its view of them.
+pub struct Shared {
+    db: PgStore,
+    options: ReplicaOptions,
+    /// Why the database is unusable now (None: it answered the last check).
+    fault: RwLock<Option<String>>,
+    /// Commit sequence number of each model held; its lock serialises refreshes.
+    seen: tokio::sync::Mutex<HashMap<String, i64>>,
+    /// Jobs of the shared queue running here.
+    running: Mutex<HashMap<String, Arc<Job>>>,
+    /// Woken when a job is queued.
+    wake: Notify,
+}
+
+impl Shared {
+    /// The shared state of a replica on `db`.
+    pub fn new(db: PgStore, options: ReplicaOptions) -> Self {
+        Self {
+            db,
+            options,
+            fault: RwLock::new(Some("the database has not been reached yet".into())),
+            seen: tokio::sync::Mutex::new(HashMap::new()),
+            running: Mutex::new(HashMap::new()),
+            wake: Notify::new(),
+        }
+    }
+
+    /// Why the database is unusable now, if it is.
+    pub fn database_fault(&self) -> Option<String> {
+        self.fault.read().expect("lock").clone()
+    }
+
+    fn set_fault(&self, fault: Option<String>) {
+        let mut f = self.fault.write().expect("lock");
+        match (&*f, &fault) {
+            (None, Some(e)) => tracing::warn!(error = %e, "database unavailable: not ready"),
+            (Some(_), None) => tracing::info!("database reachable: ready"),
+            _ => {}
+        }
+        *f = fault;
+    }
+
+    /// Migrates the schema and reads every model, retrying until the database answers.
+    pub(super) async fn load(&self, st: &AppState) {
+        loop {
+            let out = async {
+                self.db.migrate().await?;
+                self.resync(&st.models).await
+            }
+            .await;
+            match out {
+                Ok(()) => return,
+                Err(e) => {
+                    self.set_fault(Some(e.to_string()));
+                    tokio::time::sleep(TICK).await;
+                }
+            }
+        }
+    }
+
+    /// Re-reads model `id` from the database into `models` (removed when deleted).
+    pub async fn refresh(&self, models: &Models, id: &str) -> Result<(), StoreError> {
+        let mut seen = self.seen.lock().await;
+        match self.db.fetch(id, None).await? {
+            Some((m, head)) => {
+                if seen.get(id) != Some(&head.seq) {
+                    models.put(m);
+                    seen.insert(id.to_string(), head.seq);
+                }
+            }
+            None => {
+                models.remove(id);
+                seen.remove(id);
+            }
+        }
+        Ok(())
+    }
+
+    /// Brings `models` to the database's latest versions (the health check too).
+    async fn resync(&self, models: &Models) -> Result<(), StoreError> {
+        let mut seen = self.seen.lock().await;
+        let heads: HashMap<String, Head> = self.db.heads().await?.into_iter().collect();
+        self.set_fault(None);
+        for id in models.ids() {
+            if !heads.contains_key(&id) {
+                models.remove(&id);
+                seen.remove(&id);
+            }
+        }
+        for (id, head) in heads {
+            if seen.get(&id) == Some(&head.seq) {
+                continue;
+            }
+            match self.db.fetch(&id, Some(head.version)).await? {
+                Some((m, h)) => {
+                    models.put(m);
+                    seen.insert(id, h.seq);
+                }
+                None => {
+                    models.remove(&id);
+                    seen.remove(&id);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Starts the replica's background work: the listener, the tick (re-sync, health,
+    /// reaper), the job runner and the heartbeat. `app` runs the jobs' requests.
+    pub fn start(self: &Arc<Self>, st: Arc<AppState>, app: Router) {
+        tokio::spawn(listen::listen(self.clone(), st.clone()));
+        tokio::spawn(queue::run_jobs(self.clone(), st.clone(), app));
+        tokio::spawn(queue::heartbeat(self.clone()));
+        let shared = self.clone();
+        tokio::spawn(async move {
+            loop {
+                tokio::time::sleep(TICK).await;
+                if let Err(e) = shared.resync(&st.models).await {
+                    shared.set_fault(Some(e.to_string()));
+                    continue;
+                }
+                shared.reap().await;
+            }
+        });
+    }
+
+    /// What a notification on `channel` means here.
+    async fn notified(&self, st: &AppState, channel: &str, payload: &str) {
+        match channel {
+            MODELS_CHANNEL => {
+                if let Err(e) = self.refresh(&st.models, payload).await {
+                    tracing::warn!(model = payload, error = %e, "refresh failed; the tick retries");
+                }
+            }
+            crate::store::pg::jobs::QUEUED_CHANNEL => self.wake.notify_one(),
+            crate::store::pg::jobs::CANCEL_CHANNEL => self.cancel_here(payload),
+            _ => {}
+        }
+    }
+}
