@@ -48,7 +48,7 @@ struct ServeArgs {
     /// Listen address.
     #[arg(long, env = "AEROELM_ADDR", default_value = "0.0.0.0:8080")]
     addr: String,
-    /// Models folder.
+    /// Models folder (with the database: models imported once into it, by id).
     #[arg(long, env = "AEROELM_MODELS", default_value = "./models")]
     models: PathBuf,
     /// Bearer token required for train, delete and job cancellation.
@@ -198,6 +198,8 @@ fn state(args: &ServeArgs, config: aeroelm::http::Config) -> Result<Arc<AppState
         return Ok(AppState::new(Arc::new(store), config));
     };
     let db = PgStore::new(url, 2 * config.workers + 4).map_err(|e| e.to_string())?;
+    // The folder's models (the image's bundled ones) seed the database.
+    let seeds = FsStore::open(&args.models).map_or_else(|_| Vec::new(), |s| s.load_all().models);
     let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
     let replica = (args.replica.clone()).unwrap_or_else(|| {
         format!("{}-{}", host.trim(), std::process::id())
@@ -210,7 +212,7 @@ fn state(args: &ServeArgs, config: aeroelm::http::Config) -> Result<Arc<AppState
         heartbeat_timeout: args.job_heartbeat_timeout,
         job_retention: args.job_retention,
     };
-    Ok(AppState::replicated(db, config, options))
+    Ok(AppState::replicated(db, config, options, seeds))
 }
 
 async fn shutdown_signal() {

@@ -7,7 +7,7 @@ use super::dto::ModelSummary;
 use super::error::Problem;
 use super::jobs::Jobs;
 use super::metrics::Metrics;
-use super::replicas::{ReplicaOptions, Shared};
+use super::replicas::{ReplicaOptions, Seeds, Shared};
 use super::work::Workers;
 use crate::aero::model::SectionModel;
 use crate::store::pg::{PgStore, checksum_of};
@@ -114,8 +114,13 @@ impl AppState {
 
     /// State over the database store, shared with other replicas; not ready until
     /// [`AppState::load`], and replicating once [`Shared::start`] runs.
-    pub fn replicated(db: PgStore, config: Config, options: ReplicaOptions) -> Arc<Self> {
-        let shared = Arc::new(Shared::new(db.clone(), options));
+    pub fn replicated(
+        db: PgStore,
+        config: Config,
+        options: ReplicaOptions,
+        seeds: Seeds,
+    ) -> Arc<Self> {
+        let shared = Arc::new(Shared::new(db.clone(), options, seeds));
         Self::build(Arc::new(db), config, Some(shared))
     }
 

@@ -437,3 +437,38 @@ fn the_database_stopped_and_restarted_under_load_costs_only_documented_503s() {
     a.kill();
     b.kill();
 }
+
+#[test]
+fn a_replica_s_folder_seeds_the_database_once_per_model() {
+    let Some(db) = Cluster::start("seed") else {
+        return;
+    };
+    let dir = fresh_dir("replicas-seed");
+    let folder = dir.join("seeds");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::copy(
+        crate::common::BUNDLED_FILE,
+        folder.join("flat-plate.aeroelm"),
+    )
+    .unwrap();
+    let args = ["--database-url", db.url.as_str()];
+    let log = dir.join("seed.log");
+    let (a, b) = (spawn(&folder, &args, &log), spawn(&folder, &args, &log));
+    let predict = predict_body();
+    let want = post(&a, "/models/flat-plate/predict", &predict);
+    assert_eq!(want.0, 200, "{}", want.1);
+    assert_eq!(post(&b, "/models/flat-plate/predict", &predict), want);
+    let (_, versions) = get(&a, "/models/flat-plate/versions");
+    assert_eq!(
+        versions["versions"].as_array().unwrap().len(),
+        1,
+        "{versions}"
+    );
+    // Deleted by a user, it stays deleted when a replica starts again with the folder.
+    assert_eq!(a.call("DELETE", "/models/flat-plate", None, &[]).0, 204);
+    a.kill();
+    let c = spawn(&folder, &args, &log);
+    assert_eq!(get(&c, "/models/flat-plate").0, 404);
+    b.kill();
+    c.kill();
+}

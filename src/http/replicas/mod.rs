@@ -39,6 +39,10 @@ pub struct ReplicaOptions {
     pub job_retention: Duration,
 }
 
+/// Models a replica brings in its folder (the image's bundled ones), imported into the
+/// database once per id, ever (see `PgStore::seed`).
+pub type Seeds = Vec<crate::store::StoredModel>;
+
 /// What this replica shares with the others, and its view of them.
 pub struct Shared {
     db: PgStore,
@@ -51,12 +55,14 @@ pub struct Shared {
     running: Mutex<HashMap<String, Arc<Job>>>,
     /// Woken when a job is queued.
     wake: Notify,
+    seeds: Seeds,
 }
 
 impl Shared {
     /// The shared state of a replica on `db`.
-    pub fn new(db: PgStore, options: ReplicaOptions) -> Self {
+    pub fn new(db: PgStore, options: ReplicaOptions, seeds: Seeds) -> Self {
         Self {
+            seeds,
             db,
             options,
             fault: RwLock::new(Some("the database has not been reached yet".into())),
@@ -81,11 +87,17 @@ impl Shared {
         *f = fault;
     }
 
-    /// Migrates the schema and reads every model, retrying until the database answers.
+    /// Migrates the schema, imports the seeds, and reads every model, retrying until the
+    /// database answers.
     pub(super) async fn load(&self, st: &AppState) {
         loop {
             let out = async {
                 self.db.migrate().await?;
+                for m in &self.seeds {
+                    if self.db.seed(m).await? {
+                        tracing::info!(model = %m.id, "imported from the models folder");
+                    }
+                }
                 self.resync(&st.models).await
             }
             .await;

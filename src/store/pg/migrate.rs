@@ -14,6 +14,11 @@ const MIGRATIONS: &[(i32, &str, &str)] = &[
         include_str!("../../../migrations/0001_models.sql"),
     ),
     (2, "jobs", include_str!("../../../migrations/0002_jobs.sql")),
+    (
+        3,
+        "seeded",
+        include_str!("../../../migrations/0003_seeded.sql"),
+    ),
 ];
 
 /// Advisory lock key of the migration run ("aeroelm" in ASCII, truncated).
