@@ -42,6 +42,15 @@ impl Models {
             .insert(m.id.clone(), Arc::new(m));
     }
 
+    /// Puts `m` unless a newer version of its id is held (a replica may have heard of
+    /// another replica's later commit while this one was being written).
+    pub fn advance(&self, m: StoredModel) {
+        let mut map = self.map.write().expect("lock");
+        if map.get(&m.id).is_none_or(|held| held.version <= m.version) {
+            map.insert(m.id.clone(), Arc::new(m));
+        }
+    }
+
     /// Removes a model.
     pub fn remove(&self, id: &str) {
         self.map.write().expect("lock").remove(id);
@@ -269,7 +278,7 @@ impl AppState {
             };
             let summary = ModelSummary::of(&stored);
             // Readers hold an Arc of the old model or get the new one: never a mix.
-            self.models.put(stored);
+            self.models.advance(stored);
             Ok(summary)
         })
         .await

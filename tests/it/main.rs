@@ -21,6 +21,7 @@ mod modal_http;
 mod multimode;
 mod nonlinear;
 mod parsers_prop;
+mod pg_store;
 mod plots;
 mod process;
 mod records_validation;

@@ -62,6 +62,11 @@ impl Shared {
         self.db.cancel_job(id).await?.map(view).transpose()
     }
 
+    /// Jobs of the shared queue running here.
+    pub fn running_here(&self) -> usize {
+        self.running.lock().expect("lock").len()
+    }
+
     /// Sets the cancellation flag of job `id` if it runs here.
     pub(super) fn cancel_here(&self, id: &str) {
         if let Some(job) = self.running.lock().expect("lock").get(id) {

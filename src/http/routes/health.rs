@@ -54,6 +54,8 @@ async fn ready(State(st): State<Arc<AppState>>) -> Response {
 async fn metrics(State(st): State<Arc<AppState>>) -> Response {
     let (queued, running) = st.jobs.counts();
     let queued = queued.max(st.workers.waiting());
+    // This replica's share of the shared queue (the queue itself is every replica's).
+    let running = running + st.shared.as_ref().map_or(0, |s| s.running_here());
     (
         [(header::CONTENT_TYPE, "text/plain; version=0.0.4")],
         st.metrics.render(queued, running, st.models.len()),
