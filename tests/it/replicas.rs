@@ -42,6 +42,14 @@ fn train_body(p: &Process, reduced: usize, cycles: usize, neurons: usize) -> Str
     body.to_string()
 }
 
+/// A training with the default selection: tens of seconds even in a release build, so
+/// that a cancellation or a kill always finds it running.
+fn long_body(p: &Process) -> String {
+    let mut body: Value = serde_json::from_str(&train_body(p, 16, 20, 1)).unwrap();
+    body["training"] = json!({"seed": 3});
+    body.to_string()
+}
+
 fn predict_body() -> String {
     let heave: Vec<f64> = (0..120).map(|i| 0.4 * (0.21 * i as f64).sin()).collect();
     let pitch: Vec<f64> = (0..120)
@@ -136,8 +144,7 @@ fn a_job_submitted_to_one_replica_is_polled_and_cancelled_through_another() {
     let dir = fresh_dir("replicas-jobs");
     let a = replica(&db, &dir, "a", &["--workers", "1"]);
     let b = replica(&db, &dir, "b", &["--workers", "1"]);
-    // Long enough to be cancelled while it runs.
-    let long = train_body(&a, 16, 20, 1500);
+    let long = long_body(&a);
     let (st, _, text) = a.call("POST", "/models/long/train", Some(&long), &ASYNC);
     assert_eq!(st, 202, "{text}");
     let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
@@ -188,7 +195,7 @@ fn a_killed_replica_s_job_fails_within_the_timeout_and_the_other_keeps_serving()
     let dir = fresh_dir("replicas-sigkill");
     let timeout = ["--job-heartbeat-timeout", "3s"];
     let a = replica(&db, &dir, "a", &timeout);
-    let long = train_body(&a, 16, 20, 1500);
+    let long = long_body(&a);
     let (st, _, text) = a.call("POST", "/models/long/train", Some(&long), &ASYNC);
     assert_eq!(st, 202, "{text}");
     let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
