@@ -15,6 +15,7 @@ mod describing;
 mod ensemble;
 mod flutter_bundled;
 mod flutter_oracle;
+mod gateway;
 mod hostile;
 mod http;
 mod modal_http;
