@@ -11,9 +11,11 @@
 //!   its critical-speed search, response histories and limit cycles, frequency-domain
 //!   flutter from derivative tables, multimode flutter of whole bridges.
 //! * [`control`]: cancellation and progress handed into the long computations above.
-//! * [`store`]: model files (own header + bincode 2) and the folder store — the only I/O.
+//! * [`store`]: model files (own header + bincode 2), the folder store and the PostgreSQL
+//!   store (every version, the shared job table) — the only I/O.
 //! * [`http`]: the service edge — axum routes, problem details, jobs, metrics, the
-//!   accept loop; the only module that knows JSON and status codes.
+//!   accept loop, and what replicas on one database share; the only module that knows
+//!   JSON and status codes.
 //! * [`plot`]: the SVG renderer every plot goes through (an answer format, like CSV).
 //! * [`bundled`]: how the bundled flat-plate model is built.
 //!

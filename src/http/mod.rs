@@ -2,7 +2,8 @@
 //! and axum; [`error::Problem`] is the one place where failures become responses.
 //!
 //! - [`config`]: the configuration and CORS; [`state`]: models in memory, the store,
-//!   readiness; [`work`]: the worker pool, time limits, jobs' plumbing; [`jobs`]: the jobs.
+//!   readiness; [`work`]: the worker pool, time limits, jobs' plumbing; [`jobs`]: the jobs;
+//!   [`replicas`]: with the database, model propagation and the shared job queue.
 //! - [`extract`]: JSON bodies naming the faulty field, model ids, authorisation;
 //!   [`limit`] reads every body under the size limit before a handler runs.
 //! - `routes`: one router per resource, each handler documented where it is defined;
