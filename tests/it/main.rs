@@ -27,6 +27,7 @@ mod plots;
 mod process;
 mod records_validation;
 mod replicas;
+mod replicas_load;
 mod response_http;
 mod section_flat_plate;
 mod store;

@@ -2,6 +2,7 @@
 
 pub mod pg;
 pub mod process;
+pub mod replica;
 pub mod server;
 
 use aeroelm::aero::model::SectionModel;
