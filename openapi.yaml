@@ -281,6 +281,8 @@ paths:
           $ref: '#/components/responses/Problem'
         '422':
           $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
     delete:
       tags:
       - models
@@ -360,6 +362,8 @@ paths:
         '415':
           $ref: '#/components/responses/Problem'
         '422':
+          $ref: '#/components/responses/Problem'
+        '503':
           $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
@@ -492,6 +496,8 @@ paths:
           $ref: '#/components/responses/Problem'
         '422':
           $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
   /models/{id}/limit-cycles:
@@ -617,6 +623,8 @@ paths:
           $ref: '#/components/responses/Problem'
         '422':
           $ref: '#/components/responses/Problem'
+        '503':
+          $ref: '#/components/responses/Problem'
         '504':
           $ref: '#/components/responses/Problem'
   /models/{id}/response:
@@ -726,6 +734,8 @@ paths:
         '404':
           $ref: '#/components/responses/Problem'
         '422':
+          $ref: '#/components/responses/Problem'
+        '503':
           $ref: '#/components/responses/Problem'
   /models/{id}/train:
     post:

@@ -234,9 +234,12 @@ impl AppState {
         kept.map_err(Problem::from)
     }
 
-    /// Files the store could not load.
+    /// Files (or, with the database, models) the store could not load.
     pub fn skipped(&self) -> Vec<Skipped> {
-        self.skipped.read().expect("lock").clone()
+        match &self.shared {
+            Some(shared) => shared.skipped(),
+            None => self.skipped.read().expect("lock").clone(),
+        }
     }
 
     /// Stores a trained model as the next version of `id`, then swaps it in; runs to its

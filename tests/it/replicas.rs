@@ -209,3 +209,41 @@ fn a_replica_s_folder_seeds_the_database_once_per_model() {
     b.kill();
     c.kill();
 }
+
+#[test]
+fn a_damaged_version_is_skipped_with_its_reason_and_the_replica_stays_ready() {
+    let Some(db) = Cluster::start("damaged") else {
+        return;
+    };
+    let dir = fresh_dir("replicas-damaged");
+    let a = replica(&db, &dir, "a", &[]);
+    let body = train_body(&a, 8, 2, 60);
+    assert_eq!(post(&a, "/models/deck/train", &body).0, 201);
+    assert_eq!(post(&a, "/models/good/train", &body).0, 201);
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    rt.block_on(async {
+        let (client, conn) = tokio_postgres::connect(&db.url, tokio_postgres::NoTls)
+            .await
+            .unwrap();
+        tokio::spawn(conn);
+        let sql = "UPDATE model_versions SET bytes = overlay(bytes placing '\\x00'::bytea \
+                   from 200 for 1) WHERE id = 'deck'";
+        assert_eq!(client.execute(sql, &[]).await.unwrap(), 1);
+    });
+    let b = replica(&db, &dir, "b", &[]);
+    let (st, ready) = get(&b, "/health/ready");
+    assert_eq!(st, 200, "{ready}");
+    assert_eq!(ready["skipped"][0]["file"], "deck", "{ready}");
+    let reason = ready["skipped"][0]["reason"].as_str().unwrap();
+    assert!(reason.contains("checksum"), "{reason}");
+    assert_eq!(get(&b, "/models/deck").0, 404);
+    assert_eq!(get(&b, "/models/good").0, 200);
+    // A new version heals it.
+    assert_eq!(post(&a, "/models/deck/train", &body).0, 201);
+    until(Duration::from_secs(3), "B reads version 2", || {
+        get(&b, "/models/deck").1["version"] == 2
+    });
+    assert_eq!(get(&b, "/health/ready").1["skipped"], json!([]));
+    a.kill();
+    b.kill();
+}

@@ -17,8 +17,8 @@ mod queue;
 
 use super::jobs::Job;
 use super::state::{AppState, Models};
-use crate::store::StoreError;
 use crate::store::pg::{Head, MODELS_CHANNEL, PgStore};
+use crate::store::{Skipped, StoreError};
 use axum::Router;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, RwLock};
@@ -56,6 +56,8 @@ pub struct Shared {
     /// Woken when a job is queued.
     wake: Notify,
     seeds: Seeds,
+    /// Models whose latest version is unreadable (by id).
+    skipped: RwLock<Vec<Skipped>>,
 }
 
 impl Shared {
@@ -63,6 +65,7 @@ impl Shared {
     pub fn new(db: PgStore, options: ReplicaOptions, seeds: Seeds) -> Self {
         Self {
             seeds,
+            skipped: RwLock::new(Vec::new()),
             db,
             options,
             fault: RwLock::new(Some("the database has not been reached yet".into())),
@@ -126,6 +129,8 @@ impl Shared {
                 seen.remove(id);
             }
         }
+        // Readable now, or gone: no longer skipped.
+        self.skipped.write().expect("lock").retain(|s| s.file != id);
         Ok(())
     }
 
@@ -140,22 +145,43 @@ impl Shared {
                 seen.remove(&id);
             }
         }
+        let mut skipped = self.skipped.write().expect("lock").clone();
+        skipped.retain(|s| heads.contains_key(&s.file));
         for (id, head) in heads {
             if seen.get(&id) == Some(&head.seq) {
                 continue;
             }
-            match self.db.fetch(&id, Some(head.version)).await? {
-                Some((m, h)) => {
+            match self.db.fetch(&id, Some(head.version)).await {
+                Ok(Some((m, h))) => {
                     models.put(m);
-                    seen.insert(id, h.seq);
+                    seen.insert(id.clone(), h.seq);
+                    skipped.retain(|s| s.file != id);
                 }
-                None => {
+                Ok(None) => {
                     models.remove(&id);
                     seen.remove(&id);
                 }
+                Err(e @ StoreError::Unavailable(_)) => return Err(e),
+                // A damaged row is this model's problem, not the replica's: it is
+                // listed by readiness and not read again until a new version lands.
+                Err(e) => {
+                    tracing::warn!(model = %id, error = %e, "model skipped");
+                    seen.insert(id.clone(), head.seq);
+                    skipped.retain(|s| s.file != id);
+                    skipped.push(Skipped {
+                        file: id,
+                        reason: e.to_string(),
+                    });
+                }
             }
         }
+        *self.skipped.write().expect("lock") = skipped;
         Ok(())
+    }
+
+    /// Models whose latest version could not be read, with the reasons.
+    pub fn skipped(&self) -> Vec<Skipped> {
+        self.skipped.read().expect("lock").clone()
     }
 
     /// Starts the replica's background work: the listener, the tick (re-sync, health,

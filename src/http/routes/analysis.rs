@@ -11,7 +11,7 @@ use crate::http::dto::{
     CompareRequest, DerivativesRequest, DerivativesResponse, FitR2, MetricsDto, PredictionDto,
     PredictionRequest,
 };
-use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
+use crate::http::error::{BodyProblems, ModelProblems, Problem, StorageProblems, TimeoutProblems};
 use crate::http::extract::{Body, ModelId, ModelVersion, wants_csv, wants_svg};
 use crate::http::figures;
 use crate::http::state::AppState;
@@ -46,6 +46,7 @@ const INLINE_SAMPLES: usize = 20_000;
         )),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         TimeoutProblems,
     ))]
 async fn predict(
@@ -150,6 +151,7 @@ pub(super) fn svg_response(fig: &plot::Figure) -> Result<Response, Problem> {
         )),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         TimeoutProblems,
     ))]
 async fn derivatives(

@@ -15,7 +15,7 @@ use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
     StructureDto, TableFlutterRequest, parse_model_flutter,
 };
-use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
+use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem, StorageProblems};
 use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_csv, wants_svg};
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
@@ -57,6 +57,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         HeavyProblems,
     ))]
 async fn model_flutter(
@@ -86,6 +87,7 @@ async fn model_flutter(
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         HeavyProblems,
     ))]
 async fn flutter(

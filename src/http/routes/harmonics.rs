@@ -6,7 +6,7 @@ use crate::aero::AeroError;
 use crate::aero::harmonics::{ForcedMotion, compare_motion, compare_record};
 use crate::aero::records::{Motion, RecordInput};
 use crate::http::dto::{ForcedMotionDto, HarmonicsRequest, HarmonicsResponse};
-use crate::http::error::{BodyProblems, ModelProblems, Problem, TimeoutProblems};
+use crate::http::error::{BodyProblems, ModelProblems, Problem, StorageProblems, TimeoutProblems};
 use crate::http::extract::{Body, ModelId, ModelVersion, wants_svg};
 use crate::http::figures;
 use crate::http::state::AppState;
@@ -62,6 +62,7 @@ pub fn router() -> OpenApiRouter<Arc<AppState>> {
         )),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         TimeoutProblems,
     ))]
 async fn harmonics(

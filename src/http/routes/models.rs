@@ -54,6 +54,7 @@ async fn model_versions(
     responses(
         (status = 200, description = "Validation MSE against lambda, a line per neuron count, per motion and target", body = String, content_type = "image/svg+xml"),
         ModelProblems,
+        StorageProblems,
     ))]
 async fn selection_plot(
     State(st): State<Arc<AppState>>,
@@ -87,6 +88,7 @@ async fn list_models(State(st): State<Arc<AppState>>) -> Json<ModelList> {
     responses(
         (status = 200, description = "Summary", body = ModelSummary),
         ModelProblems,
+        StorageProblems,
     ))]
 async fn get_model(
     State(st): State<Arc<AppState>>,

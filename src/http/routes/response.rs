@@ -8,7 +8,7 @@ use crate::dynamics::structure::Structure;
 use crate::http::dto::{
     CycleRowDto, LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest,
 };
-use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem};
+use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem, StorageProblems};
 use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_svg};
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
@@ -78,6 +78,7 @@ async fn run_plotted<T: Serialize + Send + 'static>(
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         HeavyProblems,
     ))]
 async fn response(
@@ -123,6 +124,7 @@ async fn response(
             headers(("Location" = String, description = "/jobs/{id}"))),
         BodyProblems,
         ModelProblems,
+        StorageProblems,
         HeavyProblems,
     ))]
 async fn cycles(
