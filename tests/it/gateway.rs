@@ -101,6 +101,18 @@ fn jobs_submitted_polled_and_cancelled_through_a_round_robin_gateway() {
     let id = gw.start_job("/models/deck/train", &body.to_string());
     let done = gw.poll_job(&id, 3000, 5, |s| s == "succeeded" || s == "failed");
     assert_eq!(done["status"], "succeeded", "{done}");
+    // The replica that did not run it learns of the model within the propagation bound.
+    let start = Instant::now();
+    while [&a, &b]
+        .iter()
+        .any(|p| p.json("GET", "/models/deck", &Value::Null).0 != 200)
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(3),
+            "the model did not propagate"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
     for _ in 0..4 {
         let (st, view) = gw.json("GET", &format!("/jobs/{id}"), &Value::Null);
         assert_eq!((st, &view["status"]), (200, &json!("succeeded")), "{view}");

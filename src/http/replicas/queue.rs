@@ -137,6 +137,11 @@ pub(super) async fn run_jobs(shared: Arc<Shared>, st: Arc<AppState>, app: Router
                     break;
                 }
             };
+            // The job may name a model committed just before it was submitted, whose
+            // notification this replica has not handled yet: catch up first.
+            if let Err(e) = shared.resync(&st.models).await {
+                tracing::debug!(error = %e, "re-sync before a job failed");
+            }
             let Some(kind) = Kind::parse(&claimed.request.kind) else {
                 let p = Problem::internal(format!("unknown job kind {:?}", claimed.request.kind));
                 finish(&shared, &claimed.id, "failed", None, Some(&p)).await;
