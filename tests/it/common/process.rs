@@ -63,6 +63,14 @@ pub fn spawn(models: &Path, args: &[&str], log: &Path) -> Process {
     p
 }
 
+/// A test that fails midway must not leave its server running.
+impl Drop for Process {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 impl Process {
     /// Waits until GET /health/ready answers 200.
     pub fn wait_ready(&self, within: Duration) {
