@@ -15,6 +15,7 @@
 
 pub mod jobs;
 mod migrate;
+mod seed;
 
 use super::{LoadReport, ModelStore, Skipped, StoreError, StoredModel, VersionInfo, record};
 use deadpool_postgres::{Manager, ManagerConfig, Pool, RecyclingMethod, Runtime};
@@ -217,46 +218,6 @@ impl PgStore {
         .await
     }
 
-    /// Imports `model` (from a models folder) unless its id was ever imported or has
-    /// versions; true when imported. Replicas starting at once import it once.
-    pub async fn seed(&self, model: &StoredModel) -> Result<bool, StoreError> {
-        let bytes = record::encode(model).map_err(|e| StoreError::Io(e.to_string()))?;
-        let (checksum, summary) = (checksum_of(&bytes), summary_of(model));
-        bounded(OP_TIMEOUT, async {
-            let mut c = self.client().await?;
-            let tx = c.transaction().await?;
-            tx.execute("SELECT pg_advisory_xact_lock(hashtext($1))", &[&model.id])
-                .await?;
-            let first = tx
-                .execute(
-                    "INSERT INTO seeded_models (id) VALUES ($1) ON CONFLICT DO NOTHING",
-                    &[&model.id],
-                )
-                .await?;
-            let inserted = if first == 1 {
-                tx.execute(
-                    "INSERT INTO model_versions (id, version, created_at, checksum, bytes, summary) \
-                     SELECT $1, $2, $3, $4, $5, $6 WHERE NOT EXISTS \
-                     (SELECT 1 FROM model_versions WHERE id = $1)",
-                    &[
-                        &model.id,
-                        &(model.version as i64),
-                        &model.created_at,
-                        &checksum,
-                        &bytes,
-                        &summary,
-                    ],
-                )
-                .await?
-            } else {
-                0
-            };
-            tx.commit().await?;
-            Ok(inserted == 1)
-        })
-        .await
-    }
-
     async fn delete_async(&self, id: &str) -> Result<bool, StoreError> {
         bounded(OP_TIMEOUT, async {
             let mut c = self.client().await?;
@@ -366,7 +327,7 @@ pub fn checksum_of(bytes: &[u8]) -> String {
 
 /// What a version row says about its model without decoding it (for people reading
 /// the table).
-fn summary_of(m: &StoredModel) -> serde_json::Value {
+pub(super) fn summary_of(m: &StoredModel) -> serde_json::Value {
     let form = match m.model.form {
         crate::aero::model::Form::Superposed { .. } => "superposed",
         crate::aero::model::Form::Coupled(_) => "coupled",
