@@ -9,7 +9,7 @@ use crate::common::fresh_dir;
 use crate::common::pg::Cluster;
 use crate::common::process::Process;
 use crate::common::replica::*;
-use serde_json::Value;
+use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
 /// Submits `n` trainings to `to` as jobs and waits for all; (seconds, replicas that ran them).
@@ -219,4 +219,44 @@ fn the_database_stopped_and_restarted_under_load_costs_only_documented_503s() {
     assert!(in_doubt <= count("train", 503), "{stored:?} vs {trained:?}");
     a.kill();
     b.kill();
+}
+
+#[test]
+fn an_outage_longer_than_the_heartbeat_timeout_does_not_fail_live_replicas_jobs() {
+    let Some(db) = Cluster::start("long-outage") else {
+        return;
+    };
+    let dir = fresh_dir("replicas-long-outage");
+    let timeout = ["--job-heartbeat-timeout", "2s"];
+    let a = replica(&db, &dir, "a", &timeout);
+    let b = replica(&db, &dir, "b", &timeout);
+    let id = {
+        let (st, _, text) = a.call("POST", "/models/long/train", Some(&long_body(&a)), &ASYNC);
+        assert_eq!(st, 202, "{text}");
+        serde_json::from_str::<Value>(&text).unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    let running = b.poll_job(&id, 1000, 10, |s| s != "queued");
+    assert_eq!(running["status"], "running", "{running}");
+    // Twice the heartbeat timeout without a database: every heartbeat is stale when it
+    // returns, but the owner is alive and heartbeats again within a second.
+    db.stop();
+    std::thread::sleep(Duration::from_secs(4));
+    db.restart();
+    for p in [&a, &b] {
+        until(Duration::from_secs(10), "ready again", || {
+            get(p, "/health/ready").0 == 200
+        });
+    }
+    std::thread::sleep(Duration::from_secs(3));
+    let (st, view) = get(&b, &format!("/jobs/{id}"));
+    assert_eq!((st, &view["status"]), (200, &json!("running")), "{view}");
+    assert_eq!(
+        b.json("DELETE", &format!("/jobs/{id}"), &Value::Null).0,
+        200
+    );
+    let done = b.poll_job(&id, 3000, 10, |s| s != "running");
+    assert_eq!(done["status"], "cancelled", "{done}");
 }

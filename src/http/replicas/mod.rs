@@ -22,7 +22,7 @@ use crate::store::{Skipped, StoreError};
 use axum::Router;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, RwLock};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use tokio::sync::Notify;
 
 /// How often a replica re-syncs its models, checks the database, and reaps dead jobs.
@@ -58,6 +58,8 @@ pub struct Shared {
     seeds: Seeds,
     /// Models whose latest version is unreadable (by id).
     skipped: RwLock<Vec<Skipped>>,
+    /// Since when the database has answered without a break.
+    reachable_since: Mutex<Option<Instant>>,
 }
 
 impl Shared {
@@ -66,6 +68,7 @@ impl Shared {
         Self {
             seeds,
             skipped: RwLock::new(Vec::new()),
+            reachable_since: Mutex::new(None),
             db,
             options,
             fault: RwLock::new(Some("the database has not been reached yet".into())),
@@ -84,10 +87,22 @@ impl Shared {
         let mut f = self.fault.write().expect("lock");
         match (&*f, &fault) {
             (None, Some(e)) => tracing::warn!(error = %e, "database unavailable: not ready"),
-            (Some(_), None) => tracing::info!("database reachable: ready"),
+            (Some(_), None) => {
+                tracing::info!("database reachable: ready");
+                *self.reachable_since.lock().expect("lock") = Some(Instant::now());
+            }
             _ => {}
         }
         *f = fault;
+    }
+
+    /// Whether this replica has reached the database for a whole heartbeat timeout: only
+    /// then is a stale heartbeat evidence of a dead owner rather than of the outage this
+    /// replica (and the owner) just came back from.
+    fn may_reap(&self) -> bool {
+        self.fault.read().expect("lock").is_none()
+            && (self.reachable_since.lock().expect("lock"))
+                .is_some_and(|t| t.elapsed() >= self.options.heartbeat_timeout)
     }
 
     /// Migrates the schema, imports the seeds, and reads every model, retrying until the

@@ -74,8 +74,12 @@ impl Shared {
         }
     }
 
-    /// Fails the jobs of silent replicas, forgets old finished jobs.
+    /// Fails the jobs of silent replicas, forgets old finished jobs; only once this
+    /// replica has reached the database for a whole heartbeat timeout (see `may_reap`).
     pub(super) async fn reap(&self) {
+        if !self.may_reap() {
+            return;
+        }
         let template = serde_json::to_value(Problem::new(
             StatusCode::SERVICE_UNAVAILABLE,
             "replica-lost",
