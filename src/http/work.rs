@@ -228,6 +228,21 @@ impl AppState {
         });
         Ok(Outcome::Accepted(accepted(view)))
     }
+
+    /// Heavy analysis work on a worker under the analysis time limit, or as a job
+    /// (`Prefer: respond-async`, unbounded): what the flutter, response and limit-cycle
+    /// routes share before rendering their synchronous answers.
+    pub async fn analysis_job<T: serde::Serialize + Send + 'static>(
+        self: &Arc<Self>,
+        sub: &Submission,
+        kind: Kind,
+        work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
+    ) -> Result<Outcome<T>, Problem> {
+        self.maybe_async(sub, kind, move |st, job| async move {
+            st.heavy(job, TimeLimit::Analysis, work).await
+        })
+        .await
+    }
 }
 
 /// 202 with the job's view and its Location.

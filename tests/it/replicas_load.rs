@@ -240,6 +240,15 @@ fn an_outage_longer_than_the_heartbeat_timeout_does_not_fail_live_replicas_jobs(
     };
     let running = b.poll_job(&id, 1000, 10, |s| s != "queued");
     assert_eq!(running["status"], "running", "{running}");
+    // Its progress reaches every replica with the heartbeats.
+    let start = Instant::now();
+    while get(&a, &format!("/jobs/{id}")).1["progress"].as_f64() == Some(0.0) {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "no progress reported"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
     // Twice the heartbeat timeout without a database: every heartbeat is stale when it
     // returns, but the owner is alive and heartbeats again within a second.
     db.stop();

@@ -20,7 +20,7 @@ use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_csv, w
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
-use crate::http::work::{Outcome, TimeLimit};
+use crate::http::work::Outcome;
 use crate::store::{StoredModel, valid_id};
 use axum::Json;
 use axum::extract::State;
@@ -160,12 +160,7 @@ async fn run_heavy(
     title: String,
     work: impl FnOnce(Par, Control<'_>) -> Result<FlutterResponse, Problem> + Send + 'static,
 ) -> Result<Response, Problem> {
-    let outcome = st
-        .maybe_async(sub, Kind::Flutter, move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, work).await
-        })
-        .await?;
-    match outcome {
+    match st.analysis_job(sub, Kind::Flutter, work).await? {
         Outcome::Done(r) => answer(&sub.headers, r, title),
         Outcome::Accepted(r) => Ok(r),
     }

@@ -13,7 +13,7 @@ use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_svg};
 use crate::http::figures;
 use crate::http::jobs::{JobView, Kind};
 use crate::http::state::AppState;
-use crate::http::work::{Outcome, TimeLimit};
+use crate::http::work::Outcome;
 use crate::plot::Figure;
 use axum::Json;
 use axum::extract::State;
@@ -48,12 +48,7 @@ async fn run_plotted<T: Serialize + Send + 'static>(
     figure: fn(&T, String) -> Figure,
     work: impl FnOnce(Par, Control<'_>) -> Result<T, Problem> + Send + 'static,
 ) -> Result<Response, Problem> {
-    let outcome = st
-        .maybe_async(sub, kind, move |st, job| async move {
-            st.heavy(job, TimeLimit::Analysis, work).await
-        })
-        .await?;
-    match outcome {
+    match st.analysis_job(sub, kind, work).await? {
         Outcome::Done(r) if wants_svg(&sub.headers) => svg_response(&figure(&r, title)),
         Outcome::Done(r) => Ok(Json(r).into_response()),
         Outcome::Accepted(r) => Ok(r),
