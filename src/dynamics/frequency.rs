@@ -179,6 +179,7 @@ pub fn mode_ratio(
     Ok(ratio.is_finite().then_some(ratio))
 }
 
+/// Checks a wind-speed bracket: two finite speeds > 0, increasing.
 pub fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
     let [lo, hi] = range;
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0) {
