@@ -275,7 +275,7 @@ impl AppState {
                 };
                 attempts += 1;
                 if let Some(shared) = &self.shared {
-                    shared.refresh(&self.models, &stored.id).await?;
+                    shared.resync(&self.models).await?;
                 }
                 stored.version = self.models.next_version(&stored.id).max(stored.version + 1);
             };

@@ -1,15 +1,15 @@
 //! Several replicas on one database: what they share and how each learns of it.
 //!
 //! - Models: a commit or delete notifies [`MODELS_CHANNEL`]; every replica listens
-//!   ([`listen`]) and re-reads that model. A tick every [`TICK`] compares the database's
-//!   latest versions with what this replica holds (by commit sequence number) and heals
-//!   any missed notification; the same query is the database health check that
-//!   readiness reports.
+//!   ([`listen`]) and re-syncs: it compares the database's latest versions with what it
+//!   holds (by commit sequence number) and reads the changed ones. A tick every [`TICK`]
+//!   does the same, healing any missed notification; that query is also the database
+//!   health check that readiness reports.
 //! - Jobs ([`queue`]): submitted to the shared table by any replica, taken by whichever
 //!   has a free worker, run as the request that arrived, renewed by heartbeats.
 //!
 //! Invariant: this replica's in-memory models only ever move to what the database holds
-//! (a refresh reads the committed row); refreshes are serialised, so an older read never
+//! (a re-sync reads the committed rows); re-syncs are serialised, so an older read never
 //! replaces a newer one.
 
 mod listen;
@@ -49,7 +49,7 @@ pub struct Shared {
     options: ReplicaOptions,
     /// Why the database is unusable now (None: it answered the last check).
     fault: RwLock<Option<String>>,
-    /// Commit sequence number of each model held; its lock serialises refreshes.
+    /// Commit sequence number of each model held; its lock serialises re-syncs.
     seen: tokio::sync::Mutex<HashMap<String, i64>>,
     /// Jobs of the shared queue running here.
     running: Mutex<HashMap<String, Arc<Job>>>,
@@ -129,28 +129,10 @@ impl Shared {
         }
     }
 
-    /// Re-reads model `id` from the database into `models` (removed when deleted).
-    pub async fn refresh(&self, models: &Models, id: &str) -> Result<(), StoreError> {
-        let mut seen = self.seen.lock().await;
-        match self.db.fetch(id, None).await? {
-            Some((m, head)) => {
-                if seen.get(id) != Some(&head.seq) {
-                    models.put(m);
-                    seen.insert(id.to_string(), head.seq);
-                }
-            }
-            None => {
-                models.remove(id);
-                seen.remove(id);
-            }
-        }
-        // Readable now, or gone: no longer skipped.
-        self.skipped.write().expect("lock").retain(|s| s.file != id);
-        Ok(())
-    }
-
-    /// Brings `models` to the database's latest versions (the health check too).
-    async fn resync(&self, models: &Models) -> Result<(), StoreError> {
+    /// Brings `models` to the database's latest versions: on a notification, on the
+    /// tick (the health check too), before a job, after a commit conflict. Only models
+    /// whose commit sequence number changed are read.
+    pub async fn resync(&self, models: &Models) -> Result<(), StoreError> {
         let mut seen = self.seen.lock().await;
         let heads: HashMap<String, Head> = self.db.heads().await?.into_iter().collect();
         self.set_fault(None);
@@ -222,8 +204,8 @@ impl Shared {
     async fn notified(&self, st: &AppState, channel: &str, payload: &str) {
         match channel {
             MODELS_CHANNEL => {
-                if let Err(e) = self.refresh(&st.models, payload).await {
-                    tracing::warn!(model = payload, error = %e, "refresh failed; the tick retries");
+                if let Err(e) = self.resync(&st.models).await {
+                    tracing::warn!(model = payload, error = %e, "re-sync failed; the tick retries");
                 }
             }
             crate::store::pg::jobs::QUEUED_CHANNEL => self.wake.notify_one(),
