@@ -10,11 +10,12 @@
 
 use crate::common::fresh_dir;
 use crate::common::pg::Cluster;
-use crate::common::process::{spawn, status};
+use crate::common::process::{free_port, spawn, status};
+use crate::common::replica::until;
 use crate::common::server::Client;
 use serde_json::{Value, json};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const NGINX: &str = "/usr/sbin/nginx";
 
@@ -26,14 +27,6 @@ impl Drop for Gateway {
         let _ = self.0.kill();
         let _ = self.0.wait();
     }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 #[test]
@@ -82,14 +75,9 @@ fn jobs_submitted_polled_and_cancelled_through_a_round_robin_gateway() {
     let gw = Client {
         base: format!("http://127.0.0.1:{port}"),
     };
-    let start = Instant::now();
-    while status(&format!("127.0.0.1:{port}"), "/health/ready") != Some(200) {
-        assert!(
-            start.elapsed() < Duration::from_secs(10),
-            "the gateway did not come up"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    until(Duration::from_secs(10), "the gateway comes up", || {
+        status(&format!("127.0.0.1:{port}"), "/health/ready") == Some(200)
+    });
 
     // A training as a job: submitted, polled and its model used, all through the gateway.
     let spec = json!({"reduced_velocities": [2.0, 4.0, 6.0, 8.0, 10.0, 12.0],
@@ -102,17 +90,11 @@ fn jobs_submitted_polled_and_cancelled_through_a_round_robin_gateway() {
     let done = gw.poll_job(&id, 3000, 5, |s| s == "succeeded" || s == "failed");
     assert_eq!(done["status"], "succeeded", "{done}");
     // The replica that did not run it learns of the model within the propagation bound.
-    let start = Instant::now();
-    while [&a, &b]
-        .iter()
-        .any(|p| p.json("GET", "/models/deck", &Value::Null).0 != 200)
-    {
-        assert!(
-            start.elapsed() < Duration::from_secs(3),
-            "the model did not propagate"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    until(Duration::from_secs(3), "the model propagates", || {
+        [&a, &b]
+            .iter()
+            .all(|p| p.json("GET", "/models/deck", &Value::Null).0 == 200)
+    });
     for _ in 0..4 {
         let (st, view) = gw.json("GET", &format!("/jobs/{id}"), &Value::Null);
         assert_eq!((st, &view["status"]), (200, &json!("succeeded")), "{view}");

@@ -82,18 +82,7 @@ fn concurrent_migrations_commits_and_claims_keep_their_invariants() {
         assert_eq!(m, stored("deck", 1), "a version reads back bit for bit");
         assert_eq!(head.version, 1);
         // Bytes damaged in the database are refused by their checksum, never decoded.
-        let (client, conn) = tokio_postgres::connect(&db.url, tokio_postgres::NoTls)
-            .await
-            .unwrap();
-        tokio::spawn(conn);
-        client
-            .execute(
-                "UPDATE model_versions SET bytes = overlay(bytes placing '\\x00'::bytea \
-                 from 200 for 1) WHERE id = 'deck' AND version = 1",
-                &[],
-            )
-            .await
-            .unwrap();
+        assert_eq!(db.damage("deck", Some(1)), 1);
         let damaged = s.fetch("deck", Some(1)).await;
         assert!(
             matches!(&damaged, Err(StoreError::Io(m)) if m.contains("checksum")),

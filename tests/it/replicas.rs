@@ -84,12 +84,7 @@ fn a_job_submitted_to_one_replica_is_polled_and_cancelled_through_another() {
     let a = replica(&db, &dir, "a", &["--workers", "1"]);
     let b = replica(&db, &dir, "b", &["--workers", "1"]);
     let long = long_body(&a);
-    let (st, _, text) = a.call("POST", "/models/long/train", Some(&long), &ASYNC);
-    assert_eq!(st, 202, "{text}");
-    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let id = a.start_job("/models/long/train", &long);
     let running = b.poll_job(&id, 1000, 10, |s| s != "queued");
     assert_eq!(running["status"], "running", "{running}");
     let (st, view) = b.json("DELETE", &format!("/jobs/{id}"), &Value::Null);
@@ -110,12 +105,7 @@ fn a_job_submitted_to_one_replica_is_polled_and_cancelled_through_another() {
 
     // A short job submitted to B succeeds and its model is everywhere.
     let short = train_body(&a, 8, 2, 60);
-    let (st, _, text) = b.call("POST", "/models/short/train", Some(&short), &ASYNC);
-    assert_eq!(st, 202, "{text}");
-    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let id = b.start_job("/models/short/train", &short);
     let done = a.poll_job(&id, 3000, 10, |s| s == "succeeded" || s == "failed");
     assert_eq!(done["status"], "succeeded", "{done}");
     assert_eq!(done["result"]["id"], "short", "{done}");
@@ -135,12 +125,7 @@ fn a_killed_replica_s_job_fails_within_the_timeout_and_the_other_keeps_serving()
     let timeout = ["--job-heartbeat-timeout", "3s"];
     let a = replica(&db, &dir, "a", &timeout);
     let long = long_body(&a);
-    let (st, _, text) = a.call("POST", "/models/long/train", Some(&long), &ASYNC);
-    assert_eq!(st, 202, "{text}");
-    let id = serde_json::from_str::<Value>(&text).unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let id = a.start_job("/models/long/train", &long);
     let running = a.poll_job(&id, 1000, 10, |s| s != "queued");
     assert_eq!(running["status"], "running", "{running}");
     assert_eq!(running["replica"], "a", "{running}");
@@ -220,16 +205,7 @@ fn a_damaged_version_is_skipped_with_its_reason_and_the_replica_stays_ready() {
     let body = train_body(&a, 8, 2, 60);
     assert_eq!(post(&a, "/models/deck/train", &body).0, 201);
     assert_eq!(post(&a, "/models/good/train", &body).0, 201);
-    let rt = tokio::runtime::Runtime::new().unwrap();
-    rt.block_on(async {
-        let (client, conn) = tokio_postgres::connect(&db.url, tokio_postgres::NoTls)
-            .await
-            .unwrap();
-        tokio::spawn(conn);
-        let sql = "UPDATE model_versions SET bytes = overlay(bytes placing '\\x00'::bytea \
-                   from 200 for 1) WHERE id = 'deck'";
-        assert_eq!(client.execute(sql, &[]).await.unwrap(), 1);
-    });
+    assert_eq!(db.damage("deck", None), 1);
     let b = replica(&db, &dir, "b", &[]);
     let (st, ready) = get(&b, "/health/ready");
     assert_eq!(st, 200, "{ready}");

@@ -24,12 +24,7 @@ fn drain_queue(
     let ids: Vec<String> = (0..n)
         .map(|i| {
             let path = format!("/models/{tag}-{i}/train");
-            let (st, _, text) = to.call("POST", &path, Some(body), &ASYNC);
-            assert_eq!(st, 202, "{text}");
-            serde_json::from_str::<Value>(&text).unwrap()["id"]
-                .as_str()
-                .unwrap()
-                .to_string()
+            to.start_job(&path, body)
         })
         .collect();
     let mut owners = Vec::new();
@@ -230,25 +225,13 @@ fn an_outage_longer_than_the_heartbeat_timeout_does_not_fail_live_replicas_jobs(
     let timeout = ["--job-heartbeat-timeout", "2s"];
     let a = replica(&db, &dir, "a", &timeout);
     let b = replica(&db, &dir, "b", &timeout);
-    let id = {
-        let (st, _, text) = a.call("POST", "/models/long/train", Some(&long_body(&a)), &ASYNC);
-        assert_eq!(st, 202, "{text}");
-        serde_json::from_str::<Value>(&text).unwrap()["id"]
-            .as_str()
-            .unwrap()
-            .to_string()
-    };
+    let id = a.start_job("/models/long/train", &long_body(&a));
     let running = b.poll_job(&id, 1000, 10, |s| s != "queued");
     assert_eq!(running["status"], "running", "{running}");
     // Its progress reaches every replica with the heartbeats.
-    let start = Instant::now();
-    while get(&a, &format!("/jobs/{id}")).1["progress"].as_f64() == Some(0.0) {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "no progress reported"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    until(Duration::from_secs(20), "progress reported", || {
+        get(&a, &format!("/jobs/{id}")).1["progress"].as_f64() != Some(0.0)
+    });
     // Twice the heartbeat timeout without a database: every heartbeat is stale when it
     // returns, but the owner is alive and heartbeats again within a second.
     db.stop();

@@ -5,6 +5,7 @@
 //! Where no PostgreSQL binaries exist the tests that need one are skipped with a loud
 //! message, unless `AEROELM_PG_REQUIRED=1` (CI) makes that a failure.
 
+use super::process::free_port;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
@@ -37,14 +38,6 @@ fn bin_dir() -> Option<PathBuf> {
     let out = Command::new("pg_config").arg("--bindir").output().ok()?;
     let b = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
     b.join("initdb").exists().then_some(b)
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 fn is_root() -> bool {
@@ -166,6 +159,24 @@ impl Cluster {
     pub fn stop(&self) {
         let out = self.run("pg_ctl", &["-D", &self.data(), "-m", "fast", "-w", "stop"]);
         assert!(out.status.success(), "pg_ctl stop: {}", text(&out));
+    }
+
+    /// Damages one byte of model `id`'s stored bytes (every version, or `version`)
+    /// through `psql`, as a fault on disk would; answers the rows changed.
+    pub fn damage(&self, id: &str, version: Option<u64>) -> usize {
+        let only = version.map_or(String::new(), |v| format!(" AND version = {v}"));
+        let sql = format!(
+            "UPDATE model_versions SET bytes = overlay(bytes placing '\\x00'::bytea \
+             from 200 for 1) WHERE id = '{id}'{only}"
+        );
+        let out = Command::new(self.bin.join("psql"))
+            .args(["-h", "127.0.0.1", "-p", &self.port.to_string()])
+            .args(["-U", "aeroelm", "-d", "postgres", "-At", "-c", &sql])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "psql: {}", text(&out));
+        let answer = String::from_utf8_lossy(&out.stdout);
+        answer.trim().trim_start_matches("UPDATE ").parse().unwrap()
     }
 
     /// Starts it again on the same port, with the same data.

@@ -23,7 +23,8 @@ impl std::ops::Deref for Process {
     }
 }
 
-fn free_port() -> u16 {
+/// A loopback port free now (the OS picks it; nothing holds it after the call).
+pub fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0")
         .unwrap()
         .local_addr()

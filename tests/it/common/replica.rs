@@ -8,7 +8,6 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 pub const JSON: (&str, &str) = ("content-type", "application/json");
-pub const ASYNC: [(&str, &str); 2] = [JSON, ("prefer", "respond-async")];
 
 /// A replica on `db` with `extra` flags; its log under `dir`.
 pub fn replica(db: &Cluster, dir: &Path, name: &str, extra: &[&str]) -> Process {
