@@ -8,7 +8,8 @@
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_TIME_DOMAIN` (1; 0 skips it),
-//! `STUDY_PAPER` (1: the paper's sampling alone).
+//! `STUDY_PAPER` (1: the paper's sampling alone), `STUDY_CACHE` (a folder for the trained
+//! models).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::study::{self, StudyCase};
@@ -17,6 +18,8 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::store::StoredModel;
+use aeroelm::store::record::{decode, encode};
 use faer::Par;
 use rayon::prelude::*;
 
@@ -67,16 +70,47 @@ fn band_scores(model: &SectionModel, grid: &[f64]) -> (f64, f64) {
     (coverage, ratio)
 }
 
-fn run(case: &StudyCase, options: &TrainingOptions, time_domain: bool) -> Vec<Scores> {
+/// Trains the case's model, or reads it from `STUDY_CACHE` (a folder) when a previous run
+/// trained it with the same seed, noise and options: evaluation changes (flutter, bands'
+/// scoring) can then be re-measured without the half hour of training. The cache knows
+/// nothing of code changes to the training itself; empty the folder after one.
+fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionModel {
     let section = study::study_section();
-    let full = train(
-        &section,
-        &case.records(),
-        options,
-        Control::none(),
-        Par::Seq,
-    )
-    .expect("study training");
+    let fit = || {
+        train(
+            &section,
+            &case.records(),
+            options,
+            Control::none(),
+            Par::Seq,
+        )
+        .expect("study training")
+    };
+    let Ok(dir) = std::env::var("STUDY_CACHE") else {
+        return fit();
+    };
+    let file = std::path::Path::new(&dir).join(format!(
+        "case-{seed}-{}-{}-e{}-t{:?}.aeroelm",
+        case.index, case.noise, options.ensemble, options.tolerance
+    ));
+    if let Ok(bytes) = std::fs::read(&file) {
+        return decode(&bytes).expect("cached study model").model;
+    }
+    let model = fit();
+    let stored = StoredModel {
+        id: "study".into(),
+        version: 1,
+        created_at: String::new(),
+        model,
+    };
+    std::fs::create_dir_all(&dir).expect("STUDY_CACHE folder");
+    std::fs::write(&file, encode(&stored).expect("encoding")).expect("cache write");
+    stored.model
+}
+
+fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool) -> Vec<Scores> {
+    let section = study::study_section();
+    let full = trained(case, options, seed);
     let grid = study::evaluation_grid(case.range());
     let flutter_grid: Vec<f64> = {
         let [lo, hi] = case.range();
@@ -248,7 +282,7 @@ fn main() {
         let set: Vec<StudyCase> = family.iter().map(|c| c.with_noise(level)).collect();
         let scores: Vec<Vec<Scores>> = set
             .par_iter()
-            .map(|c| run(c, &options, time_domain))
+            .map(|c| run(c, &options, seed, time_domain))
             .collect();
         for (c, per_size) in set.iter().zip(&scores) {
             let s = per_size.last().expect("one size");

@@ -8,6 +8,7 @@ pub mod frequency;
 pub mod interval;
 pub mod modal;
 pub mod multimode;
+pub mod pencil;
 pub mod response;
 pub mod scanlan;
 pub mod search;

@@ -18,8 +18,8 @@
 //! trained amplitudes (above: unstable; below half the smallest: stable), or when the
 //! slope's sign is certain (|sigma| > 8 standard errors over at least 12 maxima).
 
+use super::pencil;
 use super::structure::Modal;
-use crate::aero::calculus::dominant_frequency;
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
@@ -66,7 +66,9 @@ pub struct Simulation {
     pub wind_speed: f64,
     /// Growth rate sigma (1/s).
     pub growth_rate: f64,
-    /// Dominant frequency of the pitch response (Hz).
+    /// Frequency (Hz) of the mode that dominates the end of the run (after the transient),
+    /// from a matrix-pencil fit of both motions ([`pencil`]): near the critical speed, the
+    /// critical mode's own frequency, not a blend with the decaying one.
     pub frequency: Option<f64>,
     /// The motion grew beyond the trained amplitudes.
     pub left_domain: bool,
@@ -341,7 +343,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     let transient = (3.0 * 2.0 * PI / s.omega_a / dt) as usize;
     let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
     let (mut e_prev2, mut e_prev) = (f64::NAN, energy(it.x, it.v));
-    let mut pitch_hist = Vec::with_capacity(steps.min(1 << 20));
+    let mut history = [Vec::new(), Vec::new()];
     let mut unconverged = 0;
     let mut left_domain = false;
     let mut done = 0;
@@ -350,7 +352,10 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             unconverged += 1;
         }
         let (x, v) = (it.x, it.v);
-        pitch_hist.push(x[1]);
+        if n > transient {
+            history[0].push(x[0] / scale[0]);
+            history[1].push(x[1] / scale[1]);
+        }
         done = n;
         let e = energy(x, v);
         if n > transient + 1 && e_prev > e_prev2 && e_prev >= e {
@@ -382,15 +387,14 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     } else {
         0.0
     };
-    let tail = &pitch_hist[pitch_hist.len() / 2..];
     Simulation {
         wind_speed: u,
         growth_rate,
-        frequency: if tail.len() >= 16 {
-            dominant_frequency(tail, dt)
-        } else {
-            None
-        },
+        frequency: pencil::dominant_frequency(
+            &[&history[0], &history[1]],
+            dt,
+            2.0 * PI / s.omega_a / dt,
+        ),
         left_domain,
         steps: done,
         unconverged_steps: unconverged,
