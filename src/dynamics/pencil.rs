@@ -201,7 +201,7 @@ mod tests {
             .map(|k| {
                 let t = k as f64 * dt;
                 (0.01 * t).exp() * (2.0 * PI * 0.19 * t).cos()
-                    + 5.0 * (-1.0 * t).exp() * (2.0 * PI * 0.4 * t).sin()
+                    + 5.0 * (-t).exp() * (2.0 * PI * 0.4 * t).sin()
             })
             .collect();
         let p = poles(&[&y], dt, 8);
