@@ -1143,10 +1143,11 @@ components:
           format: double
           description: Nominal coverage (0.9).
         relative_half_width:
-          $ref: '#/components/schemas/ComponentValues'
+          $ref: '#/components/schemas/DerivativeWidths'
           description: |-
-            Half-width relative to each component's transfer-function magnitude
-            (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
+            Each derivative's half-width relative to its component's transfer-function
+            magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
+            With fewer than 9 held-out groups a component's two coefficients share one width.
     CompareRequest:
       type: object
       description: '`POST /compare`.'
@@ -1252,31 +1253,6 @@ components:
           - 'null'
           format: double
           description: Mean validation MSE of the standardised target (absent when not cross-validated).
-    ComponentValues:
-      type: object
-      description: One number per component.
-      required:
-      - cl_h
-      - cm_h
-      - cl_a
-      - cm_a
-      properties:
-        cl_a:
-          type: number
-          format: double
-          description: C_La.
-        cl_h:
-          type: number
-          format: double
-          description: C_Lh.
-        cm_a:
-          type: number
-          format: double
-          description: C_Ma.
-        cm_h:
-          type: number
-          format: double
-          description: C_Mh.
     DerivativeBands:
       type: object
       description: The 90 % bands of the eight derivatives, calibrated on held-out record groups.
@@ -1517,6 +1493,43 @@ components:
             format: double
           description: v_r = U / (f B), strictly increasing, at least 4 rows.
       additionalProperties: false
+    DerivativeWidths:
+      type: object
+      description: One number per derivative.
+      required:
+      - H1
+      - H2
+      - H3
+      - H4
+      - A1
+      - A2
+      - A3
+      - A4
+      properties:
+        A1:
+          type: number
+          format: double
+        A2:
+          type: number
+          format: double
+        A3:
+          type: number
+          format: double
+        A4:
+          type: number
+          format: double
+        H1:
+          type: number
+          format: double
+        H2:
+          type: number
+          format: double
+        H3:
+          type: number
+          format: double
+        H4:
+          type: number
+          format: double
     DerivativesRequest:
       type: object
       description: '`POST /models/{id}/derivatives`.'

@@ -11,7 +11,9 @@
 //! oracle, and one that the records' errors share across reduced velocities (scores
 //! normalised by v_r^2, tried first, were dominated by the low-v_r groups and made the
 //! bands four times the error near flutter). The band's half-width is the scores'
-//! split-conformal quantile times the model's own magnitude at that v_r, and it grows as
+//! split-conformal quantile (per derivative; per component, its two coefficients pooled,
+//! with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the model's own magnitude at
+//! that v_r, and it grows as
 //! a_cal / a when derivatives are asked at an amplitude a below the calibration's a_cal
 //! (the same force error is a larger derivative error there).
 
@@ -27,10 +29,15 @@ use std::f64::consts::PI;
 /// The bands' nominal coverage.
 pub const BAND_LEVEL: f64 = 0.9;
 
-/// Fewest held-out groups for which the split-conformal quantile at [`BAND_LEVEL`] exists:
-/// each component pools its two coefficients' scores, 2n of them, and needs
+/// Fewest held-out groups for which the split-conformal quantile at [`BAND_LEVEL`] exists
+/// once a component pools its two coefficients' scores: 2n of them need
 /// ceil(0.9 (2n + 1)) <= 2n. Below, the largest score is used, without the guarantee.
 pub const MIN_CALIBRATION_GROUPS: usize = 5;
+
+/// Fewest held-out groups for a quantile per coefficient (n scores: ceil(0.9 (n + 1)) <=
+/// n). From here each derivative has its own width; below, a component's two coefficients
+/// pool their scores to keep the guarantee (down to [`MIN_CALIBRATION_GROUPS`]).
+pub const PER_COEFFICIENT_GROUPS: usize = 9;
 
 /// A motion model's band calibration.
 #[derive(Debug, Clone, PartialEq)]
@@ -179,13 +186,21 @@ pub fn calibrate(
                     what: "held-out record groups for the derivative bands",
                 });
             }
-            // A component's velocity and displacement coefficients share their magnitude
-            // and their error source; pooling them doubles the scores behind each quantile.
-            let [a, b, c, d] = scores;
-            let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
-            let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
+            // A quantile per coefficient: the two coefficients of a component share its
+            // magnitude but not their errors (the sampling study, 12 noise-free cases:
+            // median half-width 5.6x the median error pooled, 4.3x per coefficient, the
+            // lowest coverage 90 % either way). With too few groups for that, pooling
+            // doubles the scores behind each quantile.
+            let scale = if groups >= PER_COEFFICIENT_GROUPS {
+                scores.map(|s| conformal_quantile(s, BAND_LEVEL))
+            } else {
+                let [a, b, c, d] = scores;
+                let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
+                let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
+                [lift, lift, moment, moment]
+            };
             Ok(Calibration {
-                scale: [lift, lift, moment, moment],
+                scale,
                 groups,
                 amplitude: mid(s.domain),
             })

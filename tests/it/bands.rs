@@ -3,6 +3,7 @@
 //! (the study's target is 85 % of the points; one seeded case must reach it too), and the
 //! U_cr interval of either method contains its own U_cr and is useful (narrow).
 
+use aeroelm::aero::calibration::PER_COEFFICIENT_GROUPS;
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::study::{self, StudyCase};
 use aeroelm::aero::training::{TrainingOptions, train};
@@ -36,6 +37,12 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
         Par::Seq,
     )
     .unwrap();
+    // 19 held-out groups per motion: a width per derivative, not one per component.
+    let cal = model.calibration.as_ref().expect("calibrated");
+    for m in [&cal.heave, &cal.pitch] {
+        assert!(m.groups >= PER_COEFFICIENT_GROUPS, "{}", m.groups);
+        assert!(m.scale[0] != m.scale[1] && m.scale[2] != m.scale[3], "{:?}", m.scale);
+    }
     let grid = study::evaluation_grid(c.range());
     let ex = extract(&model, &grid, None, None, Control::none()).unwrap();
     let bands = ex.bands.as_ref().expect("a selected model has bands");

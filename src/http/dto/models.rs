@@ -145,22 +145,24 @@ pub struct BandSummary {
     /// Whether both motions had enough groups for the conformal guarantee (else each
     /// band is the largest held-out error).
     pub conformal: bool,
-    /// Half-width relative to each component's transfer-function magnitude
-    /// (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
-    pub relative_half_width: ComponentValues,
+    /// Each derivative's half-width relative to its component's transfer-function
+    /// magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
+    /// With fewer than 9 held-out groups a component's two coefficients share one width.
+    pub relative_half_width: DerivativeWidths,
 }
 
-/// One number per component.
+/// One number per derivative.
 #[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct ComponentValues {
-    /// C_Lh.
-    pub cl_h: f64,
-    /// C_Mh.
-    pub cm_h: f64,
-    /// C_La.
-    pub cl_a: f64,
-    /// C_Ma.
-    pub cm_a: f64,
+#[allow(non_snake_case, missing_docs)]
+pub struct DerivativeWidths {
+    pub H1: f64,
+    pub H2: f64,
+    pub H3: f64,
+    pub H4: f64,
+    pub A1: f64,
+    pub A2: f64,
+    pub A3: f64,
+    pub A4: f64,
 }
 
 /// The model summary of the API.
@@ -268,11 +270,16 @@ impl ModelSummary {
                         pitch: cp.groups,
                     },
                     conformal: ch.is_conformal() && cp.is_conformal(),
-                    relative_half_width: ComponentValues {
-                        cl_h: ch.scale[0],
-                        cm_h: ch.scale[2],
-                        cl_a: cp.scale[0],
-                        cm_a: cp.scale[2],
+                    // The calibrations' order: heave [H1, H4, A1, A4], pitch [H2, H3, A2, A3].
+                    relative_half_width: DerivativeWidths {
+                        H1: ch.scale[0],
+                        H2: cp.scale[0],
+                        H3: cp.scale[1],
+                        H4: ch.scale[1],
+                        A1: ch.scale[2],
+                        A2: cp.scale[2],
+                        A3: cp.scale[3],
+                        A4: ch.scale[3],
                     },
                 }
             }),
