@@ -198,8 +198,21 @@ fn state(args: &ServeArgs, config: aeroelm::http::Config) -> Result<Arc<AppState
         return Ok(AppState::new(Arc::new(store), config));
     };
     let db = PgStore::new(url, 2 * config.workers + 4).map_err(|e| e.to_string())?;
-    // The folder's models (the image's bundled ones) seed the database.
-    let seeds = FsStore::open(&args.models).map_or_else(|_| Vec::new(), |s| s.load_all().models);
+    // The folder's models (the image's bundled ones) seed the database. A file that does
+    // not load seeds nothing, and says why (as the folder store does at start).
+    let seeds = match FsStore::open(&args.models) {
+        Ok(folder) => {
+            let loaded = folder.load_all();
+            for s in &loaded.skipped {
+                tracing::warn!(file = %s.file, reason = %s.reason, "seed model file skipped");
+            }
+            loaded.models
+        }
+        Err(e) => {
+            tracing::warn!(folder = %args.models.display(), error = %e, "no seed models");
+            Vec::new()
+        }
+    };
     let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
     let replica = (args.replica.clone()).unwrap_or_else(|| {
         format!("{}-{}", host.trim(), std::process::id())

@@ -41,7 +41,11 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
     let cal = model.calibration.as_ref().expect("calibrated");
     for m in [&cal.heave, &cal.pitch] {
         assert!(m.groups >= PER_COEFFICIENT_GROUPS, "{}", m.groups);
-        assert!(m.scale[0] != m.scale[1] && m.scale[2] != m.scale[3], "{:?}", m.scale);
+        assert!(
+            m.scale[0] != m.scale[1] && m.scale[2] != m.scale[3],
+            "{:?}",
+            m.scale
+        );
     }
     let grid = study::evaluation_grid(c.range());
     let ex = extract(&model, &grid, None, None, Control::none()).unwrap();

@@ -173,9 +173,18 @@ fn a_replica_s_folder_seeds_the_database_once_per_model() {
         folder.join("flat-plate.aeroelm"),
     )
     .unwrap();
+    std::fs::write(folder.join("broken.aeroelm"), b"not a model").unwrap();
     let args = ["--database-url", db.url.as_str()];
     let log = dir.join("seed.log");
     let (a, b) = (spawn(&folder, &args, &log), spawn(&folder, &args, &log));
+    // A file that does not load seeds nothing, and the log says which and why.
+    assert_eq!(get(&a, "/models/broken").0, 404);
+    let text = std::fs::read_to_string(&log).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("seed model file skipped"))
+        .unwrap_or_else(|| panic!("no warning in\n{text}"));
+    assert!(line.contains("broken"), "{line}");
     let predict = predict_body();
     let want = post(&a, "/models/flat-plate/predict", &predict);
     assert_eq!(want.0, 200, "{}", want.1);
