@@ -120,12 +120,18 @@ pub fn dominant(poles: &[Pole]) -> Option<Pole> {
         .max_by(|a, b| a.final_amplitude.total_cmp(&b.final_amplitude))
 }
 
-/// The frequency (Hz) of the mode that dominates the end of `channels` (sampled every `dt`
-/// seconds, with `period` samples per period of the fastest mode expected): the signals
+/// The frequency (Hz) of the mode that dominates the end of `channels` among those with a
+/// frequency inside `band` (sampled every `dt` seconds, with `period` samples per period
+/// of the fastest mode expected): the signals
 /// are thinned to about 12 samples per such period (the fastest mode and its third
 /// harmonic stay below Nyquist) and their last 600 samples analysed (a 1800 x 201 SVD:
 /// milliseconds, beside the seconds of the simulation that produced them).
-pub fn dominant_frequency(channels: &[&[f64]], dt: f64, period: f64) -> Option<f64> {
+pub fn dominant_frequency(
+    channels: &[&[f64]],
+    dt: f64,
+    period: f64,
+    band: [f64; 2],
+) -> Option<f64> {
     let stride = ((period / 12.0).floor() as usize).max(1);
     let thinned: Vec<Vec<f64>> = channels
         .iter()
@@ -135,7 +141,11 @@ pub fn dominant_frequency(channels: &[&[f64]], dt: f64, period: f64) -> Option<f
         })
         .collect();
     let refs: Vec<&[f64]> = thinned.iter().map(Vec::as_slice).collect();
-    dominant(&poles(&refs, dt * stride as f64, 8)).map(|p| p.frequency)
+    let inside: Vec<Pole> = poles(&refs, dt * stride as f64, 8)
+        .into_iter()
+        .filter(|p| band[0] <= p.frequency && p.frequency <= band[1])
+        .collect();
+    dominant(&inside).map(|p| p.frequency)
 }
 
 #[cfg(test)]
@@ -210,6 +220,25 @@ mod tests {
         assert!((d.frequency - 0.19).abs() < 1e-9, "{d:?}");
         let expected = (0.01 * 599.0 * dt).exp();
         assert!((d.final_amplitude / expected - 1.0).abs() < 1e-6, "{d:?}");
+    }
+
+    #[test]
+    fn the_band_excludes_a_drift_and_harmonics() {
+        // A slow drift (0.01 Hz) larger than the mode at the end, and a third harmonic.
+        let dt = 0.3;
+        let y: Vec<f64> = (0..600)
+            .map(|k| {
+                let t = k as f64 * dt;
+                (-0.01 * t).exp() * (2.0 * PI * 0.19 * t).cos()
+                    + 0.1 * (2.0 * PI * 0.57 * t).cos()
+                    + 3.0 * (2.0 * PI * 0.01 * t).sin()
+            })
+            .collect();
+        let all = dominant(&poles(&[&y], dt, 8)).unwrap();
+        assert!((all.frequency - 0.01).abs() < 1e-6, "{all:?}");
+        let f = dominant_frequency(&[&y], dt, 1.0, [0.1, 0.4]).unwrap();
+        assert!((f - 0.19).abs() < 1e-6, "{f}");
+        assert_eq!(dominant_frequency(&[&y], dt, 1.0, [0.7, 0.9]), None);
     }
 
     #[test]

@@ -189,7 +189,9 @@ pub struct Integrator<'m> {
     pub v: [f64; 2],
     /// Accelerations.
     pub a: [f64; 2],
+    /// The accelerations one and two steps back (the first guess's extrapolation).
     a_prev: [f64; 2],
+    a_prev2: [f64; 2],
 }
 
 impl<'m> Integrator<'m> {
@@ -234,7 +236,8 @@ impl<'m> Integrator<'m> {
         // The chord method: Newton's iteration with the 2 x 2 Jacobian of the step map
         // a_{n+1} -> F(u*, v*, a_{n+1}) frozen at the initial state. It removes the linear
         // part of the aerodynamic coupling from the iteration; with the extrapolated first
-        // guess it takes 2-3 evaluations per step at the default tolerance.
+        // guess it takes 1-3 evaluations per step at the default tolerance (more as the
+        // motion grows).
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
         let mut j = [[0.0; 2]; 2];
@@ -270,6 +273,7 @@ impl<'m> Integrator<'m> {
             v,
             a,
             a_prev: a,
+            a_prev2: a,
         }
     }
 
@@ -278,8 +282,12 @@ impl<'m> Integrator<'m> {
         let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
-        // Linear extrapolation of the acceleration as the first guess.
-        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
+        // Quadratic extrapolation of the acceleration as the first guess.
+        // Quadratic extrapolation of the acceleration as the first guess: 23-30 % fewer
+        // force evaluations than the linear one near U_cr (3.0 instead of 3.9 per step on
+        // the bundled model at 79 m/s), growth rates unchanged to 2e-6 against a 1e-12
+        // tolerance (BENCHMARKS.md, "Flutter").
+        let mut an = [0, 1].map(|i| 3.0 * a[i] - 3.0 * self.a_prev[i] + self.a_prev2[i]);
         let mut converged = false;
         for _ in 0..self.max_iterations {
             let f = step_forces(&mut self.aero, dt, up, vp, an);
@@ -297,6 +305,7 @@ impl<'m> Integrator<'m> {
                 break;
             }
         }
+        self.a_prev2 = self.a_prev;
         self.a_prev = a;
         self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
         self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
@@ -328,6 +337,14 @@ pub fn energy(s: &Modal, scale: [f64; 2], x: [f64; 2], v: [f64; 2]) -> f64 {
         + (v[0] / (s.omega_h * hs)).powi(2)
         + (x[1] / as_).powi(2)
         + (v[1] / (s.omega_a * as_)).powi(2)
+}
+
+/// The frequencies (Hz) a flutter mode of `s` can have: from half the lower still-air
+/// frequency to 1.5 times the higher. Outside lie a slow drift of a decaying run (a pole
+/// near 0 Hz) and the harmonics of a non-linear model's motion (3 f and up).
+fn modal_band(s: &Modal) -> [f64; 2] {
+    let (lo, hi) = (s.omega_h.min(s.omega_a), s.omega_h.max(s.omega_a));
+    [0.5 * lo / (2.0 * PI), 1.5 * hi / (2.0 * PI)]
 }
 
 /// Simulates the section at wind speed `u` from an initial pitch displacement.
@@ -394,6 +411,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             &[&history[0], &history[1]],
             dt,
             2.0 * PI / s.omega_a / dt,
+            modal_band(s),
         ),
         left_domain,
         steps: done,
