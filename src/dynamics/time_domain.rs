@@ -189,9 +189,8 @@ pub struct Integrator<'m> {
     pub v: [f64; 2],
     /// Accelerations.
     pub a: [f64; 2],
-    /// The accelerations one and two steps back (the first guess's extrapolation).
+    /// The acceleration one step back (the first guess's extrapolation).
     a_prev: [f64; 2],
-    a_prev2: [f64; 2],
 }
 
 impl<'m> Integrator<'m> {
@@ -273,7 +272,6 @@ impl<'m> Integrator<'m> {
             v,
             a,
             a_prev: a,
-            a_prev2: a,
         }
     }
 
@@ -283,11 +281,10 @@ impl<'m> Integrator<'m> {
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
         // Quadratic extrapolation of the acceleration as the first guess.
-        // Quadratic extrapolation of the acceleration as the first guess: 23-30 % fewer
-        // force evaluations than the linear one near U_cr (3.0 instead of 3.9 per step on
-        // the bundled model at 79 m/s), growth rates unchanged to 2e-6 against a 1e-12
-        // tolerance (BENCHMARKS.md, "Flutter").
-        let mut an = [0, 1].map(|i| 3.0 * a[i] - 3.0 * self.a_prev[i] + self.a_prev2[i]);
+        // Linear extrapolation of the acceleration as the first guess. (A quadratic one
+        // saves 23-30 % of the force evaluations near U_cr but, at the default tolerance,
+        // flipped a growth rate's sign on a sampling-study model: BENCHMARKS.md, "Flutter".)
+        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
         let mut converged = false;
         for _ in 0..self.max_iterations {
             let f = step_forces(&mut self.aero, dt, up, vp, an);
@@ -305,7 +302,6 @@ impl<'m> Integrator<'m> {
                 break;
             }
         }
-        self.a_prev2 = self.a_prev;
         self.a_prev = a;
         self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
         self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
