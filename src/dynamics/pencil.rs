@@ -2,11 +2,12 @@
 //!
 //! A simulated section's response near flutter holds both of its modes: the critical one,
 //! barely damped, and the other, decaying. The frequency of the whole signal (an FFT peak
-//! of a tail) is a blend of the two that depends on how long the run lasted; the issue's
-//! test found the time-domain flutter frequency 1.6 % (median) and up to 10 % away from
-//! the frequency-domain one of the same model. The pencil fits a sum of damped complex
-//! exponentials to every channel at once and returns each pole's frequency and growth
-//! rate, so the critical mode's frequency is read off its own pole.
+//! of a tail) can blend the two, depending on how long the run lasted. The pencil fits a
+//! sum of damped complex exponentials to every channel at once and returns each pole's
+//! frequency and growth rate, so the critical mode's frequency is read off its own pole.
+//! (On the sampling study's models the FFT of the pitch tail had been within 0.1 % of it:
+//! the 1.6 % median gap between the time- and frequency-domain flutter frequencies of one
+//! model is the model's amplitude dependence, not the estimator; BENCHMARKS.md.)
 //!
 //! Method: the channels' Hankel matrices, stacked, are reduced to their `order` leading
 //! right singular vectors V (an SVD, which also filters the noise); the poles z are the
@@ -122,10 +123,10 @@ pub fn dominant(poles: &[Pole]) -> Option<Pole> {
 
 /// The frequency (Hz) of the mode that dominates the end of `channels` among those with a
 /// frequency inside `band` (sampled every `dt` seconds, with `period` samples per period
-/// of the fastest mode expected): the signals
-/// are thinned to about 12 samples per such period (the fastest mode and its third
-/// harmonic stay below Nyquist) and their last 600 samples analysed (a 1800 x 201 SVD:
-/// milliseconds, beside the seconds of the simulation that produced them).
+/// of the fastest mode expected): the signals are thinned to about 12 samples per such
+/// period (the fastest mode and its third harmonic stay below Nyquist) and their last 600
+/// samples analysed (for two channels an 800 x 201 SVD: milliseconds, beside the
+/// simulation that produced them).
 pub fn dominant_frequency(
     channels: &[&[f64]],
     dt: f64,
@@ -191,7 +192,7 @@ mod tests {
     }
 
     #[test]
-    fn an_fft_of_the_tail_would_be_biased_where_the_pencil_is_not() {
+    fn the_lasting_mode_whatever_the_record_length() {
         // The decaying mode at 0.11 Hz still holds energy in the second half: the pencil's
         // dominant pole stays at 0.19 Hz to 1e-9, whatever the record length.
         let dt = 0.3;

@@ -235,8 +235,8 @@ impl<'m> Integrator<'m> {
         // The chord method: Newton's iteration with the 2 x 2 Jacobian of the step map
         // a_{n+1} -> F(u*, v*, a_{n+1}) frozen at the initial state. It removes the linear
         // part of the aerodynamic coupling from the iteration; with the extrapolated first
-        // guess it takes 1-3 evaluations per step at the default tolerance (more as the
-        // motion grows).
+        // guess it takes 1-4 evaluations per step at the default tolerance (more as the
+        // motion grows; BENCHMARKS.md, "Flutter").
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
         let mut j = [[0.0; 2]; 2];
@@ -280,7 +280,6 @@ impl<'m> Integrator<'m> {
         let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
-        // Quadratic extrapolation of the acceleration as the first guess.
         // Linear extrapolation of the acceleration as the first guess. (A quadratic one
         // saves 23-30 % of the force evaluations near U_cr but, at the default tolerance,
         // flipped a growth rate's sign on a sampling-study model: BENCHMARKS.md, "Flutter".)
