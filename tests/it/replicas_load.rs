@@ -75,6 +75,8 @@ struct Seen {
     retry_after: bool,
     took: Duration,
     version: Option<u64>,
+    /// The body of an answer the test does not expect, to say why in its failure.
+    unexpected: Option<String>,
 }
 
 #[test]
@@ -103,6 +105,7 @@ fn the_database_stopped_and_restarted_under_load_costs_only_documented_503s() {
             retry_after: r.header("retry-after").is_some(),
             took,
             version,
+            unexpected: (![200, 201, 503].contains(&r.status)).then(|| r.body.clone()),
         });
     };
     std::thread::scope(|s| {
@@ -168,7 +171,10 @@ fn the_database_stopped_and_restarted_under_load_costs_only_documented_503s() {
                 assert!(x.retry_after, "a 503 without Retry-After");
                 assert!(x.took < Duration::from_secs(5), "a 503 after {:?}", x.took);
             }
-            (w, st) => panic!("{w} answered {st} during the outage"),
+            (w, st) => panic!(
+                "{w} answered {st} during the outage: {}",
+                x.unexpected.as_deref().unwrap_or_default()
+            ),
         }
     }
     let trained: Vec<u64> = seen.iter().filter_map(|x| x.version).collect();
