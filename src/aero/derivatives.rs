@@ -168,18 +168,10 @@ impl Bands {
         for i in 0..table.len() {
             let v = table.reduced_velocity[i];
             let d = table.row(i);
-            let [h1, h4, a1, a4] = heave.half_width([d.H1, d.H4, d.A1, d.A4], h0);
-            let [h2, h3, a2, a3] = pitch.half_width([d.H2, d.H3, d.A2, d.A3], a0);
-            let w = Derivatives {
-                H1: h1,
-                H2: h2,
-                H3: h3,
-                H4: h4,
-                A1: a1,
-                A2: a2,
-                A3: a3,
-                A4: a4,
-            };
+            let mut w = Derivatives::default();
+            for (m, c, amp) in [(Motion::Heave, heave, h0), (Motion::Pitch, pitch, a0)] {
+                w.set_motion(m, c.half_width(d.motion(m), amp));
+            }
             lower.push(v, &d.offset(&w, -1.0));
             upper.push(v, &d.offset(&w, 1.0));
         }
@@ -202,6 +194,25 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
         .sum();
     let r2v = if sst > 0.0 { 1.0 - sse / sst } else { 0.0 };
     (x[(1, 0)], x[(2, 0)], r2v)
+}
+
+impl Derivatives {
+    /// The four derivatives of motion `m` in [`harmonic_fit`]'s order: (H1, H4, A1, A4)
+    /// for heave, (H2, H3, A2, A3) for pitch.
+    pub fn motion(&self, m: Motion) -> [f64; 4] {
+        match m {
+            Motion::Heave => [self.H1, self.H4, self.A1, self.A4],
+            Motion::Pitch => [self.H2, self.H3, self.A2, self.A3],
+        }
+    }
+
+    /// Sets the four derivatives of motion `m` from `d` in [`harmonic_fit`]'s order.
+    pub fn set_motion(&mut self, m: Motion, d: [f64; 4]) {
+        match m {
+            Motion::Heave => [self.H1, self.H4, self.A1, self.A4] = d,
+            Motion::Pitch => [self.H2, self.H3, self.A2, self.A3] = d,
+        }
+    }
 }
 
 /// Four derivatives of motion `m` at `v_r` from `forces` (C_L, C_M of the motion's
@@ -319,14 +330,13 @@ pub fn extract(
             let amp = if m == Motion::Heave { h0 } else { a0 };
             let mut forces = |f: &[f64; 3]| model.single(m, f, &mut scratch);
             let (d, r2) = harmonic_fit(&mut forces, m, b, u, v_r, amp);
+            out.set_motion(m, d);
             match m {
                 Motion::Heave => {
-                    (out.H1, out.H4, out.A1, out.A4) = (d[0], d[1], d[2], d[3]);
                     q.lift_heave.push(r2[0]);
                     q.moment_heave.push(r2[1]);
                 }
                 Motion::Pitch => {
-                    (out.H2, out.H3, out.A2, out.A3) = (d[0], d[1], d[2], d[3]);
                     q.lift_pitch.push(r2[0]);
                     q.moment_pitch.push(r2[1]);
                 }

@@ -3,6 +3,8 @@
 use super::records::SectionDto;
 use crate::aero::calibration::BAND_LEVEL;
 use crate::aero::model::{Form, Networks};
+use crate::aero::records::Motion;
+use crate::aero::theodorsen::Derivatives;
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::store::{Skipped, StoredModel};
 use serde::{Deserialize, Serialize};
@@ -165,6 +167,21 @@ pub struct DerivativeWidths {
     pub A4: f64,
 }
 
+impl From<Derivatives> for DerivativeWidths {
+    fn from(d: Derivatives) -> Self {
+        Self {
+            H1: d.H1,
+            H2: d.H2,
+            H3: d.H3,
+            H4: d.H4,
+            A1: d.A1,
+            A2: d.A2,
+            A3: d.A3,
+            A4: d.A4,
+        }
+    }
+}
+
 /// The model summary of the API.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModelSummary {
@@ -270,16 +287,11 @@ impl ModelSummary {
                         pitch: cp.groups,
                     },
                     conformal: ch.is_conformal() && cp.is_conformal(),
-                    // The calibrations' order: heave [H1, H4, A1, A4], pitch [H2, H3, A2, A3].
-                    relative_half_width: DerivativeWidths {
-                        H1: ch.scale[0],
-                        H2: cp.scale[0],
-                        H3: cp.scale[1],
-                        H4: ch.scale[1],
-                        A1: ch.scale[2],
-                        A2: cp.scale[2],
-                        A3: cp.scale[3],
-                        A4: ch.scale[3],
+                    relative_half_width: {
+                        let mut w = Derivatives::default();
+                        w.set_motion(Motion::Heave, ch.scale);
+                        w.set_motion(Motion::Pitch, cp.scale);
+                        w.into()
                     },
                 }
             }),
