@@ -35,6 +35,9 @@ fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
 struct Scores {
     /// TF error [median, max].
     tf: [f64; 2],
+    /// TF error [median, max] with the derivatives at the smallest and at the largest
+    /// trained amplitudes (the default is the middle): how amplitude-dependent the fit is.
+    tf_at_extremes: [[f64; 2]; 2],
     /// Fraction of (v_r, derivative) points whose oracle is inside the band.
     coverage: f64,
     /// Median band half-width over median absolute error.
@@ -136,6 +139,11 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 ..Scores::default()
             };
             s.tf = study::score(&model, &grid).expect("extraction").1;
+            s.tf_at_extremes = [0, 1].map(|end| {
+                let (h, a) = (model.heave.amplitude[end], model.pitch.amplitude[end]);
+                let ex = extract(&model, &grid, Some(h), Some(a), Control::none());
+                study::tf_error(&ex.expect("extraction").table)
+            });
             (s.coverage, s.width_ratio) = band_scores(&model, &grid);
             let ex =
                 extract(&model, &flutter_grid, None, None, Control::none()).expect("extraction");
@@ -211,6 +219,13 @@ fn report(label: &str, scores: &[&Scores]) {
         "per-case max TF error:    {}",
         pct(study::median_p90(&col(&|s| vec![s.tf[1]])))
     );
+    for (end, name) in ["smallest", "largest"].into_iter().enumerate() {
+        println!(
+            "at the {name} trained amplitudes, median TF error {}, max {}",
+            pct(study::median_p90(&col(&|s| vec![s.tf_at_extremes[end][0]]))),
+            pct(study::median_p90(&col(&|s| vec![s.tf_at_extremes[end][1]])))
+        );
+    }
     let cov = col(&|s| vec![s.coverage]);
     println!(
         "band coverage: mean {:.1} %, lowest {:.1} %; half-width / error: median {:.2}",
