@@ -2942,7 +2942,9 @@ components:
           - number
           - 'null'
           format: double
-          description: Dominant pitch frequency over the second half (Hz).
+          description: |-
+            Frequency (Hz) of the mode that dominates the end of the run (a matrix-pencil fit
+            of both motions over the second half), as the flutter search's simulations report.
         growth_rate:
           type: number
           format: double

@@ -8,7 +8,9 @@
 //! the motion has not died out (to under 1 % of its start).
 
 use super::structure::Modal;
-use super::time_domain::{Integrator, SimulationOptions, energy, mode_warnings, slope};
+use super::time_domain::{
+    Integrator, SimulationOptions, energy, mode_frequency, mode_warnings, slope,
+};
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;
@@ -70,7 +72,8 @@ pub struct Response {
     /// Growth rate (1/s) of the structural energy envelope over the run's second half
     /// (of the whole run when it left the trained amplitudes first).
     pub growth_rate: f64,
-    /// Dominant pitch frequency over the second half (Hz).
+    /// Frequency (Hz) of the mode that dominates the end of the run (a matrix-pencil fit
+    /// of both motions over the second half, as the flutter search's simulations).
     pub frequency: Option<f64>,
     /// The limit cycle the run settled on, if it did.
     pub limit_cycle: Option<LimitCycle>,
@@ -237,9 +240,11 @@ pub fn respond(
     let w = als.len() / 5;
     let start = opts.initial[1].abs().max(0.01 * a_max);
     out.at_rest = !out.left_domain && w >= 16 && peak(&als[als.len() - w..]) < 0.01 * start;
-    let half = &als[als.len() / 2..];
-    if !out.at_rest && half.len() >= 16 {
-        out.frequency = dominant_frequency(half, dt);
+    let half = als.len() / 2;
+    if !out.at_rest && als.len() - half >= 16 {
+        let scaled = |v: &[f64], by: f64| v[half..].iter().map(|x| x / by).collect::<Vec<_>>();
+        let (h, a) = (scaled(&hs, scale[0]), scaled(&als, scale[1]));
+        out.frequency = mode_frequency(s, dt, &h, &a);
     }
     if !out.left_domain && !out.at_rest && w >= 16 {
         let (prev, last) = (

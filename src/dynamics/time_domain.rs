@@ -342,6 +342,19 @@ fn modal_band(s: &Modal) -> [f64; 2] {
     [0.5 * lo / (2.0 * PI), 1.5 * hi / (2.0 * PI)]
 }
 
+/// The frequency (Hz) of the mode of `s` that dominates the end of a run sampled every `dt`
+/// seconds, from heave and pitch each divided by its scale (the trained amplitude): a
+/// matrix-pencil fit ([`pencil::dominant_frequency`]) inside [`modal_band`], so that two
+/// modes still present, a slow drift or a non-linear model's harmonics do not decide it.
+pub(crate) fn mode_frequency(s: &Modal, dt: f64, heave: &[f64], pitch: &[f64]) -> Option<f64> {
+    pencil::dominant_frequency(
+        &[heave, pitch],
+        dt,
+        2.0 * PI / s.omega_a / dt,
+        modal_band(s),
+    )
+}
+
 /// Simulates the section at wind speed `u` from an initial pitch displacement.
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
     let dt = opts.dt.unwrap_or(2.0 * PI / s.omega_a / 100.0);
@@ -402,12 +415,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     Simulation {
         wind_speed: u,
         growth_rate,
-        frequency: pencil::dominant_frequency(
-            &[&history[0], &history[1]],
-            dt,
-            2.0 * PI / s.omega_a / dt,
-            modal_band(s),
-        ),
+        frequency: mode_frequency(s, dt, &history[0], &history[1]),
         left_domain,
         steps: done,
         unconverged_steps: unconverged,

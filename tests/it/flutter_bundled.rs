@@ -113,3 +113,39 @@ fn stable_below_and_unstable_above_the_critical_speed() {
     assert!(!above.stable() && above.growth_rate > 0.0, "{above:?}");
     assert_eq!(below.unconverged_steps + above.unconverged_steps, 0);
 }
+
+/// A response history at the time-domain U_cr reports the frequency the search found
+/// there: both come from the same integration and the same estimator (the matrix pencil
+/// of both motions). Measured 0.19115 against 0.19119 Hz; 1e-3 leaves room for the
+/// different record lengths (the response's second half, the search's last 600 thinned
+/// samples).
+#[test]
+fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
+    use aeroelm::dynamics::response::{ResponseOptions, respond};
+    let m = bundled();
+    let s = structure(0.01).modal("structure").unwrap();
+    let r = time_domain_search(
+        m,
+        &s,
+        &SearchOptions::default(),
+        Control::none(),
+        Par::rayon(2),
+    )
+    .unwrap();
+    let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+    let opts = ResponseOptions {
+        wind_speed: u,
+        // The search's run: 40 heave periods from half the largest trained pitch.
+        duration: 400.0,
+        initial: [0.0, 0.5 * m.pitch.amplitude[1]],
+        dt: None,
+        every: 100,
+    };
+    let resp = respond(m, &s, &opts, Control::none()).unwrap();
+    let got = resp.frequency.unwrap();
+    eprintln!("search f {f:.5} at {u:.3} m/s; response f {got:.5}");
+    assert!(
+        (got / f - 1.0).abs() < 1e-3,
+        "response {got} against search {f}"
+    );
+}

@@ -74,7 +74,8 @@ pub struct ResponseDto {
     pub moment: Vec<f64>,
     /// Growth rate (1/s) of the energy envelope over the run's second half.
     pub growth_rate: f64,
-    /// Dominant pitch frequency over the second half (Hz).
+    /// Frequency (Hz) of the mode that dominates the end of the run (a matrix-pencil fit
+    /// of both motions over the second half), as the flutter search's simulations report.
     pub frequency: Option<f64>,
     /// The limit cycle the run settled on (the last two fifths' pitch peaks within 1 %),
     /// or null.
