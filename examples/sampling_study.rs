@@ -7,9 +7,9 @@
 //!
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
-//! `STUDY_TOLERANCE` (the selection rule's), `STUDY_TIME_DOMAIN` (1; 0 skips it),
-//! `STUDY_PAPER` (1: the paper's sampling alone), `STUDY_CACHE` (a folder for the trained
-//! models).
+//! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
+//! 5), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! `STUDY_CACHE` (a folder for the trained models).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::study::{self, StudyCase};
@@ -93,8 +93,8 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         return fit();
     };
     let file = std::path::Path::new(&dir).join(format!(
-        "case-{seed}-{}-{}-e{}-t{:?}.aeroelm",
-        case.index, case.noise, options.ensemble, options.tolerance
+        "case-{seed}-{}-{}-e{}-t{:?}-k{}.aeroelm",
+        case.index, case.noise, options.ensemble, options.tolerance, options.folds
     ));
     if let Ok(bytes) = std::fs::read(&file) {
         return decode(&bytes).expect("cached study model").model;
@@ -282,6 +282,7 @@ fn main() {
     let time_domain = env("STUDY_TIME_DOMAIN", 1) == 1;
     let mut options = TrainingOptions::default();
     options.ensemble = env("STUDY_ENSEMBLE", options.ensemble);
+    options.folds = env("STUDY_FOLDS", options.folds);
     options.tolerance = std::env::var("STUDY_TOLERANCE")
         .ok()
         .map(|v| v.parse().expect("STUDY_TOLERANCE"));
