@@ -5,25 +5,32 @@ use crate::common::{bundled, structure};
 
 use aeroelm::aero::derivatives::extract;
 use aeroelm::control::Control;
+use aeroelm::dynamics::frequency::FlutterResult;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::structure::Modal;
 use aeroelm::dynamics::time_domain::SimulationOptions;
 use faer::Par;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-#[test]
-fn time_domain_search_meets_the_oracle_within_1_percent() {
-    let s = structure(0.01).modal("structure").unwrap();
-    let t = Instant::now();
-    let r = time_domain_search(
+/// The default time-domain search of the bundled model on the reference structure.
+fn default_search(s: &Modal) -> FlutterResult {
+    time_domain_search(
         bundled(),
-        &s,
+        s,
         &SearchOptions::default(),
         Control::none(),
         Par::rayon(2),
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn time_domain_search_meets_the_oracle_within_1_percent() {
+    let s = structure(0.01).modal("structure").unwrap();
+    let t = Instant::now();
+    let r = default_search(&s);
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
     eprintln!(
         "time domain: U_cr {u:.3} f {f:.5} in {:.2} s, {} simulations, warnings {:?}",
@@ -124,20 +131,14 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
     use aeroelm::dynamics::response::{ResponseOptions, respond};
     let m = bundled();
     let s = structure(0.01).modal("structure").unwrap();
-    let r = time_domain_search(
-        m,
-        &s,
-        &SearchOptions::default(),
-        Control::none(),
-        Par::rayon(2),
-    )
-    .unwrap();
+    let r = default_search(&s);
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+    // The search's own run: its heave periods, from its fraction of the largest pitch.
+    let run = SearchOptions::default().simulation;
     let opts = ResponseOptions {
         wind_speed: u,
-        // The search's run: 40 heave periods from half the largest trained pitch.
-        duration: 400.0,
-        initial: [0.0, 0.5 * m.pitch.amplitude[1]],
+        duration: run.heave_periods * 2.0 * std::f64::consts::PI / s.omega_h,
+        initial: [0.0, run.initial_fraction * m.pitch.amplitude[1]],
         dt: None,
         every: 100,
     };
