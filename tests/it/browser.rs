@@ -165,7 +165,7 @@ fn installed() -> bool {
 fn records(s: &Server, req: &Value, name: &str) -> PathBuf {
     let (st, body) = s.json("POST", "/reference/flat-plate/records", req);
     assert_eq!(st, 200, "{body}");
-    let path = std::env::temp_dir().join(format!("aeroelm-{name}-{}.json", std::process::id()));
+    let path = crate::common::scratch_path(&format!("{name}.json"));
     std::fs::write(&path, body.to_string()).unwrap();
     path
 }

@@ -6,7 +6,7 @@ use aeroelm::store::fs::FsStore;
 use aeroelm::store::{ModelStore, StoreError, StoredModel, valid_id};
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("aeroelm-store-{name}-{}", std::process::id()));
+    let d = crate::common::scratch_path(&format!("store-{name}"));
     let _ = std::fs::remove_dir_all(&d);
     d
 }
