@@ -836,6 +836,14 @@ paths:
         required: false
         schema:
           $ref: '#/components/schemas/ModelForm'
+      - name: features
+        in: query
+        description: |-
+          `plain` (default) or `homogeneous` hidden features (see the JSON body's
+          `training.features`).
+        required: false
+        schema:
+          $ref: '#/components/schemas/HiddenFeatures'
       requestBody:
         content:
           application/json:
@@ -2043,6 +2051,12 @@ components:
           type: number
           format: double
           description: v_r = U / (f B).
+    HiddenFeatures:
+      type: string
+      description: What the hidden neurons compute from the scaled motion inputs z.
+      enum:
+      - plain
+      - homogeneous
     InitialDto:
       type: object
       description: Initial displacements, at rest.
@@ -2486,6 +2500,7 @@ components:
       - created_at
       - section
       - form
+      - features
       - components
       - rows
       - domain
@@ -2516,6 +2531,9 @@ components:
           type: integer
           description: Networks per motion (their mean is the prediction).
           minimum: 0
+        features:
+          $ref: '#/components/schemas/HiddenFeatures'
+          description: What the networks' hidden neurons compute (all networks of a model share it).
         form:
           $ref: '#/components/schemas/ModelForm'
           description: The model form.
@@ -3399,6 +3417,15 @@ components:
             Networks per motion differing by seed, 1..=32 (default 1); the model predicts
             their mean.
           minimum: 0
+        features:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/HiddenFeatures'
+            description: |-
+              What the hidden neurons compute: `plain` (default, the classic ELM) or
+              `homogeneous` (derivatives and flutter from harmonic records more accurate,
+              especially at small amplitudes; forces under arbitrary, non-harmonic motion much
+              worse: see BENCHMARKS.md, "Homogeneous features").
         folds:
           type:
           - integer

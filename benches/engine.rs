@@ -7,12 +7,14 @@
 //! in a child process that reports its own peak RSS; the default training (selection,
 //! ensemble, band calibration) side by side with one fixed 1000-neuron training of the
 //! same records at 48,000 and 120,000 rows per motion. `AEROELM_BENCH=fit,select,paper,training`
-//! picks parts; `AEROELM_PYTHON` names the interpreter (default python3).
+//! picks parts; `AEROELM_PYTHON` names the interpreter (default python3). The engine
+//! parts use plain features, the numpy reference's; the training part the defaults.
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::records::{Motion, Record, Sampling};
 use aeroelm::aero::training::{Inputs, training_arrays};
 use aeroelm::control::Control;
+use aeroelm::elm::hidden::Features;
 use aeroelm::elm::{self, Dataset, FitParams, PathChoice, SelectionParams, SolvePath};
 use faer::{MatRef, Par};
 use std::io::Write;
@@ -115,12 +117,13 @@ fn bench_fit(par: Par) {
         neurons: 1000,
         regularization: 1e-3,
         seed: 1,
+        features: Features::Plain,
     };
     let mut arrays = Vec::new();
     for m in Motion::ALL {
         let a = training_arrays(&section, &recs, Inputs::Single(m), &Sampling::default()).unwrap();
         let (x, y, g) = (a.inputs, a.targets, a.groups);
-        let layer = elm::hidden::HiddenLayer::random(3, p.neurons, p.seed);
+        let layer = elm::hidden::HiddenLayer::random(3, p.neurons, p.seed, p.features);
         write_npy(&dir.join(format!("{}_x.npy", m.name())), x.as_ref());
         write_npy(&dir.join(format!("{}_y.npy", m.name())), y.as_ref());
         write_npy(
@@ -202,6 +205,7 @@ fn bench_select(par: Par) {
         neurons: 1000,
         regularization: 1e-3,
         seed: 1,
+        features: Features::Plain,
     };
     let t = Instant::now();
     elm::fit(&data, &p, par).unwrap();
@@ -223,6 +227,7 @@ fn bench_select(par: Par) {
         tolerance: 0.01,
         seed: 1,
         train_only: Vec::new(),
+        features: Features::Plain,
     };
     let t = Instant::now();
     let (_, report) = elm::select(&data, &sp, Control::none(), par).unwrap();
@@ -268,6 +273,7 @@ fn paper_scale_child(par: Par) {
             neurons: 1890,
             regularization: lambda,
             seed: 1,
+            features: Features::Plain,
         };
         let t = Instant::now();
         let m = elm::fit(&data, &p, par).unwrap();

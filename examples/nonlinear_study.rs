@@ -5,7 +5,8 @@
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
 //! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
-//! NL_NEURON_GRID, comma-separated; NL_LAMBDA, a fixed lambda).
+//! NL_NEURON_GRID, comma-separated; NL_LAMBDA, a fixed lambda; NL_HOMOGENEOUS=1,
+//! homogeneous hidden features instead of the default plain ones).
 
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
@@ -17,6 +18,7 @@ use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Modal;
 use aeroelm::dynamics::structure::Structure;
 use aeroelm::dynamics::time_domain::SimulationOptions;
+use aeroelm::elm::hidden::Features;
 use faer::Par;
 use std::time::Instant;
 
@@ -82,6 +84,10 @@ fn main() {
             form: Some(choice),
             neuron_grid: grid,
             regularization: lambda.map_or(Choice::Auto, Choice::Fixed),
+            features: match std::env::var("NL_HOMOGENEOUS").as_deref() {
+                Ok("1") => Features::Homogeneous,
+                _ => Features::Plain,
+            },
             ..TrainingOptions::default()
         };
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();

@@ -8,7 +8,7 @@
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
-//! 5), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! 5), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
 //! `STUDY_CACHE` (a folder for the trained models).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
@@ -18,6 +18,7 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::elm::hidden::Features;
 use aeroelm::store::StoredModel;
 use aeroelm::store::record::{decode, encode};
 use faer::Par;
@@ -93,8 +94,13 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         return fit();
     };
     let file = std::path::Path::new(&dir).join(format!(
-        "case-{seed}-{}-{}-e{}-t{:?}-k{}.aeroelm",
-        case.index, case.noise, options.ensemble, options.tolerance, options.folds
+        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}.aeroelm",
+        case.index,
+        case.noise,
+        options.ensemble,
+        options.tolerance,
+        options.folds,
+        options.features
     ));
     if let Ok(bytes) = std::fs::read(&file) {
         return decode(&bytes).expect("cached study model").model;
@@ -283,6 +289,9 @@ fn main() {
     let mut options = TrainingOptions::default();
     options.ensemble = env("STUDY_ENSEMBLE", options.ensemble);
     options.folds = env("STUDY_FOLDS", options.folds);
+    if env("STUDY_HOMOGENEOUS", 0) == 1 {
+        options.features = Features::Homogeneous;
+    }
     options.tolerance = std::env::var("STUDY_TOLERANCE")
         .ok()
         .map(|v| v.parse().expect("STUDY_TOLERANCE"));

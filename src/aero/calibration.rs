@@ -21,6 +21,7 @@ use super::derivatives::{harmonic_fit, scanlan_fit};
 use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
+use crate::elm::hidden::Features;
 use crate::elm::select::{TargetGrid, assign_folds, refit_member};
 use crate::elm::{Dataset, ElmError, Scratch};
 use faer::Par;
@@ -107,6 +108,8 @@ pub struct CalibrationInput<'a> {
     pub folds: usize,
     /// Seed of the folds and of the fold networks.
     pub seed: u64,
+    /// The fold networks' hidden features (the model's).
+    pub features: Features,
     /// The selection's choice per target.
     pub targets: &'a [TargetGrid],
     /// Chord B (m).
@@ -137,7 +140,14 @@ pub fn calibrate(
         let rows: Vec<usize> = train.into_iter().step_by(stride).collect();
         let (xt, yt, groups) = data.take_rows(&rows);
         let fold_data = Dataset::new(xt.as_ref(), yt.as_ref(), &groups)?;
-        let elm = refit_member(&fold_data, input.targets, input.seed, control, par)?;
+        let elm = refit_member(
+            &fold_data,
+            input.targets,
+            input.seed,
+            input.features,
+            control,
+            par,
+        )?;
         let mut held: Vec<usize> = (0..data.rows())
             .filter(|&r| fold_of_row[r] == k)
             .map(|r| data.groups()[r])

@@ -8,6 +8,7 @@ use super::calibration::Calibration;
 use super::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
 use super::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion, Section};
 use super::training::engine;
+use crate::elm::hidden::Features;
 use crate::elm::{Elm, Scratch, SelectionReport};
 use faer::{Mat, Par};
 
@@ -81,6 +82,17 @@ impl Form {
             Form::Superposed { heave, pitch } => vec![("heave", heave), ("pitch", pitch)],
             Form::Coupled(n) => vec![("coupled", n)],
         }
+    }
+
+    /// What the networks' hidden neurons compute; `None` when they differ (no training
+    /// makes such a model).
+    pub fn features(&self) -> Option<Features> {
+        let mut kinds = self
+            .networks()
+            .into_iter()
+            .flat_map(|(_, n)| n.members.iter().map(|e| e.hidden.features()));
+        let first = kinds.next()?;
+        kinds.all(|f| f == first).then_some(first)
     }
 }
 
@@ -316,7 +328,7 @@ impl SectionModel {
             u,
             dt,
         };
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<String> = self.features_warning().into_iter().collect();
         // Per motion, its features (zero when absent).
         let mut feats = [Mat::zeros(n, 3), Mat::zeros(n, 3)];
         for (k, m) in Motion::ALL.into_iter().enumerate() {
@@ -377,6 +389,20 @@ impl SectionModel {
             cm,
             components: comps,
             warnings,
+        })
+    }
+}
+
+impl SectionModel {
+    /// The caveat of homogeneous networks, for every answer built from time histories:
+    /// they are exact where the records are (harmonic motion), and extrapolate badly
+    /// off those states (measured in BENCHMARKS.md, "Homogeneous features").
+    pub fn features_warning(&self) -> Option<String> {
+        (self.form.features() == Some(Features::Homogeneous)).then(|| {
+            "homogeneous hidden features: forces are fitted for harmonic motion like the records'; \
+             under motion of several frequencies or with transients they can be far off \
+             (train with plain features for arbitrary motion)"
+                .to_string()
         })
     }
 }

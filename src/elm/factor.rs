@@ -32,8 +32,9 @@ pub fn block_rows(width: usize) -> usize {
 }
 
 /// Gram-path safety factor kappa: the normal equations are used only where
-/// `lambda^2 >= kappa * eps * rows * neurons`. Since every entry of H lies in (0, 1),
-/// `rows * neurons >= ||H||_F^2 >= s_max^2`, so this is a conservative form of
+/// `lambda^2 >= kappa * eps * rows * neurons`. Since every entry of H lies in (0, 1)
+/// (homogeneous features: in (0, r_i), and the mean of r_i^2 over the scaled rows is 1),
+/// `rows * neurons >= ||H||_F^2 >= s_max^2` (on a subset of rows, about), so this is a conservative form of
 /// `lambda^2 >> eps * s_max^2`. The relative change of fitted values between the two
 /// paths is bounded by about `eps * s_max^2 / lambda^2 <= 1 / kappa`; measured on harmonic
 /// data it is about `3e-3 / kappa` of a target's standard deviation, i.e. ~1e-4 at the

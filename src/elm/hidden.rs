@@ -1,11 +1,41 @@
-//! The random hidden layer H = sigmoid(X~ W + b).
+//! The random hidden layer H = sigmoid(X~ W + b), or its amplitude-homogeneous variant
+//! (see [`Features`]).
 
 use super::activation::sigmoid;
 use super::random::NormalStream;
 use faer::reborrow::ReborrowMut;
-use faer::{MatMut, MatRef, Par};
+use faer::{Mat, MatMut, MatRef, Par};
 
-/// Input weights W (inputs x neurons) and biases b, i.i.d. N(0, 1).
+/// What the hidden neurons compute from the scaled inputs z (d of them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Features {
+    /// h_j = sigmoid(z . w_j + b_j), z the z-scored inputs (the classic ELM).
+    Plain,
+    /// h_j = r sigmoid((z / r) . w_j + r w_j,d+1 + b_j), with r = |z| / sqrt(d) and z the
+    /// inputs divided by their RMS (no centring, so zero motion stays at the origin).
+    ///
+    /// Why: the inputs are the motion and its two derivatives, and a harmonic motion's
+    /// frequency is only in the ratios between them, so a linear section's force is a
+    /// degree-one homogeneous function of z whose gain depends on the direction z / r.
+    /// Near z = 0 a smooth network is nearly linear and cannot have a direction-dependent
+    /// gain: the plain layer fits small amplitudes (where flutter starts) worst. Here the
+    /// neurons see the direction and the amplitude r separately and scale with r, so a
+    /// linear section is represented equally well at every amplitude, and a non-linear
+    /// one through the r input. Measured in the sampling study (BENCHMARKS.md).
+    Homogeneous,
+}
+
+impl Features {
+    /// Inputs the neurons' weights act on: d, or d + 1 with the amplitude.
+    pub fn layer_inputs(self, inputs: usize) -> usize {
+        match self {
+            Features::Plain => inputs,
+            Features::Homogeneous => inputs + 1,
+        }
+    }
+}
+
+/// Input weights W (layer inputs x neurons) and biases b, i.i.d. N(0, 1).
 ///
 /// Invariant: the layer of `n` neurons drawn from a seed is the first `n` neurons of any
 /// larger layer drawn from the same seed (each neuron draws its `inputs` weights and then
@@ -14,7 +44,8 @@ use faer::{MatMut, MatRef, Par};
 #[derive(Debug, Clone, PartialEq)]
 pub struct HiddenLayer {
     inputs: usize,
-    /// Row-major `inputs x neurons`: the weights of input `d` are contiguous, so that the
+    features: Features,
+    /// Row-major `layer inputs x neurons`: the weights of input `d` are contiguous, so that the
     /// single-sample activation loop runs over neurons with unit stride.
     weights: Vec<f64>,
     bias: Vec<f64>,
@@ -22,41 +53,55 @@ pub struct HiddenLayer {
 
 impl HiddenLayer {
     /// Draws a layer of `neurons` neurons for `inputs` inputs from `seed`.
-    pub fn random(inputs: usize, neurons: usize, seed: u64) -> Self {
+    pub fn random(inputs: usize, neurons: usize, seed: u64, features: Features) -> Self {
         let mut stream = NormalStream::new(seed);
-        let mut weights = vec![0.0; inputs * neurons];
+        let width = features.layer_inputs(inputs);
+        let mut weights = vec![0.0; width * neurons];
         let mut bias = vec![0.0; neurons];
         for j in 0..neurons {
-            for d in 0..inputs {
+            for d in 0..width {
                 weights[d * neurons + j] = stream.next_normal();
             }
             bias[j] = stream.next_normal();
         }
         Self {
             inputs,
+            features,
             weights,
             bias,
         }
     }
 
-    /// A layer from its stored parts (row-major `inputs x neurons` weights and the
+    /// A layer from its stored parts (row-major `layer inputs x neurons` weights and the
     /// biases); refused when the lengths do not fit together.
-    pub fn from_parts(inputs: usize, weights: Vec<f64>, bias: Vec<f64>) -> Result<Self, String> {
-        if inputs == 0 || weights.len() != inputs * bias.len() {
+    pub fn from_parts(
+        inputs: usize,
+        features: Features,
+        weights: Vec<f64>,
+        bias: Vec<f64>,
+    ) -> Result<Self, String> {
+        let width = features.layer_inputs(inputs);
+        if inputs == 0 || weights.len() != width * bias.len() {
             return Err(format!(
-                "{} weights do not make {inputs} inputs x {} neurons",
+                "{} weights do not make {width} layer inputs x {} neurons",
                 weights.len(),
                 bias.len()
             ));
         }
         Ok(Self {
             inputs,
+            features,
             weights,
             bias,
         })
     }
 
-    /// The weights, row-major `inputs x neurons`.
+    /// What the neurons compute.
+    pub fn features(&self) -> Features {
+        self.features
+    }
+
+    /// The weights, row-major `layer inputs x neurons`.
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
@@ -80,23 +125,48 @@ impl HiddenLayer {
     pub fn truncated(&self, n: usize) -> Self {
         let total = self.neurons();
         let n = n.min(total);
-        let mut weights = Vec::with_capacity(self.inputs * n);
-        for d in 0..self.inputs {
+        let width = self.features.layer_inputs(self.inputs);
+        let mut weights = Vec::with_capacity(width * n);
+        for d in 0..width {
             weights.extend_from_slice(&self.weights[d * total..d * total + n]);
         }
         Self {
             inputs: self.inputs,
+            features: self.features,
             weights,
             bias: self.bias[..n].to_vec(),
         }
     }
 
     /// Fills `out` (rows x k, k <= neurons) with the activations of the first `k` neurons
-    /// for the standardised inputs `x` (rows x inputs). Columns are split across
+    /// for the scaled inputs `x` (rows x inputs). Columns are split across
     /// `par.degree()` threads.
-    pub fn activate_into(&self, x: MatRef<'_, f64>, out: MatMut<'_, f64>, par: Par) {
+    pub fn activate_into(&self, x: MatRef<'_, f64>, mut out: MatMut<'_, f64>, par: Par) {
+        debug_assert!(x.ncols() == self.inputs && x.nrows() == out.nrows());
+        match self.features {
+            Features::Plain => self.activate_plain(x, out, par),
+            Features::Homogeneous => {
+                let d = self.inputs;
+                let r: Vec<f64> = (0..x.nrows())
+                    .map(|i| amplitude((0..d).map(|c| x[(i, c)]), d))
+                    .collect();
+                let xa = Mat::from_fn(x.nrows(), d + 1, |i, k| {
+                    direction_and_amplitude(x[(i, k.min(d - 1))], r[i], k == d)
+                });
+                self.activate_plain(xa.as_ref(), out.rb_mut(), par);
+                for c in 0..out.ncols() {
+                    for (i, &ri) in r.iter().enumerate() {
+                        out[(i, c)] *= ri;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The activations of the neurons' own (layer) inputs.
+    fn activate_plain(&self, x: MatRef<'_, f64>, out: MatMut<'_, f64>, par: Par) {
         let k = out.ncols();
-        debug_assert!(k <= self.neurons() && x.ncols() == self.inputs && x.nrows() == out.nrows());
+        debug_assert!(k <= self.neurons() && x.ncols() == self.weights.len() / self.neurons());
         let threads = par.degree().clamp(1, k.max(1));
         if threads == 1 || x.nrows() * k < 65_536 {
             self.activate_cols(x, out, 0);
@@ -123,6 +193,7 @@ impl HiddenLayer {
     fn activate_cols(&self, x: MatRef<'_, f64>, mut out: MatMut<'_, f64>, first: usize) {
         let total = self.neurons();
         let rows = x.nrows();
+        let width = x.ncols();
         for c in 0..out.ncols() {
             let j = first + c;
             let b = self.bias[j];
@@ -133,7 +204,7 @@ impl HiddenLayer {
                 .expect("column-major");
             let dst = col.as_slice_mut();
             dst.fill(b);
-            for d in 0..self.inputs {
+            for d in 0..width {
                 let w = self.weights[d * total + j];
                 let xd = x.col(d);
                 for (i, v) in dst.iter_mut().enumerate().take(rows) {
@@ -146,22 +217,56 @@ impl HiddenLayer {
         }
     }
 
-    /// Activations of all neurons for one standardised sample, written into `h`
+    /// Activations of all neurons for one scaled sample, written into `h`
     /// (length = neurons). Allocation-free; the loop over neurons vectorises.
     #[inline]
     pub fn activate_one(&self, x: &[f64], h: &mut [f64]) {
         let n = self.neurons();
         debug_assert!(x.len() == self.inputs && h.len() == n);
         h.copy_from_slice(&self.bias);
-        for (d, &xd) in x.iter().enumerate() {
+        let add = |h: &mut [f64], d: usize, v: f64| {
             let w = &self.weights[d * n..(d + 1) * n];
             for (hj, wj) in h.iter_mut().zip(w) {
-                *hj += wj * xd;
+                *hj += wj * v;
             }
-        }
+        };
+        let r = match self.features {
+            Features::Plain => {
+                for (d, &xd) in x.iter().enumerate() {
+                    add(h, d, xd);
+                }
+                1.0
+            }
+            Features::Homogeneous => {
+                let d = self.inputs;
+                let r = amplitude(x.iter().copied(), d);
+                for (k, &xk) in x.iter().enumerate() {
+                    add(h, k, direction_and_amplitude(xk, r, false));
+                }
+                add(h, d, r);
+                r
+            }
+        };
         for hj in h.iter_mut() {
-            *hj = sigmoid(*hj);
+            *hj = r * sigmoid(*hj);
         }
+    }
+}
+
+/// r = |z| / sqrt(d): 1 in the RMS over the scaled records.
+#[inline]
+fn amplitude(z: impl Iterator<Item = f64>, d: usize) -> f64 {
+    (z.map(|v| v * v).sum::<f64>() / d as f64).sqrt()
+}
+
+/// The homogeneous layer's input: the direction component z / r (0 at rest, where every
+/// neuron's output r sigmoid(..) vanishes anyway) or, for the extra input, r itself.
+#[inline]
+fn direction_and_amplitude(z: f64, r: f64, is_amplitude: bool) -> f64 {
+    match (is_amplitude, r > 0.0) {
+        (true, _) => r,
+        (false, true) => z / r,
+        (false, false) => 0.0,
     }
 }
 
@@ -170,26 +275,58 @@ mod tests {
     use super::*;
     use faer::Mat;
 
+    const BOTH: [Features; 2] = [Features::Plain, Features::Homogeneous];
+
     #[test]
     fn smaller_layer_is_a_prefix_of_a_larger_one() {
-        let big = HiddenLayer::random(3, 50, 7);
-        let small = HiddenLayer::random(3, 20, 7);
-        assert_eq!(big.truncated(20), small);
+        for f in BOTH {
+            let big = HiddenLayer::random(3, 50, 7, f);
+            let small = HiddenLayer::random(3, 20, 7, f);
+            assert_eq!(big.truncated(20), small);
+        }
     }
 
     #[test]
     fn batch_and_single_sample_activations_agree() {
-        let layer = HiddenLayer::random(3, 300, 1);
-        let x = Mat::from_fn(400, 3, |i, j| ((i * 7 + j * 3) as f64 * 0.01).sin() * 2.0);
-        let mut h = Mat::zeros(400, 300);
-        layer.activate_into(x.as_ref(), h.as_mut(), Par::rayon(2));
-        let mut one = vec![0.0; 300];
-        for i in [0, 17, 399] {
-            let xi: Vec<f64> = (0..3).map(|d| x[(i, d)]).collect();
-            layer.activate_one(&xi, &mut one);
-            for j in 0..300 {
-                assert!((one[j] - h[(i, j)]).abs() < 1e-15);
+        for f in BOTH {
+            let layer = HiddenLayer::random(3, 300, 1, f);
+            // Row 0 is the origin (r = 0), which the homogeneous layer maps to zero.
+            let x = Mat::from_fn(400, 3, |i, j| ((i * 7 + j * 3) as f64 * 0.01).sin() * 2.0);
+            let mut h = Mat::zeros(400, 300);
+            layer.activate_into(x.as_ref(), h.as_mut(), Par::rayon(2));
+            let mut one = vec![0.0; 300];
+            for i in [0, 17, 399] {
+                let xi: Vec<f64> = (0..3).map(|d| x[(i, d)]).collect();
+                layer.activate_one(&xi, &mut one);
+                for j in 0..300 {
+                    assert!((one[j] - h[(i, j)]).abs() < 1e-15, "{f:?}");
+                }
             }
+        }
+    }
+
+    #[test]
+    fn homogeneous_neurons_see_direction_and_amplitude_and_scale_with_it() {
+        let layer = HiddenLayer::random(3, 40, 5, Features::Homogeneous);
+        let (mut h, mut g) = (vec![0.0; 40], vec![0.0; 40]);
+        layer.activate_one(&[0.0; 3], &mut h);
+        assert!(h.iter().all(|&v| v == 0.0), "at rest every neuron is zero");
+        // Two points on one ray: h / r differs only through the amplitude input, and
+        // for the same r the neuron is r sigmoid(..) of the same argument.
+        let z = [0.3, -1.2, 0.5];
+        let r = amplitude(z.iter().copied(), 3);
+        layer.activate_one(&z, &mut h);
+        let plain = HiddenLayer::from_parts(
+            4,
+            Features::Plain,
+            layer.weights().to_vec(),
+            layer.bias().to_vec(),
+        )
+        .unwrap();
+        let u = [z[0] / r, z[1] / r, z[2] / r, r];
+        plain.activate_one(&u, &mut g);
+        for (a, b) in h.iter().zip(&g) {
+            assert!((a - r * b).abs() < 1e-15);
         }
     }
 }

@@ -5,7 +5,7 @@ use super::error::ElmError;
 #[cfg(test)]
 use super::factor::GRAM_SAFETY;
 use super::factor::{GramAccumulator, QrAccumulator, Svd, block_rows, gram_is_safe, gram_solve};
-use super::hidden::HiddenLayer;
+use super::hidden::{Features, HiddenLayer};
 use super::scaling::Standardizer;
 use crate::control::Control;
 use faer::reborrow::ReborrowMut;
@@ -23,6 +23,8 @@ pub struct FitParams {
     pub regularization: f64,
     /// Seed of the hidden layer.
     pub seed: u64,
+    /// What the hidden neurons compute.
+    pub features: Features,
 }
 
 impl FitParams {
@@ -191,8 +193,11 @@ pub(crate) struct Prepared {
 }
 
 impl Prepared {
-    pub fn new(data: &Dataset<'_>) -> Self {
-        let input_scaling = Standardizer::fit(data.inputs());
+    pub fn new(data: &Dataset<'_>, features: Features) -> Self {
+        let input_scaling = match features {
+            Features::Plain => Standardizer::fit(data.inputs()),
+            Features::Homogeneous => Standardizer::fit_rms(data.inputs()),
+        };
         let target_scaling = Standardizer::fit(data.targets());
         let mut x = Mat::zeros(data.rows(), data.inputs().ncols());
         let mut y = Mat::zeros(data.rows(), data.targets().ncols());
@@ -285,7 +290,7 @@ pub fn fit_with(
     par: Par,
 ) -> Result<Elm, ElmError> {
     params.check()?;
-    let prep = Prepared::new(data);
+    let prep = Prepared::new(data, params.features);
     let rows: Vec<usize> = (0..data.rows()).collect();
     fit_prepared(&prep, &rows, params, choice, ctl, par)
 }
@@ -302,7 +307,7 @@ pub(crate) fn fit_prepared(
     let n = params.neurons;
     let t = prep.targets();
     let lambda = params.regularization;
-    let layer = HiddenLayer::random(prep.x.ncols(), n, params.seed);
+    let layer = HiddenLayer::random(prep.x.ncols(), n, params.seed, params.features);
     let path = match choice {
         PathChoice::Force(p) => p,
         PathChoice::Auto if gram_is_safe(rows.len(), n, lambda) => SolvePath::Gram,
@@ -400,8 +405,8 @@ pub(crate) mod tests {
     fn recovers_a_target_in_the_span_of_h_exactly() {
         let x = harmonic_inputs(400);
         let data0 = Dataset::new(x.as_ref(), x.as_ref().subcols(0, 1), &[]).unwrap();
-        let prep = Prepared::new(&data0);
-        let layer = HiddenLayer::random(3, 25, 11);
+        let prep = Prepared::new(&data0, Features::Plain);
+        let layer = HiddenLayer::random(3, 25, 11, Features::Plain);
         let mut h = Mat::zeros(400, 25);
         layer.activate_into(prep.x.as_ref(), h.as_mut(), Par::Seq);
         // beta0 orthogonal to H^T 1, so that y = H beta0 has zero mean and stays in
@@ -421,6 +426,7 @@ pub(crate) mod tests {
             neurons: 25,
             regularization: 0.0,
             seed: 11,
+            features: Features::Plain,
         };
         let elm = fit(&data, &p, Par::Seq).unwrap();
         assert_eq!(elm.fits[0].path, SolvePath::Qr);
@@ -443,6 +449,7 @@ pub(crate) mod tests {
                 neurons: 40,
                 regularization: lambda,
                 seed: 3,
+                features: Features::Plain,
             };
             let elm = fit_with(
                 &data,
@@ -466,6 +473,7 @@ pub(crate) mod tests {
             neurons: 40,
             regularization: 1e8,
             seed: 3,
+            features: Features::Plain,
         };
         let elm = fit(&data, &p, Par::Seq).unwrap();
         let pred = elm.predict(x.as_ref(), Par::Seq).unwrap();
@@ -485,9 +493,10 @@ pub(crate) mod tests {
             neurons: 60,
             regularization: 0.0,
             seed: 5,
+            features: Features::Plain,
         };
         let elm = fit(&data, &p, Par::Seq).unwrap();
-        let prep = Prepared::new(&data);
+        let prep = Prepared::new(&data, Features::Plain);
         let mut h = Mat::zeros(30, 60);
         elm.hidden
             .activate_into(prep.x.as_ref(), h.as_mut(), Par::Seq);
@@ -552,6 +561,7 @@ pub(crate) mod tests {
                 neurons: n,
                 regularization: l,
                 seed: 0,
+                features: Features::Plain,
             };
             assert!(matches!(
                 fit(&data, &p, Par::Seq),
@@ -564,6 +574,7 @@ pub(crate) mod tests {
                 neurons: 5,
                 regularization: 0.1,
                 seed: 0,
+                features: Features::Plain,
             },
             Par::Seq,
         )
@@ -580,6 +591,7 @@ pub(crate) mod tests {
             neurons: 40,
             regularization: 0.1,
             seed: 1,
+            features: Features::Plain,
         };
         let flag = std::sync::atomic::AtomicBool::new(true);
         for path in [SolvePath::Qr, SolvePath::Gram] {
@@ -598,6 +610,7 @@ pub(crate) mod tests {
             neurons: 30,
             regularization: 1e-3,
             seed: 9,
+            features: Features::Plain,
         };
         let a = fit(&data, &p, Par::Seq).unwrap();
         assert_eq!(a, fit(&data, &p, Par::Seq).unwrap());
@@ -636,6 +649,7 @@ pub(crate) mod tests {
                 neurons: n,
                 regularization: lambda,
                 seed: 1,
+                features: Features::Plain,
             };
             let auto = fit(&data, &p, Par::rayon(2)).unwrap();
             assert_eq!(auto.fits[0].path, SolvePath::Gram);

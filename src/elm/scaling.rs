@@ -29,6 +29,23 @@ impl Standardizer {
         Self { mean, scale }
     }
 
+    /// The scale-only map x -> x / rms(x) (means 0), which keeps zero at zero: the
+    /// homogeneous layer needs the origin of the motion where it is.
+    pub fn fit_rms(data: MatRef<'_, f64>) -> Self {
+        let rows = data.nrows().max(1) as f64;
+        let scale = data
+            .col_iter()
+            .map(|col| {
+                let rms = (col.iter().map(|&x| x * x).sum::<f64>() / rows).sqrt();
+                if rms > 0.0 { rms } else { 1.0 }
+            })
+            .collect();
+        Self {
+            mean: vec![0.0; data.ncols()],
+            scale,
+        }
+    }
+
     /// Writes the standardised `src` into `dst` (same shape).
     pub fn apply(&self, src: MatRef<'_, f64>, mut dst: MatMut<'_, f64>) {
         for (j, (m, s)) in self.mean.iter().zip(&self.scale).enumerate() {

@@ -19,7 +19,7 @@
 use super::data::Dataset;
 use super::error::ElmError;
 use super::factor::{Svd, combine_r};
-use super::hidden::HiddenLayer;
+use super::hidden::{Features, HiddenLayer};
 use super::model::{Elm, Prepared, SolvePath, TargetFit, check_lambda, check_neurons};
 use super::random::shuffle;
 use crate::control::Control;
@@ -43,6 +43,8 @@ pub struct SelectionParams {
     /// reduced velocity, so that validation measures interpolation, which is what a model
     /// is asked for, and not extrapolation past the records).
     pub train_only: Vec<usize>,
+    /// What the hidden neurons compute.
+    pub features: Features,
 }
 
 /// Default neuron grid before the row cap: log-spaced over 10..1000. Larger networks
@@ -62,7 +64,9 @@ impl SelectionParams {
     /// The default selection for a data set of `rows` rows: [`DEFAULT_NEURONS`] up to
     /// rows / 4 (at least the first entry: a fold's training set then keeps three or more
     /// rows per neuron, and each count costs O(n^3) per fold), the default lambda grid,
-    /// 5 folds, 1% tolerance.
+    /// 5 folds, 1% tolerance, plain features (homogeneous ones fit harmonic records
+    /// better but generalise badly to arbitrary motion: BENCHMARKS.md, "Homogeneous
+    /// features").
     pub fn default_for(rows: usize, seed: u64) -> Self {
         let cap = (rows / 4).max(DEFAULT_NEURONS[0]);
         Self {
@@ -76,6 +80,7 @@ impl SelectionParams {
             tolerance: 0.01,
             seed,
             train_only: Vec::new(),
+            features: Features::Plain,
         }
     }
 
@@ -207,10 +212,10 @@ pub fn select(
         });
     }
     let fold_of_row = assign_folds(data.groups(), p.folds, p.seed, &p.train_only)?;
-    let prep = Prepared::new(data);
+    let prep = Prepared::new(data, p.features);
     let (k_folds, t) = (p.folds, prep.targets());
     let n_max = *p.neuron_grid.last().expect("non-empty");
-    let layer = HiddenLayer::random(prep.x.ncols(), n_max, p.seed);
+    let layer = HiddenLayer::random(prep.x.ncols(), n_max, p.seed, p.features);
     let rows_of: Vec<Vec<usize>> = (0..k_folds)
         .map(|k| (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect())
         .collect();
@@ -420,17 +425,19 @@ fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
 }
 
 /// Another network with the choices of a selection (each target's neurons and lambda) on
-/// a hidden layer drawn from `seed`: an ensemble member. One QR factor of all rows.
+/// a hidden layer of `features` drawn from `seed`: an ensemble member. One QR factor of
+/// all rows.
 pub fn refit_member(
     data: &Dataset<'_>,
     targets: &[TargetGrid],
     seed: u64,
+    features: Features,
     control: Control<'_>,
     par: Par,
 ) -> Result<Elm, ElmError> {
-    let prep = Prepared::new(data);
+    let prep = Prepared::new(data, features);
     let n_max = targets.iter().map(|g| g.neurons).max().unwrap_or(1);
-    let layer = HiddenLayer::random(prep.x.ncols(), n_max, seed);
+    let layer = HiddenLayer::random(prep.x.ncols(), n_max, seed, features);
     let rows: Vec<usize> = (0..data.rows()).collect();
     let full = prep.qr_factor(&layer, n_max, &rows, control, par)?;
     refit(
@@ -518,6 +525,7 @@ mod tests {
             tolerance: 0.01,
             seed: 17,
             train_only: Vec::new(),
+            features: Features::Plain,
         }
     }
 
@@ -576,7 +584,7 @@ mod tests {
         let (x, y, groups) = records();
         let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
         let (elm, report) = select(&data, &p, Control::none(), Par::Seq).unwrap();
-        let prep = Prepared::new(&data);
+        let prep = Prepared::new(&data, p.features);
         let folds = assign_folds(&groups, p.folds, p.seed, &p.train_only).unwrap();
         let mut worst: f64 = 0.0;
         for (ni, &n) in p.neuron_grid.iter().enumerate() {
@@ -589,6 +597,7 @@ mod tests {
                         neurons: n,
                         regularization: lambda,
                         seed: p.seed,
+                        features: Features::Plain,
                     };
                     let m = fit_prepared(
                         &prep,
@@ -627,6 +636,7 @@ mod tests {
                 neurons: g.neurons,
                 regularization: g.regularization,
                 seed: p.seed,
+                features: Features::Plain,
             };
             let qr = PathChoice::Force(SolvePath::Qr);
             let m = fit_prepared(&prep, &all, &fp, qr, Control::none(), Par::Seq).unwrap();

@@ -25,6 +25,7 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     let (st, m) = s.json("POST", "/models/nlc/train", &body);
     assert_eq!(st, 201, "{m}");
     assert_eq!(m["form"], "coupled");
+    assert_eq!(m["features"], "plain", "the default");
     assert!(m["selection"]["coupled"]["targets"].is_array(), "{m}");
     assert!(m["selection"]["heave"].is_null());
     assert_eq!(m["components"]["cl_h"], m["components"]["cl_a"]);

@@ -218,9 +218,22 @@ fn train_retrain_delete_and_restart_with_the_store_intact() {
     let v: Value = serde_json::from_str(&p).unwrap();
     assert_eq!(v["version"], 1);
     assert_eq!(v["components"]["cl_h"]["neurons"], 80);
-    let (st, _, p) = s.call("POST", "/models/deck-1/train", Some(&text), &auth);
+    assert_eq!(v["features"], "plain");
+    // The retraining with homogeneous features: its summary says so, and the restart
+    // below reads it back from the file with them.
+    body["training"]["features"] = json!("homogeneous");
+    let (st, _, p) = s.call(
+        "POST",
+        "/models/deck-1/train",
+        Some(&body.to_string()),
+        &auth,
+    );
     assert_eq!(st, 201);
-    assert_eq!(serde_json::from_str::<Value>(&p).unwrap()["version"], 2);
+    let v: Value = serde_json::from_str(&p).unwrap();
+    assert_eq!(
+        (v["version"].as_u64(), v["features"].as_str()),
+        (Some(2), Some("homogeneous"))
+    );
     let pred = json!({"wind_speed": 30.0, "dt": 0.3, "pitch": (0..40).map(|i| 0.03 * (i as f64 * 0.4).sin()).collect::<Vec<_>>()});
     let (st, before) = s.json("POST", "/models/deck-1/predict", &pred);
     assert_eq!(st, 200);
@@ -232,6 +245,11 @@ fn train_retrain_delete_and_restart_with_the_store_intact() {
     assert_eq!(list["models"].as_array().unwrap().len(), 2);
     let (_, after) = s.json("POST", "/models/deck-1/predict", &pred);
     assert_eq!(before, after);
+    assert!(
+        after["warnings"]
+            .to_string()
+            .contains("homogeneous hidden features")
+    );
     let (st, _, _) = s.call("DELETE", "/models/deck-1", None, &[]);
     assert_eq!(st, 401);
     let (st, _, _) = s.call(

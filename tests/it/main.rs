@@ -16,6 +16,7 @@ mod ensemble;
 mod flutter_bundled;
 mod flutter_oracle;
 mod gateway;
+mod homogeneous;
 mod hostile;
 mod http;
 mod modal_http;

@@ -152,6 +152,14 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(format::open(&bundled).unwrap().0, record::CURRENT_VERSION);
     let bundled = record::decode(&bundled).unwrap();
     assert!(bundled.model.calibration.is_some());
+    // Version 4 (the bundled file before the hidden features were recorded) loads as
+    // plain networks: the regenerated bundled model's, network for network. (Its bands
+    // are older: pooled per component, from before the per-derivative calibration.)
+    let v4 = fixture("flat-plate.v4.aeroelm");
+    assert_eq!(format::open(&v4).unwrap().0, 4);
+    let v4 = record::decode(&v4).unwrap();
+    assert_eq!(v4.model.form, bundled.model.form);
+    assert!(v4.model.calibration.is_some());
     let input = PredictionInput {
         wind_speed: 40.0,
         dt: 0.2,
@@ -165,4 +173,27 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.lift), bits(&b.lift));
     assert_eq!(bits(&a.moment), bits(&b.moment));
+}
+
+/// The hidden features are part of the file: homogeneous networks come back homogeneous,
+/// and a model whose networks disagree is refused instead of written half-true.
+#[test]
+fn hidden_features_round_trip_and_mixed_ones_are_refused() {
+    use aeroelm::elm::hidden::{Features, HiddenLayer};
+    use aeroelm::store::format::FormatError;
+    use aeroelm::store::record;
+    let mut m = stored("deck", 1);
+    let redraw = |e: &mut aeroelm::elm::Elm| {
+        let n = e.hidden.neurons();
+        e.hidden = HiddenLayer::random(e.inputs(), n, 3, Features::Homogeneous);
+    };
+    let mut nets = m.model.form.networks_mut();
+    nets[0].members.iter_mut().for_each(redraw);
+    let err = record::encode(&m).unwrap_err();
+    assert!(matches!(err, FormatError::Encode(_)), "{err}");
+    nets = m.model.form.networks_mut();
+    nets[1].members.iter_mut().for_each(redraw);
+    let back = record::decode(&record::encode(&m).unwrap()).unwrap();
+    assert_eq!(back, m);
+    assert_eq!(back.model.form.features(), Some(Features::Homogeneous));
 }

@@ -6,6 +6,7 @@ use super::error::AeroError;
 use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
 use crate::control::Control;
+use crate::elm::hidden::Features;
 use crate::elm::{self, Dataset, ElmError, FitParams, SelectionParams};
 use faer::Par;
 use std::time::Instant;
@@ -56,6 +57,9 @@ pub struct TrainingOptions {
     pub ensemble: usize,
     /// The selection rule's equivalence tolerance (default: [`SelectionParams::default_for`]).
     pub tolerance: Option<f64>,
+    /// What the hidden neurons compute (default: [`SelectionParams::default_for`]'s,
+    /// plain).
+    pub features: Features,
 }
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
@@ -94,6 +98,7 @@ impl Default for TrainingOptions {
             sampling: Sampling::default(),
             ensemble: 1,
             tolerance: None,
+            features: Features::Plain,
         }
     }
 }
@@ -235,6 +240,7 @@ fn train_networks(
                 neurons: n,
                 regularization: l,
                 seed: options.seed,
+                features: options.features,
             };
             let fit = elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par);
             (Some(fit.map_err(engine(context.clone()))?), None)
@@ -249,6 +255,7 @@ fn train_networks(
             p.folds = options.folds.min(held.max(2));
             p.train_only = train_only;
             p.tolerance = options.tolerance.unwrap_or(p.tolerance);
+            p.features = options.features;
             p.neuron_grid = match n {
                 Choice::Fixed(n) => vec![n],
                 Choice::Auto => options.neuron_grid.clone().unwrap_or(p.neuron_grid),
@@ -295,6 +302,7 @@ fn train_networks(
                 train_only: &p.train_only,
                 folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - p.train_only.len()),
                 seed: options.seed,
+                features: options.features,
                 targets: &report.targets,
                 width: section_width,
                 scored: &scored,
@@ -313,13 +321,17 @@ fn train_networks(
     for k in members.len()..options.ensemble {
         let seed = member_seed(options.seed, k);
         let member = match &selection {
-            Some(report) => elm::select::refit_member(&data, &report.targets, seed, ctl, par),
+            Some(report) => {
+                let f = options.features;
+                elm::select::refit_member(&data, &report.targets, seed, f, ctl, par)
+            }
             None => {
                 let fit = &members[0].fits[0];
                 let p = FitParams {
                     neurons: fit.neurons,
                     regularization: fit.regularization,
                     seed,
+                    features: options.features,
                 };
                 elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
             }

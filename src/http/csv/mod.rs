@@ -10,7 +10,9 @@
 //! uniformly within a record (its step is the record's dt). Section and training options come as query parameters
 //! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
 
-use super::dto::{AutoOr, AutoWord, ModelForm, RecordDto, SectionDto, TrainRequest, TrainingDto};
+use super::dto::{
+    AutoOr, AutoWord, HiddenFeatures, ModelForm, RecordDto, SectionDto, TrainRequest, TrainingDto,
+};
 use super::error::Problem;
 use serde::Deserialize;
 use utoipa::IntoParams;
@@ -46,6 +48,9 @@ pub struct CsvQuery {
     pub ensemble: Option<usize>,
     /// `superposed` or `coupled` (default coupled when any record is coupled).
     pub form: Option<ModelForm>,
+    /// `plain` (default) or `homogeneous` hidden features (see the JSON body's
+    /// `training.features`).
+    pub features: Option<HiddenFeatures>,
 }
 
 impl CsvQuery {
@@ -171,6 +176,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         skip_cycles: query.skip_cycles,
         ensemble: query.ensemble,
         form: query.form,
+        features: query.features,
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()

@@ -5,6 +5,7 @@ use crate::aero::calibration::BAND_LEVEL;
 use crate::aero::model::{Form, Networks};
 use crate::aero::records::Motion;
 use crate::aero::theodorsen::Derivatives;
+use crate::elm::hidden::Features;
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::store::{Skipped, StoredModel};
 use serde::{Deserialize, Serialize};
@@ -117,6 +118,37 @@ pub enum ModelForm {
     Coupled,
 }
 
+/// What the hidden neurons compute from the scaled motion inputs z.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, ToSchema, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum HiddenFeatures {
+    /// h = sigmoid(z . w + b) on z-scored inputs: the classic ELM (the default).
+    Plain,
+    /// h = r sigmoid((z / r) . w + r w_r + b), r = |z| / sqrt(d): each neuron sees the
+    /// motion's direction and amplitude apart and scales with the amplitude, so a linear
+    /// section is fitted as well at small amplitudes (flutter onset) as at large ones.
+    /// Off the records' harmonic states (arbitrary motion) it extrapolates badly.
+    Homogeneous,
+}
+
+impl From<Features> for HiddenFeatures {
+    fn from(f: Features) -> Self {
+        match f {
+            Features::Plain => HiddenFeatures::Plain,
+            Features::Homogeneous => HiddenFeatures::Homogeneous,
+        }
+    }
+}
+
+impl From<HiddenFeatures> for Features {
+    fn from(f: HiddenFeatures) -> Self {
+        match f {
+            HiddenFeatures::Plain => Features::Plain,
+            HiddenFeatures::Homogeneous => Features::Homogeneous,
+        }
+    }
+}
+
 /// A count per motion (training rows, held-out groups).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct Rows {
@@ -196,6 +228,8 @@ pub struct ModelSummary {
     pub section: SectionDto,
     /// The model form.
     pub form: ModelForm,
+    /// What the networks' hidden neurons compute (all networks of a model share it).
+    pub features: HiddenFeatures,
     /// The four components' networks (in the coupled form one network gives C_L and C_M
     /// of both motions: `cl_h` equals `cl_a`, `cm_h` equals `cm_a`).
     pub components: ComponentSummaries,
@@ -256,6 +290,7 @@ impl ModelSummary {
             created_at: m.created_at.clone(),
             section: SectionDto::from(&sm.section),
             form,
+            features: nh.members[0].hidden.features().into(),
             components: ComponentSummaries {
                 cl_h: component(nh, 0),
                 cm_h: component(nh, 1),

@@ -2,11 +2,12 @@
 //! domain's unchecked forms (the domain validates those).
 
 use super::bounds;
-use super::models::ModelForm;
+use super::models::{HiddenFeatures, ModelForm};
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::nonlinear_plate::NonlinearPlateRecords;
 use crate::aero::records::{RecordInput, Sampling, Section};
 use crate::aero::training::{Choice, FormChoice, TrainingOptions};
+use crate::elm::hidden::Features;
 use crate::http::error::Problem;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -218,6 +219,12 @@ pub struct TrainingDto {
     /// both motions); default coupled when any record is coupled, else superposed.
     #[serde(default)]
     pub form: Option<ModelForm>,
+    /// What the hidden neurons compute: `plain` (default, the classic ELM) or
+    /// `homogeneous` (derivatives and flutter from harmonic records more accurate,
+    /// especially at small amplitudes; forces under arbitrary, non-harmonic motion much
+    /// worse: see BENCHMARKS.md, "Homogeneous features").
+    #[serde(default)]
+    pub features: Option<HiddenFeatures>,
 }
 
 impl TrainingDto {
@@ -241,6 +248,7 @@ impl TrainingDto {
                 skip_cycles: self.skip_cycles,
             },
             ensemble: self.ensemble.unwrap_or(d.ensemble),
+            features: self.features.map_or(d.features, Features::from),
             ..d
         }
     }

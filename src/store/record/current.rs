@@ -1,16 +1,30 @@
-//! Version 4, the layout written now: the training facts and each motion's domain at
-//! the top, the networks under the form tag (an ensemble per motion, or one on both
-//! motions), the bands' calibration of both motions.
+//! Versions 4 and 5. Version 4: the training facts and each motion's domain at the top,
+//! the networks under the form tag (an ensemble per motion, or one on both motions), the
+//! bands' calibration of both motions. Version 5, written now: version 4 followed by the
+//! networks' hidden features, which every network of a model shares.
 
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
+use crate::elm::hidden::Features;
 use crate::elm::select::SelectionReport;
 use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
 /// The format version [`encode`] writes.
-pub const CURRENT_VERSION: u32 = 4;
+pub const CURRENT_VERSION: u32 = 5;
+
+#[derive(Serialize, Deserialize)]
+enum FeaturesV5 {
+    Plain,
+    Homogeneous,
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV5 {
+    file: FileV4,
+    features: FeaturesV5,
+}
 
 #[derive(Serialize, Deserialize)]
 struct MotionDomainV4 {
@@ -64,6 +78,9 @@ struct FileV4 {
 /// A complete file image of `m` in the current version.
 pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
     let sm = &m.model;
+    let features = sm.form.features().ok_or_else(|| {
+        FormatError::Encode("the networks of one model must share their hidden features".into())
+    })?;
     let form = match &sm.form {
         Form::Superposed { heave, pitch } => FormV4::Superposed {
             heave: heave.into(),
@@ -86,18 +103,32 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
             pitch: (&c.pitch).into(),
         }),
     };
-    format::encode(CURRENT_VERSION, &file)
+    let features = match features {
+        Features::Plain => FeaturesV5::Plain,
+        Features::Homogeneous => FeaturesV5::Homogeneous,
+    };
+    format::encode(CURRENT_VERSION, &FileV5 { file, features })
 }
 
-/// A version-4 payload.
-pub(super) fn decode(payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let f: FileV4 = format::decode_payload(payload)?;
+/// A version-4 or version-5 payload.
+pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
+    let (f, features) = match version {
+        4 => (format::decode_payload::<FileV4>(payload)?, Features::Plain),
+        _ => {
+            let v5: FileV5 = format::decode_payload(payload)?;
+            let features = match v5.features {
+                FeaturesV5::Plain => Features::Plain,
+                FeaturesV5::Homogeneous => Features::Homogeneous,
+            };
+            (v5.file, features)
+        }
+    };
     let form = match f.form {
         FormV4::Superposed { heave, pitch } => Form::Superposed {
-            heave: networks(heave, 3)?,
-            pitch: networks(pitch, 3)?,
+            heave: networks(heave, 3, features)?,
+            pitch: networks(pitch, 3, features)?,
         },
-        FormV4::Coupled(n) => Form::Coupled(networks(n, 6)?),
+        FormV4::Coupled(n) => Form::Coupled(networks(n, 6, features)?),
     };
     Ok(StoredModel {
         id: f.id,
@@ -119,8 +150,8 @@ pub(super) fn decode(payload: &[u8]) -> Result<StoredModel, FormatError> {
 }
 
 /// An ensemble whose networks all take `inputs` inputs and give C_L, C_M.
-fn networks(n: NetworksV4, inputs: usize) -> Result<Networks, FormatError> {
-    let members = members(n.members)?;
+fn networks(n: NetworksV4, inputs: usize, features: Features) -> Result<Networks, FormatError> {
+    let members = members(n.members, features)?;
     let shaped = |e: &crate::elm::Elm| e.inputs() == inputs && e.targets() == 2;
     if !members.iter().all(shaped) || n.feature_min.len() != inputs || n.feature_max.len() != inputs
     {

@@ -10,16 +10,18 @@
 //!   motions) extend the enum instead of breaking old readers' layout, and holds an
 //!   ensemble of networks per motion (a version-1 file loads as a one-member ensemble).
 //! - Version 3 adds each motion's band calibration; version-2 files load without bands.
-//! - Version 4 (written now, [`current`]) keeps each motion's domain beside the networks
-//!   of the form, which is `Superposed` (an ensemble per motion) or `Coupled` (one ensemble
-//!   on both motions); versions 1-3 load as superposed models.
+//! - Version 4 keeps each motion's domain beside the networks of the form, which is
+//!   `Superposed` (an ensemble per motion) or `Coupled` (one ensemble on both motions);
+//!   versions 1-3 load as superposed models.
+//! - Version 5 (written now, [`current`]) is version 4 followed by what the networks'
+//!   hidden neurons compute ([`Features`]); versions 1-4 load as plain networks.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
 use crate::aero::calibration::Calibration;
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::aero::records::Section;
-use crate::elm::hidden::HiddenLayer;
+use crate::elm::hidden::{Features, HiddenLayer};
 use crate::elm::scaling::Standardizer;
 use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::elm::{Elm, SolvePath, TargetFit};
@@ -263,19 +265,20 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4 => current::decode(payload),
+        4 | 5 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }
 
-/// The members of an ensemble, checked: at least one.
-fn members(m: Vec<ElmV1>) -> Result<Vec<Elm>, FormatError> {
+/// The members of an ensemble, checked: at least one; their hidden layers compute
+/// `features`.
+fn members(m: Vec<ElmV1>, features: Features) -> Result<Vec<Elm>, FormatError> {
     if m.is_empty() {
         return Err(FormatError::Decode(
             "a motion model without networks".into(),
         ));
     }
-    m.into_iter().map(Elm::try_from).collect()
+    m.into_iter().map(|e| e.into_elm(features)).collect()
 }
 
 /// Splits a version-1 domain into the domain and the network's feature bounds.
@@ -308,7 +311,7 @@ impl TryFrom<MotionV2> for OldMotion {
     type Error = FormatError;
     fn try_from(m: MotionV2) -> Result<Self, FormatError> {
         Ok(old_motion(
-            members(m.members)?,
+            members(m.members, Features::Plain)?,
             m.domain,
             m.selection,
             m.rows,
@@ -321,7 +324,7 @@ impl TryFrom<MotionV1> for OldMotion {
     type Error = FormatError;
     fn try_from(m: MotionV1) -> Result<Self, FormatError> {
         Ok(old_motion(
-            vec![m.elm.try_into()?],
+            vec![m.elm.into_elm(Features::Plain)?],
             m.domain,
             m.selection,
             m.rows,

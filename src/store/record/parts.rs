@@ -85,18 +85,19 @@ impl From<&Elm> for ElmV1 {
     }
 }
 
-impl TryFrom<ElmV1> for Elm {
-    type Error = FormatError;
-    fn try_from(e: ElmV1) -> Result<Self, FormatError> {
-        let h = e.hidden;
-        let hidden = HiddenLayer::from_parts(h.inputs, h.weights, h.bias)
+impl ElmV1 {
+    /// The network, its hidden layer computing `features` (the file's; plain before
+    /// version 5).
+    pub(super) fn into_elm(self, features: Features) -> Result<Elm, FormatError> {
+        let h = self.hidden;
+        let hidden = HiddenLayer::from_parts(h.inputs, features, h.weights, h.bias)
             .map_err(|m| FormatError::Decode(format!("hidden layer: {m}")))?;
-        Ok(Self {
-            input_scaling: e.input_scaling.into(),
-            target_scaling: e.target_scaling.into(),
+        Ok(Elm {
+            input_scaling: self.input_scaling.into(),
+            target_scaling: self.target_scaling.into(),
             hidden,
-            beta: e.beta,
-            fits: e.fits.into_iter().map(TargetFit::from).collect(),
+            beta: self.beta,
+            fits: self.fits.into_iter().map(TargetFit::from).collect(),
         })
     }
 }
