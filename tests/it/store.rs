@@ -197,3 +197,17 @@ fn hidden_features_round_trip_and_mixed_ones_are_refused() {
     assert_eq!(back, m);
     assert_eq!(back.model.form.features(), Some(Features::Homogeneous));
 }
+
+/// The committed bundled model is what `aeroelm build-default-models` makes today, byte
+/// for byte: a change to training, calibration or the file format that forgets to
+/// regenerate it fails here (its bands once went stale that way for a day).
+#[test]
+fn the_bundled_file_is_what_the_build_makes() {
+    use aeroelm::store::record;
+    let built = record::encode(&aeroelm::bundled::build_flat_plate()).unwrap();
+    let committed = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    assert!(
+        built == committed,
+        "models/flat-plate.aeroelm is stale: run `cargo run --release -- build-default-models`"
+    );
+}
