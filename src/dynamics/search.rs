@@ -194,8 +194,9 @@ pub fn time_domain_search(
     let reduced_velocity = result
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
-    if let Some(u) = result {
-        warnings.extend(mode_warnings(model, s, u));
+    match result {
+        Some(u) => warnings.extend(mode_warnings(model, s, u)),
+        None => warnings.extend(model.features_warning()),
     }
     if let Some(v) = reduced_velocity {
         let d = &model.pitch.reduced_velocity;
