@@ -395,8 +395,8 @@ impl SectionModel {
 
 impl SectionModel {
     /// The caveat of homogeneous networks, for every answer built from time histories:
-    /// they are exact where the records are (harmonic motion), and extrapolate badly
-    /// off those states (measured in BENCHMARKS.md, "Homogeneous features").
+    /// they are fitted on the records' states (harmonic motion) and extrapolate badly
+    /// off them (measured in BENCHMARKS.md, "Homogeneous features").
     pub fn features_warning(&self) -> Option<String> {
         (self.form.features() == Some(Features::Homogeneous)).then(|| {
             "homogeneous hidden features: forces are fitted for harmonic motion like the records'; \

@@ -21,7 +21,9 @@ pub enum Features {
     /// gain: the plain layer fits small amplitudes (where flutter starts) worst. Here the
     /// neurons see the direction and the amplitude r separately and scale with r, so a
     /// linear section is represented equally well at every amplitude, and a non-linear
-    /// one through the r input. Measured in the sampling study (BENCHMARKS.md).
+    /// one through the r input. Off the records' harmonic states (arbitrary motion) the
+    /// direction input is untrained and the network extrapolates badly, so this is not
+    /// the default. Measured in BENCHMARKS.md, "Homogeneous features".
     Homogeneous,
 }
 
@@ -38,7 +40,7 @@ impl Features {
 /// Input weights W (layer inputs x neurons) and biases b, i.i.d. N(0, 1).
 ///
 /// Invariant: the layer of `n` neurons drawn from a seed is the first `n` neurons of any
-/// larger layer drawn from the same seed (each neuron draws its `inputs` weights and then
+/// larger layer drawn from the same seed (each neuron draws its layer inputs' weights and then
 /// its bias, in order). Model selection relies on this to treat every neuron count as a
 /// leading block of one wide hidden matrix.
 #[derive(Debug, Clone, PartialEq)]
