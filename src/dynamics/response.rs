@@ -154,7 +154,9 @@ pub fn respond(
     let dt = opts.validate(s)?;
     let steps = (opts.duration / dt).ceil() as usize;
     let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
-    let mut warnings = mode_warnings(model, s, opts.wind_speed);
+    let mut warnings: Vec<String> = (model.features_warning().into_iter())
+        .chain(mode_warnings(model, s, opts.wind_speed))
+        .collect();
     if opts.initial[0].abs() > h_max || opts.initial[1].abs() > a_max {
         return Err(AeroError::invalid(
             "initial",

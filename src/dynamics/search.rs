@@ -116,7 +116,8 @@ pub fn time_domain_search(
     };
     sims.extend(&scan);
     control.report(sims.len() as f64 / expected);
-    let mut warnings = Vec::new();
+    // Homogeneous networks' caveat first: every answer here rests on time histories.
+    let mut warnings: Vec<String> = model.features_warning().into_iter().collect();
     let first_unstable = scan.iter().position(|r| signed(r) > 0.0);
     let result = match first_unstable {
         None => {
@@ -194,9 +195,8 @@ pub fn time_domain_search(
     let reduced_velocity = result
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
-    match result {
-        Some(u) => warnings.extend(mode_warnings(model, s, u)),
-        None => warnings.extend(model.features_warning()),
+    if let Some(u) = result {
+        warnings.extend(mode_warnings(model, s, u));
     }
     if let Some(v) = reduced_velocity {
         let d = &model.pitch.reduced_velocity;

@@ -130,12 +130,10 @@ impl<'m> Aero<'m> {
 
 /// Warnings for the still-air modes whose reduced velocity U / (f B) at wind speed `u`
 /// lies outside the trained range of their motion: a time history holding that mode (the
-/// heave branch near onset) evaluates the model there, extrapolating. First, the
-/// caveat of homogeneous networks ([`SectionModel::features_warning`]).
+/// heave branch near onset) evaluates the model there, extrapolating.
 pub fn mode_warnings(model: &SectionModel, s: &Modal, u: f64) -> Vec<String> {
     let b = model.section.width;
-    let caveat = model.features_warning();
-    let modes = [(Motion::Heave, s.omega_h), (Motion::Pitch, s.omega_a)]
+    [(Motion::Heave, s.omega_h), (Motion::Pitch, s.omega_a)]
         .into_iter()
         .filter_map(|(m, w)| {
             let f = w / (2.0 * PI);
@@ -148,8 +146,8 @@ pub fn mode_warnings(model: &SectionModel, s: &Modal, u: f64) -> Vec<String> {
                     m.name()
                 )
             })
-        });
-    caveat.into_iter().chain(modes).collect()
+        })
+        .collect()
 }
 
 /// Least-squares slope of y on x and its standard error.

@@ -152,8 +152,9 @@ impl HiddenLayer {
                 let r: Vec<f64> = (0..x.nrows())
                     .map(|i| amplitude((0..d).map(|c| x[(i, c)]), d))
                     .collect();
-                let xa = Mat::from_fn(x.nrows(), d + 1, |i, k| {
-                    direction_and_amplitude(x[(i, k.min(d - 1))], r[i], k == d)
+                let xa = Mat::from_fn(x.nrows(), d + 1, |i, k| match k == d {
+                    true => r[i],
+                    false => direction(x[(i, k)], r[i]),
                 });
                 self.activate_plain(xa.as_ref(), out.rb_mut(), par);
                 for c in 0..out.ncols() {
@@ -243,7 +244,7 @@ impl HiddenLayer {
                 let d = self.inputs;
                 let r = amplitude(x.iter().copied(), d);
                 for (k, &xk) in x.iter().enumerate() {
-                    add(h, k, direction_and_amplitude(xk, r, false));
+                    add(h, k, direction(xk, r));
                 }
                 add(h, d, r);
                 r
@@ -261,15 +262,11 @@ fn amplitude(z: impl Iterator<Item = f64>, d: usize) -> f64 {
     (z.map(|v| v * v).sum::<f64>() / d as f64).sqrt()
 }
 
-/// The homogeneous layer's input: the direction component z / r (0 at rest, where every
-/// neuron's output r sigmoid(..) vanishes anyway) or, for the extra input, r itself.
+/// A direction component z / r of the homogeneous layer's input (0 at rest, where every
+/// neuron's output r sigmoid(..) vanishes anyway).
 #[inline]
-fn direction_and_amplitude(z: f64, r: f64, is_amplitude: bool) -> f64 {
-    match (is_amplitude, r > 0.0) {
-        (true, _) => r,
-        (false, true) => z / r,
-        (false, false) => 0.0,
-    }
+fn direction(z: f64, r: f64) -> f64 {
+    if r > 0.0 { z / r } else { 0.0 }
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ use faer::Par;
 /// derivatives read at the given amplitudes.
 fn tf_errors(m: &SectionModel, heave: f64, pitch: f64) -> (f64, f64) {
     let v_r: Vec<f64> = (0..11).map(|i| 3.0 + i as f64).collect();
-    let e = extract(&m.clone(), &v_r, Some(heave), Some(pitch), Control::none()).unwrap();
+    let e = extract(m, &v_r, Some(heave), Some(pitch), Control::none()).unwrap();
     let mut all: Vec<f64> = e.table.flat_plate_errors().concat();
     all.sort_by(f64::total_cmp);
     (all[all.len() / 2], all[all.len() - 1])

@@ -20,6 +20,24 @@ enum FeaturesV5 {
     Homogeneous,
 }
 
+impl From<Features> for FeaturesV5 {
+    fn from(f: Features) -> Self {
+        match f {
+            Features::Plain => FeaturesV5::Plain,
+            Features::Homogeneous => FeaturesV5::Homogeneous,
+        }
+    }
+}
+
+impl From<FeaturesV5> for Features {
+    fn from(f: FeaturesV5) -> Self {
+        match f {
+            FeaturesV5::Plain => Features::Plain,
+            FeaturesV5::Homogeneous => Features::Homogeneous,
+        }
+    }
+}
+
 #[derive(Serialize, Deserialize)]
 struct FileV5 {
     file: FileV4,
@@ -103,10 +121,7 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
             pitch: (&c.pitch).into(),
         }),
     };
-    let features = match features {
-        Features::Plain => FeaturesV5::Plain,
-        Features::Homogeneous => FeaturesV5::Homogeneous,
-    };
+    let features = features.into();
     format::encode(CURRENT_VERSION, &FileV5 { file, features })
 }
 
@@ -116,11 +131,7 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
         4 => (format::decode_payload::<FileV4>(payload)?, Features::Plain),
         _ => {
             let v5: FileV5 = format::decode_payload(payload)?;
-            let features = match v5.features {
-                FeaturesV5::Plain => Features::Plain,
-                FeaturesV5::Homogeneous => Features::Homogeneous,
-            };
-            (v5.file, features)
+            (v5.file, v5.features.into())
         }
     };
     let form = match f.form {
