@@ -1,4 +1,5 @@
-//! The logistic sigmoid, evaluated branch-free so that loops over neurons vectorise.
+//! The single-sample path's kernels, the logistic sigmoid and a dot product, written so
+//! that loops over neurons vectorise.
 //!
 //! `std`'s `f64::exp` is a libm call that LLVM cannot vectorise; the hidden layer of a
 //! single sample (the flutter simulation's hot loop) spends most of its time there.
@@ -24,20 +25,22 @@ pub fn exp(x: f64) -> f64 {
     let n = t - ROUND_MAGIC;
     let r = (x - n * LN2_HI) - n * LN2_LO;
     // Horner form of sum_{k<=13} r^k / k!; the truncation error is below 2^-60 for |r| <= 0.347.
-    let mut p = 1.0 / 6_227_020_800.0;
-    p = p * r + 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    // mul_add is one fused instruction on x86-64-v3 (.cargo/config.toml): half the
+    // operations of a multiply and an add, and one rounding instead of two.
+    let mut p: f64 = 1.0 / 6_227_020_800.0;
+    p = p.mul_add(r, 1.0 / 479_001_600.0);
+    p = p.mul_add(r, 1.0 / 39_916_800.0);
+    p = p.mul_add(r, 1.0 / 3_628_800.0);
+    p = p.mul_add(r, 1.0 / 362_880.0);
+    p = p.mul_add(r, 1.0 / 40_320.0);
+    p = p.mul_add(r, 1.0 / 5_040.0);
+    p = p.mul_add(r, 1.0 / 720.0);
+    p = p.mul_add(r, 1.0 / 120.0);
+    p = p.mul_add(r, 1.0 / 24.0);
+    p = p.mul_add(r, 1.0 / 6.0);
+    p = p.mul_add(r, 0.5);
+    p = p.mul_add(r, 1.0);
+    p = p.mul_add(r, 1.0);
     // 2^n from the exponent bits. t = 1.5 * 2^52 + n exactly (its ulp is 1), so the low bits
     // of t hold n in two's complement; n is in [-1022, 1023] after the clamp.
     let n_bits = t.to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
@@ -52,6 +55,33 @@ pub fn exp(x: f64) -> f64 {
 #[inline(always)]
 pub fn sigmoid(x: f64) -> f64 {
     1.0 / (1.0 + exp(-x))
+}
+
+/// The dot product of two equal-length slices, in eight interleaved partial sums.
+///
+/// `Iterator::sum` adds in order, and LLVM may not reorder floating-point additions, so
+/// an output neuron's sum over 1000 hidden neurons was one chain of dependent scalar
+/// adds: a third of a flutter simulation's time (perf, 2026-12-17). Eight lanes map to
+/// two AVX2 registers. (faer's dot product dispatches at run time, which costs more than
+/// the sum at these lengths.)
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 8];
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] = x[k].mul_add(y[k], acc[k]);
+        }
+    }
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = acc;
+    ((a0 + a4) + (a1 + a5)) + ((a2 + a6) + (a3 + a7)) + tail
 }
 
 #[cfg(test)]
@@ -69,6 +99,22 @@ mod tests {
         }
         // 4 ulp at 2^-52 per ulp: what a polynomial evaluated in f64 and scaled exactly achieves.
         assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn dot_matches_an_ordered_sum_at_every_tail_length() {
+        for n in [0, 1, 7, 8, 9, 17, 1000, 1003] {
+            let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos() - 0.2).collect();
+            let ordered: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
+            // Reordering n products changes the sum by at most about n eps of their
+            // absolute sum (summation error bound); 1e-15 * scale covers n <= 1003.
+            assert!(
+                (dot(&a, &b) - ordered).abs() <= 1e-15 * scale.max(1.0),
+                "n {n}"
+            );
+        }
     }
 
     #[test]

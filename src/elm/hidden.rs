@@ -211,7 +211,7 @@ impl HiddenLayer {
                 let w = self.weights[d * total + j];
                 let xd = x.col(d);
                 for (i, v) in dst.iter_mut().enumerate().take(rows) {
-                    *v += w * xd[i];
+                    *v = w.mul_add(xd[i], *v);
                 }
             }
             for v in dst.iter_mut() {
@@ -229,8 +229,9 @@ impl HiddenLayer {
         h.copy_from_slice(&self.bias);
         let add = |h: &mut [f64], d: usize, v: f64| {
             let w = &self.weights[d * n..(d + 1) * n];
+            // Fused, as in the batch path, so that both give the same bits.
             for (hj, wj) in h.iter_mut().zip(w) {
-                *hj += wj * v;
+                *hj = wj.mul_add(v, *hj);
             }
         };
         let r = match self.features {

@@ -1,6 +1,7 @@
 //! The extreme-learning-machine engine: pure numerics, no I/O.
 //!
-//! * [`hidden`]: the seeded random layer; [`activation`]: the sigmoid.
+//! * [`hidden`]: the seeded random layer; [`activation`]: the sigmoid and the dot product
+//!   of the single-sample path.
 //! * [`factor`]: streaming QR / Gram summaries of [H | Y] and the Tikhonov solves.
 //! * [`model`]: one fit with fixed hyper-parameters, the trained [`Elm`], prediction.
 //! * [`select`](mod@select): grouped K-fold selection of neurons x lambda from one factorisation

@@ -1,5 +1,6 @@
 //! A trained ELM, the single-fit entry point and prediction.
 
+use super::activation;
 use super::data::Dataset;
 use super::error::ElmError;
 #[cfg(test)]
@@ -178,7 +179,7 @@ impl Elm {
         self.hidden.activate_one(&scratch.x, &mut scratch.h);
         for (j, o) in out.iter_mut().enumerate() {
             let w = &self.beta[j * n..(j + 1) * n];
-            let z: f64 = scratch.h.iter().zip(w).map(|(a, b)| a * b).sum();
+            let z = activation::dot(&scratch.h, w);
             *o = self.target_scaling.invert(j, z);
         }
     }

@@ -126,6 +126,7 @@ fn ids_cannot_escape_the_folder() {
 #[test]
 fn older_format_versions_still_load_and_answer_bit_for_bit() {
     use aeroelm::aero::model::PredictionInput;
+    use aeroelm::elm::hidden::Features;
     use aeroelm::store::{format, record};
     let fixture = |name: &str| {
         std::fs::read(format!(
@@ -153,13 +154,16 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let bundled = record::decode(&bundled).unwrap();
     assert!(bundled.model.calibration.is_some());
     // Version 4 (the bundled file before the hidden features were recorded) loads as
-    // plain networks: the regenerated bundled model's, network for network. (Its bands
-    // are older: pooled per component, from before the per-derivative calibration.)
+    // plain networks, round-trips through the current version, and answers as the
+    // regenerated bundled model does: same seeds and records, so the same networks up to
+    // the last bits of the training arithmetic (fused multiply-adds since 2026-12-17).
+    // (Its bands are older: pooled per component, before the per-derivative calibration.)
     let v4 = fixture("flat-plate.v4.aeroelm");
     assert_eq!(format::open(&v4).unwrap().0, 4);
     let v4 = record::decode(&v4).unwrap();
-    assert_eq!(v4.model.form, bundled.model.form);
+    assert_eq!(v4.model.form.features(), Some(Features::Plain));
     assert!(v4.model.calibration.is_some());
+    assert_eq!(record::decode(&record::encode(&v4).unwrap()).unwrap(), v4);
     let input = PredictionInput {
         wind_speed: 40.0,
         dt: 0.2,
@@ -173,6 +177,24 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&a.lift), bits(&b.lift));
     assert_eq!(bits(&a.moment), bits(&b.moment));
+    let (p4, pb) = (
+        v4.model.predict(&input, faer::Par::Seq).unwrap(),
+        bundled.model.predict(&input, faer::Par::Seq).unwrap(),
+    );
+    // Rounding differences pass through the filtered SVD solve of ~1500 neurons; measured
+    // 8e-14 of the largest force (lift). 1e-11 leaves two orders of magnitude and is far
+    // below any physical difference.
+    for (x, y) in [(&p4.lift, &pb.lift), (&p4.moment, &pb.moment)] {
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = x
+            .iter()
+            .zip(y)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            diff <= 1e-11 * scale,
+            "v4 and bundled differ by {diff:e} of {scale:e}"
+        );
+    }
 }
 
 /// The hidden features are part of the file: homogeneous networks come back homogeneous,
