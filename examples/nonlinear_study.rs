@@ -1,15 +1,20 @@
 //! The non-linear reference section against models trained on its records (issue 12),
 //! both forms side by side (superposed on the single-motion records, coupled on all):
 //! the linear onset of the model's time-domain search, limit cycles at 1.03 and 1.08 x
-//! the reference onset, against the section's own coupled integration.
+//! the reference onset, against the section's own coupled integration; and the model's
+//! 90 % derivative bands against the section's own describing-function derivatives.
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
 //! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
 //! NL_NEURON_GRID, comma-separated; NL_LAMBDA, a fixed lambda; NL_HOMOGENEOUS=1,
 //! homogeneous hidden features instead of the default plain ones).
 
+use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
+use aeroelm::aero::records::Motion;
+use aeroelm::aero::study::{band_coverage, median_p90};
+use aeroelm::aero::theodorsen::Derivatives;
 use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
@@ -103,6 +108,54 @@ fn main() {
             t.elapsed()
         );
         measure(&model, &plate, &s, onset);
+        bands(&model, &spec);
+    }
+}
+
+/// The model's 90 % bands against the section's own (describing-function) derivatives
+/// on v_r 2.5-14.6: the share of (v_r, derivative) points inside and the median
+/// half-width over the median error, at three amplitudes along the paper's heave rule
+/// at v_r 9.
+fn bands(model: &SectionModel, spec: &NonlinearPlateRecords) {
+    let grid: Vec<f64> = (0..12).map(|i| 2.5 + 1.1 * i as f64).collect();
+    for deg in [1.5f64, 5.0, 10.0] {
+        let a0 = deg.to_radians();
+        let h0 = a0.tan() * 9.0 * spec.plate.width / (2.0 * std::f64::consts::PI);
+        let ex = extract(model, &grid, Some(h0), Some(a0), Control::none()).unwrap();
+        let Some(bands) = ex.bands else {
+            println!("bands at {deg} deg: none (no calibration)");
+            continue;
+        };
+        let mut oracle = DerivativeTable::default();
+        for &v_r in &grid {
+            let mut d = Derivatives::default();
+            for (m, amp) in [(Motion::Heave, h0), (Motion::Pitch, a0)] {
+                d.set_motion(m, spec.derivatives(m, v_r, amp).unwrap());
+            }
+            oracle.push(v_r, &d);
+        }
+        let [inside, ratio] = band_coverage(&ex.table, &bands, &oracle);
+        // The model's error and the band's half-width relative to the oracle, per point.
+        let (mut err, mut width) = (vec![], vec![]);
+        let cols = (ex.table.columns().into_iter().zip(oracle.columns()))
+            .zip(bands.lower.columns().into_iter().zip(bands.upper.columns()));
+        for (((_, v), (_, o)), ((_, lo), (_, hi))) in cols {
+            for i in 0..v.len() {
+                err.push((v[i] - o[i]).abs() / o[i].abs());
+                width.push(0.5 * (hi[i] - lo[i]) / o[i].abs());
+            }
+        }
+        let (e, w) = (median_p90(&err), median_p90(&width));
+        println!(
+            "bands at {deg} deg pitch, {h0:.2} m heave: oracle inside at {:.1} % of points, \
+             half-width / error {ratio:.2}; relative error median {:.2} % (P90 {:.1} %), \
+             relative half-width median {:.1} % (P90 {:.0} %)",
+            100.0 * inside,
+            100.0 * e[0],
+            100.0 * e[1],
+            100.0 * w[0],
+            100.0 * w[1]
+        );
     }
 }
 
@@ -135,7 +188,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
         ("middle", None),
     ] {
         let a = Some(model.pitch.amplitude[0]);
-        let ex = aeroelm::aero::derivatives::extract(model, &grid, h, a, Control::none()).unwrap();
+        let ex = extract(model, &grid, h, a, Control::none()).unwrap();
         let fd = aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)
             .unwrap();
         let u = fd.critical_wind_speed.unwrap_or(f64::NAN);

@@ -203,71 +203,12 @@ fn saturation_makes_higher_harmonics_at_large_amplitude() {
     assert!((h / rule - 1.0).abs() < 0.01, "{h} vs {rule}");
 }
 
-/// The plate's own pitch derivatives (H2, H3, A2, A3) at one v_r and amplitude: a
-/// least-squares fit of Scanlan's model to its forced record (C = c0 + c1 K a'B/U +
-/// c2 K^2 a), the describing-function derivatives of the saturated section.
+/// The plate's own pitch derivatives (H2, H3, A2, A3) at one v_r and amplitude: the
+/// describing-function derivatives of the saturated section (64 points per cycle).
 fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
-    let spec = NonlinearPlateRecords {
-        plate: FlatPlateRecords {
-            reduced_velocities: vec![v_r],
-            heave_amplitudes: vec![0.1],
-            pitch_amplitudes: vec![amp],
-            points_per_cycle: 64,
-            ..NonlinearPlateRecords::default().plate
-        },
-        ..NonlinearPlateRecords::default()
-    };
-    let r = &spec.generate().unwrap()[1];
-    let (u, b) = (r.wind_speed, 31.0);
-    let kk = 2.0 * std::f64::consts::PI / v_r;
-    let sec = section();
-    let vel: Vec<f64> = r
-        .velocity
-        .as_ref()
-        .unwrap()
-        .iter()
-        .map(|v| kk * v * b / u)
-        .collect();
-    let disp: Vec<f64> = r.displacement.iter().map(|a| kk * kk * a).collect();
-    let fit = |y: &[f64]| {
-        // Normal equations of y = c0 + c1 vel + c2 disp (3 x 3, by Cramer's rule).
-        let cols = [vec![1.0; y.len()], vel.clone(), disp.clone()];
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let m: Vec<Vec<f64>> = (0..3)
-            .map(|i| (0..3).map(|j| dot(&cols[i], &cols[j])).collect())
-            .collect();
-        let r: Vec<f64> = (0..3).map(|i| dot(&cols[i], y)).collect();
-        let det3 = |m: &[Vec<f64>]| {
-            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-        };
-        let d = det3(&m);
-        let solve = |k: usize| {
-            let mut mk = m.clone();
-            for i in 0..3 {
-                mk[i][k] = r[i];
-            }
-            det3(&mk) / d
-        };
-        [solve(1), solve(2)]
-    };
-    let cl: Vec<f64> = r
-        .lift
-        .as_ref()
-        .unwrap()
-        .iter()
-        .map(|l| l / sec.lift_scale(u))
-        .collect();
-    let cm: Vec<f64> = r
-        .moment
-        .as_ref()
-        .unwrap()
-        .iter()
-        .map(|m| m / sec.moment_scale(u))
-        .collect();
-    let ([h2, h3], [a2, a3]) = (fit(&cl), fit(&cm));
-    [h2, h3, a2, a3]
+    let mut spec = NonlinearPlateRecords::default();
+    spec.plate.points_per_cycle = 64;
+    spec.derivatives(Motion::Pitch, v_r, amp).unwrap()
 }
 
 /// A model trained on the saturated plate's records gives amplitude-dependent

@@ -1,6 +1,7 @@
 //! Forced-oscillation records of the non-linear plate, in their periodic steady state.
 
 use super::{Kinematics, NonlinearPlate};
+use crate::aero::derivatives::scanlan_fit;
 use crate::aero::error::{AeroError, positive_at_most, within};
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::records::{Motion, RecordInput, Section};
@@ -197,6 +198,41 @@ impl NonlinearPlateRecords {
     }
 }
 
+impl NonlinearPlateRecords {
+    /// The section's own four derivatives of motion `m` at `v_r` and amplitude `amp` (m,
+    /// at most B, or rad, at most pi/2), in [`Derivatives::motion`]'s order: Scanlan's
+    /// model fitted by least squares to its forced record in the periodic steady state
+    /// (this spec's sampling), the describing-function derivatives of the saturated
+    /// section. They are the oracle of a model's amplitude-dependent derivatives and bands.
+    ///
+    /// [`Derivatives::motion`]: crate::aero::derivatives::Derivatives::motion
+    pub fn derivatives(&self, m: Motion, v_r: f64, amp: f64) -> Result<[f64; 4], AeroError> {
+        self.validate()?;
+        positive_at_most("v_r", v_r, 1e3)?;
+        let plate = self.section();
+        let p = &self.plate;
+        let (b, u) = (p.width, p.wind_speed);
+        let amps = match m {
+            Motion::Heave => [positive_at_most("amplitude", amp, b)?, 0.0],
+            Motion::Pitch => [0.0, positive_at_most("amplitude", amp, FRAC_PI_2)?],
+        };
+        let r = forced(&plate, u, u / (v_r * b), amps, 0.0, 0.0, p);
+        let (v, a) = (
+            r.velocity.unwrap_or_default(),
+            r.acceleration.unwrap_or_default(),
+        );
+        let features: Vec<[f64; 3]> = (r.displacement.iter().zip(&v).zip(&a))
+            .map(|((&x, &v), &a)| m.features(b, u, x, v, a))
+            .collect();
+        let coefficients = |f: Option<Vec<f64>>, scale: f64| -> Vec<f64> {
+            f.unwrap_or_default().iter().map(|v| v / scale).collect()
+        };
+        let cl = coefficients(r.lift, plate.section.lift_scale(u));
+        let cm = coefficients(r.moment, plate.section.moment_scale(u));
+        Ok(scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r).0)
+    }
+}
+
 /// Lag steps at most of all records' warm-ups together (a few seconds of work).
 const MAX_WARM_UP_STEPS: f64 = 5e7;
 
@@ -282,5 +318,43 @@ fn forced(
             pitch_acceleration: Some(aa),
             ..base
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::theodorsen::flat_plate_derivatives;
+
+    /// Unsaturated, the section is Jones' two-lag approximation of Theodorsen's plate, and
+    /// its derivatives are Theodorsen's within that approximation's accuracy (measured
+    /// 1.7-2.3 % of each component's magnitude at v_r 4, 10, 15; bound 3 %). Saturated at
+    /// 6 degrees, the stiffness term H3* at v_r 9 falls from 2 to 10 degrees of pitch to
+    /// 0.64 of its value (bound 0.55-0.75).
+    #[test]
+    fn derivatives_are_theodorsens_when_linear_and_fall_when_saturated() {
+        let linear = NonlinearPlateRecords {
+            saturation: None,
+            ..Default::default()
+        };
+        for (m, amp) in [(Motion::Heave, 1.0), (Motion::Pitch, 2f64.to_radians())] {
+            for v_r in [4.0, 10.0, 15.0] {
+                let got = linear.derivatives(m, v_r, amp).unwrap();
+                let want = flat_plate_derivatives(v_r).motion(m);
+                for c in 0..2 {
+                    let (g, w) = ([got[2 * c], got[2 * c + 1]], [want[2 * c], want[2 * c + 1]]);
+                    let err = (g[0] - w[0]).hypot(g[1] - w[1]) / w[0].hypot(w[1]);
+                    assert!(err < 0.03, "{m:?} v_r {v_r} component {c}: {err}");
+                }
+            }
+        }
+        let saturated = NonlinearPlateRecords::default();
+        let h3 = |deg: f64| {
+            saturated
+                .derivatives(Motion::Pitch, 9.0, deg.to_radians())
+                .unwrap()[1]
+        };
+        let ratio = h3(10.0) / h3(2.0);
+        assert!((0.55..0.75).contains(&ratio), "{ratio}");
     }
 }
