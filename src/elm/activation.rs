@@ -26,7 +26,8 @@ pub fn exp(x: f64) -> f64 {
     let r = (x - n * LN2_HI) - n * LN2_LO;
     // Horner form of sum_{k<=13} r^k / k!; the truncation error is below 2^-60 for |r| <= 0.347.
     // mul_add is one fused instruction on x86-64-v3 (.cargo/config.toml): half the
-    // operations of a multiply and an add, and one rounding instead of two.
+    // operations of a multiply and an add, and one rounding instead of two. (Built for a
+    // CPU without FMA it becomes a call to libm's fma: the same numbers, slower.)
     let mut p: f64 = 1.0 / 6_227_020_800.0;
     p = p.mul_add(r, 1.0 / 479_001_600.0);
     p = p.mul_add(r, 1.0 / 39_916_800.0);
@@ -108,12 +109,11 @@ mod tests {
             let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.11).cos() - 0.2).collect();
             let ordered: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
             let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
-            // Reordering n products changes the sum by at most about n eps of their
-            // absolute sum (summation error bound); 1e-15 * scale covers n <= 1003.
-            assert!(
-                (dot(&a, &b) - ordered).abs() <= 1e-15 * scale.max(1.0),
-                "n {n}"
-            );
+            // Two summation orders of n products differ by at most about n eps times
+            // the sum of their magnitudes (the recursive-summation error bound); a
+            // dropped or repeated product would be off by ~0.1-1.
+            let bound = n.max(1) as f64 * f64::EPSILON * scale;
+            assert!((dot(&a, &b) - ordered).abs() <= bound, "n {n}");
         }
     }
 

@@ -196,9 +196,7 @@ impl NonlinearPlateRecords {
             .collect();
         Ok(out)
     }
-}
 
-impl NonlinearPlateRecords {
     /// The section's own four derivatives of motion `m` at `v_r` and amplitude `amp` (m,
     /// at most B, or rad, at most pi/2), in [`Derivatives::motion`]'s order: Scanlan's
     /// model fitted by least squares to its forced record in the periodic steady state
