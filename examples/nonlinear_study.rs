@@ -13,7 +13,7 @@ use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
 use aeroelm::aero::records::Motion;
-use aeroelm::aero::study::{band_coverage, median_p90};
+use aeroelm::aero::study::{BandPoint, band_coverage, band_points, median_p90};
 use aeroelm::aero::theodorsen::Derivatives;
 use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
@@ -136,16 +136,16 @@ fn bands(model: &SectionModel, spec: &NonlinearPlateRecords) {
         }
         let [inside, ratio] = band_coverage(&ex.table, &bands, &oracle);
         // The model's error and the band's half-width relative to the oracle, per point.
-        let (mut err, mut width) = (vec![], vec![]);
-        let cols = (ex.table.columns().into_iter().zip(oracle.columns()))
-            .zip(bands.lower.columns().into_iter().zip(bands.upper.columns()));
-        for (((_, v), (_, o)), ((_, lo), (_, hi))) in cols {
-            for i in 0..v.len() {
-                err.push((v[i] - o[i]).abs() / o[i].abs());
-                width.push(0.5 * (hi[i] - lo[i]) / o[i].abs());
-            }
-        }
-        let (e, w) = (median_p90(&err), median_p90(&width));
+        let points = band_points(&ex.table, &bands, &oracle);
+        let relative = |f: fn(&BandPoint) -> f64| {
+            median_p90(
+                &points
+                    .iter()
+                    .map(|p| f(p) / p.oracle.abs())
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let (e, w) = (relative(|p| p.error), relative(|p| p.half_width));
         println!(
             "bands at {deg} deg pitch, {h0:.2} m heave: oracle inside at {:.1} % of points, \
              half-width / error {ratio:.2}; relative error median {:.2} % (P90 {:.1} %), \

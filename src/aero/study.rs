@@ -219,28 +219,57 @@ pub fn score(model: &SectionModel, grid: &[f64]) -> Result<(DerivativeTable, [f6
     Ok((table, e))
 }
 
-/// How `bands` around `table` hold `oracle` (all on the same reduced velocities): the
-/// share of (v_r, derivative) points with the oracle inside, and the median half-width
-/// over the median absolute error of `table`.
-pub fn band_coverage(table: &DerivativeTable, bands: &Bands, oracle: &DerivativeTable) -> [f64; 2] {
-    let (mut inside, mut widths, mut errors) = (0usize, vec![], vec![]);
+/// One (v_r, derivative) point of a table with bands, against an oracle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandPoint {
+    /// The oracle's value.
+    pub oracle: f64,
+    /// |table - oracle|.
+    pub error: f64,
+    /// Half the band's width.
+    pub half_width: f64,
+    /// Whether the oracle lies inside the band.
+    pub inside: bool,
+}
+
+/// Every (v_r, derivative) point of `table` and its `bands` against `oracle` (all on the
+/// same reduced velocities), derivative by derivative.
+pub fn band_points(
+    table: &DerivativeTable,
+    bands: &Bands,
+    oracle: &DerivativeTable,
+) -> Vec<BandPoint> {
     let columns = table
         .columns()
         .into_iter()
         .zip(bands.lower.columns())
         .zip(bands.upper.columns())
         .zip(oracle.columns());
+    let mut points = Vec::new();
     for ((((_, v), (_, lo)), (_, hi)), (_, o)) in columns {
         for i in 0..v.len() {
-            inside += usize::from(lo[i] <= o[i] && o[i] <= hi[i]);
-            widths.push(0.5 * (hi[i] - lo[i]));
-            errors.push((v[i] - o[i]).abs());
+            points.push(BandPoint {
+                oracle: o[i],
+                error: (v[i] - o[i]).abs(),
+                half_width: 0.5 * (hi[i] - lo[i]),
+                inside: lo[i] <= o[i] && o[i] <= hi[i],
+            });
         }
     }
-    let median = |v: &[f64]| median_p90(v)[0];
+    points
+}
+
+/// How `bands` around `table` hold `oracle` (all on the same reduced velocities): the
+/// share of (v_r, derivative) points with the oracle inside, and the median half-width
+/// over the median absolute error of `table`.
+pub fn band_coverage(table: &DerivativeTable, bands: &Bands, oracle: &DerivativeTable) -> [f64; 2] {
+    let points = band_points(table, bands, oracle);
+    let inside = points.iter().filter(|p| p.inside).count();
+    let median =
+        |f: fn(&BandPoint) -> f64| median_p90(&points.iter().map(f).collect::<Vec<_>>())[0];
     [
-        inside as f64 / widths.len() as f64,
-        median(&widths) / median(&errors),
+        inside as f64 / points.len() as f64,
+        median(|p| p.half_width) / median(|p| p.error),
     ]
 }
 

@@ -215,18 +215,18 @@ impl NonlinearPlateRecords {
             Motion::Pitch => [0.0, positive_at_most("amplitude", amp, FRAC_PI_2)?],
         };
         let r = forced(&plate, u, u / (v_r * b), amps, 0.0, 0.0, p);
-        let (v, a) = (
-            r.velocity.unwrap_or_default(),
-            r.acceleration.unwrap_or_default(),
-        );
+        // `forced` writes a single-motion record with its exact velocity, acceleration
+        // and both forces.
+        let given = |f: &Option<Vec<f64>>| f.clone().expect("forced records carry it");
+        let (v, a) = (given(&r.velocity), given(&r.acceleration));
         let features: Vec<[f64; 3]> = (r.displacement.iter().zip(&v).zip(&a))
             .map(|((&x, &v), &a)| m.features(b, u, x, v, a))
             .collect();
-        let coefficients = |f: Option<Vec<f64>>, scale: f64| -> Vec<f64> {
-            f.unwrap_or_default().iter().map(|v| v / scale).collect()
+        let coefficients = |f: &Option<Vec<f64>>, scale: f64| -> Vec<f64> {
+            given(f).iter().map(|v| v / scale).collect()
         };
-        let cl = coefficients(r.lift, plate.section.lift_scale(u));
-        let cm = coefficients(r.moment, plate.section.moment_scale(u));
+        let cl = coefficients(&r.lift, plate.section.lift_scale(u));
+        let cm = coefficients(&r.moment, plate.section.moment_scale(u));
         Ok(scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r).0)
     }
 }
@@ -322,11 +322,12 @@ fn forced(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aero::theodorsen::flat_plate_derivatives;
+    use crate::aero::derivatives::DerivativeTable;
+    use crate::aero::theodorsen::Derivatives;
 
     /// Unsaturated, the section is Jones' two-lag approximation of Theodorsen's plate, and
     /// its derivatives are Theodorsen's within that approximation's accuracy (measured
-    /// 1.7-2.3 % of each component's magnitude at v_r 4, 10, 15; bound 3 %). Saturated at
+    /// 1.7-2.3 % transfer-function error at v_r 4, 10, 15; bound 3 %). Saturated at
     /// 6 degrees, the stiffness term H3* at v_r 9 falls from 2 to 10 degrees of pitch to
     /// 0.64 of its value (bound 0.55-0.75).
     #[test]
@@ -335,16 +336,16 @@ mod tests {
             saturation: None,
             ..Default::default()
         };
-        for (m, amp) in [(Motion::Heave, 1.0), (Motion::Pitch, 2f64.to_radians())] {
-            for v_r in [4.0, 10.0, 15.0] {
-                let got = linear.derivatives(m, v_r, amp).unwrap();
-                let want = flat_plate_derivatives(v_r).motion(m);
-                for c in 0..2 {
-                    let (g, w) = ([got[2 * c], got[2 * c + 1]], [want[2 * c], want[2 * c + 1]]);
-                    let err = (g[0] - w[0]).hypot(g[1] - w[1]) / w[0].hypot(w[1]);
-                    assert!(err < 0.03, "{m:?} v_r {v_r} component {c}: {err}");
-                }
+        let mut table = DerivativeTable::default();
+        for v_r in [4.0, 10.0, 15.0] {
+            let mut d = Derivatives::default();
+            for (m, amp) in [(Motion::Heave, 1.0), (Motion::Pitch, 2f64.to_radians())] {
+                d.set_motion(m, linear.derivatives(m, v_r, amp).unwrap());
             }
+            table.push(v_r, &d);
+        }
+        for (row, errors) in table.flat_plate_errors().iter().enumerate() {
+            assert!(errors.iter().all(|&e| e < 0.03), "row {row}: {errors:?}");
         }
         let saturated = NonlinearPlateRecords::default();
         let h3 = |deg: f64| {
