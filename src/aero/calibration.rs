@@ -1,21 +1,32 @@
 //! Calibrated bands on the derivatives, from held-out record groups.
 //!
 //! For each fold of the grouped cross-validation, a network with the selection's choices
-//! is fitted without the fold's groups, and its derivatives at each held-out group's
-//! reduced velocity are compared with the derivatives the group's own records give by a
-//! direct least-squares fit of Scanlan's model. The comparison measures what a user gets
-//! between records (bias of the regularisation and variance of the seed together; the
-//! seed spread alone misses the bias). Scores are relative to the magnitude of the
-//! component's transfer function, |c_v + i c_d| for its velocity and displacement
-//! coefficients (H1 and H4 for C_Lh, ...): the error measure of the derivatives against an
-//! oracle, and one that the records' errors share across reduced velocities (scores
-//! normalised by v_r^2, tried first, were dominated by the low-v_r groups and made the
-//! bands four times the error near flutter). The band's half-width is the scores'
-//! split-conformal quantile (per derivative; per component, its two coefficients pooled,
-//! with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the model's own magnitude at
-//! that v_r, and it grows as
-//! a_cal / a when derivatives are asked at an amplitude a below the calibration's a_cal
-//! (the same force error is a larger derivative error there).
+//! is fitted without the fold's groups. Each held-out record is then scored at its own
+//! amplitude: Scanlan's model fitted by least squares to the record's forces, against the
+//! fold network's derivatives at that reduced velocity and amplitude (and, between two
+//! records' amplitudes, against the mean of their derivatives). The comparison measures
+//! what a user gets between records (bias of the regularisation and variance of the seed
+//! together; the seed spread alone misses the bias). Like is compared with like: on an
+//! amplitude-dependent section, a fit pooling a group's amplitudes against the network
+//! read at one amplitude, the first form of this score, counted the section's genuine
+//! amplitude dependence as error (bands 33-88x the error on the non-linear plate; 4-7x
+//! scored per amplitude, BENCHMARKS).
+//!
+//! Scores are relative to the magnitude of the component's transfer function,
+//! |c_v + i c_d| for its velocity and displacement coefficients (H1 and H4 for C_Lh, ...):
+//! the error measure of the derivatives against an oracle, and one that the records'
+//! errors share across reduced velocities (scores normalised by v_r^2, tried first, were
+//! dominated by the low-v_r groups and made the bands four times the error near flutter).
+//! A fit's force error is about the same at every amplitude, so a derivative's error goes
+//! as 1 / a: each record's score is taken to the reference amplitude a_ref, the middle of
+//! the trained ones, as score x a / a_ref, and a group's score is the mean of its
+//! points'. The band's half-width is the group scores' split-conformal quantile (per
+//! derivative; per component, its two coefficients pooled, with fewer than
+//! [`PER_COEFFICIENT_GROUPS`] groups) times the model's own magnitude at that v_r, and it
+//! grows as a_ref / a when derivatives are asked at an amplitude a below a_ref. Above
+//! a_ref it is not narrowed: on the non-linear plate the oracle is inside at 85-90 % of
+//! the points at 10 degrees already (a_ref 6.25), where the saturation makes the force
+//! error grow with amplitude.
 
 use super::derivatives::{harmonic_fit, scanlan_fit};
 use super::model::MotionDomain;
@@ -48,7 +59,7 @@ pub struct Calibration {
     pub scale: [f64; 4],
     /// Held-out groups the quantiles came from.
     pub groups: usize,
-    /// The amplitude (m or rad) the fold models were evaluated at.
+    /// The amplitude (m or rad) the scores are taken to: the middle of the trained ones.
     pub amplitude: f64,
 }
 
@@ -90,7 +101,7 @@ pub struct Scored<'a> {
     /// The data's column of its first feature (0 for a one-motion network, 0 or 3 for a
     /// coupled one).
     pub column: usize,
-    /// Where it was trained (amplitude and wind speed of the fold models' motion).
+    /// Where it was trained (its amplitudes set the scores' reference).
     pub domain: &'a MotionDomain,
 }
 
@@ -100,6 +111,8 @@ pub struct CalibrationInput<'a> {
     pub data: &'a Dataset<'a>,
     /// The kind of record of each row.
     pub kinds: &'a [RecordKind],
+    /// The record each row comes from (its rows are scored together).
+    pub records: &'a [usize],
     /// Reduced velocity of each group id.
     pub group_reduced_velocity: &'a [f64],
     /// Groups that never leave the training rows.
@@ -156,31 +169,39 @@ pub fn calibrate(
         held.dedup();
         for g in held {
             let v_r = input.group_reduced_velocity[g];
+            let kk = 2.0 * PI / v_r;
             for (s, scores) in input.scored.iter().zip(scores.iter_mut()) {
                 let members: Vec<usize> = (0..data.rows())
                     .filter(|&r| data.groups()[r] == g && input.kinds[r].single() == Some(s.motion))
                     .collect();
-                if members.is_empty() {
+                let points = measured(input, &members, s.column, kk);
+                if points.is_empty() {
                     continue;
                 }
-                let features: Vec<[f64; 3]> = members
-                    .iter()
-                    .map(|&r| std::array::from_fn(|d| data.inputs()[(r, s.column + d)]))
-                    .collect();
-                let cl: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 0)]).collect();
-                let cm: Vec<f64> = members.iter().map(|&r| data.targets()[(r, 1)]).collect();
-                let (measured, _) = scanlan_fit(&features, &cl, &cm, 2.0 * PI / v_r);
-                let (u, amplitude) = (s.domain.mean_wind_speed, mid(s.domain));
+                let reference = mid(s.domain.amplitude_nondimensional);
+                let scale = if s.motion == Motion::Heave { b } else { 1.0 };
+                let u = s.domain.mean_wind_speed;
+                // The other motion at rest (a coupled network's other columns).
+                x.fill(0.0);
                 let mut forces = |f: &[f64; 3]| {
                     x[s.column..s.column + 3].copy_from_slice(f);
                     let mut out = [0.0; 2];
                     elm.predict_one(&x, &mut scratch, &mut out);
                     (out[0], out[1])
                 };
-                let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, amplitude);
-                let m = magnitudes(measured);
+                let mut group = [0.0; 4];
+                for (a, own) in &points {
+                    let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, a * scale);
+                    let m = magnitudes(*own);
+                    // A derivative's error goes as 1 / amplitude for a force error that
+                    // is the same at every amplitude: scores are taken to a_ref.
+                    let weight = a / reference / points.len() as f64;
+                    for j in 0..4 {
+                        group[j] += weight * (fold[j] - own[j]).abs() / m[j].max(f64::MIN_POSITIVE);
+                    }
+                }
                 for j in 0..4 {
-                    scores[j].push((fold[j] - measured[j]).abs() / m[j].max(f64::MIN_POSITIVE));
+                    scores[j].push(group[j]);
                 }
             }
         }
@@ -212,15 +233,71 @@ pub fn calibrate(
             Ok(Calibration {
                 scale,
                 groups,
-                amplitude: mid(s.domain),
+                amplitude: mid(s.domain.amplitude),
             })
         })
         .collect()
 }
 
-/// The middle of a motion's trained amplitudes: where the fold models are evaluated.
-fn mid(d: &MotionDomain) -> f64 {
-    0.5 * (d.amplitude[0] + d.amplitude[1])
+/// A held-out group's measured derivatives of one motion (`members`: its single-motion
+/// rows, features from `column`): each record's own Scanlan fit at its non-dimensional
+/// amplitude, in increasing amplitude; then between each two amplitudes the mean of
+/// theirs (exact for a linear section, second order in the gap for a saturated one), so
+/// that the network is also asked between the amplitudes it learnt from.
+fn measured(
+    input: &CalibrationInput<'_>,
+    members: &[usize],
+    column: usize,
+    kk: f64,
+) -> Vec<(f64, [f64; 4])> {
+    let data = input.data;
+    let mut records: Vec<usize> = members.iter().map(|&r| input.records[r]).collect();
+    records.sort_unstable();
+    records.dedup();
+    let mut points: Vec<(f64, [f64; 4])> = records
+        .iter()
+        .map(|&record| {
+            let rows: Vec<usize> = members
+                .iter()
+                .copied()
+                .filter(|&r| input.records[r] == record)
+                .collect();
+            let features: Vec<[f64; 3]> = rows
+                .iter()
+                .map(|&r| std::array::from_fn(|d| data.inputs()[(r, column + d)]))
+                .collect();
+            let target = |j| rows.iter().map(|&r| data.targets()[(r, j)]).collect();
+            let (cl, cm): (Vec<f64>, Vec<f64>) = (target(0), target(1));
+            (
+                amplitude(&features, kk),
+                scanlan_fit(&features, &cl, &cm, kk).0,
+            )
+        })
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let between: Vec<(f64, [f64; 4])> = points
+        .windows(2)
+        .filter(|w| w[1].0 > 1.05 * w[0].0)
+        .map(|w| {
+            let d = std::array::from_fn(|j| 0.5 * (w[0].1[j] + w[1].1[j]));
+            (0.5 * (w[0].0 + w[1].0), d)
+        })
+        .collect();
+    points.extend(between);
+    points
+}
+
+/// The middle of a motion's trained amplitudes: the scores' reference amplitude.
+fn mid(range: [f64; 2]) -> f64 {
+    0.5 * (range[0] + range[1])
+}
+
+/// The amplitude of a harmonic motion from its rows' features (displacement, velocity
+/// and acceleration, non-dimensional) at reduced frequency `kk`: the mean of
+/// sqrt(x^2 + (x' / K)^2), which is the amplitude at every point of a harmonic.
+fn amplitude(features: &[[f64; 3]], kk: f64) -> f64 {
+    let sum: f64 = features.iter().map(|f| f[0].hypot(f[1] / kk)).sum();
+    sum / features.len().max(1) as f64
 }
 
 #[cfg(test)]
@@ -234,5 +311,17 @@ mod tests {
         assert_eq!(conformal_quantile(s, 0.9), 18.0);
         // Too few scores: the largest.
         assert_eq!(conformal_quantile(vec![3.0, 1.0, 2.0], 0.9), 3.0);
+    }
+
+    #[test]
+    fn a_harmonic_records_amplitude_is_read_at_every_point() {
+        // x = A sin(t), non-dimensional velocity K A cos(t), acceleration -K^2 A sin(t),
+        // at a handful of unevenly spaced phases (a thinned record).
+        let (a, kk) = (0.07, 0.6);
+        let rows: Vec<[f64; 3]> = [0.1, 0.9, 2.0, 4.4, 5.1]
+            .iter()
+            .map(|&t: &f64| [a * t.sin(), kk * a * t.cos(), -kk * kk * a * t.sin()])
+            .collect();
+        assert!((amplitude(&rows, kk) - a).abs() < 1e-15);
     }
 }

@@ -219,7 +219,10 @@ fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
 /// derivatives are the plate's within 0.1-1.5 %; at 2 degrees H3*, A3* within 3-6 % and
 /// H2*, A2* within 24 % and 17 %: small-amplitude records carry small forces, so the
 /// standardised least squares weighs them little. Tolerances: 3 % at 10 degrees, 10 % on
-/// the ratio.
+/// the ratio. Their 90 % bands hold the plate's derivatives at all 16 points, with
+/// half-widths of 5.2 % of the component's magnitude at 10 degrees and 16.6 % at 2
+/// (before each held-out record was scored at its own amplitude, `nonlinear_study` gave
+/// medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
 #[test]
 fn amplitude_dependent_derivatives_follow_the_saturation() {
     use crate::common::server::{config, start};
@@ -246,12 +249,26 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
     assert_eq!(st, 200, "{d}");
     let tables = d["by_amplitude"].as_array().unwrap();
     assert_eq!(tables.len(), 2);
+    let mut inside = 0;
     for (k, v_r) in [7.0, 9.0].into_iter().enumerate() {
         let mut model = Vec::new();
         for (t, amp) in tables.iter().zip(amps) {
             assert_eq!(t["pitch_amplitude"], amp);
             let plate = plate_pitch_derivatives(v_r, amp);
             let got = ["H2", "H3", "A2", "A3"].map(|n| t[n][k].as_f64().unwrap());
+            // The 90 % bands at this amplitude against the plate's own derivatives.
+            let band = |n: &str, side: &str| t["bands"][n][side][k].as_f64().unwrap();
+            for (j, n) in ["H2", "H3", "A2", "A3"].into_iter().enumerate() {
+                let (lo, hi) = (band(n, "lower"), band(n, "upper"));
+                inside += usize::from(lo <= plate[j] && plate[j] <= hi);
+                let magnitude = plate[j & 2].hypot(plate[(j & 2) + 1]);
+                let limit = if amp > deg(5.0) { 0.1 } else { 0.3 };
+                let relative = 0.5 * (hi - lo) / magnitude;
+                assert!(
+                    relative <= limit,
+                    "{n} at {v_r}, {amp}: half-width {relative}"
+                );
+            }
             model.push((got, plate));
         }
         // H3* and A3* (index 1, 3) fall with amplitude, in the model as in the plate.
@@ -269,6 +286,10 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
             );
         }
     }
+    assert!(
+        inside >= 14,
+        "the plate inside the bands at {inside} of 16 points"
+    );
     // A held-out forced pitch record at 9 degrees, v_r 9 (between the records), against
     // the model and against Scanlan's linear model with the model's own derivatives at
     // this v_r and amplitude. Measured: NRMSE C_L 3.19 %, C_M 2.81 % (the target

@@ -16,6 +16,8 @@ pub struct TrainingArrays {
     pub groups: Vec<usize>,
     /// The kind of record each row comes from.
     pub kinds: Vec<RecordKind>,
+    /// The index (in the training's records) of the record each row comes from.
+    pub records: Vec<usize>,
     /// The reduced velocity of each group.
     pub group_reduced_velocity: Vec<f64>,
 }
@@ -53,7 +55,7 @@ pub fn training_arrays(
     let b = section.width;
     let cols = if inputs == Inputs::Both { 6 } else { 3 };
     let (mut feats, mut targets): (Vec<f64>, Vec<[f64; 2]>) = (Vec::new(), Vec::new());
-    let (mut groups, mut kinds) = (Vec::new(), Vec::new());
+    let (mut groups, mut kinds, mut rows_record) = (Vec::new(), Vec::new(), Vec::new());
     // Cross-validation groups: records at the same reduced velocity (to 0.5%) form one
     // group. For a linear section they are scaled copies of each other, so holding out
     // one while training on its twin would measure amplitude interpolation only and
@@ -83,6 +85,7 @@ pub fn training_arrays(
             targets.push([r.cl[i], r.cm[i]]);
             groups.push(group);
             kinds.push(r.kind);
+            rows_record.push(index);
         }
     }
     if targets.is_empty() {
@@ -100,6 +103,7 @@ pub fn training_arrays(
         targets: Mat::from_fn(targets.len(), 2, |i, j| targets[i][j]),
         groups,
         kinds,
+        records: rows_record,
         group_reduced_velocity: group_vr,
     })
 }
