@@ -1,16 +1,20 @@
 //! Calibrated bands on the derivatives, from held-out record groups.
 //!
 //! For each fold of the grouped cross-validation, a network with the selection's choices
-//! is fitted without the fold's groups. Each held-out record is then scored at its own
-//! amplitude: Scanlan's model fitted by least squares to the record's forces, against the
-//! fold network's derivatives at that reduced velocity and amplitude (and, between two
-//! records' amplitudes, against the mean of their derivatives). The comparison measures
-//! what a user gets between records (bias of the regularisation and variance of the seed
-//! together; the seed spread alone misses the bias). Like is compared with like: on an
-//! amplitude-dependent section, a fit pooling a group's amplitudes against the network
-//! read at one amplitude, the first form of this score, counted the section's genuine
-//! amplitude dependence as error (bands 33-88x the error on the non-linear plate; 4-7x
-//! scored per amplitude, BENCHMARKS).
+//! is fitted without the fold's groups, and its derivatives at each held-out group's
+//! reduced velocity and at the reference amplitude a_ref, the middle of the trained
+//! ones, are compared with what the group's records say there: each record's own
+//! least-squares fit of Scanlan's model, interpolated linearly in amplitude between the
+//! two records around a_ref (exact for a linear section, second order in their gap for a
+//! saturated one). The comparison measures what a user gets between records (bias of the
+//! regularisation and variance of the seed together; the seed spread alone misses the
+//! bias). Like is compared with like: one fit pooling all of a group's amplitudes, the
+//! first form of this score, counted a saturated section's genuine amplitude dependence
+//! as error (bands 33-88x the error on the non-linear plate, 6-9x now; BENCHMARKS).
+//! Scoring every record at its own amplitude instead, tried too, made the linear study's
+//! bands 5 % narrower but let six of 30 samplings fall below 85 % coverage (one here): a
+//! network can be right at the amplitudes it learnt and wrong between them, at a_ref,
+//! where derivatives are read by default.
 //!
 //! Scores are relative to the magnitude of the component's transfer function,
 //! |c_v + i c_d| for its velocity and displacement coefficients (H1 and H4 for C_Lh, ...):
@@ -18,15 +22,15 @@
 //! errors share across reduced velocities (scores normalised by v_r^2, tried first, were
 //! dominated by the low-v_r groups and made the bands four times the error near flutter).
 //! A fit's force error is about the same at every amplitude, so a derivative's error goes
-//! as 1 / a: each record's score is taken to the reference amplitude a_ref, the middle of
-//! the trained ones, as score x a / a_ref, and a group's score is the mean of its
-//! points'. The band's half-width is the group scores' split-conformal quantile (per
-//! derivative; per component, its two coefficients pooled, with fewer than
-//! [`PER_COEFFICIENT_GROUPS`] groups) times the model's own magnitude at that v_r, and it
-//! grows as a_ref / a when derivatives are asked at an amplitude a below a_ref. Above
-//! a_ref it is not narrowed: on the non-linear plate the oracle is inside at 85-90 % of
-//! the points at 10 degrees already (a_ref 6.25), where the saturation makes the force
-//! error grow with amplitude.
+//! as 1 / a: a group whose records lie all below or all above a_ref is scored at its
+//! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
+//! half-width is the scores' split-conformal quantile (per derivative; per component, its
+//! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the
+//! model's own magnitude at that v_r, and it grows as a_ref / a when derivatives are
+//! asked at an amplitude a below a_ref (the same force error is a larger derivative error
+//! there). Above a_ref it is not narrowed: on the non-linear plate the oracle is inside
+//! at 91-92 % of the points at 10 degrees (a_ref 6.25), where the saturation makes the
+//! force error grow with amplitude.
 
 use super::derivatives::{harmonic_fit, scanlan_fit};
 use super::model::MotionDomain;
@@ -111,7 +115,7 @@ pub struct CalibrationInput<'a> {
     pub data: &'a Dataset<'a>,
     /// The kind of record of each row.
     pub kinds: &'a [RecordKind],
-    /// The record each row comes from (its rows are scored together).
+    /// The record each row comes from (each record has its own Scanlan fit).
     pub records: &'a [usize],
     /// Reduced velocity of each group id.
     pub group_reduced_velocity: &'a [f64],
@@ -174,11 +178,10 @@ pub fn calibrate(
                 let members: Vec<usize> = (0..data.rows())
                     .filter(|&r| data.groups()[r] == g && input.kinds[r].single() == Some(s.motion))
                     .collect();
-                let points = measured(input, &members, s.column, kk);
-                if points.is_empty() {
-                    continue;
-                }
                 let reference = mid(s.domain.amplitude_nondimensional);
+                let Some((a, own)) = measured(input, &members, s.column, kk, reference) else {
+                    continue;
+                };
                 let scale = if s.motion == Motion::Heave { b } else { 1.0 };
                 let u = s.domain.mean_wind_speed;
                 // The other motion at rest (a coupled network's other columns).
@@ -189,19 +192,13 @@ pub fn calibrate(
                     elm.predict_one(&x, &mut scratch, &mut out);
                     (out[0], out[1])
                 };
-                let mut group = [0.0; 4];
-                for (a, own) in &points {
-                    let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, a * scale);
-                    let m = magnitudes(*own);
-                    // A derivative's error goes as 1 / amplitude for a force error that
-                    // is the same at every amplitude: scores are taken to a_ref.
-                    let weight = a / reference / points.len() as f64;
-                    for j in 0..4 {
-                        group[j] += weight * (fold[j] - own[j]).abs() / m[j].max(f64::MIN_POSITIVE);
-                    }
-                }
+                let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, a * scale);
+                let m = magnitudes(own);
+                // A derivative's error goes as 1 / amplitude for a force error that is
+                // the same at every amplitude: a record away from a_ref is taken to it.
+                let weight = a / reference;
                 for j in 0..4 {
-                    scores[j].push(group[j]);
+                    scores[j].push(weight * (fold[j] - own[j]).abs() / m[j].max(f64::MIN_POSITIVE));
                 }
             }
         }
@@ -239,17 +236,19 @@ pub fn calibrate(
         .collect()
 }
 
-/// A held-out group's measured derivatives of one motion (`members`: its single-motion
-/// rows, features from `column`): each record's own Scanlan fit at its non-dimensional
-/// amplitude, in increasing amplitude; then between each two amplitudes the mean of
-/// theirs (exact for a linear section, second order in the gap for a saturated one), so
-/// that the network is also asked between the amplitudes it learnt from.
+/// A held-out group's measured derivatives of one motion at the reference amplitude
+/// `reference` (non-dimensional; `members`: its single-motion rows, features from
+/// `column`): each record's own Scanlan fit at its amplitude, interpolated linearly in
+/// amplitude between the two records around `reference` (exact for a linear section,
+/// second order in their gap for a saturated one); below or above the records'
+/// amplitudes, the nearest record's. Returns that amplitude and its derivatives.
 fn measured(
     input: &CalibrationInput<'_>,
     members: &[usize],
     column: usize,
     kk: f64,
-) -> Vec<(f64, [f64; 4])> {
+    reference: f64,
+) -> Option<(f64, [f64; 4])> {
     let data = input.data;
     let mut records: Vec<usize> = members.iter().map(|&r| input.records[r]).collect();
     records.sort_unstable();
@@ -275,16 +274,16 @@ fn measured(
         })
         .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let between: Vec<(f64, [f64; 4])> = points
-        .windows(2)
-        .filter(|w| w[1].0 > 1.05 * w[0].0)
-        .map(|w| {
-            let d = std::array::from_fn(|j| 0.5 * (w[0].1[j] + w[1].1[j]));
-            (0.5 * (w[0].0 + w[1].0), d)
-        })
-        .collect();
-    points.extend(between);
-    points
+    let above = points.partition_point(|p| p.0 < reference);
+    match (above.checked_sub(1).map(|i| points[i]), points.get(above)) {
+        (Some((a, p)), Some(&(b, q))) => {
+            let t = (reference - a) / (b - a);
+            let d = std::array::from_fn(|j| p[j] + t * (q[j] - p[j]));
+            Some((reference, d))
+        }
+        (Some(below), None) => Some(below),
+        (None, above) => above.copied(),
+    }
 }
 
 /// The middle of a motion's trained amplitudes: the scores' reference amplitude.

@@ -220,7 +220,7 @@ fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
 /// H2*, A2* within 24 % and 17 %: small-amplitude records carry small forces, so the
 /// standardised least squares weighs them little. Tolerances: 3 % at 10 degrees, 10 % on
 /// the ratio. Their 90 % bands hold the plate's derivatives at all 16 points, with
-/// half-widths of 5.2-5.6 % of the component's magnitude at 10 degrees and 17-19 % at 2
+/// half-widths of 6.5-6.9 % of the component's magnitude at 10 degrees and 21-22 % at 2
 /// (before each held-out record was scored at its own amplitude, `nonlinear_study` gave
 /// medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
 #[test]
