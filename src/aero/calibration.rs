@@ -253,7 +253,7 @@ fn measured(
     let mut records: Vec<usize> = members.iter().map(|&r| input.records[r]).collect();
     records.sort_unstable();
     records.dedup();
-    let mut points: Vec<(f64, [f64; 4])> = records
+    let points: Vec<(f64, [f64; 4])> = records
         .iter()
         .map(|&record| {
             let rows: Vec<usize> = members
@@ -273,6 +273,12 @@ fn measured(
             )
         })
         .collect();
+    at_reference(points, reference)
+}
+
+/// The derivatives of `points` (amplitude, derivatives) at `reference`: interpolated
+/// linearly between the two points around it, or the nearest point's outside them.
+fn at_reference(mut points: Vec<(f64, [f64; 4])>, reference: f64) -> Option<(f64, [f64; 4])> {
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let above = points.partition_point(|p| p.0 < reference);
     match (above.checked_sub(1).map(|i| points[i]), points.get(above)) {
@@ -310,6 +316,25 @@ mod tests {
         assert_eq!(conformal_quantile(s, 0.9), 18.0);
         // Too few scores: the largest.
         assert_eq!(conformal_quantile(vec![3.0, 1.0, 2.0], 0.9), 3.0);
+    }
+
+    #[test]
+    fn measured_derivatives_are_interpolated_to_the_reference_amplitude() {
+        let points = vec![
+            (0.3, [3.0; 4]),
+            (0.1, [1.0; 4]),
+            (0.2, [2.0, 2.0, 4.0, 0.0]),
+        ];
+        // Between 0.2 and 0.3, a quarter of the way.
+        let (a, d) = at_reference(points.clone(), 0.225).unwrap();
+        assert_eq!(a, 0.225);
+        for (got, want) in d.iter().zip([2.25, 2.25, 3.75, 0.75]) {
+            assert!((got - want).abs() < 1e-12, "{d:?}");
+        }
+        // Outside the records' amplitudes: the nearest record, at its own amplitude.
+        assert_eq!(at_reference(points.clone(), 0.05), Some((0.1, [1.0; 4])));
+        assert_eq!(at_reference(points, 0.4), Some((0.3, [3.0; 4])));
+        assert_eq!(at_reference(Vec::new(), 0.2), None);
     }
 
     #[test]
