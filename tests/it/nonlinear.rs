@@ -221,8 +221,8 @@ fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
 /// standardised least squares weighs them little. Tolerances: 3 % at 10 degrees, 10 % on
 /// the ratio. Their 90 % bands hold the plate's derivatives at all 16 points, with
 /// half-widths of 6.5-6.9 % of the component's magnitude at 10 degrees and 21-22 % at 2
-/// (before each held-out record was scored at its own amplitude, `nonlinear_study` gave
-/// medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
+/// (calibrated on one fit pooling each held-out group's amplitudes, before cd3dcee,
+/// `nonlinear_study` gave medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
 #[test]
 fn amplitude_dependent_derivatives_follow_the_saturation() {
     use crate::common::server::{config, start};
@@ -249,16 +249,16 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
     assert_eq!(st, 200, "{d}");
     let tables = d["by_amplitude"].as_array().unwrap();
     assert_eq!(tables.len(), 2);
-    let mut inside = 0;
+    let (names, mut inside) = (["H2", "H3", "A2", "A3"], 0);
     for (k, v_r) in [7.0, 9.0].into_iter().enumerate() {
         let mut model = Vec::new();
         for (t, amp) in tables.iter().zip(amps) {
             assert_eq!(t["pitch_amplitude"], amp);
             let plate = plate_pitch_derivatives(v_r, amp);
-            let got = ["H2", "H3", "A2", "A3"].map(|n| t[n][k].as_f64().unwrap());
+            let got = names.map(|n| t[n][k].as_f64().unwrap());
             // The 90 % bands at this amplitude against the plate's own derivatives.
             let band = |n: &str, side: &str| t["bands"][n][side][k].as_f64().unwrap();
-            for (j, n) in ["H2", "H3", "A2", "A3"].into_iter().enumerate() {
+            for (j, n) in names.into_iter().enumerate() {
                 let (lo, hi) = (band(n, "lower"), band(n, "upper"));
                 inside += usize::from(lo <= plate[j] && plate[j] <= hi);
                 let magnitude = plate[j & 2].hypot(plate[(j & 2) + 1]);

@@ -217,9 +217,11 @@ impl NonlinearPlateRecords {
         let r = forced(&plate, u, u / (v_r * b), amps, 0.0, 0.0, p);
         // `forced` writes a single-motion record with its exact velocity, acceleration
         // and both forces.
-        let given = |f: &Option<Vec<f64>>| f.clone().expect("forced records carry it");
+        fn given(f: &Option<Vec<f64>>) -> &[f64] {
+            f.as_deref().expect("forced records carry it")
+        }
         let (v, a) = (given(&r.velocity), given(&r.acceleration));
-        let features: Vec<[f64; 3]> = (r.displacement.iter().zip(&v).zip(&a))
+        let features: Vec<[f64; 3]> = (r.displacement.iter().zip(v).zip(a))
             .map(|((&x, &v), &a)| m.features(b, u, x, v, a))
             .collect();
         let coefficients = |f: &Option<Vec<f64>>, scale: f64| -> Vec<f64> {
