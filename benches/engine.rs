@@ -228,6 +228,7 @@ fn bench_select(par: Par) {
         seed: 1,
         train_only: Vec::new(),
         features: Features::Plain,
+        criterion: elm::probe::Criterion::Mse,
     };
     let t = Instant::now();
     let (_, report) = elm::select(&data, &sp, Control::none(), par).unwrap();

@@ -12,6 +12,10 @@
 //! the second term read off the factor without subtracting large squares. The final
 //! model reuses the full-data factor (the last prefix), so it costs one more SVD.
 //!
+//! A probe ([`super::probe`], [`select_with`]) is read from the same factors: its
+//! activations times the fold's V and filtered U^T c give every cell's predictions at the
+//! probe's inputs, one (probe rows x n) product per fold and count.
+//!
 //! Scaling is fitted once on all rows and shared by the folds (a fold-wise scaling would
 //! change H per fold and forfeit the shared factorisations); the leak is two moments per
 //! column.
@@ -21,6 +25,7 @@ use super::error::ElmError;
 use super::factor::{Svd, combine_r};
 use super::hidden::{Features, HiddenLayer};
 use super::model::{Elm, Prepared, SolvePath, TargetFit, check_lambda, check_neurons};
+use super::probe::{Criterion, Probe};
 use super::random::shuffle;
 use crate::control::Control;
 use faer::{Accum, Mat, MatRef, Par};
@@ -45,6 +50,8 @@ pub struct SelectionParams {
     pub train_only: Vec<usize>,
     /// What the hidden neurons compute.
     pub features: Features,
+    /// How the validation MSE and a probe's score (when [`select_with`] gets one) decide.
+    pub criterion: Criterion,
 }
 
 /// Default neuron grid before the row cap: log-spaced over 10..1000. Larger networks
@@ -81,6 +88,7 @@ impl SelectionParams {
             seed,
             train_only: Vec::new(),
             features: Features::Plain,
+            criterion: Criterion::Mse,
         }
     }
 
@@ -139,6 +147,8 @@ pub struct TargetGrid {
     pub regularization: f64,
     /// Mean validation MSE of the chosen cell.
     pub validation_mse: f64,
+    /// Mean probe score over the probed folds, `[neuron][lambda]` (none without a probe).
+    pub probe_score: Option<Vec<Vec<f64>>>,
 }
 
 /// Everything a selection measured.
@@ -152,6 +162,8 @@ pub struct SelectionReport {
     pub folds: usize,
     /// Equivalence tolerance used by the rule.
     pub tolerance: f64,
+    /// What decided ([`Criterion::Mse`] when no probe scored the cells).
+    pub criterion: Criterion,
     /// Per target.
     pub targets: Vec<TargetGrid>,
 }
@@ -205,6 +217,18 @@ pub fn select(
     control: Control<'_>,
     par: Par,
 ) -> Result<(Elm, SelectionReport), ElmError> {
+    select_with(data, params, None, control, par)
+}
+
+/// [`select`] with a second judge of the cells, `probe` (see [`super::probe`]), weighed
+/// as `params.criterion` says.
+pub fn select_with(
+    data: &Dataset<'_>,
+    params: &SelectionParams,
+    probe: Option<&dyn Probe>,
+    control: Control<'_>,
+    par: Par,
+) -> Result<(Elm, SelectionReport), ElmError> {
     let p = params.validated()?;
     if data.groups().is_empty() {
         return Err(ElmError::Empty {
@@ -254,7 +278,13 @@ pub fn select(
     let (nn, nl) = (p.neuron_grid.len(), p.regularization_grid.len());
     // mse[target][neuron][lambda][fold]
     let mut mse = vec![vec![vec![vec![0.0; k_folds]; nl]; nn]; t];
+    // scores[target][neuron][lambda]: the probe's scores over the probed folds.
+    let mut scores = vec![vec![vec![Vec::new(); nl]; nn]; t];
     for k in 0..k_folds {
+        let held = held_groups(data.groups(), &rows_of[k]);
+        let probe_layer = probe
+            .map(|pr| probed(&prep, &layer, n_max, pr.inputs(&held), par))
+            .filter(|h| h.nrows() > 0);
         let rk = fold_r[k].take().expect("present");
         let train = match (&prefix, suffix.get_mut(k + 1).and_then(Option::take)) {
             (Some(pre), Some(suf)) => combine_r(pre.as_ref(), suf.as_ref(), par),
@@ -265,9 +295,12 @@ pub fn select(
         let train_rows = total_rows - rows_of[k].len();
         for (ni, &n) in p.neuron_grid.iter().enumerate() {
             control.checkpoint().map_err(|_| ElmError::Cancelled)?;
-            let cells = fold_errors(
-                train.as_ref(),
-                rk.as_ref(),
+            let (cells, probe_pred) = fold_errors(
+                FoldFactors {
+                    train: train.as_ref(),
+                    held: rk.as_ref(),
+                    probe: probe_layer.as_ref().map(|h| h.as_ref()),
+                },
                 n,
                 n_max,
                 t,
@@ -280,6 +313,18 @@ pub fn select(
                     mse[j][ni][li][k] = e / rows_of[k].len() as f64;
                 }
             }
+            if let (Some(pr), Some(pred)) = (probe, probe_pred) {
+                for (j, per_target) in scores.iter_mut().enumerate() {
+                    for (li, cell) in per_target[ni].iter_mut().enumerate() {
+                        let col = pred.col(j * nl + li);
+                        let raw: Vec<f64> = col
+                            .iter()
+                            .map(|&z| prep.target_scaling.invert(j, z))
+                            .collect();
+                        cell.extend(pr.score(&held, j, &raw));
+                    }
+                }
+            }
             let done = (k * nn + ni + 1) as f64 / (k_folds * nn) as f64;
             control.report(0.5 + 0.45 * done);
         }
@@ -290,7 +335,11 @@ pub fn select(
     }
     let full = prefix.expect("K >= 2");
 
-    let targets: Vec<TargetGrid> = mse.iter().map(|cells| choose(cells, &p)).collect();
+    let targets: Vec<TargetGrid> = mse
+        .iter()
+        .zip(&scores)
+        .map(|(cells, s)| choose(cells, s, &p))
+        .collect();
     let elm = refit(
         &prep,
         &layer,
@@ -308,24 +357,62 @@ pub fn select(
             regularization_grid: p.regularization_grid.clone(),
             folds: k_folds,
             tolerance: p.tolerance,
+            criterion: match targets.iter().all(|g| g.probe_score.is_some()) {
+                true => p.criterion,
+                false => Criterion::Mse,
+            },
             targets,
         },
     ))
 }
 
+/// The distinct groups of `rows`, sorted.
+fn held_groups(groups: &[usize], rows: &[usize]) -> Vec<usize> {
+    let mut held: Vec<usize> = rows.iter().map(|&r| groups[r]).collect();
+    held.sort_unstable();
+    held.dedup();
+    held
+}
+
+/// The hidden layer's `n_max` activations at a probe's raw inputs.
+fn probed(
+    prep: &Prepared,
+    layer: &HiddenLayer,
+    n_max: usize,
+    inputs: Mat<f64>,
+    par: Par,
+) -> Mat<f64> {
+    let mut x = Mat::zeros(inputs.nrows(), inputs.ncols());
+    prep.input_scaling.apply(inputs.as_ref(), x.as_mut());
+    let mut h = Mat::zeros(inputs.nrows(), n_max);
+    layer.activate_into(x.as_ref(), h.as_mut(), par);
+    h
+}
+
+/// One fold's factors: the training R, the held-out fold's R, and the probe's
+/// activations (if any).
+struct FoldFactors<'a> {
+    train: MatRef<'a, f64>,
+    held: MatRef<'a, f64>,
+    probe: Option<MatRef<'a, f64>>,
+}
+
+/// One fold's squared validation errors `[target][lambda]` and probe predictions.
+type FoldErrors = (Vec<Vec<f64>>, Option<Mat<f64>>);
+
 /// Squared validation error of every (target, lambda) at count n for one fold:
-/// `[target][lambda]`.
-#[allow(clippy::too_many_arguments)]
+/// `[target][lambda]`; and the fold network's standardised predictions at the probe's
+/// rows, column `target * lambdas + lambda`.
 fn fold_errors(
-    train: MatRef<'_, f64>,
-    held: MatRef<'_, f64>,
+    factors: FoldFactors<'_>,
     n: usize,
     n_max: usize,
     t: usize,
     train_rows: usize,
     lambdas: &[f64],
     par: Par,
-) -> Result<Vec<Vec<f64>>, ElmError> {
+) -> Result<FoldErrors, ElmError> {
+    let FoldFactors { train, held, probe } = factors;
     let w = n_max + t;
     let svd = Svd::of(train.submatrix(0, 0, n, n), train_rows, par)?;
     // g = U^T c_train (n x t); a = R_k[:n,:n] V (n x n).
@@ -379,11 +466,28 @@ fn fold_errors(
             *e = head + tail;
         }
     }
-    Ok(out)
+    // Probe predictions: H_p[:, :n] V diag(filter) g, the fold network's outputs there.
+    let probe_pred = probe.map(|hp| {
+        let mut hv = Mat::<f64>::zeros(hp.nrows(), n);
+        let hp_n = hp.submatrix(0, 0, hp.nrows(), n);
+        faer::linalg::matmul::matmul(hv.as_mut(), Accum::Replace, hp_n, svd.v.as_ref(), 1.0, par);
+        let mut out = Mat::<f64>::zeros(hp.nrows(), t * nl);
+        faer::linalg::matmul::matmul(
+            out.as_mut(),
+            Accum::Replace,
+            hv.as_ref(),
+            d.as_ref(),
+            1.0,
+            par,
+        );
+        out
+    });
+    Ok((out, probe_pred))
 }
 
-/// Applies the rule to one target's `[neuron][lambda][fold]` errors.
-fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
+/// Applies the rule to one target's `[neuron][lambda][fold]` errors and probe scores
+/// (`[neuron][lambda][probed fold]`, empty without a probe).
+fn choose(cells: &[Vec<Vec<f64>>], scores: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
     let stats = |v: &Vec<f64>| {
         let m = v.iter().sum::<f64>() / v.len() as f64;
         let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len() as f64;
@@ -397,14 +501,23 @@ fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
         .iter()
         .map(|r| r.iter().map(|v| stats(v).1).collect())
         .collect();
-    let best = mean_mse
+    // A probe judges only when it scored every cell (some fold had something to judge).
+    let probed = scores.iter().flatten().all(|v| !v.is_empty());
+    let probe_score: Option<Vec<Vec<f64>>> = (probed && !scores.is_empty()).then(|| {
+        scores
+            .iter()
+            .map(|r| r.iter().map(|v| stats(v).0).collect())
+            .collect()
+    });
+    let criterion = p.criterion.combine(&mean_mse, probe_score.as_deref());
+    let best = criterion
         .iter()
         .flatten()
         .copied()
         .fold(f64::INFINITY, f64::min);
     let limit = best * (1.0 + p.tolerance);
-    // Smallest neuron count with an equivalent cell; within it, the lowest mean.
-    let (ni, li) = mean_mse
+    // Smallest neuron count with an equivalent cell; within it, the lowest criterion.
+    let (ni, li) = criterion
         .iter()
         .enumerate()
         .find_map(|(ni, row)| {
@@ -421,6 +534,7 @@ fn choose(cells: &[Vec<Vec<f64>>], p: &SelectionParams) -> TargetGrid {
         regularization: p.regularization_grid[li],
         mean_mse,
         std_mse,
+        probe_score,
     }
 }
 
@@ -526,6 +640,7 @@ mod tests {
             seed: 17,
             train_only: Vec::new(),
             features: Features::Plain,
+            criterion: Criterion::Mse,
         }
     }
 
@@ -580,6 +695,26 @@ mod tests {
         });
     }
 
+    /// The network of fold `k` fitted directly (QR path) on the other folds' rows, with
+    /// `cell` = (neurons, lambda).
+    fn direct_fold_fit(
+        prep: &Prepared,
+        folds: &[usize],
+        k: usize,
+        cell: (usize, f64),
+        seed: u64,
+    ) -> Elm {
+        let train: Vec<usize> = (0..folds.len()).filter(|&r| folds[r] != k).collect();
+        let fp = FitParams {
+            neurons: cell.0,
+            regularization: cell.1,
+            seed,
+            features: Features::Plain,
+        };
+        let qr = PathChoice::Force(SolvePath::Qr);
+        fit_prepared(prep, &train, &fp, qr, Control::none(), Par::Seq).unwrap()
+    }
+
     fn nested_equals_direct(p: SelectionParams) {
         let (x, y, groups) = records();
         let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
@@ -591,23 +726,8 @@ mod tests {
             for (li, &lambda) in p.regularization_grid.iter().enumerate() {
                 let mut sum = [0.0; 2];
                 for k in 0..p.folds {
-                    let train: Vec<usize> = (0..600).filter(|&r| folds[r] != k).collect();
                     let held: Vec<usize> = (0..600).filter(|&r| folds[r] == k).collect();
-                    let fp = FitParams {
-                        neurons: n,
-                        regularization: lambda,
-                        seed: p.seed,
-                        features: Features::Plain,
-                    };
-                    let m = fit_prepared(
-                        &prep,
-                        &train,
-                        &fp,
-                        PathChoice::Force(SolvePath::Qr),
-                        Control::none(),
-                        Par::Seq,
-                    )
-                    .unwrap();
+                    let m = direct_fold_fit(&prep, &folds, k, (n, lambda), p.seed);
                     let xh = Mat::from_fn(held.len(), 3, |i, d| x[(held[i], d)]);
                     let pred = m.predict(xh.as_ref(), Par::Seq).unwrap();
                     for (j, s) in sum.iter_mut().enumerate() {
@@ -650,6 +770,84 @@ mod tests {
             }
             assert_eq!(elm.fits[j].neurons, g.neurons);
         }
+    }
+
+    /// A probe that reads every fold network at ten fixed rows and scores its raw
+    /// predictions' mean square distance to the targets there.
+    struct RowsProbe {
+        x: Mat<f64>,
+        y: Mat<f64>,
+    }
+
+    impl Probe for RowsProbe {
+        fn inputs(&self, _held: &[usize]) -> Mat<f64> {
+            self.x.clone()
+        }
+        fn score(&self, _held: &[usize], target: usize, pred: &[f64]) -> Option<f64> {
+            let e = pred
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (p - self.y[(i, target)]).powi(2));
+            Some(e.sum::<f64>() / pred.len() as f64)
+        }
+    }
+
+    #[test]
+    fn probe_reads_the_fold_networks_and_decides_under_its_criterion() {
+        let (x, y, groups) = records();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let at: Vec<usize> = (0..10).map(|i| 7 + 59 * i).collect();
+        let probe = RowsProbe {
+            x: Mat::from_fn(10, 3, |i, d| x[(at[i], d)]),
+            y: Mat::from_fn(10, 2, |i, j| y[(at[i], j)]),
+        };
+        let p = SelectionParams {
+            criterion: Criterion::Probe,
+            ..params()
+        };
+        let (_, report) = select_with(&data, &p, Some(&probe), Control::none(), Par::Seq).unwrap();
+        let prep = Prepared::new(&data, p.features);
+        let folds = assign_folds(&groups, p.folds, p.seed, &p.train_only).unwrap();
+        let mut worst: f64 = 0.0;
+        for (ni, &n) in p.neuron_grid.iter().enumerate() {
+            for (li, &lambda) in p.regularization_grid.iter().enumerate() {
+                let mut sum = [0.0; 2];
+                for k in 0..p.folds {
+                    let m = direct_fold_fit(&prep, &folds, k, (n, lambda), p.seed);
+                    let pred = m.predict(probe.x.as_ref(), Par::Seq).unwrap();
+                    for (j, s) in sum.iter_mut().enumerate() {
+                        let col: Vec<f64> = (0..10).map(|i| pred[(i, j)]).collect();
+                        *s += probe.score(&[], j, &col).unwrap();
+                    }
+                }
+                for (j, s) in sum.iter().enumerate() {
+                    let direct = s / p.folds as f64;
+                    let grid = report.targets[j].probe_score.as_ref().expect("probed");
+                    worst = worst.max((grid[ni][li] - direct).abs() / direct);
+                }
+            }
+        }
+        assert!(worst <= 1e-8, "worst relative difference {worst:e}");
+        // The probe's criterion decides: the smallest count with a cell within the
+        // tolerance of the best score.
+        for g in &report.targets {
+            let scores = g.probe_score.as_ref().unwrap();
+            let best = scores
+                .iter()
+                .flatten()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            let ni = scores
+                .iter()
+                .position(|r| r.iter().any(|&v| v <= best * (1.0 + p.tolerance)))
+                .unwrap();
+            assert_eq!(g.neurons, p.neuron_grid[ni]);
+        }
+        // Without a probe there is no score, and the MSE decides as before.
+        let (_, plain) = select(&data, &p, Control::none(), Par::Seq).unwrap();
+        let (_, mse) = select(&data, &params(), Control::none(), Par::Seq).unwrap();
+        assert!(plain.targets.iter().all(|g| g.probe_score.is_none()));
+        assert_eq!(plain.targets, mse.targets);
     }
 
     #[test]

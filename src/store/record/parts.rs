@@ -2,6 +2,7 @@
 //! version-1 layouts of the section, the networks, the domain and the selection).
 
 use super::*;
+use crate::elm::probe::Criterion;
 
 impl From<&Section> for SectionV1 {
     fn from(s: &Section) -> Self {
@@ -122,6 +123,7 @@ impl From<TargetGridV1> for TargetGrid {
             neurons: t.neurons,
             regularization: t.regularization,
             validation_mse: t.validation_mse,
+            probe_score: None,
         }
     }
 }
@@ -145,6 +147,8 @@ impl From<SelectionV1> for SelectionReport {
             regularization_grid: s.regularization_grid,
             folds: s.folds,
             tolerance: s.tolerance,
+            // Versions 1-5: every selection minimised the forces' MSE.
+            criterion: Criterion::Mse,
             targets: s.targets.into_iter().map(TargetGrid::from).collect(),
         }
     }
