@@ -844,6 +844,14 @@ paths:
         required: false
         schema:
           $ref: '#/components/schemas/HiddenFeatures'
+      - name: selection_criterion
+        in: query
+        description: |-
+          What the selection minimises: `both` (default), `forces` or `derivatives` (see
+          the JSON body's `training.selection_criterion`).
+        required: false
+        schema:
+          $ref: '#/components/schemas/SelectionCriterion'
       requestBody:
         content:
           application/json:
@@ -3093,8 +3101,12 @@ components:
       - regularization_grid
       - folds
       - tolerance
+      - criterion
       - targets
       properties:
+        criterion:
+          $ref: '#/components/schemas/SelectionCriterion'
+          description: What the rule minimised.
         folds:
           type: integer
           description: Folds (whole reduced velocities held out).
@@ -3120,6 +3132,13 @@ components:
           type: number
           format: double
           description: Equivalence tolerance of the selection rule.
+    SelectionCriterion:
+      type: string
+      description: What the selection of neurons and lambda minimises over the held-out record groups.
+      enum:
+      - forces
+      - derivatives
+      - both
     Selections:
       type: object
       description: |-
@@ -3352,6 +3371,21 @@ components:
       - regularization
       - validation_mse
       properties:
+        derivative_error:
+          type:
+          - array
+          - 'null'
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: |-
+            The held-out groups' derivative error, mean over folds, `[neuron][lambda]`: the
+            squared error of the component's two derivatives at the middle of the trained
+            amplitudes, relative to its magnitude, averaged over the fold's groups (the
+            `derivatives` criterion). Absent when no group could be scored, and for models
+            trained before it was measured.
         mean_mse:
           type: array
           items:
@@ -3478,6 +3512,13 @@ components:
           format: int64
           description: Seed of the hidden layer (default 0).
           minimum: 0
+        selection_criterion:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/SelectionCriterion'
+            description: |-
+              What the selection of neurons and lambda minimises: `both` (default), `forces`
+              or `derivatives`.
         skip_cycles:
           type:
           - integer

@@ -8,7 +8,8 @@
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
-//! 5), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! 5), `STUDY_CRITERION` (the selection's: `forces`, `derivatives` or `both`, the
+//! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
 //! `STUDY_CACHE` (a folder for the trained models).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
@@ -19,6 +20,7 @@ use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::elm::hidden::Features;
+use aeroelm::elm::probe::Criterion;
 use aeroelm::store::StoredModel;
 use aeroelm::store::record::{decode, encode};
 use faer::Par;
@@ -94,13 +96,14 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         return fit();
     };
     let file = std::path::Path::new(&dir).join(format!(
-        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}.aeroelm",
+        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}.aeroelm",
         case.index,
         case.noise,
         options.ensemble,
         options.tolerance,
         options.folds,
-        options.features
+        options.features,
+        options.criterion
     ));
     if let Ok(bytes) = std::fs::read(&file) {
         return decode(&bytes).expect("cached study model").model;
@@ -289,6 +292,11 @@ fn main() {
     let mut options = TrainingOptions::default();
     options.ensemble = env("STUDY_ENSEMBLE", options.ensemble);
     options.folds = env("STUDY_FOLDS", options.folds);
+    options.criterion = match env("STUDY_CRITERION", "both".to_string()).as_str() {
+        "forces" => Criterion::Mse,
+        "derivatives" => Criterion::Probe,
+        _ => Criterion::Sum,
+    };
     if env("STUDY_HOMOGENEOUS", 0) == 1 {
         options.features = Features::Homogeneous;
     }

@@ -84,7 +84,7 @@ impl Calibration {
 }
 
 /// Each coefficient's component magnitude |c_v + i c_d| (pairs 0-1 and 2-3).
-fn magnitudes(c: [f64; 4]) -> [f64; 4] {
+pub(crate) fn magnitudes(c: [f64; 4]) -> [f64; 4] {
     let (l, m) = (c[0].hypot(c[1]), c[2].hypot(c[3]));
     [l, l, m, m]
 }
@@ -179,7 +179,8 @@ pub fn calibrate(
                     .filter(|&r| data.groups()[r] == g && input.kinds[r].single() == Some(s.motion))
                     .collect();
                 let reference = mid(s.domain.amplitude_nondimensional);
-                let Some((a, own)) = measured(input, &members, s.column, kk, reference) else {
+                let measured = measured(data, input.records, &members, s.column, kk, reference);
+                let Some((a, own)) = measured else {
                     continue;
                 };
                 let scale = if s.motion == Motion::Heave { b } else { 1.0 };
@@ -242,15 +243,15 @@ pub fn calibrate(
 /// amplitude between the two records around `reference` (exact for a linear section,
 /// second order in their gap for a saturated one); below or above the records'
 /// amplitudes, the nearest record's. Returns that amplitude and its derivatives.
-fn measured(
-    input: &CalibrationInput<'_>,
+pub(crate) fn measured(
+    data: &Dataset<'_>,
+    record_of_row: &[usize],
     members: &[usize],
     column: usize,
     kk: f64,
     reference: f64,
 ) -> Option<(f64, [f64; 4])> {
-    let data = input.data;
-    let mut records: Vec<usize> = members.iter().map(|&r| input.records[r]).collect();
+    let mut records: Vec<usize> = members.iter().map(|&r| record_of_row[r]).collect();
     records.sort_unstable();
     records.dedup();
     let points: Vec<(f64, [f64; 4])> = records
@@ -259,7 +260,7 @@ fn measured(
             let rows: Vec<usize> = members
                 .iter()
                 .copied()
-                .filter(|&r| input.records[r] == record)
+                .filter(|&r| record_of_row[r] == record)
                 .collect();
             let features: Vec<[f64; 3]> = rows
                 .iter()
@@ -293,7 +294,7 @@ fn at_reference(mut points: Vec<(f64, [f64; 4])>, reference: f64) -> Option<(f64
 }
 
 /// The middle of a motion's trained amplitudes: the scores' reference amplitude.
-fn mid(range: [f64; 2]) -> f64 {
+pub(crate) fn mid(range: [f64; 2]) -> f64 {
     0.5 * (range[0] + range[1])
 }
 

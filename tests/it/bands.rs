@@ -10,6 +10,7 @@ use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
+use aeroelm::elm::probe::Criterion;
 use faer::Par;
 
 fn case() -> StudyCase {
@@ -37,6 +38,17 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
         Par::Seq,
     )
     .unwrap();
+    // The default selection weighed the held-out derivatives with the forces' MSE, and
+    // every cell of both motions' grids has a derivative score.
+    for (_, n) in model.form.networks() {
+        let report = n.selection.as_ref().expect("selected");
+        assert_eq!(report.criterion, Criterion::Sum);
+        for t in &report.targets {
+            let scores = t.probe_score.as_ref().expect("probed");
+            assert_eq!(scores.len(), report.neuron_grid.len());
+            assert!(scores.iter().flatten().all(|v| v.is_finite() && *v >= 0.0));
+        }
+    }
     // 19 held-out groups per motion: a width per derivative, not one per component.
     let cal = model.calibration.as_ref().expect("calibrated");
     for m in [&cal.heave, &cal.pitch] {

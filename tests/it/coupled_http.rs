@@ -28,6 +28,11 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     assert_eq!(m["features"], "plain", "the default");
     assert!(m["selection"]["coupled"]["targets"].is_array(), "{m}");
     assert!(m["selection"]["heave"].is_null());
+    // The default criterion weighs the held-out derivatives with the forces, and the
+    // summary shows its grid beside the MSE's.
+    let coupled = &m["selection"]["coupled"];
+    assert_eq!(coupled["criterion"], "both", "{coupled}");
+    assert!(coupled["targets"][1]["derivative_error"][0].is_array());
     assert_eq!(m["components"]["cl_h"], m["components"]["cl_a"]);
     assert!(m["bands"]["held_out_groups"]["pitch"].as_u64().unwrap() >= 5);
     let (st, d) = s.json(

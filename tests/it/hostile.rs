@@ -64,6 +64,7 @@ fn cases() -> Vec<Case> {
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"ensemble": 33})), J, 422, "/training/ensemble"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"neurons": "many"})), J, 422, "/training/neurons"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["features"] = json!("linear")), J, 422, "/training/features"),
+        ("POST", p("/models/deck/train"), train_body(|b| b["training"]["selection_criterion"] = json!("mse")), J, 422, "/training/selection_criterion"),
         ("POST", p("/models/deck/train"), train_body(|b| b["bogus"] = json!(1)), J, 422, "bogus"),
         ("POST", p("/models/deck/train?width=31&air_density=1.2"), p("record,motion\nr1,heave\n"), "text/csv", 422, "CSV"),
         ("POST", p("/models/deck/train?width=31&air_density=1.2"), p(""), "text/csv", 422, "CSV"),

@@ -127,6 +127,7 @@ fn ids_cannot_escape_the_folder() {
 fn older_format_versions_still_load_and_answer_bit_for_bit() {
     use aeroelm::aero::model::PredictionInput;
     use aeroelm::elm::hidden::Features;
+    use aeroelm::elm::probe::Criterion;
     use aeroelm::store::{format, record};
     let fixture = |name: &str| {
         std::fs::read(format!(
@@ -153,17 +154,37 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(format::open(&bundled).unwrap().0, record::CURRENT_VERSION);
     let bundled = record::decode(&bundled).unwrap();
     assert!(bundled.model.calibration.is_some());
+    // The bundled model's selections minimised the forces' and the derivatives' errors
+    // together, and the file keeps the derivative grids.
+    let selections = bundled.model.form.networks();
+    for (_, n) in &selections {
+        let s = n.selection.as_ref().expect("selected");
+        assert_eq!(s.criterion, Criterion::Sum);
+        assert!(s.targets.iter().all(|t| t.probe_score.is_some()));
+    }
     // Version 4 (the bundled file before the hidden features were recorded) loads as
-    // plain networks, round-trips through the current version, and answers as the
-    // regenerated bundled model does: same seeds and records, so the same networks up to
-    // the last bits of the training arithmetic (fused multiply-adds since 2026-12-17).
-    // (Its bands are older: pooled per component, before the per-derivative calibration.)
+    // plain networks, round-trips through the current version, and answers as version
+    // 5 (the bundled file before the selection criterion was recorded) does: same seeds,
+    // records and selection, so the same networks up to the last bits of the training
+    // arithmetic (fused multiply-adds since 2026-12-17). Both load as selected on the
+    // forces' MSE. (The v4 bands are older: pooled per component.)
     let v4 = fixture("flat-plate.v4.aeroelm");
     assert_eq!(format::open(&v4).unwrap().0, 4);
     let v4 = record::decode(&v4).unwrap();
     assert_eq!(v4.model.form.features(), Some(Features::Plain));
     assert!(v4.model.calibration.is_some());
     assert_eq!(record::decode(&record::encode(&v4).unwrap()).unwrap(), v4);
+    let v5 = fixture("flat-plate.v5.aeroelm");
+    assert_eq!(format::open(&v5).unwrap().0, 5);
+    let v5 = record::decode(&v5).unwrap();
+    assert_eq!(record::decode(&record::encode(&v5).unwrap()).unwrap(), v5);
+    for m in [&v4, &v5] {
+        for (_, n) in m.model.form.networks() {
+            let s = n.selection.as_ref().expect("selected");
+            assert_eq!(s.criterion, Criterion::Mse);
+            assert!(s.targets.iter().all(|t| t.probe_score.is_none()));
+        }
+    }
     let input = PredictionInput {
         wind_speed: 40.0,
         dt: 0.2,
@@ -179,7 +200,7 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(bits(&a.moment), bits(&b.moment));
     let (p4, pb) = (
         v4.model.predict(&input, faer::Par::Seq).unwrap(),
-        bundled.model.predict(&input, faer::Par::Seq).unwrap(),
+        v5.model.predict(&input, faer::Par::Seq).unwrap(),
     );
     // Rounding differences pass through the filtered SVD solve of ~1500 neurons; measured
     // 8e-14 of the largest force (lift). 1e-11 leaves two orders of magnitude and is far
@@ -192,7 +213,7 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(
             diff <= 1e-11 * scale,
-            "v4 and bundled differ by {diff:e} of {scale:e}"
+            "v4 and v5 differ by {diff:e} of {scale:e}"
         );
     }
 }

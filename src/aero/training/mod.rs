@@ -7,11 +7,14 @@ use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
 use crate::control::Control;
 use crate::elm::hidden::Features;
+use crate::elm::probe::Criterion;
 use crate::elm::{self, Dataset, ElmError, FitParams, SelectionParams};
 use faer::Par;
+use probe::DerivativeProbe;
 use std::time::Instant;
 
 mod arrays;
+mod probe;
 
 pub use arrays::{Inputs, TrainingArrays, motion_domain, training_arrays};
 /// A hyper-parameter that is either chosen by cross-validation or fixed.
@@ -60,6 +63,10 @@ pub struct TrainingOptions {
     /// What the hidden neurons compute (default: [`SelectionParams::default_for`]'s,
     /// plain).
     pub features: Features,
+    /// What the selection minimises: the held-out forces' MSE, the held-out groups'
+    /// derivatives at the middle of the trained amplitudes ([`DerivativeProbe`]), or both
+    /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
+    pub criterion: Criterion,
 }
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
@@ -99,6 +106,7 @@ impl Default for TrainingOptions {
             ensemble: 1,
             tolerance: None,
             features: Features::Plain,
+            criterion: Criterion::Sum,
         }
     }
 }
@@ -234,6 +242,24 @@ fn train_networks(
     };
     let data =
         Dataset::new(x.as_ref(), y.as_ref(), &arr.groups).map_err(engine(context.clone()))?;
+    // The motions whose single-motion records the bands are calibrated on, with the
+    // column of their first feature.
+    let scored: Vec<Scored<'_>> = match inputs {
+        Inputs::Single(m) => vec![Scored {
+            motion: m,
+            column: 0,
+            domain: domains[m as usize],
+        }],
+        Inputs::Both => Motion::ALL
+            .into_iter()
+            .map(|m| Scored {
+                motion: m,
+                column: 3 * m as usize,
+                domain: domains[m as usize],
+            })
+            .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
+            .collect(),
+    };
     let (first, selection) = match (options.neurons, options.regularization) {
         (Choice::Fixed(n), Choice::Fixed(l)) => {
             let p = FitParams {
@@ -256,6 +282,7 @@ fn train_networks(
             p.train_only = train_only;
             p.tolerance = options.tolerance.unwrap_or(p.tolerance);
             p.features = options.features;
+            p.criterion = options.criterion;
             p.neuron_grid = match n {
                 Choice::Fixed(n) => vec![n],
                 Choice::Auto => options.neuron_grid.clone().unwrap_or(p.neuron_grid),
@@ -269,28 +296,18 @@ fn train_networks(
             };
             let sel =
                 Dataset::new(xs.as_ref(), ys.as_ref(), &gs).map_err(engine(context.clone()))?;
-            let (elm, report) = elm::select(&sel, &p, ctl, par).map_err(engine(context.clone()))?;
+            let probe = DerivativeProbe::new(
+                &data,
+                &arr.kinds,
+                &arr.records,
+                group_reduced_velocity,
+                &scored,
+            );
+            let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
+                .map_err(engine(context.clone()))?;
             // Thinned: the selection's own refit saw a subset; every member is refitted.
             ((stride == 1).then_some(elm), Some((report, p)))
         }
-    };
-    // The motions whose single-motion records the bands are calibrated on, with the
-    // column of their first feature.
-    let scored: Vec<Scored<'_>> = match inputs {
-        Inputs::Single(m) => vec![Scored {
-            motion: m,
-            column: 0,
-            domain: domains[m as usize],
-        }],
-        Inputs::Both => Motion::ALL
-            .into_iter()
-            .map(|m| Scored {
-                motion: m,
-                column: 3 * m as usize,
-                domain: domains[m as usize],
-            })
-            .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
-            .collect(),
     };
     let calibration = match &selection {
         // A coupled network's bands need single-motion records of both motions.

@@ -11,7 +11,8 @@
 //! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
 
 use super::dto::{
-    AutoOr, AutoWord, HiddenFeatures, ModelForm, RecordDto, SectionDto, TrainRequest, TrainingDto,
+    AutoOr, AutoWord, HiddenFeatures, ModelForm, RecordDto, SectionDto, SelectionCriterion,
+    TrainRequest, TrainingDto,
 };
 use super::error::Problem;
 use serde::Deserialize;
@@ -51,6 +52,9 @@ pub struct CsvQuery {
     /// `plain` (default) or `homogeneous` hidden features (see the JSON body's
     /// `training.features`).
     pub features: Option<HiddenFeatures>,
+    /// What the selection minimises: `both` (default), `forces` or `derivatives` (see
+    /// the JSON body's `training.selection_criterion`).
+    pub selection_criterion: Option<SelectionCriterion>,
 }
 
 impl CsvQuery {
@@ -177,6 +181,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         ensemble: query.ensemble,
         form: query.form,
         features: query.features,
+        selection_criterion: query.selection_criterion,
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()

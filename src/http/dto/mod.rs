@@ -10,6 +10,7 @@ pub mod modal;
 pub mod models;
 pub mod records;
 pub mod response;
+pub mod selection;
 
 pub use analysis::*;
 pub use flutter::*;
@@ -18,3 +19,4 @@ pub use modal::*;
 pub use models::*;
 pub use records::*;
 pub use response::*;
+pub use selection::*;

@@ -1,12 +1,12 @@
 //! Model summaries, listings and readiness.
 
 use super::records::SectionDto;
+use super::selection::Selection;
 use crate::aero::calibration::BAND_LEVEL;
 use crate::aero::model::{Form, Networks};
 use crate::aero::records::Motion;
 use crate::aero::theodorsen::Derivatives;
 use crate::elm::hidden::Features;
-use crate::elm::select::{SelectionReport, TargetGrid};
 use crate::store::{Skipped, StoredModel};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -34,62 +34,6 @@ pub struct ComponentSummaries {
     pub cl_a: ComponentSummary,
     /// C_M from pitch.
     pub cm_a: ComponentSummary,
-}
-
-/// One target's selection grid: validation MSE of the standardised target, mean and
-/// standard deviation over folds, `[neuron][lambda]`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-#[schema(as = TargetGrid)]
-pub struct TargetGridDto {
-    /// Mean over folds.
-    pub mean_mse: Vec<Vec<f64>>,
-    /// Standard deviation over folds (population).
-    pub std_mse: Vec<Vec<f64>>,
-    /// Chosen neuron count.
-    pub neurons: usize,
-    /// Chosen lambda.
-    pub regularization: f64,
-    /// Mean validation MSE of the chosen cell.
-    pub validation_mse: f64,
-}
-
-/// What a motion model's selection measured.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct Selection {
-    /// Neuron counts tried.
-    pub neuron_grid: Vec<usize>,
-    /// Lambdas tried.
-    pub regularization_grid: Vec<f64>,
-    /// Folds (whole reduced velocities held out).
-    pub folds: usize,
-    /// Equivalence tolerance of the selection rule.
-    pub tolerance: f64,
-    /// Per target: C_L, C_M.
-    pub targets: Vec<TargetGridDto>,
-}
-
-impl From<&TargetGrid> for TargetGridDto {
-    fn from(t: &TargetGrid) -> Self {
-        Self {
-            mean_mse: t.mean_mse.clone(),
-            std_mse: t.std_mse.clone(),
-            neurons: t.neurons,
-            regularization: t.regularization,
-            validation_mse: t.validation_mse,
-        }
-    }
-}
-
-impl From<&SelectionReport> for Selection {
-    fn from(s: &SelectionReport) -> Self {
-        Self {
-            neuron_grid: s.neuron_grid.clone(),
-            regularization_grid: s.regularization_grid.clone(),
-            folds: s.folds,
-            tolerance: s.tolerance,
-            targets: s.targets.iter().map(TargetGridDto::from).collect(),
-        }
-    }
 }
 
 /// Selections per network: each motion's in the superposed form, the one network's in

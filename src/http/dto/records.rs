@@ -3,11 +3,13 @@
 
 use super::bounds;
 use super::models::{HiddenFeatures, ModelForm};
+use super::selection::SelectionCriterion;
 use crate::aero::flat_plate::FlatPlateRecords;
 use crate::aero::nonlinear_plate::NonlinearPlateRecords;
 use crate::aero::records::{RecordInput, Sampling, Section};
 use crate::aero::training::{Choice, FormChoice, TrainingOptions};
 use crate::elm::hidden::Features;
+use crate::elm::probe::Criterion;
 use crate::http::error::Problem;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -225,6 +227,10 @@ pub struct TrainingDto {
     /// worse: see BENCHMARKS.md, "Homogeneous features").
     #[serde(default)]
     pub features: Option<HiddenFeatures>,
+    /// What the selection of neurons and lambda minimises: `both` (default), `forces`
+    /// or `derivatives`.
+    #[serde(default)]
+    pub selection_criterion: Option<SelectionCriterion>,
 }
 
 impl TrainingDto {
@@ -249,6 +255,9 @@ impl TrainingDto {
             },
             ensemble: self.ensemble.unwrap_or(d.ensemble),
             features: self.features.map_or(d.features, Features::from),
+            criterion: self
+                .selection_criterion
+                .map_or(d.criterion, Criterion::from),
             ..d
         }
     }

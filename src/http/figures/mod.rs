@@ -3,6 +3,7 @@
 //! reads them.
 
 use crate::aero::derivatives::{Bands, DerivativeTable, Extraction};
+use crate::elm::probe::Criterion;
 use crate::elm::select::SelectionReport;
 use crate::plot::{Band, Figure, Look, Panel, Series};
 use crate::store::StoredModel;
@@ -154,6 +155,12 @@ fn selection_panel(r: &SelectionReport, j: usize, caption: String, legend: bool)
         notes: vec![
             format!("chosen: {} neurons", t.neurons),
             format!("lambda {:.0e}", t.regularization),
+            // The chosen cell is the MSE's minimum only under the `forces` criterion.
+            match r.criterion {
+                Criterion::Mse => "by the forces' MSE".into(),
+                Criterion::Probe => "by the held-out derivatives".into(),
+                Criterion::Sum => "by the MSE and the held-out derivatives".into(),
+            },
         ],
         legend,
         ..Panel::default()

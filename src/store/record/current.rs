@@ -1,18 +1,21 @@
-//! Versions 4 and 5. Version 4: the training facts and each motion's domain at the top,
+//! Versions 4-6. Version 4: the training facts and each motion's domain at the top,
 //! the networks under the form tag (an ensemble per motion, or one on both motions), the
-//! bands' calibration of both motions. Version 5, written now: version 4 followed by the
-//! networks' hidden features, which every network of a model shares.
+//! bands' calibration of both motions. Version 5: version 4 followed by the networks'
+//! hidden features, which every network of a model shares. Version 6, written now:
+//! version 5 followed by each network's selection criterion and derivative-error grids
+//! (in the form's network order); versions 4 and 5 load as selected on the forces' MSE.
 
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::elm::hidden::Features;
+use crate::elm::probe::Criterion;
 use crate::elm::select::SelectionReport;
 use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
 /// The format version [`encode`] writes.
-pub const CURRENT_VERSION: u32 = 5;
+pub const CURRENT_VERSION: u32 = 6;
 
 #[derive(Serialize, Deserialize)]
 enum FeaturesV5 {
@@ -42,6 +45,77 @@ impl From<FeaturesV5> for Features {
 struct FileV5 {
     file: FileV4,
     features: FeaturesV5,
+}
+
+#[derive(Serialize, Deserialize, Clone, Copy)]
+enum CriterionV6 {
+    Mse,
+    Probe,
+    Sum,
+}
+
+/// What version 6 adds to a network's selection.
+#[derive(Serialize, Deserialize)]
+struct SelectionV6 {
+    criterion: CriterionV6,
+    /// Per target, the probe's (derivative) score grid.
+    probe_score: Vec<Option<Vec<Vec<f64>>>>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV6 {
+    file: FileV5,
+    /// Per network (the form's order), its selection's version-6 part.
+    selections: Vec<Option<SelectionV6>>,
+}
+
+impl From<Criterion> for CriterionV6 {
+    fn from(c: Criterion) -> Self {
+        match c {
+            Criterion::Mse => CriterionV6::Mse,
+            Criterion::Probe => CriterionV6::Probe,
+            Criterion::Sum => CriterionV6::Sum,
+        }
+    }
+}
+
+impl From<CriterionV6> for Criterion {
+    fn from(c: CriterionV6) -> Self {
+        match c {
+            CriterionV6::Mse => Criterion::Mse,
+            CriterionV6::Probe => Criterion::Probe,
+            CriterionV6::Sum => Criterion::Sum,
+        }
+    }
+}
+
+/// Puts a version-6 file's selection parts back into the decoded networks.
+fn restore(form: &mut Form, selections: Vec<Option<SelectionV6>>) -> Result<(), FormatError> {
+    let mut networks = form.networks_mut();
+    if selections.len() != networks.len() {
+        return Err(FormatError::Decode(format!(
+            "{} selection records for {} networks",
+            selections.len(),
+            networks.len()
+        )));
+    }
+    for (n, extra) in networks.iter_mut().zip(selections) {
+        match (n.selection.as_mut(), extra) {
+            (Some(report), Some(extra)) if extra.probe_score.len() == report.targets.len() => {
+                report.criterion = extra.criterion.into();
+                for (t, score) in report.targets.iter_mut().zip(extra.probe_score) {
+                    t.probe_score = score;
+                }
+            }
+            (None, None) => {}
+            _ => {
+                return Err(FormatError::Decode(
+                    "a network's selection and its version-6 record disagree".into(),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 #[derive(Serialize, Deserialize)]
@@ -122,25 +196,46 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
         }),
     };
     let features = features.into();
-    format::encode(CURRENT_VERSION, &FileV5 { file, features })
+    let selections = sm
+        .form
+        .networks()
+        .into_iter()
+        .map(|(_, n)| {
+            n.selection.as_ref().map(|s| SelectionV6 {
+                criterion: s.criterion.into(),
+                probe_score: s.targets.iter().map(|t| t.probe_score.clone()).collect(),
+            })
+        })
+        .collect();
+    let file = FileV5 { file, features };
+    format::encode(CURRENT_VERSION, &FileV6 { file, selections })
 }
 
-/// A version-4 or version-5 payload.
+/// A version-4, 5 or 6 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let (f, features) = match version {
-        4 => (format::decode_payload::<FileV4>(payload)?, Features::Plain),
+    let (v5, selections) = match version {
+        4 => {
+            let file = format::decode_payload::<FileV4>(payload)?;
+            let features = FeaturesV5::Plain;
+            (FileV5 { file, features }, None)
+        }
+        5 => (format::decode_payload::<FileV5>(payload)?, None),
         _ => {
-            let v5: FileV5 = format::decode_payload(payload)?;
-            (v5.file, v5.features.into())
+            let v6: FileV6 = format::decode_payload(payload)?;
+            (v6.file, Some(v6.selections))
         }
     };
-    let form = match f.form {
+    let (f, features) = (v5.file, Features::from(v5.features));
+    let mut form = match f.form {
         FormV4::Superposed { heave, pitch } => Form::Superposed {
             heave: networks(heave, 3, features)?,
             pitch: networks(pitch, 3, features)?,
         },
         FormV4::Coupled(n) => Form::Coupled(networks(n, 6, features)?),
     };
+    if let Some(selections) = selections {
+        restore(&mut form, selections)?;
+    }
     Ok(StoredModel {
         id: f.id,
         version: f.version,

@@ -13,8 +13,11 @@
 //! - Version 4 keeps each motion's domain beside the networks of the form, which is
 //!   `Superposed` (an ensemble per motion) or `Coupled` (one ensemble on both motions);
 //!   versions 1-3 load as superposed models.
-//! - Version 5 (written now, [`current`]) is version 4 followed by what the networks'
-//!   hidden neurons compute ([`Features`]); versions 1-4 load as plain networks.
+//! - Version 5 is version 4 followed by what the networks' hidden neurons compute
+//!   ([`Features`]); versions 1-4 load as plain networks.
+//! - Version 6 (written now, [`current`]) is version 5 followed by each network's
+//!   selection criterion and derivative-error grids; versions 1-5 load as selected on
+//!   the forces' MSE, without those grids.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -265,7 +268,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4 | 5 => current::decode(version, payload),
+        4..=6 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }

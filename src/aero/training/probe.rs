@@ -1,0 +1,114 @@
+//! The selection's derivative probe: each fold network's derivatives at the held-out
+//! groups' reduced velocities, at the middle of the trained amplitudes, against what the
+//! held-out records say there (the bands' measure, [`calibration::measured`]).
+
+use crate::aero::calibration::{self, Scored};
+use crate::aero::derivatives::scanlan_fit;
+use crate::aero::records::RecordKind;
+use crate::elm::Dataset;
+use crate::elm::probe::Probe;
+use faer::Mat;
+use std::f64::consts::PI;
+
+/// Points of the one harmonic cycle each held-out group is read on.
+const POINTS: usize = 32;
+
+/// One held-out group's measured derivatives of one motion.
+struct Block {
+    group: usize,
+    /// The motion's first input column.
+    column: usize,
+    /// Reduced frequency K.
+    kk: f64,
+    /// The cycle's non-dimensional states (displacement, velocity, acceleration).
+    states: Vec<[f64; 3]>,
+    /// The records' derivatives there, in [`scanlan_fit`]'s order.
+    measured: [f64; 4],
+    /// a / a_ref: the score of a group measured away from a_ref is taken to it.
+    weight: f64,
+}
+
+/// The probe of a section network's selection.
+pub struct DerivativeProbe {
+    blocks: Vec<Block>,
+    columns: usize,
+}
+
+impl DerivativeProbe {
+    /// The probe of `data`'s groups (`kinds`, `records`: each row's record kind and
+    /// record; `group_reduced_velocity`: each group's v_r) for the motions `scored`.
+    pub fn new(
+        data: &Dataset<'_>,
+        kinds: &[RecordKind],
+        records: &[usize],
+        group_reduced_velocity: &[f64],
+        scored: &[Scored<'_>],
+    ) -> Self {
+        let mut blocks = Vec::new();
+        for (group, &v_r) in group_reduced_velocity.iter().enumerate() {
+            let kk = 2.0 * PI / v_r;
+            for s in scored {
+                let members: Vec<usize> = (0..data.rows())
+                    .filter(|&r| data.groups()[r] == group && kinds[r].single() == Some(s.motion))
+                    .collect();
+                let reference = calibration::mid(s.domain.amplitude_nondimensional);
+                let found = calibration::measured(data, records, &members, s.column, kk, reference);
+                let Some((a, measured)) = found else { continue };
+                let states = (0..POINTS)
+                    .map(|i| {
+                        let (sn, cs) = (2.0 * PI * i as f64 / POINTS as f64).sin_cos();
+                        [a * sn, a * kk * cs, -a * kk * kk * sn]
+                    })
+                    .collect();
+                blocks.push(Block {
+                    group,
+                    column: s.column,
+                    kk,
+                    states,
+                    measured,
+                    weight: a / reference,
+                });
+            }
+        }
+        Self {
+            blocks,
+            columns: data.inputs().ncols(),
+        }
+    }
+
+    fn held<'a>(&'a self, held: &'a [usize]) -> impl Iterator<Item = &'a Block> + 'a {
+        self.blocks
+            .iter()
+            .filter(move |b| held.binary_search(&b.group).is_ok())
+    }
+}
+
+impl Probe for DerivativeProbe {
+    fn inputs(&self, held: &[usize]) -> Mat<f64> {
+        let blocks: Vec<&Block> = self.held(held).collect();
+        let mut x = Mat::zeros(blocks.len() * POINTS, self.columns);
+        for (i, b) in blocks.iter().enumerate() {
+            for (p, st) in b.states.iter().enumerate() {
+                for (d, &v) in st.iter().enumerate() {
+                    x[(i * POINTS + p, b.column + d)] = v;
+                }
+            }
+        }
+        x
+    }
+
+    /// The mean over the fold's blocks of the squared error of the target's component
+    /// (its velocity and displacement coefficients), relative to the measured magnitude.
+    fn score(&self, held: &[usize], target: usize, predictions: &[f64]) -> Option<f64> {
+        let (mut sum, mut count) = (0.0, 0usize);
+        for (b, chunk) in self.held(held).zip(predictions.chunks_exact(POINTS)) {
+            let (fit, _) = scanlan_fit(&b.states, chunk, chunk, b.kk);
+            let own = [b.measured[2 * target], b.measured[2 * target + 1]];
+            let m = own[0].hypot(own[1]).max(f64::MIN_POSITIVE);
+            let e = b.weight * (fit[0] - own[0]).hypot(fit[1] - own[1]) / m;
+            sum += e * e;
+            count += 1;
+        }
+        (count > 0).then(|| sum / count as f64)
+    }
+}
