@@ -37,7 +37,7 @@ use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
 use crate::elm::hidden::Features;
-use crate::elm::select::{TargetGrid, assign_folds, refit_member};
+use crate::elm::select::{TargetGrid, assign_folds, held_groups, refit_member};
 use crate::elm::{Dataset, ElmError, Scratch};
 use faer::Par;
 use std::f64::consts::PI;
@@ -113,10 +113,8 @@ pub struct Scored<'a> {
 pub struct CalibrationInput<'a> {
     /// Every training row.
     pub data: &'a Dataset<'a>,
-    /// The kind of record of each row.
-    pub kinds: &'a [RecordKind],
-    /// The record each row comes from (each record has its own Scanlan fit).
-    pub records: &'a [usize],
+    /// What each group's records say of each scored motion ([`measure_groups`]).
+    pub measures: &'a [GroupMeasure],
     /// Reduced velocity of each group id.
     pub group_reduced_velocity: &'a [f64],
     /// Groups that never leave the training rows.
@@ -165,42 +163,28 @@ pub fn calibrate(
             control,
             par,
         )?;
-        let mut held: Vec<usize> = (0..data.rows())
-            .filter(|&r| fold_of_row[r] == k)
-            .map(|r| data.groups()[r])
-            .collect();
-        held.sort_unstable();
-        held.dedup();
-        for g in held {
-            let v_r = input.group_reduced_velocity[g];
-            let kk = 2.0 * PI / v_r;
-            for (s, scores) in input.scored.iter().zip(scores.iter_mut()) {
-                let members: Vec<usize> = (0..data.rows())
-                    .filter(|&r| data.groups()[r] == g && input.kinds[r].single() == Some(s.motion))
-                    .collect();
-                let reference = mid(s.domain.amplitude_nondimensional);
-                let measured = measured(data, input.records, &members, s.column, kk, reference);
-                let Some((a, own)) = measured else {
-                    continue;
-                };
-                let scale = if s.motion == Motion::Heave { b } else { 1.0 };
-                let u = s.domain.mean_wind_speed;
-                // The other motion at rest (a coupled network's other columns).
-                x.fill(0.0);
-                let mut forces = |f: &[f64; 3]| {
-                    x[s.column..s.column + 3].copy_from_slice(f);
-                    let mut out = [0.0; 2];
-                    elm.predict_one(&x, &mut scratch, &mut out);
-                    (out[0], out[1])
-                };
-                let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, a * scale);
-                let m = magnitudes(own);
-                // A derivative's error goes as 1 / amplitude for a force error that is
-                // the same at every amplitude: a record away from a_ref is taken to it.
-                let weight = a / reference;
-                for j in 0..4 {
-                    scores[j].push(weight * (fold[j] - own[j]).abs() / m[j].max(f64::MIN_POSITIVE));
-                }
+        let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
+        let held = held_groups(data.groups(), &held_rows);
+        let held_measures =
+            (input.measures.iter()).filter(|m| held.binary_search(&m.group).is_ok());
+        for m in held_measures {
+            let s = &input.scored[m.scored];
+            let v_r = input.group_reduced_velocity[m.group];
+            let scale = if s.motion == Motion::Heave { b } else { 1.0 };
+            let u = s.domain.mean_wind_speed;
+            // The other motion at rest (a coupled network's other columns).
+            x.fill(0.0);
+            let mut forces = |f: &[f64; 3]| {
+                x[s.column..s.column + 3].copy_from_slice(f);
+                let mut out = [0.0; 2];
+                elm.predict_one(&x, &mut scratch, &mut out);
+                (out[0], out[1])
+            };
+            let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, m.amplitude * scale);
+            let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
+            for j in 0..4 {
+                let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
+                scores[m.scored][j].push(e);
             }
         }
     }
@@ -237,13 +221,64 @@ pub fn calibrate(
         .collect()
 }
 
+/// What one group's records say of one scored motion at the reference amplitude a_ref
+/// (see [`measured`]).
+pub struct GroupMeasure {
+    /// The group.
+    pub group: usize,
+    /// The motion's index in the scored motions.
+    pub scored: usize,
+    /// The (non-dimensional) amplitude it is measured at: a_ref, or the nearest record's
+    /// when all of the group's records lie on one side of it.
+    pub amplitude: f64,
+    /// The derivatives there, in [`harmonic_fit`]'s order.
+    pub derivatives: [f64; 4],
+    /// amplitude / a_ref: a derivative's error goes as 1 / amplitude for a force error
+    /// that is the same at every amplitude, so a score measured away from a_ref is taken
+    /// to it with this factor.
+    pub weight: f64,
+}
+
+/// Every group's measure of every scored motion, in (group, motion) order: the reference
+/// of the bands' scores and of the selection's derivative probe (`records`: each row's
+/// record; `kinds`: its kind; groups without single-motion records of a motion are left
+/// out).
+pub fn measure_groups(
+    data: &Dataset<'_>,
+    kinds: &[RecordKind],
+    records: &[usize],
+    group_reduced_velocity: &[f64],
+    scored: &[Scored<'_>],
+) -> Vec<GroupMeasure> {
+    let mut out = Vec::new();
+    for (group, &v_r) in group_reduced_velocity.iter().enumerate() {
+        let kk = 2.0 * PI / v_r;
+        for (i, s) in scored.iter().enumerate() {
+            let members: Vec<usize> = (0..data.rows())
+                .filter(|&r| data.groups()[r] == group && kinds[r].single() == Some(s.motion))
+                .collect();
+            let reference = mid(s.domain.amplitude_nondimensional);
+            if let Some((a, d)) = measured(data, records, &members, s.column, kk, reference) {
+                out.push(GroupMeasure {
+                    group,
+                    scored: i,
+                    amplitude: a,
+                    derivatives: d,
+                    weight: a / reference,
+                });
+            }
+        }
+    }
+    out
+}
+
 /// A held-out group's measured derivatives of one motion at the reference amplitude
 /// `reference` (non-dimensional; `members`: its single-motion rows, features from
 /// `column`): each record's own Scanlan fit at its amplitude, interpolated linearly in
 /// amplitude between the two records around `reference` (exact for a linear section,
 /// second order in their gap for a saturated one); below or above the records'
 /// amplitudes, the nearest record's. Returns that amplitude and its derivatives.
-pub(crate) fn measured(
+fn measured(
     data: &Dataset<'_>,
     record_of_row: &[usize],
     members: &[usize],
@@ -294,7 +329,7 @@ fn at_reference(mut points: Vec<(f64, [f64; 4])>, reference: f64) -> Option<(f64
 }
 
 /// The middle of a motion's trained amplitudes: the scores' reference amplitude.
-pub(crate) fn mid(range: [f64; 2]) -> f64 {
+fn mid(range: [f64; 2]) -> f64 {
     0.5 * (range[0] + range[1])
 }
 

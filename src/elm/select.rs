@@ -367,7 +367,7 @@ pub fn select_with(
 }
 
 /// The distinct groups of `rows`, sorted.
-fn held_groups(groups: &[usize], rows: &[usize]) -> Vec<usize> {
+pub fn held_groups(groups: &[usize], rows: &[usize]) -> Vec<usize> {
     let mut held: Vec<usize> = rows.iter().map(|&r| groups[r]).collect();
     held.sort_unstable();
     held.dedup();

@@ -1,7 +1,7 @@
 //! Training a section model: options, the networks of its form (selection, ensemble
 //! members), the bands' calibration. The training arrays are in [`arrays`].
 
-use super::calibration::{CalibrationInput, Scored, calibrate};
+use super::calibration::{CalibrationInput, Scored, calibrate, measure_groups};
 use super::error::AeroError;
 use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
@@ -296,26 +296,22 @@ fn train_networks(
             };
             let sel =
                 Dataset::new(xs.as_ref(), ys.as_ref(), &gs).map_err(engine(context.clone()))?;
-            let probe = DerivativeProbe::new(
-                &data,
-                &arr.kinds,
-                &arr.records,
-                group_reduced_velocity,
-                &scored,
-            );
+            let (kinds, records) = (&arr.kinds, &arr.records);
+            let measures = measure_groups(&data, kinds, records, group_reduced_velocity, &scored);
+            let columns = data.inputs().ncols();
+            let probe = DerivativeProbe::new(&measures, &scored, group_reduced_velocity, columns);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
             // Thinned: the selection's own refit saw a subset; every member is refitted.
-            ((stride == 1).then_some(elm), Some((report, p)))
+            ((stride == 1).then_some(elm), Some((report, p, measures)))
         }
     };
     let calibration = match &selection {
         // A coupled network's bands need single-motion records of both motions.
-        Some((report, p)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
+        Some((report, p, measures)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
             &CalibrationInput {
                 data: &data,
-                kinds: &arr.kinds,
-                records: &arr.records,
+                measures,
                 width: section_width,
                 group_reduced_velocity,
                 train_only: &p.train_only,
@@ -332,7 +328,7 @@ fn train_networks(
         .map_err(engine(format!("{context} (band calibration)")))?,
         _ => Vec::new(),
     };
-    let selection = selection.map(|(report, _)| report);
+    let selection = selection.map(|(report, _, _)| report);
     // Member 0 has the training seed: the selection's own network when it saw every row.
     let mut members = Vec::with_capacity(options.ensemble);
     members.extend(first);

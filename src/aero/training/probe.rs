@@ -1,11 +1,10 @@
 //! The selection's derivative probe: each fold network's derivatives at the held-out
 //! groups' reduced velocities, at the middle of the trained amplitudes, against what the
-//! held-out records say there (the bands' measure, [`calibration::measured`]).
+//! held-out records say there (the bands' measure,
+//! [`crate::aero::calibration::measure_groups`]).
 
-use crate::aero::calibration::{self, Scored};
+use crate::aero::calibration::{GroupMeasure, Scored, magnitudes};
 use crate::aero::derivatives::scanlan_fit;
-use crate::aero::records::RecordKind;
-use crate::elm::Dataset;
 use crate::elm::probe::Probe;
 use faer::Mat;
 use std::f64::consts::PI;
@@ -35,45 +34,36 @@ pub struct DerivativeProbe {
 }
 
 impl DerivativeProbe {
-    /// The probe of `data`'s groups (`kinds`, `records`: each row's record kind and
-    /// record; `group_reduced_velocity`: each group's v_r) for the motions `scored`.
+    /// The probe of a network whose inputs have `columns` columns, from its groups'
+    /// `measures` ([`crate::aero::calibration::measure_groups`] of the motions `scored`;
+    /// `group_reduced_velocity`: each group's v_r).
     pub fn new(
-        data: &Dataset<'_>,
-        kinds: &[RecordKind],
-        records: &[usize],
-        group_reduced_velocity: &[f64],
+        measures: &[GroupMeasure],
         scored: &[Scored<'_>],
+        group_reduced_velocity: &[f64],
+        columns: usize,
     ) -> Self {
-        let mut blocks = Vec::new();
-        for (group, &v_r) in group_reduced_velocity.iter().enumerate() {
-            let kk = 2.0 * PI / v_r;
-            for s in scored {
-                let members: Vec<usize> = (0..data.rows())
-                    .filter(|&r| data.groups()[r] == group && kinds[r].single() == Some(s.motion))
-                    .collect();
-                let reference = calibration::mid(s.domain.amplitude_nondimensional);
-                let found = calibration::measured(data, records, &members, s.column, kk, reference);
-                let Some((a, measured)) = found else { continue };
+        let blocks = measures
+            .iter()
+            .map(|m| {
+                let (a, kk) = (m.amplitude, 2.0 * PI / group_reduced_velocity[m.group]);
                 let states = (0..POINTS)
                     .map(|i| {
                         let (sn, cs) = (2.0 * PI * i as f64 / POINTS as f64).sin_cos();
                         [a * sn, a * kk * cs, -a * kk * kk * sn]
                     })
                     .collect();
-                blocks.push(Block {
-                    group,
-                    column: s.column,
+                Block {
+                    group: m.group,
+                    column: scored[m.scored].column,
                     kk,
                     states,
-                    measured,
-                    weight: a / reference,
-                });
-            }
-        }
-        Self {
-            blocks,
-            columns: data.inputs().ncols(),
-        }
+                    measured: m.derivatives,
+                    weight: m.weight,
+                }
+            })
+            .collect();
+        Self { blocks, columns }
     }
 
     fn held<'a>(&'a self, held: &'a [usize]) -> impl Iterator<Item = &'a Block> + 'a {
@@ -104,7 +94,7 @@ impl Probe for DerivativeProbe {
         for (b, chunk) in self.held(held).zip(predictions.chunks_exact(POINTS)) {
             let (fit, _) = scanlan_fit(&b.states, chunk, chunk, b.kk);
             let own = [b.measured[2 * target], b.measured[2 * target + 1]];
-            let m = own[0].hypot(own[1]).max(f64::MIN_POSITIVE);
+            let m = magnitudes(b.measured)[2 * target].max(f64::MIN_POSITIVE);
             let e = b.weight * (fit[0] - own[0]).hypot(fit[1] - own[1]) / m;
             sum += e * e;
             count += 1;
