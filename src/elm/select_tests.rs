@@ -84,24 +84,42 @@ fn nested_block_selection_equals_direct_fits() {
     });
 }
 
-/// The network of fold `k` fitted directly (QR path) on the other folds' rows, with
-/// `cell` = (neurons, lambda).
-fn direct_fold_fit(
+/// The largest relative difference, over every (neurons, lambda) cell and target,
+/// between `nested(target, neuron, lambda)` and the mean over folds of
+/// `per_fold(k, network)` for the network of fold `k` fitted directly (QR path) on the
+/// other folds' rows.
+fn worst_against_direct(
+    p: &SelectionParams,
     prep: &Prepared,
     folds: &[usize],
-    k: usize,
-    cell: (usize, f64),
-    seed: u64,
-) -> Elm {
-    let train: Vec<usize> = (0..folds.len()).filter(|&r| folds[r] != k).collect();
-    let fp = FitParams {
-        neurons: cell.0,
-        regularization: cell.1,
-        seed,
-        features: Features::Plain,
-    };
-    let qr = PathChoice::Force(SolvePath::Qr);
-    fit_prepared(prep, &train, &fp, qr, Control::none(), Par::Seq).unwrap()
+    nested: impl Fn(usize, usize, usize) -> f64,
+    per_fold: impl Fn(usize, &Elm) -> [f64; 2],
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (ni, &n) in p.neuron_grid.iter().enumerate() {
+        for (li, &lambda) in p.regularization_grid.iter().enumerate() {
+            let mut sum = [0.0; 2];
+            for k in 0..p.folds {
+                let train: Vec<usize> = (0..folds.len()).filter(|&r| folds[r] != k).collect();
+                let fp = FitParams {
+                    neurons: n,
+                    regularization: lambda,
+                    seed: p.seed,
+                    features: Features::Plain,
+                };
+                let qr = PathChoice::Force(SolvePath::Qr);
+                let m = fit_prepared(prep, &train, &fp, qr, Control::none(), Par::Seq).unwrap();
+                for (s, v) in sum.iter_mut().zip(per_fold(k, &m)) {
+                    *s += v;
+                }
+            }
+            for (j, s) in sum.iter().enumerate() {
+                let direct = s / p.folds as f64;
+                worst = worst.max((nested(j, ni, li) - direct).abs() / direct);
+            }
+        }
+    }
+    worst
 }
 
 fn nested_equals_direct(p: SelectionParams) {
@@ -110,32 +128,21 @@ fn nested_equals_direct(p: SelectionParams) {
     let (elm, report) = select(&data, &p, Control::none(), Par::Seq).unwrap();
     let prep = Prepared::new(&data, p.features);
     let folds = assign_folds(&groups, p.folds, p.seed, &p.train_only).unwrap();
-    let mut worst: f64 = 0.0;
-    for (ni, &n) in p.neuron_grid.iter().enumerate() {
-        for (li, &lambda) in p.regularization_grid.iter().enumerate() {
-            let mut sum = [0.0; 2];
-            for k in 0..p.folds {
-                let held: Vec<usize> = (0..600).filter(|&r| folds[r] == k).collect();
-                let m = direct_fold_fit(&prep, &folds, k, (n, lambda), p.seed);
-                let xh = Mat::from_fn(held.len(), 3, |i, d| x[(held[i], d)]);
-                let pred = m.predict(xh.as_ref(), Par::Seq).unwrap();
-                for (j, s) in sum.iter_mut().enumerate() {
-                    let sd = prep.target_scaling.scale[j];
-                    let e: f64 = held
-                        .iter()
-                        .enumerate()
-                        .map(|(i, &r)| ((pred[(i, j)] - y[(r, j)]) / sd).powi(2))
-                        .sum();
-                    *s += e / held.len() as f64;
-                }
-            }
-            for (j, s) in sum.iter().enumerate() {
-                let direct = s / p.folds as f64;
-                let nested = report.targets[j].mean_mse[ni][li];
-                worst = worst.max((nested - direct).abs() / direct);
-            }
-        }
-    }
+    let nested = |j: usize, ni: usize, li: usize| report.targets[j].mean_mse[ni][li];
+    let worst = worst_against_direct(&p, &prep, &folds, nested, |k, m| {
+        let held: Vec<usize> = (0..600).filter(|&r| folds[r] == k).collect();
+        let xh = Mat::from_fn(held.len(), 3, |i, d| x[(held[i], d)]);
+        let pred = m.predict(xh.as_ref(), Par::Seq).unwrap();
+        std::array::from_fn(|j| {
+            let sd = prep.target_scaling.scale[j];
+            let e: f64 = held
+                .iter()
+                .enumerate()
+                .map(|(i, &r)| ((pred[(i, j)] - y[(r, j)]) / sd).powi(2))
+                .sum();
+            e / held.len() as f64
+        })
+    });
     assert!(worst <= 1e-9, "worst relative difference {worst:e}");
     // The final model equals a direct fit of each target's choice on all rows.
     let all: Vec<usize> = (0..600).collect();
@@ -197,25 +204,15 @@ fn probe_reads_the_fold_networks_and_decides_under_its_criterion() {
     let (_, report) = select_with(&data, &p, Some(&probe), Control::none(), Par::Seq).unwrap();
     let prep = Prepared::new(&data, p.features);
     let folds = assign_folds(&groups, p.folds, p.seed, &p.train_only).unwrap();
-    let mut worst: f64 = 0.0;
-    for (ni, &n) in p.neuron_grid.iter().enumerate() {
-        for (li, &lambda) in p.regularization_grid.iter().enumerate() {
-            let mut sum = [0.0; 2];
-            for k in 0..p.folds {
-                let m = direct_fold_fit(&prep, &folds, k, (n, lambda), p.seed);
-                let pred = m.predict(probe.x.as_ref(), Par::Seq).unwrap();
-                for (j, s) in sum.iter_mut().enumerate() {
-                    let col: Vec<f64> = (0..10).map(|i| pred[(i, j)]).collect();
-                    *s += probe.score(&[], j, &col).unwrap();
-                }
-            }
-            for (j, s) in sum.iter().enumerate() {
-                let direct = s / p.folds as f64;
-                let grid = report.targets[j].probe_score.as_ref().expect("probed");
-                worst = worst.max((grid[ni][li] - direct).abs() / direct);
-            }
-        }
-    }
+    let grid = |j: usize| report.targets[j].probe_score.as_ref().expect("probed");
+    let nested = |j: usize, ni: usize, li: usize| grid(j)[ni][li];
+    let worst = worst_against_direct(&p, &prep, &folds, nested, |_, m| {
+        let pred = m.predict(probe.x.as_ref(), Par::Seq).unwrap();
+        std::array::from_fn(|j| {
+            let col: Vec<f64> = (0..10).map(|i| pred[(i, j)]).collect();
+            probe.score(&[], j, &col).unwrap()
+        })
+    });
     assert!(worst <= 1e-8, "worst relative difference {worst:e}");
     // The probe's criterion decides: the smallest count with a cell within the
     // tolerance of the best score.
