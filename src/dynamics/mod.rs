@@ -5,6 +5,7 @@
 pub mod bridge;
 pub mod describing;
 pub mod frequency;
+pub mod integrator;
 pub mod interval;
 pub mod modal;
 pub mod multimode;

@@ -7,10 +7,9 @@
 //! amplitudes of the last two windows (each a fifth of the run) differ by under 1 % and
 //! the motion has not died out (to under 1 % of its start).
 
+use super::integrator::Integrator;
 use super::structure::Modal;
-use super::time_domain::{
-    Integrator, SimulationOptions, energy, mode_frequency, mode_warnings, slope,
-};
+use super::time_domain::{SimulationOptions, energy, mode_frequency, mode_warnings, slope};
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;

@@ -1,16 +1,6 @@
-//! Time-domain simulation of the 2-DOF section with ELM forces (the paper's method).
-//!
-//! Newmark average acceleration (gamma = 1/2, beta = 1/4: unconditionally stable, no
-//! numerical damping, which matters when the answer is a damping sign). The aerodynamic
-//! forces depend on the current acceleration, so within each step they are iterated to a
-//! fixed point: the structural part is solved implicitly,
-//! (m + c dt/2 + k dt^2/4) a_{n+1} = F(u_{n+1}, v_{n+1}, a_{n+1}) - c v* - k u*,
-//! with the predictors u*, v*, and F re-evaluated until a_{n+1} stops changing (a chord
-//! iteration, see below). The air's added mass is a few percent of a deck's, so it
-//! contracts fast.
-//!
-//! Forces are the model's self-excited forces: its output at zero motion (a static
-//! offset, e.g. a model's bias) is subtracted.
+//! Time-domain simulation of the 2-DOF section with ELM forces (the paper's method): a
+//! run of the Newmark integrator ([`super::integrator`]) at one wind speed and the growth
+//! rate and frequency of its motion.
 //!
 //! Growth rate: the least-squares slope of ln E over the local maxima of the normalised
 //! structural energy E = (h/h_s)^2 + (h'/(w_h h_s))^2 + (a/a_s)^2 + (a'/(w_a a_s))^2 after
@@ -18,11 +8,11 @@
 //! trained amplitudes (above: unstable; below half the smallest: stable), or when the
 //! slope's sign is certain (|sigma| > 8 standard errors over at least 12 maxima).
 
+use super::integrator::Integrator;
 use super::pencil;
 use super::structure::Modal;
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
-use crate::elm::Scratch;
 use std::f64::consts::PI;
 
 /// Options of one simulation.
@@ -85,49 +75,6 @@ impl Simulation {
     }
 }
 
-/// The self-excited forces of a section model at one wind speed.
-struct Aero<'m> {
-    model: &'m SectionModel,
-    b: f64,
-    u: f64,
-    lift_scale: f64,
-    moment_scale: f64,
-    offset: [f64; 2],
-    scratch: Scratch,
-}
-
-impl<'m> Aero<'m> {
-    fn new(model: &'m SectionModel, u: f64) -> Self {
-        let mut a = Self {
-            model,
-            b: model.section.width,
-            u,
-            lift_scale: model.section.lift_scale(u),
-            moment_scale: model.section.moment_scale(u),
-            offset: [0.0; 2],
-            scratch: Scratch::default(),
-        };
-        a.offset = a.coefficients([0.0; 3], [0.0; 3]);
-        a
-    }
-
-    fn coefficients(&mut self, h: [f64; 3], a: [f64; 3]) -> [f64; 2] {
-        let fh = Motion::Heave.features(self.b, self.u, h[0], h[1], h[2]);
-        let fa = Motion::Pitch.features(self.b, self.u, a[0], a[1], a[2]);
-        let (l, m) = self.model.coefficients(&fh, &fa, &mut self.scratch);
-        [l, m]
-    }
-
-    /// Lift (N/m) and moment (N m/m).
-    fn forces(&mut self, h: [f64; 3], a: [f64; 3]) -> (f64, f64) {
-        let c = self.coefficients(h, a);
-        (
-            (c[0] - self.offset[0]) * self.lift_scale,
-            (c[1] - self.offset[1]) * self.moment_scale,
-        )
-    }
-}
-
 /// Warnings for the still-air modes whose reduced velocity U / (f B) at wind speed `u`
 /// lies outside the trained range of their motion: a time history holding that mode (the
 /// heave branch near onset) evaluates the model there, extrapolating.
@@ -168,160 +115,6 @@ pub fn slope(x: &[f64], y: &[f64]) -> (f64, f64) {
         f64::INFINITY
     };
     (b, se)
-}
-
-/// The Newmark integrator of the section under the model's forces, one step at a time:
-/// the state (displacement, velocity, acceleration of heave and pitch) after each step.
-pub struct Integrator<'m> {
-    aero: Aero<'m>,
-    dt: f64,
-    /// Per DOF: mass, damping, stiffness.
-    dofs: [(f64, f64, f64); 2],
-    eff: [f64; 2],
-    /// (diag(eff) - J)^{-1} of the chord method.
-    jacobian: [[f64; 2]; 2],
-    scale: [f64; 2],
-    tolerance: f64,
-    max_iterations: usize,
-    /// Heave, pitch displacement.
-    pub x: [f64; 2],
-    /// Velocities.
-    pub v: [f64; 2],
-    /// Accelerations.
-    pub a: [f64; 2],
-    /// The acceleration one step back (the first guess's extrapolation).
-    a_prev: [f64; 2],
-}
-
-impl<'m> Integrator<'m> {
-    /// At rest at the displacements `initial` [h, a] (the trained amplitudes scale the
-    /// iteration's tolerance).
-    pub fn new(
-        model: &'m SectionModel,
-        s: &Modal,
-        u: f64,
-        dt: f64,
-        initial: [f64; 2],
-        opts: &SimulationOptions,
-    ) -> Self {
-        let mut aero = Aero::new(model, u);
-        let (hs, as_) = (
-            model.heave.amplitude[1].max(1e-12),
-            model.pitch.amplitude[1].max(1e-12),
-        );
-        let dofs = [
-            (
-                s.mass,
-                2.0 * s.mass * s.zeta_h * s.omega_h,
-                s.mass * s.omega_h * s.omega_h,
-            ),
-            (
-                s.inertia,
-                2.0 * s.inertia * s.zeta_a * s.omega_a,
-                s.inertia * s.omega_a * s.omega_a,
-            ),
-        ];
-        let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
-        let x = initial;
-        let v = [0.0; 2];
-        let a = {
-            let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
-            [
-                (l - dofs[0].2 * x[0]) / dofs[0].0,
-                (m - dofs[1].2 * x[1]) / dofs[1].0,
-            ]
-        };
-        let scale = [s.omega_h * s.omega_h * hs, s.omega_a * s.omega_a * as_];
-        // The chord method: Newton's iteration with the 2 x 2 Jacobian of the step map
-        // a_{n+1} -> F(u*, v*, a_{n+1}) frozen at the initial state. It removes the linear
-        // part of the aerodynamic coupling from the iteration; with the extrapolated first
-        // guess it takes 1-4 evaluations per step at the default tolerance (more as the
-        // motion grows; BENCHMARKS.md, "Flutter").
-        let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
-        let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
-        let mut j = [[0.0; 2]; 2];
-        for k in 0..2 {
-            let d = 1e-4 * scale[k];
-            let (mut ap, mut am) = (a, a);
-            ap[k] += d;
-            am[k] -= d;
-            let (fp, fm) = (
-                step_forces(&mut aero, dt, up, vp, ap),
-                step_forces(&mut aero, dt, up, vp, am),
-            );
-            for i in 0..2 {
-                j[i][k] = (fp[i] - fm[i]) / (2.0 * d);
-            }
-        }
-        let m = [[eff[0] - j[0][0], -j[0][1]], [-j[1][0], eff[1] - j[1][1]]];
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        let jacobian = [
-            [m[1][1] / det, -m[0][1] / det],
-            [-m[1][0] / det, m[0][0] / det],
-        ];
-        Self {
-            aero,
-            dt,
-            dofs,
-            eff,
-            jacobian,
-            scale,
-            tolerance: opts.tolerance,
-            max_iterations: opts.max_iterations,
-            x,
-            v,
-            a,
-            a_prev: a,
-        }
-    }
-
-    /// One step; false when the fixed point did not converge within the iterations.
-    pub fn step(&mut self) -> bool {
-        let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
-        let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
-        let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
-        // Linear extrapolation of the acceleration as the first guess. (A quadratic one
-        // saves 23-30 % of the force evaluations near U_cr but, at the default tolerance,
-        // flipped a growth rate's sign on a sampling-study model: BENCHMARKS.md, "Flutter".)
-        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
-        let mut converged = false;
-        for _ in 0..self.max_iterations {
-            let f = step_forces(&mut self.aero, dt, up, vp, an);
-            let r = [0, 1].map(|i| {
-                self.eff[i] * an[i] + self.dofs[i].1 * vp[i] + self.dofs[i].2 * up[i] - f[i]
-            });
-            let j = &self.jacobian;
-            let delta = [0, 1].map(|i| j[i][0] * r[0] + j[i][1] * r[1]);
-            let change = (0..2)
-                .map(|i| delta[i].abs() / (an[i].abs() + self.scale[i]))
-                .fold(0.0, f64::max);
-            an = [0, 1].map(|i| an[i] - delta[i]);
-            if change <= self.tolerance {
-                converged = true;
-                break;
-            }
-        }
-        self.a_prev = a;
-        self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
-        self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
-        self.a = an;
-        converged
-    }
-
-    /// Lift (N/m) and moment (N m/m) at the current state.
-    pub fn forces(&mut self) -> (f64, f64) {
-        let (x, v, a) = (self.x, self.v, self.a);
-        self.aero.forces([x[0], v[0], a[0]], [x[1], v[1], a[1]])
-    }
-}
-
-/// The forces at the end of a step whose predictors are `up`, `vp`, for the end
-/// acceleration `an`.
-fn step_forces(aero: &mut Aero<'_>, dt: f64, up: [f64; 2], vp: [f64; 2], an: [f64; 2]) -> [f64; 2] {
-    let un = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
-    let vn = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
-    let (l, m) = aero.forces([un[0], vn[0], an[0]], [un[1], vn[1], an[1]]);
-    [l, m]
 }
 
 /// The normalised structural energy

@@ -150,3 +150,51 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
         "response {got} against search {f}"
     );
 }
+
+/// The integrator reports the forces its steps balanced (m a + c v + k x per DOF, read off
+/// the equation of motion) instead of evaluating the model again: they are the model's
+/// self-excited forces at the integrated state to the iteration's tolerance. That
+/// tolerance (1e-6) is on the end acceleration relative to |a| + omega^2 x_max, x_max the
+/// largest trained amplitude, so a force error up to about 2e-6 k x_max per DOF, against
+/// forces of about k x_max / 2 at the start's half amplitude: a bound of about 4e-6 of the
+/// largest force. Measured (78 m/s, every 50th of 2,000 steps): 4.2e-6; asserted 1e-5.
+#[test]
+fn the_integrators_forces_are_the_models_at_its_state() {
+    use aeroelm::aero::records::Motion;
+    use aeroelm::dynamics::integrator::Integrator;
+    use aeroelm::elm::Scratch;
+    let m = bundled();
+    let s = structure(0.01).modal("structure").unwrap();
+    let (u, b) = (78.0, m.section.width);
+    let dt = 2.0 * std::f64::consts::PI / s.omega_a / 100.0;
+    let opts = SimulationOptions::default();
+    let mut it = Integrator::new(m, &s, u, dt, [0.0, 0.5 * m.pitch.amplitude[1]], &opts);
+    let mut scratch = Scratch::default();
+    let mut model = |h: [f64; 3], a: [f64; 3]| {
+        let fh = Motion::Heave.features(b, u, h[0], h[1], h[2]);
+        let fa = Motion::Pitch.features(b, u, a[0], a[1], a[2]);
+        m.coefficients(&fh, &fa, &mut scratch)
+    };
+    let rest = model([0.0; 3], [0.0; 3]);
+    let (mut worst, mut largest) = (0.0f64, 0.0f64);
+    for n in 1..=2000 {
+        assert!(it.step());
+        if n % 50 == 0 {
+            let (l, mo) = it.forces();
+            let (cl, cm) = model([it.x[0], it.v[0], it.a[0]], [it.x[1], it.v[1], it.a[1]]);
+            let (el, em) = (
+                (cl - rest.0) * m.section.lift_scale(u),
+                (cm - rest.1) * m.section.moment_scale(u),
+            );
+            // Lift and moment in comparable units: the moment over the half-width.
+            let half = 0.5 * b;
+            worst = worst.max((l - el).abs()).max((mo - em).abs() / half);
+            largest = largest.max(el.abs()).max(em.abs() / half);
+        }
+    }
+    eprintln!(
+        "largest difference {:.3e} of the largest force",
+        worst / largest
+    );
+    assert!(worst <= 1e-5 * largest, "{worst} against {largest}");
+}

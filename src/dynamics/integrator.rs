@@ -1,0 +1,296 @@
+//! The Newmark integrator of the 2-DOF section under a section model's forces, one step
+//! at a time (the time domain's flutter runs, [`super::time_domain::simulate`], and the
+//! response histories, [`super::response`]).
+//!
+//! Newmark average acceleration (gamma = 1/2, beta = 1/4: unconditionally stable, no
+//! numerical damping, which matters when the answer is a damping sign). The aerodynamic
+//! forces depend on the current acceleration, so within each step they are iterated to a
+//! fixed point: the structural part is solved implicitly,
+//! (m + c dt/2 + k dt^2/4) a_{n+1} = F(u_{n+1}, v_{n+1}, a_{n+1}) - c v* - k u*,
+//! with the predictors u*, v*, and F re-evaluated until a_{n+1} stops changing (a
+//! Newton-type iteration with a Broyden-updated 2 x 2 Jacobian, [`Integrator::step`]). The
+//! air's added mass is a few percent of a deck's, so it contracts fast.
+//!
+//! Forces are the model's self-excited forces: its output at zero motion (a static
+//! offset, e.g. a model's bias) is subtracted.
+
+use super::structure::Modal;
+use super::time_domain::SimulationOptions;
+use crate::aero::model::SectionModel;
+use crate::aero::records::Motion;
+use crate::elm::Scratch;
+
+/// The self-excited forces of a section model at one wind speed.
+struct Aero<'m> {
+    model: &'m SectionModel,
+    b: f64,
+    u: f64,
+    lift_scale: f64,
+    moment_scale: f64,
+    offset: [f64; 2],
+    scratch: Scratch,
+}
+
+impl<'m> Aero<'m> {
+    fn new(model: &'m SectionModel, u: f64) -> Self {
+        let mut a = Self {
+            model,
+            b: model.section.width,
+            u,
+            lift_scale: model.section.lift_scale(u),
+            moment_scale: model.section.moment_scale(u),
+            offset: [0.0; 2],
+            scratch: Scratch::default(),
+        };
+        a.offset = a.coefficients([0.0; 3], [0.0; 3]);
+        a
+    }
+
+    fn coefficients(&mut self, h: [f64; 3], a: [f64; 3]) -> [f64; 2] {
+        let fh = Motion::Heave.features(self.b, self.u, h[0], h[1], h[2]);
+        let fa = Motion::Pitch.features(self.b, self.u, a[0], a[1], a[2]);
+        let (l, m) = self.model.coefficients(&fh, &fa, &mut self.scratch);
+        [l, m]
+    }
+
+    /// Lift (N/m) and moment (N m/m).
+    fn forces(&mut self, h: [f64; 3], a: [f64; 3]) -> (f64, f64) {
+        let c = self.coefficients(h, a);
+        (
+            (c[0] - self.offset[0]) * self.lift_scale,
+            (c[1] - self.offset[1]) * self.moment_scale,
+        )
+    }
+}
+/// The Newmark integrator of the section under the model's forces, one step at a time:
+/// the state (displacement, velocity, acceleration of heave and pitch) after each step.
+pub struct Integrator<'m> {
+    aero: Aero<'m>,
+    dt: f64,
+    /// Per DOF: mass, damping, stiffness.
+    dofs: [(f64, f64, f64); 2],
+    eff: [f64; 2],
+    /// B = diag(eff) - dF/da_{n+1}, the Jacobian of a step's residual in its end
+    /// acceleration (Broyden-updated, see [`Integrator::step`]).
+    jacobian: [[f64; 2]; 2],
+    /// B^-1.
+    inverse: [[f64; 2]; 2],
+    scale: [f64; 2],
+    tolerance: f64,
+    max_iterations: usize,
+    /// Heave, pitch displacement.
+    pub x: [f64; 2],
+    /// Velocities.
+    pub v: [f64; 2],
+    /// Accelerations.
+    pub a: [f64; 2],
+    /// The acceleration one step back (the first guess's extrapolation).
+    a_prev: [f64; 2],
+    /// Evaluations of the model's forces so far (the cost of a run: each is one pass
+    /// through the model's networks).
+    pub evaluations: usize,
+}
+
+impl<'m> Integrator<'m> {
+    /// At rest at the displacements `initial` [h, a] (the trained amplitudes scale the
+    /// iteration's tolerance).
+    pub fn new(
+        model: &'m SectionModel,
+        s: &Modal,
+        u: f64,
+        dt: f64,
+        initial: [f64; 2],
+        opts: &SimulationOptions,
+    ) -> Self {
+        let mut aero = Aero::new(model, u);
+        let (hs, as_) = (
+            model.heave.amplitude[1].max(1e-12),
+            model.pitch.amplitude[1].max(1e-12),
+        );
+        let dofs = [
+            (
+                s.mass,
+                2.0 * s.mass * s.zeta_h * s.omega_h,
+                s.mass * s.omega_h * s.omega_h,
+            ),
+            (
+                s.inertia,
+                2.0 * s.inertia * s.zeta_a * s.omega_a,
+                s.inertia * s.omega_a * s.omega_a,
+            ),
+        ];
+        let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
+        let x = initial;
+        let v = [0.0; 2];
+        let a = {
+            let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
+            [
+                (l - dofs[0].2 * x[0]) / dofs[0].0,
+                (m - dofs[1].2 * x[1]) / dofs[1].0,
+            ]
+        };
+        let scale = [s.omega_h * s.omega_h * hs, s.omega_a * s.omega_a * as_];
+        // The initial Jacobian of the step map a_{n+1} -> F(u*, v*, a_{n+1}), by central
+        // differences at the initial state. It removes the linear part of the aerodynamic
+        // coupling from the iteration; the steps keep it current ([`Integrator::step`]).
+        let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
+        let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
+        // The offset at rest and the initial acceleration, then two per column.
+        let mut evaluations = 2;
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..2 {
+            evaluations += 2;
+            let d = 1e-4 * scale[k];
+            let (mut ap, mut am) = (a, a);
+            ap[k] += d;
+            am[k] -= d;
+            let (fp, fm) = (
+                step_forces(&mut aero, dt, up, vp, ap),
+                step_forces(&mut aero, dt, up, vp, am),
+            );
+            for i in 0..2 {
+                j[i][k] = (fp[i] - fm[i]) / (2.0 * d);
+            }
+        }
+        let jacobian = [[eff[0] - j[0][0], -j[0][1]], [-j[1][0], eff[1] - j[1][1]]];
+        // The air's added mass is a few percent of the structure's: B is near diag(eff).
+        let inverse =
+            self::inverse(&jacobian).unwrap_or([[1.0 / eff[0], 0.0], [0.0, 1.0 / eff[1]]]);
+        Self {
+            aero,
+            dt,
+            dofs,
+            eff,
+            jacobian,
+            inverse,
+            scale,
+            tolerance: opts.tolerance,
+            max_iterations: opts.max_iterations,
+            x,
+            v,
+            a,
+            a_prev: a,
+            evaluations,
+        }
+    }
+
+    /// One step; false when the fixed point did not converge within the iterations.
+    ///
+    /// Each iteration moves the end acceleration by delta = -B^-1 r, r the step's residual
+    /// and B the 2 x 2 Jacobian of r (see [`Integrator::new`]), kept current by Broyden's
+    /// update from every pair of iterates: the frozen initial Jacobian had let the
+    /// corrections shrink by only 1e-3-1e-1 per iteration on a non-linear model, and a
+    /// decaying run's growth rate stopped 5e-4 (relative) short of the fixed point's. The
+    /// step stops when a correction is below the tolerance, or, from the second
+    /// iteration, when the error left after it, estimated as theta / (1 - theta) |delta|
+    /// with theta the ratio of the last two corrections, is (the usual stopping rule of
+    /// Newton-type iterations in implicit integrators, e.g. Hairer & Wanner, IV.8): two
+    /// evaluations per step where the previous rule took three or four, and growth rates
+    /// nearer the fixed point's (BENCHMARKS.md, "Response").
+    pub fn step(&mut self) -> bool {
+        let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
+        let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
+        let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
+        // Linear extrapolation of the acceleration as the first guess. (A quadratic one
+        // saves 23-30 % of the force evaluations near U_cr but, at the default tolerance,
+        // flipped a growth rate's sign on a sampling-study model: BENCHMARKS.md, "Flutter".)
+        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
+        let mut converged = false;
+        // The previous iterate, its residual and its correction's size.
+        let mut last: Option<([f64; 2], [f64; 2], f64)> = None;
+        for _ in 0..self.max_iterations {
+            let f = step_forces(&mut self.aero, dt, up, vp, an);
+            self.evaluations += 1;
+            let r = [0, 1].map(|i| {
+                self.eff[i] * an[i] + self.dofs[i].1 * vp[i] + self.dofs[i].2 * up[i] - f[i]
+            });
+            if let Some((ap, rp, _)) = last {
+                self.broyden([an[0] - ap[0], an[1] - ap[1]], [r[0] - rp[0], r[1] - rp[1]]);
+            }
+            let b = &self.inverse;
+            let delta = [0, 1].map(|i| b[i][0] * r[0] + b[i][1] * r[1]);
+            let change = self.relative(delta, an);
+            let left = last.map_or(f64::INFINITY, |(_, _, previous)| {
+                let theta = change / previous;
+                if theta < 1.0 {
+                    theta / (1.0 - theta) * change
+                } else {
+                    f64::INFINITY
+                }
+            });
+            last = Some((an, r, change));
+            an = [0, 1].map(|i| an[i] - delta[i]);
+            if change <= self.tolerance || left <= self.tolerance {
+                converged = true;
+                break;
+            }
+        }
+        self.a_prev = a;
+        self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
+        self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
+        self.a = an;
+        converged
+    }
+
+    /// The largest component of `d` relative to |a| + the DOF's acceleration scale.
+    fn relative(&self, d: [f64; 2], a: [f64; 2]) -> f64 {
+        (0..2)
+            .map(|i| d[i].abs() / (a[i].abs() + self.scale[i]))
+            .fold(0.0, f64::max)
+    }
+
+    /// Broyden's ("good") rank-one update of the residual's Jacobian B from a step `s`
+    /// between iterates and the change `y` of the residual, B += (y - B s) s^T / s^T s,
+    /// and of its inverse. Steps below 1e-10 of the accelerations' scale are skipped:
+    /// their residual change is mostly rounding.
+    fn broyden(&mut self, s: [f64; 2], y: [f64; 2]) {
+        let ss = s[0] * s[0] + s[1] * s[1];
+        if self.relative(s, self.a) <= 1e-10 || ss == 0.0 {
+            return;
+        }
+        let b = &mut self.jacobian;
+        let bs = [0, 1].map(|i| b[i][0] * s[0] + b[i][1] * s[1]);
+        for (i, row) in b.iter_mut().enumerate() {
+            for (k, bik) in row.iter_mut().enumerate() {
+                *bik += (y[i] - bs[i]) * s[k] / ss;
+            }
+        }
+        if let Some(inv) = inverse(b) {
+            self.inverse = inv;
+        }
+    }
+
+    /// Lift (N/m) and moment (N m/m) at the current state: the forces the last step
+    /// balanced, m a + c v + k x per DOF (Newmark's equation of motion at the end of the
+    /// step, which holds to the iteration's tolerance), so reading them costs no
+    /// evaluation of the model. (Evaluating the model again at the state was a quarter of
+    /// a response's cost with every step kept; the two agree to the tolerance, 4e-6 of the
+    /// largest force on the bundled model, `tests/it/flutter_bundled.rs`.)
+    pub fn forces(&self) -> (f64, f64) {
+        let f = |i: usize| {
+            let (m, c, k) = self.dofs[i];
+            m * self.a[i] + c * self.v[i] + k * self.x[i]
+        };
+        (f(0), f(1))
+    }
+}
+
+/// The inverse of a 2 x 2 matrix, none when it is singular.
+fn inverse(m: &[[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    (det != 0.0 && det.is_finite()).then(|| {
+        [
+            [m[1][1] / det, -m[0][1] / det],
+            [-m[1][0] / det, m[0][0] / det],
+        ]
+    })
+}
+
+/// The forces at the end of a step whose predictors are `up`, `vp`, for the end
+/// acceleration `an`.
+fn step_forces(aero: &mut Aero<'_>, dt: f64, up: [f64; 2], vp: [f64; 2], an: [f64; 2]) -> [f64; 2] {
+    let un = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
+    let vn = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
+    let (l, m) = aero.forces([un[0], vn[0], an[0]], [un[1], vn[1], an[1]]);
+    [l, m]
+}
