@@ -24,114 +24,17 @@ use super::data::Dataset;
 use super::error::ElmError;
 use super::factor::{Svd, combine_r};
 use super::hidden::{Features, HiddenLayer};
-use super::model::{Elm, Prepared, SolvePath, TargetFit, check_lambda, check_neurons};
+use super::model::{Elm, Prepared, SolvePath, TargetFit};
 use super::probe::{Criterion, Probe};
 use super::random::shuffle;
 use crate::control::Control;
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Mat, MatRef, Par};
 
-/// Grids and rule of a selection.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SelectionParams {
-    /// Neuron counts to try (sorted and de-duplicated on validation), each 1..=5000.
-    pub neuron_grid: Vec<usize>,
-    /// Lambdas to try, each finite and >= 0.
-    pub regularization_grid: Vec<f64>,
-    /// Number of folds K >= 2 (at most the number of groups).
-    pub folds: usize,
-    /// Cells whose mean validation MSE is within this fraction of the best are
-    /// equivalent; the smallest neuron count among them wins. Default 0.01.
-    pub tolerance: f64,
-    /// Seed of the hidden layer and of the fold assignment.
-    pub seed: u64,
-    /// Groups that are never held out: they train every fold (e.g. the lowest and highest
-    /// reduced velocity, so that validation measures interpolation, which is what a model
-    /// is asked for, and not extrapolation past the records).
-    pub train_only: Vec<usize>,
-    /// What the hidden neurons compute.
-    pub features: Features,
-    /// How the validation MSE and a probe's score (when [`select_with`] gets one) decide.
-    pub criterion: Criterion,
-}
+mod folds;
+mod params;
 
-/// Default neuron grid before the row cap: log-spaced over 10..1000. Larger networks
-/// gained less in the sampling study than an ensemble of these, which costs less: each
-/// count costs an O(n^3) SVD per fold (the old grid to 5000 took half an hour at 48,000
-/// rows).
-pub const DEFAULT_NEURONS: [usize; 9] = [10, 20, 50, 100, 200, 350, 500, 750, 1000];
-
-/// Default lambda grid: 1e-10 ... 1 in half decades (the paper's range; the sweep costs
-/// little next to the SVD each count needs, and whole decades were too coarse near the
-/// optimum, measured in the sampling study).
-pub fn default_regularization_grid() -> Vec<f64> {
-    (-20..=0).map(|e| 10f64.powf(f64::from(e) / 2.0)).collect()
-}
-
-impl SelectionParams {
-    /// The default selection for a data set of `rows` rows: [`DEFAULT_NEURONS`] up to
-    /// rows / 4 (at least the first entry: a fold's training set then keeps three or more
-    /// rows per neuron, and each count costs O(n^3) per fold), the default lambda grid,
-    /// 5 folds, 1% tolerance, plain features (homogeneous ones fit harmonic records
-    /// better but generalise badly to arbitrary motion: BENCHMARKS.md, "Homogeneous
-    /// features").
-    pub fn default_for(rows: usize, seed: u64) -> Self {
-        let cap = (rows / 4).max(DEFAULT_NEURONS[0]);
-        Self {
-            neuron_grid: DEFAULT_NEURONS
-                .iter()
-                .copied()
-                .filter(|&n| n <= cap)
-                .collect(),
-            regularization_grid: default_regularization_grid(),
-            folds: 5,
-            tolerance: 0.01,
-            seed,
-            train_only: Vec::new(),
-            features: Features::Plain,
-            criterion: Criterion::Mse,
-        }
-    }
-
-    /// Checks every value and returns the grids sorted and de-duplicated.
-    pub fn validated(&self) -> Result<Self, ElmError> {
-        if self.neuron_grid.is_empty() {
-            return Err(ElmError::Empty {
-                what: "neuron_grid",
-            });
-        }
-        if self.regularization_grid.is_empty() {
-            return Err(ElmError::Empty {
-                what: "regularization_grid",
-            });
-        }
-        for &n in &self.neuron_grid {
-            check_neurons("neuron_grid", n)?;
-        }
-        for &l in &self.regularization_grid {
-            check_lambda("regularization_grid", l)?;
-        }
-        if self.folds < 2 {
-            return Err(ElmError::OutOfRange {
-                what: "folds",
-                value: self.folds.to_string(),
-                range: "an integer >= 2",
-            });
-        }
-        if !(self.tolerance.is_finite() && (0.0..=1.0).contains(&self.tolerance)) {
-            return Err(ElmError::OutOfRange {
-                what: "tolerance",
-                value: self.tolerance.to_string(),
-                range: "a number in [0, 1]",
-            });
-        }
-        let mut out = self.clone();
-        out.neuron_grid.sort_unstable();
-        out.neuron_grid.dedup();
-        out.regularization_grid.sort_by(f64::total_cmp);
-        out.regularization_grid.dedup();
-        Ok(out)
-    }
-}
+use folds::{FoldFactors, fold_errors, probed};
+pub use params::{DEFAULT_NEURONS, SelectionParams, default_regularization_grid};
 
 /// The grid of one target: validation MSE of the standardised target (a fraction of its
 /// variance), mean and standard deviation over folds, `[neuron][lambda]`.
@@ -372,117 +275,6 @@ pub fn held_groups(groups: &[usize], rows: &[usize]) -> Vec<usize> {
     held.sort_unstable();
     held.dedup();
     held
-}
-
-/// The hidden layer's `n_max` activations at a probe's raw inputs.
-fn probed(
-    prep: &Prepared,
-    layer: &HiddenLayer,
-    n_max: usize,
-    inputs: Mat<f64>,
-    par: Par,
-) -> Mat<f64> {
-    let mut x = Mat::zeros(inputs.nrows(), inputs.ncols());
-    prep.input_scaling.apply(inputs.as_ref(), x.as_mut());
-    let mut h = Mat::zeros(inputs.nrows(), n_max);
-    layer.activate_into(x.as_ref(), h.as_mut(), par);
-    h
-}
-
-/// One fold's factors: the training R, the held-out fold's R, and the probe's
-/// activations (if any).
-struct FoldFactors<'a> {
-    train: MatRef<'a, f64>,
-    held: MatRef<'a, f64>,
-    probe: Option<MatRef<'a, f64>>,
-}
-
-/// One fold's squared validation errors `[target][lambda]` and probe predictions.
-type FoldErrors = (Vec<Vec<f64>>, Option<Mat<f64>>);
-
-/// Squared validation error of every (target, lambda) at count n for one fold:
-/// `[target][lambda]`; and the fold network's standardised predictions at the probe's
-/// rows, column `target * lambdas + lambda`.
-fn fold_errors(
-    factors: FoldFactors<'_>,
-    n: usize,
-    n_max: usize,
-    t: usize,
-    train_rows: usize,
-    lambdas: &[f64],
-    par: Par,
-) -> Result<FoldErrors, ElmError> {
-    let FoldFactors { train, held, probe } = factors;
-    let w = n_max + t;
-    let svd = Svd::of(train.submatrix(0, 0, n, n), train_rows, par)?;
-    // g = U^T c_train (n x t); a = R_k[:n,:n] V (n x n).
-    let mut g = Mat::<f64>::zeros(n, t);
-    faer::linalg::matmul::matmul(
-        g.as_mut(),
-        Accum::Replace,
-        svd.u.transpose(),
-        train.submatrix(0, n_max, n, t),
-        1.0,
-        par,
-    );
-    let mut a = Mat::<f64>::zeros(n, n);
-    faer::linalg::matmul::matmul(
-        a.as_mut(),
-        Accum::Replace,
-        held.submatrix(0, 0, n, n),
-        svd.v.as_ref(),
-        1.0,
-        par,
-    );
-    let nl = lambdas.len();
-    // d[:, j * nl + l] = filter(lambda_l) .* g[:, j]
-    let mut f = vec![0.0; n];
-    let mut d = Mat::<f64>::zeros(n, t * nl);
-    for (l, &lambda) in lambdas.iter().enumerate() {
-        svd.filter(lambda, &mut f);
-        for j in 0..t {
-            for i in 0..n {
-                d[(i, j * nl + l)] = f[i] * g[(i, j)];
-            }
-        }
-    }
-    let mut pred = Mat::<f64>::zeros(n, t * nl);
-    faer::linalg::matmul::matmul(
-        pred.as_mut(),
-        Accum::Replace,
-        a.as_ref(),
-        d.as_ref(),
-        1.0,
-        par,
-    );
-    let mut out = vec![vec![0.0; nl]; t];
-    for (j, row) in out.iter_mut().enumerate() {
-        let col = n_max + j;
-        let tail: f64 = (n..w).map(|i| held[(i, col)] * held[(i, col)]).sum();
-        for (l, e) in row.iter_mut().enumerate() {
-            let head: f64 = (0..n)
-                .map(|i| (pred[(i, j * nl + l)] - held[(i, col)]).powi(2))
-                .sum();
-            *e = head + tail;
-        }
-    }
-    // Probe predictions: H_p[:, :n] V diag(filter) g, the fold network's outputs there.
-    let probe_pred = probe.map(|hp| {
-        let mut hv = Mat::<f64>::zeros(hp.nrows(), n);
-        let hp_n = hp.submatrix(0, 0, hp.nrows(), n);
-        faer::linalg::matmul::matmul(hv.as_mut(), Accum::Replace, hp_n, svd.v.as_ref(), 1.0, par);
-        let mut out = Mat::<f64>::zeros(hp.nrows(), t * nl);
-        faer::linalg::matmul::matmul(
-            out.as_mut(),
-            Accum::Replace,
-            hv.as_ref(),
-            d.as_ref(),
-            1.0,
-            par,
-        );
-        out
-    });
-    Ok((out, probe_pred))
 }
 
 /// Applies the rule to one target's `[neuron][lambda][fold]` errors and probe scores
