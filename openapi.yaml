@@ -1823,7 +1823,8 @@ components:
           description: |-
             `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
             flutter of a 2-DOF section; absent when the model has no bands or an interval
-            would be open: see `warnings`).
+            would be open: see `warnings`). A time-domain interval also spans the
+            frequency-domain point of the same model's derivatives.
         diagram:
           oneOf:
           - type: 'null'

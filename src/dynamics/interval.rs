@@ -6,7 +6,12 @@
 //! push that way. Moving all eight at once to the worst corner would assume the eight
 //! errors conspire; treating them as independent is what the sampling study checks
 //! (coverage in BENCHMARKS.md). A time-domain U_cr gets the same offsets: the bands
-//! describe the model, whichever method solves it.
+//! describe the model, whichever method solves it. Its interval also spans the frequency-
+//! domain point of the same model's derivatives: where the two methods disagree, the
+//! model is read at amplitudes where its forces are not those the bands were calibrated
+//! at (the middle of the trained amplitudes), and that disagreement is model error too.
+//! (The time domain's point +- the offsets alone held the oracle in 62 % of the sampling
+//! study's cases; BENCHMARKS.md, "Sampling study".)
 
 use super::frequency::{FlutterResult, frequency_domain};
 use super::structure::Modal;
@@ -102,10 +107,19 @@ pub fn intervals(
         return Ok(None);
     };
     match offsets(table, bands, section, s, range, (u0, f0))? {
-        Some([du, df]) => Ok(Some(Intervals {
-            critical_wind_speed: [u - du[0], u + du[1]],
-            flutter_frequency: [f - df[0], f + df[1]],
-        })),
+        Some([du, df]) => {
+            let span = |x: f64, x0: f64, d: [f64; 2]| [x.min(x0) - d[0], x.max(x0) + d[1]];
+            let outside = |x: f64, x0: f64, d: [f64; 2]| x0 < x - d[0] || x0 > x + d[1];
+            if outside(u, u0, du) || outside(f, f0, df) {
+                result.warnings.push(format!(
+                    "the frequency domain of the model's derivatives puts the flutter point at {u0:.2} m/s and {f0:.4} Hz, outside the bands' offsets around this one: the intervals span both"
+                ));
+            }
+            Ok(Some(Intervals {
+                critical_wind_speed: span(u, u0, du),
+                flutter_frequency: span(f, f0, df),
+            }))
+        }
         None => {
             result.warnings.push(
                 "no interval: within the derivatives' 90 % bands the section may not flutter in the range"
@@ -140,6 +154,47 @@ mod tests {
             out.push(t.reduced_velocity[i], &w);
         }
         out
+    }
+
+    /// A point of another method (here the frequency-domain point moved by 8 %, as a time
+    /// domain that disagrees) gets the offsets of the model's own frequency-domain point,
+    /// spanned to hold that point too, and a warning; a point that agrees gets no warning.
+    #[test]
+    fn another_methods_point_gets_an_interval_that_spans_the_frequency_domains() {
+        let (t, section, s) = case();
+        let base = frequency_domain(&t, &section, &s, None).unwrap();
+        let (u0, f0) = (
+            base.critical_wind_speed.unwrap(),
+            base.flutter_frequency.unwrap(),
+        );
+        let bands = Bands {
+            lower: scaled(&t, 0.99),
+            upper: scaled(&t, 1.01),
+        };
+        let mut same = base.clone();
+        let own = intervals(&t, &bands, &section, &s, None, &mut same)
+            .unwrap()
+            .unwrap();
+        assert!(same.warnings.is_empty(), "{:?}", same.warnings);
+        let [lo0, hi0] = own.critical_wind_speed;
+        for k in [1.08, 0.92] {
+            let mut other = base.clone();
+            other.critical_wind_speed = Some(k * u0);
+            other.flutter_frequency = Some(f0);
+            let iv = intervals(&t, &bands, &section, &s, None, &mut other)
+                .unwrap()
+                .unwrap();
+            let [lo, hi] = iv.critical_wind_speed;
+            let (below, above) = (u0 - lo0, hi0 - u0);
+            assert_eq!(lo, (k * u0).min(u0) - below);
+            assert_eq!(hi, (k * u0).max(u0) + above);
+            assert_eq!(iv.flutter_frequency, own.flutter_frequency);
+            assert!(
+                other.warnings.iter().any(|w| w.contains("span both")),
+                "{:?}",
+                other.warnings
+            );
+        }
     }
 
     #[test]

@@ -251,7 +251,8 @@ pub struct FlutterResponse {
     pub method: Method,
     /// `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
     /// flutter of a 2-DOF section; absent when the model has no bands or an interval
-    /// would be open: see `warnings`).
+    /// would be open: see `warnings`). A time-domain interval also spans the
+    /// frequency-domain point of the same model's derivatives.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_wind_speed_interval: Option<[f64; 2]>,
     /// `[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.
