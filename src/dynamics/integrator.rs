@@ -178,15 +178,15 @@ impl<'m> Integrator<'m> {
     ///
     /// Each iteration moves the end acceleration by delta = -B^-1 r, r the step's residual
     /// and B the 2 x 2 Jacobian of r (see [`Integrator::new`]), kept current by Broyden's
-    /// update from every pair of iterates: the frozen initial Jacobian had let the
-    /// corrections shrink by only 1e-3-1e-1 per iteration on a non-linear model, and a
-    /// decaying run's growth rate stopped 5e-4 (relative) short of the fixed point's. The
+    /// update from every pair of iterates: with the Jacobian frozen at the initial state a
+    /// step near onset took 2.9-3.1 evaluations on the non-linear plate, and a decaying
+    /// run's growth rate stopped 5e-4 (relative) short of the fixed point's. The
     /// step stops when a correction is below the tolerance, or, from the second
     /// iteration, when the error left after it, estimated as theta / (1 - theta) |delta|
     /// with theta the ratio of the last two corrections, is (the usual stopping rule of
     /// Newton-type iterations in implicit integrators, e.g. Hairer & Wanner, IV.8): two
     /// evaluations per step where the previous rule took three or four, and growth rates
-    /// nearer the fixed point's (BENCHMARKS.md, "Response").
+    /// nearer the fixed point's (BENCHMARKS.md, "Response iteration").
     pub fn step(&mut self) -> bool {
         let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
