@@ -83,15 +83,7 @@ fn main() {
         par,
     )
     .unwrap();
-    let st = Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.100,
-        pitch_frequency: 0.278,
-        damping_ratio: 0.01,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    };
+    let st = Structure::reference_deck(0.01);
     let modal = st.modal("structure").unwrap();
     let dir = data_dir();
     export(&model, &st, &dir);

@@ -14,13 +14,13 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use aeroelm::dynamics::structure::{Modal, Structure};
-use aeroelm::dynamics::time_domain::{SimulationOptions, simulate};
+use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, simulate};
 use faer::Par;
 use std::time::Instant;
 
 /// Force evaluations per step over `steps` steps of the bare integration at `u`.
 fn evaluations_per_step(model: &SectionModel, s: &Modal, u: f64, steps: usize) -> f64 {
-    let dt = 2.0 * std::f64::consts::PI / s.omega_a / 100.0;
+    let dt = default_dt(s);
     let opts = SimulationOptions::default();
     let mut it = Integrator::new(model, s, u, dt, [0.0, 0.01], &opts);
     let start = it.evaluations;
@@ -37,17 +37,7 @@ fn main() {
         coupled_heave_ratios: vec![0.5],
         ..NonlinearPlateRecords::default()
     };
-    let s = Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.1,
-        pitch_frequency: 0.278,
-        damping_ratio: 0.005,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
-    .modal("structure")
-    .unwrap();
+    let s = Structure::reference_deck(0.005).modal("structure").unwrap();
     let plate = spec.section();
     let onset = plate.linear_onset(&s, 50.0, 100.0, 1e-4).unwrap();
     let records = spec.generate().unwrap();

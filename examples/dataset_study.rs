@@ -109,17 +109,9 @@ fn main() {
         "\nholdout worst small-amp {:.4} large-amp {:.4}",
         worst[0], worst[1]
     );
-    let st = aeroelm::dynamics::structure::Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.1,
-        pitch_frequency: 0.278,
-        damping_ratio: 0.01,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
-    .modal("s")
-    .unwrap();
+    let st = aeroelm::dynamics::structure::Structure::reference_deck(0.01)
+        .modal("s")
+        .unwrap();
     let vg: Vec<f64> = (0..=60).map(|i| 2.0 + 0.25 * i as f64).collect();
     let table = extract(&m, &vg, None, None, Control::none()).unwrap().table;
     let fd = aeroelm::dynamics::frequency::frequency_domain(&table, &m.section, &st, None).unwrap();

@@ -52,17 +52,7 @@ fn main() {
     spec.plate.reduced_velocities = (0..count)
         .map(|i| 2.0 + (vr_max - 2.0) * i as f64 / (count - 1) as f64)
         .collect();
-    let s = Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.1,
-        pitch_frequency: 0.278,
-        damping_ratio: 0.005,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
-    .modal("structure")
-    .unwrap();
+    let s = Structure::reference_deck(0.005).modal("structure").unwrap();
     let plate = spec.section();
     let onset = plate.linear_onset(&s, 50.0, 100.0, 1e-4).unwrap();
     println!("a_s = {a_s} deg; reference linear onset {onset:.3} m/s");

@@ -192,7 +192,7 @@ pub fn structures() -> [Structure; 3] {
         pitch_damping_ratio: None,
     };
     [
-        s(22_740.0, 2.47e6, 0.100, 0.278, 0.01),
+        Structure::reference_deck(0.01),
         s(15_000.0, 1.6e6, 0.130, 0.320, 0.005),
         s(20_000.0, 2.2e6, 0.080, 0.240, 0.02),
     ]

@@ -9,7 +9,9 @@
 
 use super::integrator::Integrator;
 use super::structure::Modal;
-use super::time_domain::{SimulationOptions, energy, mode_frequency, mode_warnings, slope};
+use super::time_domain::{
+    SimulationOptions, default_dt, energy, mode_frequency, mode_warnings, slope,
+};
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;
@@ -17,7 +19,6 @@ use crate::aero::model::SectionModel;
 use crate::control::Control;
 use faer::Par;
 use rayon::prelude::*;
-use std::f64::consts::PI;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Steps per response at most (2,000 s at T_a / 100 of a 0.278 Hz pitch mode is 56,000).
@@ -97,7 +98,7 @@ impl ResponseOptions {
         let dt = match self.dt {
             Some(dt) => positive_at_most("dt", dt, MAX_DT)?,
             None => {
-                let dt = 2.0 * PI / s.omega_a / 100.0;
+                let dt = default_dt(s);
                 if !(dt.is_finite() && dt <= MAX_DT) {
                     return Err(AeroError::invalid(
                         "dt",

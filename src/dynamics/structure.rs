@@ -53,6 +53,21 @@ pub(crate) fn ratio(path: &str, z: f64) -> Result<f64, AeroError> {
 }
 
 impl Structure {
+    /// The reference deck of the flat-plate benchmark (B = 31 m): m = 22,740 kg/m,
+    /// I = 2.47e6 kg m^2/m, f_h = 0.100 Hz, f_a = 0.278 Hz, with viscous damping `zeta`
+    /// on both modes (Theodorsen flutter at 77.31 m/s for zeta 0, 79.08 m/s for 1 %).
+    pub fn reference_deck(zeta: f64) -> Self {
+        Self {
+            mass: 22_740.0,
+            inertia: 2.47e6,
+            heave_frequency: 0.100,
+            pitch_frequency: 0.278,
+            damping_ratio: zeta,
+            heave_damping_ratio: None,
+            pitch_damping_ratio: None,
+        }
+    }
+
     /// Validates (`path` prefixes field names) into the modal form.
     pub fn modal(&self, path: &str) -> Result<Modal, AeroError> {
         let f = |name: &str| format!("{path}/{name}");

@@ -49,6 +49,11 @@ impl Default for SimulationOptions {
     }
 }
 
+/// The default time step of a run of `s`: 1/100 of its still-air pitch period.
+pub fn default_dt(s: &Modal) -> f64 {
+    2.0 * PI / s.omega_a / 100.0
+}
+
 /// Outcome of one simulation at one wind speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulation {
@@ -150,7 +155,7 @@ pub(crate) fn mode_frequency(s: &Modal, dt: f64, heave: &[f64], pitch: &[f64]) -
 
 /// Simulates the section at wind speed `u` from an initial pitch displacement.
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
-    let dt = opts.dt.unwrap_or(2.0 * PI / s.omega_a / 100.0);
+    let dt = opts.dt.unwrap_or_else(|| default_dt(s));
     let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
     let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
     let a_min = model.pitch.amplitude[0];

@@ -166,7 +166,7 @@ fn the_integrators_forces_are_the_models_at_its_state() {
     let m = bundled();
     let s = structure(0.01).modal("structure").unwrap();
     let (u, b) = (78.0, m.section.width);
-    let dt = 2.0 * std::f64::consts::PI / s.omega_a / 100.0;
+    let dt = aeroelm::dynamics::time_domain::default_dt(&s);
     let opts = SimulationOptions::default();
     let mut it = Integrator::new(m, &s, u, dt, [0.0, 0.5 * m.pitch.amplitude[1]], &opts);
     let mut scratch = Scratch::default();

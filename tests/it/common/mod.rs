@@ -33,15 +33,7 @@ pub fn section() -> Section {
 
 /// The reference structure with viscous damping `zeta` on both modes.
 pub fn structure(zeta: f64) -> Structure {
-    Structure {
-        mass: 22740.0,
-        inertia: 2.47e6,
-        heave_frequency: 0.100,
-        pitch_frequency: 0.278,
-        damping_ratio: zeta,
-        heave_damping_ratio: None,
-        pitch_damping_ratio: None,
-    }
+    Structure::reference_deck(zeta)
 }
 
 /// The folder that holds every file this test process writes:
