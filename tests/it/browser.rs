@@ -255,8 +255,7 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
         .for_element(Locator::Css("#fl-plot img[data-loaded='1']"))
         .await
         .expect("flutter plot shown");
-    let structure = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
-        "pitch_frequency": 0.278, "damping_ratio": 0.01});
+    let structure = crate::common::structure_json(0.01);
     let body = json!({"structure": structure, "method": "frequency-domain"});
     let (st, api) = s.json("POST", "/models/browser-plate/flutter", &body);
     assert_eq!(st, 200, "{api}");

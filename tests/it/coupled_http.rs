@@ -86,8 +86,7 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
         eprintln!("coupled record, {c}: NRMSE model {m:.4}, linear {l:.4}");
         assert!(m < l, "{c}: model {m} vs linear {l}");
     }
-    let st_json = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
-        "pitch_frequency": 0.278, "damping_ratio": 0.005});
+    let st_json = crate::common::structure_json(0.005);
     let plate = aeroelm::aero::nonlinear_plate::NonlinearPlateRecords::default().section();
     let modal = crate::common::structure(0.005).modal("structure").unwrap();
     let u = 1.08 * plate.linear_onset(&modal, 50.0, 100.0, 1e-4).unwrap();

@@ -3,6 +3,7 @@
 //! battery answers the same prediction bit for bit after it.
 
 use crate::common::server::{config, scratch, start};
+use crate::common::structure_json;
 use serde_json::{Value, json};
 
 /// (method, path, body, content type, status, text the detail must contain)
@@ -14,10 +15,6 @@ type Case = (
     u16,
     &'static str,
 );
-
-fn structure() -> Value {
-    json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1, "pitch_frequency": 0.278, "damping_ratio": 0.01})
-}
 
 fn record(motion: &str) -> Value {
     let x: Vec<f64> = (0..40).map(|i| 0.3 * (i as f64 * 0.3).sin()).collect();
@@ -95,12 +92,12 @@ fn cases() -> Vec<Case> {
         ("POST", p("/models/flat-plate/flutter"), json!({}).to_string(), J, 422, "structure"),
         ("POST", p("/models/flat-plate/flutter"), json!({"structure": {"mass": 1.0}}).to_string(), J, 422, "structure"),
         ("POST", p("/models/flat-plate/flutter"), json!({"structure": {"mass": -22740.0, "inertia": 2.47e6, "heave_frequency": 0.1, "pitch_frequency": 0.278, "damping_ratio": 0.01}}).to_string(), J, 422, "structure/mass"),
-        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "wind_speed_range": [90.0, 60.0]}).to_string(), J, 422, "wind_speed_range"),
-        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "tolerance": 0.0}).to_string(), J, 422, "tolerance"),
-        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "method": "guess"}).to_string(), J, 422, "/method"),
-        ("POST", p("/flutter"), json!({"structure": structure()}).to_string(), J, 422, "/model"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "model": "unknown"}).to_string(), J, 404, "unknown"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2},
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure_json(0.01), "wind_speed_range": [90.0, 60.0]}).to_string(), J, 422, "wind_speed_range"),
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure_json(0.01), "tolerance": 0.0}).to_string(), J, 422, "tolerance"),
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure_json(0.01), "method": "guess"}).to_string(), J, 422, "/method"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01)}).to_string(), J, 422, "/model"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "model": "unknown"}).to_string(), J, 404, "unknown"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "section": {"width": 31.0, "air_density": 1.2},
             "derivatives": {"reduced_velocity": [3.0, 2.0, 4.0, 5.0], "H1": [0,0,0,0], "H2": [0,0,0,0], "H3": [0,0,0,0], "H4": [0,0,0,0],
                             "A1": [0,0,0,0], "A2": [0,0,0,0], "A3": [0,0,0,0], "A4": [0,0,0]}}).to_string(), J, 422, "derivatives/reduced_velocity/1"),
         ("POST", p("/compare"), json!({"reference": [1.0, 2.0], "candidate": [1.0], "dt": 0.1}).to_string(), J, 422, "candidate"),
@@ -109,12 +106,12 @@ fn cases() -> Vec<Case> {
         ("POST", p("/reference/flat-plate/records"), json!({"cycles": 10_000_000}).to_string(), J, 422, "cycles"),
         ("POST", p("/reference/flat-plate/derivatives"), json!({"reduced_velocities": ["fast"]}).to_string(), J, 422, "reduced_velocities"),
         // Fields of another request form, unknown query keys and table columns: named, never ignored.
-        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "model": "flat-plate"}).to_string(), J, 422, "/model"),
-        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure(), "derivatives": {}}).to_string(), J, 422, "/derivatives"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "model": "flat-plate", "derivatives": {}}).to_string(), J, 422, "/model"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "method": "time-domain"}).to_string(), J, 422, "/method"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "tolerance": 0.1}).to_string(), J, 422, "/tolerance"),
-        ("POST", p("/flutter"), json!({"structure": structure(), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {"H11": []}}).to_string(), J, 422, "/derivatives/H11"),
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure_json(0.01), "model": "flat-plate"}).to_string(), J, 422, "/model"),
+        ("POST", p("/models/flat-plate/flutter"), json!({"structure": structure_json(0.01), "derivatives": {}}).to_string(), J, 422, "/derivatives"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "model": "flat-plate", "derivatives": {}}).to_string(), J, 422, "/model"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "method": "time-domain"}).to_string(), J, 422, "/method"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {}, "tolerance": 0.1}).to_string(), J, 422, "/tolerance"),
+        ("POST", p("/flutter"), json!({"structure": structure_json(0.01), "section": {"width": 31.0, "air_density": 1.2}, "derivatives": {"H11": []}}).to_string(), J, 422, "/derivatives/H11"),
         ("POST", p("/models/deck/train?width=31&air_density=1.2&motion=heave"), p("record,motion\n"), "text/csv", 422, "/query/motion"),
         ("POST", p("/models/deck/train?width=31&air_density=1.2&seed=-1"), p("record,motion\n"), "text/csv", 422, "/query/seed"),
         ("POST", p("/models/deck/train?width=31"), train_body(|_| ()), J, 422, "/query"),

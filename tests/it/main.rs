@@ -19,6 +19,7 @@ mod gateway;
 mod homogeneous;
 mod hostile;
 mod http;
+mod http_limits;
 mod modal_http;
 mod multimode;
 mod nonlinear;

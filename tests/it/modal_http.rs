@@ -79,8 +79,7 @@ fn a_stored_model_in_modal_space_agrees_with_its_two_dof_answer() {
     let dir = scratch("modal-model");
     let s = start(&dir, config(None, 8 << 20));
     let modal = body("11a")["modal"].clone();
-    let structure = json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
-        "pitch_frequency": 0.278, "damping_ratio": 0.003});
+    let structure = crate::common::structure_json(0.003);
     let (st, two) = s.json(
         "POST",
         "/models/flat-plate/flutter",

@@ -36,6 +36,12 @@ pub fn structure(zeta: f64) -> Structure {
     Structure::reference_deck(zeta)
 }
 
+/// The reference structure as a request body's `structure` (damping `zeta`).
+pub fn structure_json(zeta: f64) -> serde_json::Value {
+    serde_json::json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.1,
+        "pitch_frequency": 0.278, "damping_ratio": zeta})
+}
+
 /// The folder that holds every file this test process writes:
 /// `$TMPDIR/aeroelm-tests-<pid>`, removed when the process exits. The harness has no
 /// teardown hook, hence `atexit` (it runs when the harness returns from `main`); the
