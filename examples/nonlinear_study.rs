@@ -19,7 +19,7 @@ use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
-use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};
 use aeroelm::dynamics::structure::Modal;
 use aeroelm::dynamics::structure::Structure;
 use aeroelm::dynamics::time_domain::SimulationOptions;
@@ -155,11 +155,22 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
         let opts = SearchOptions {
             range: Some([60.0, 100.0]),
             simulation: SimulationOptions {
-                initial_fraction: fraction,
+                initial_fraction: Some(fraction),
                 ..SimulationOptions::default()
             },
             ..SearchOptions::default()
         };
+        let mut opts = opts;
+        if std::env::var("NL_MODE_START").as_deref() != Ok("0") {
+            // As the flutter route does: every run in the frequency-domain flutter mode.
+            let [v0, v1] = model.pitch.reduced_velocity;
+            let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
+            let ex = extract(model, &grid, None, None, Control::none()).unwrap();
+            let fd =
+                aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)
+                    .unwrap();
+            start_in_flutter_mode(&mut opts, &fd, &ex.table, &model.section, s).unwrap();
+        }
         let r = time_domain_search(model, s, &opts, Control::none(), Par::Seq).unwrap();
         let u = r.critical_wind_speed.unwrap_or(f64::NAN);
         println!(

@@ -18,7 +18,7 @@ use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
-use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};
 use aeroelm::elm::hidden::Features;
 use aeroelm::elm::probe::Criterion;
 use aeroelm::store::StoredModel;
@@ -174,14 +174,14 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
                 s.fd_interval.push(judge(&mut m));
                 if time_domain && size == options.ensemble {
-                    let mut t = time_domain_search(
-                        &model,
-                        &modal,
-                        &SearchOptions::default(),
-                        Control::none(),
-                        Par::Seq,
-                    )
-                    .expect("time domain");
+                    let mut search = SearchOptions::default();
+                    if std::env::var("STUDY_MODE_START").as_deref() != Ok("0") {
+                        start_in_flutter_mode(&mut search, &m, &ex.table, &section, &modal)
+                            .expect("flutter mode");
+                    }
+                    let mut t =
+                        time_domain_search(&model, &modal, &search, Control::none(), Par::Seq)
+                            .expect("time domain");
                     s.td.push([rel(t.critical_wind_speed, uo), rel(t.flutter_frequency, fo)]);
                     s.td_vs_fd_f
                         .push(match (t.flutter_frequency, m.flutter_frequency) {

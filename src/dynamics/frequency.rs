@@ -157,15 +157,24 @@ fn modes(curves: &DerivativeCurves, section: &Section, s: &Modal, v_r: f64) -> V
     roots
 }
 
-/// The heave-to-pitch amplitude ratio |h| / |a| (m/rad) of the least damped mode at
-/// reduced velocity `v_r` (at the critical v_r: the flutter mode), from the heave row of
-/// the flutter matrix; none without a physical root.
-pub fn mode_ratio(
+/// The shape of an aeroelastic mode: heave per unit pitch and the frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeShape {
+    /// h / a (m/rad) as a complex amplitude of e^{i omega t}: its argument is the heave's
+    /// phase lead over the pitch (h positive downward, pitch nose-up).
+    pub heave_per_pitch: C,
+    /// omega (rad/s).
+    pub omega: f64,
+}
+
+/// The least damped mode at reduced velocity `v_r` (at the critical v_r: the flutter
+/// mode), from the heave row of the flutter matrix; none without a physical root.
+pub fn least_damped_mode(
     table: &DerivativeTable,
     section: &Section,
     s: &Modal,
     v_r: f64,
-) -> Result<Option<f64>, AeroError> {
+) -> Result<Option<ModeShape>, AeroError> {
     let curves = DerivativeCurves::new(table, "derivatives")?;
     let Some(x) = modes(&curves, section, s, v_r)
         .into_iter()
@@ -175,8 +184,25 @@ pub fn mode_ratio(
     };
     let [a11, a12, ..] = matrix(&curves, section, s, v_r);
     let at = |c: &[C; 3]| c[0] + c[1] * x + c[2] * x * x;
-    let ratio = (at(&a12) / at(&a11)).norm() * section.width;
-    Ok(ratio.is_finite().then_some(ratio))
+    // Heave row: a11 eta + a12 a = 0, eta = h / B.
+    let heave_per_pitch = -at(&a12) / at(&a11) * section.width;
+    let shape = ModeShape {
+        heave_per_pitch,
+        omega: x.re * s.omega_a,
+    };
+    let finite = heave_per_pitch.re.is_finite() && heave_per_pitch.im.is_finite();
+    Ok(finite.then_some(shape))
+}
+
+/// The heave-to-pitch amplitude ratio |h| / |a| (m/rad) of the least damped mode at
+/// `v_r` ([`least_damped_mode`]).
+pub fn mode_ratio(
+    table: &DerivativeTable,
+    section: &Section,
+    s: &Modal,
+    v_r: f64,
+) -> Result<Option<f64>, AeroError> {
+    Ok(least_damped_mode(table, section, s, v_r)?.map(|m| m.heave_per_pitch.norm()))
 }
 
 /// Checks a wind-speed bracket: two finite speeds > 0, increasing.

@@ -92,14 +92,15 @@ pub struct Integrator<'m> {
 }
 
 impl<'m> Integrator<'m> {
-    /// At rest at the displacements `initial` [h, a] (the trained amplitudes scale the
-    /// iteration's tolerance).
+    /// At the displacements `initial` [h, a] with the velocities `velocity` [h', a']
+    /// (the trained amplitudes scale the iteration's tolerance).
     pub fn new(
         model: &'m SectionModel,
         s: &Modal,
         u: f64,
         dt: f64,
         initial: [f64; 2],
+        velocity: [f64; 2],
         opts: &SimulationOptions,
     ) -> Self {
         let mut aero = Aero::new(model, u);
@@ -120,13 +121,12 @@ impl<'m> Integrator<'m> {
             ),
         ];
         let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
-        let x = initial;
-        let v = [0.0; 2];
+        let (x, v) = (initial, velocity);
         let a = {
-            let (l, m) = aero.forces([x[0], 0.0, 0.0], [x[1], 0.0, 0.0]);
+            let (l, m) = aero.forces([x[0], v[0], 0.0], [x[1], v[1], 0.0]);
             [
-                (l - dofs[0].2 * x[0]) / dofs[0].0,
-                (m - dofs[1].2 * x[1]) / dofs[1].0,
+                (l - dofs[0].1 * v[0] - dofs[0].2 * x[0]) / dofs[0].0,
+                (m - dofs[1].1 * v[1] - dofs[1].2 * x[1]) / dofs[1].0,
             ]
         };
         let scale = [s.omega_h * s.omega_h * hs, s.omega_a * s.omega_a * as_];

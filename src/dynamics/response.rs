@@ -166,7 +166,7 @@ pub fn respond(
         ));
     }
     let sim = SimulationOptions::default();
-    let mut it = Integrator::new(model, s, opts.wind_speed, dt, opts.initial, &sim);
+    let mut it = Integrator::new(model, s, opts.wind_speed, dt, opts.initial, [0.0; 2], &sim);
     let scale = [h_max.max(1e-12), a_max.max(1e-12)];
     // Every step's displacements (for the windows), the kept samples for the answer.
     let (mut hs, mut als) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));

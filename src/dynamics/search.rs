@@ -6,12 +6,13 @@
 //! at least tolerance/2 inside the bracket so that the bracket itself shrinks to the
 //! tolerance.
 
-use super::frequency::{FlutterResult, Iteration, check_range};
+use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
 use super::structure::Modal;
 use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
 use crate::aero::AeroError;
+use crate::aero::derivatives::DerivativeTable;
 use crate::aero::model::SectionModel;
-use crate::aero::records::Motion;
+use crate::aero::records::{Motion, Section};
 use crate::control::Control;
 use faer::Par;
 use rayon::prelude::*;
@@ -86,6 +87,23 @@ fn iteration(sim: &Simulation) -> Iteration {
         frequency: sim.frequency,
         stable: sim.stable(),
     }
+}
+
+/// Makes the search's runs start in the frequency-domain flutter mode `fd` of the same
+/// model's derivatives `table` (no change when it found none): the runs then hold the
+/// critical mode alone instead of both (a pitch displacement excites the heave mode as
+/// much), and read the model at the heave the mode carries with the pitch.
+pub fn start_in_flutter_mode(
+    opts: &mut SearchOptions,
+    fd: &FlutterResult,
+    table: &DerivativeTable,
+    section: &Section,
+    s: &Modal,
+) -> Result<(), AeroError> {
+    if let Some(v_r) = fd.reduced_velocity {
+        opts.simulation.mode = least_damped_mode(table, section, s, v_r)?;
+    }
+    Ok(())
 }
 
 /// Finds the critical wind speed of `model` on structure `s` in the time domain.

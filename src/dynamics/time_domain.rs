@@ -8,6 +8,7 @@
 //! trained amplitudes (above: unstable; below half the smallest: stable), or when the
 //! slope's sign is certain (|sigma| > 8 standard errors over at least 12 maxima).
 
+use super::frequency::ModeShape;
 use super::integrator::Integrator;
 use super::pencil;
 use super::structure::Modal;
@@ -22,11 +23,12 @@ pub struct SimulationOptions {
     pub dt: Option<f64>,
     /// Simulated duration in heave periods (upper bound; runs usually stop earlier).
     pub heave_periods: f64,
-    /// Initial pitch displacement as a fraction of the largest trained pitch amplitude.
-    /// (Starting at the middle of the trained amplitudes instead was tried in the sampling
-    /// study: no better on records of several amplitudes, and records of one amplitude
-    /// stayed unreliable either way, so the search warns about those.)
-    pub initial_fraction: f64,
+    /// Initial pitch displacement as a fraction of the largest trained pitch amplitude;
+    /// default (`None`) the middle of the trained amplitudes, where the derivatives and
+    /// their bands are read. (With a start from pitch alone the middle was no better than
+    /// half the largest in the sampling study; in the flutter mode's shape it is: the
+    /// runs then stay near the amplitude they start at. BENCHMARKS.md, "Sampling study".)
+    pub initial_fraction: Option<f64>,
     /// Iteration tolerance on the accelerations, relative to (|a| + omega^2 x amplitude).
     /// Default 1e-6: growth rates agree to 5 significant digits between 1e-9 and 1e-5.
     pub tolerance: f64,
@@ -34,6 +36,10 @@ pub struct SimulationOptions {
     pub max_iterations: usize,
     /// Allow early decisions (off: always simulate the whole duration).
     pub early_stop: bool,
+    /// Start in this mode's shape (heave in its ratio and phase to the pitch, velocities
+    /// of its frequency) instead of from a pitch displacement alone, which excites both
+    /// modes (see [`crate::dynamics::search::start_in_flutter_mode`]).
+    pub mode: Option<ModeShape>,
 }
 
 impl Default for SimulationOptions {
@@ -41,10 +47,11 @@ impl Default for SimulationOptions {
         Self {
             dt: None,
             heave_periods: 40.0,
-            initial_fraction: 0.5,
+            initial_fraction: None,
             tolerance: 1e-6,
             max_iterations: 30,
             early_stop: true,
+            mode: None,
         }
     }
 }
@@ -153,15 +160,41 @@ pub(crate) fn mode_frequency(s: &Modal, dt: f64, heave: &[f64], pitch: &[f64]) -
     )
 }
 
-/// Simulates the section at wind speed `u` from an initial pitch displacement.
+/// The largest initial heave of a run in a mode's shape, relative to the largest trained
+/// heave: the run starts inside the trained states.
+const HEAVE_START_CAP: f64 = 0.9;
+
+/// The initial displacements and velocities of a run: the pitch
+/// ([`SimulationOptions::initial_fraction`]) and, in a mode's shape, the heave with it
+/// (both scaled down together if that heave exceeds [`HEAVE_START_CAP`] of the largest
+/// trained heave).
+pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> ([f64; 2], [f64; 2]) {
+    let h_max = model.heave.amplitude[1];
+    let [a_lo, a_hi] = model.pitch.amplitude;
+    let a0 = opts
+        .initial_fraction
+        .map_or(0.5 * (a_lo + a_hi), |f| f * a_hi);
+    match opts.mode {
+        None => ([0.0, a0], [0.0; 2]),
+        Some(m) => {
+            let phi = m.heave_per_pitch;
+            let a0 = a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300));
+            // Re(phi a0 e^{i omega t}) and its derivative at t = 0.
+            ([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0])
+        }
+    }
+}
+
+/// Simulates the section at wind speed `u` from an initial displacement
+/// ([`SimulationOptions::initial_fraction`], [`SimulationOptions::mode`]).
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
     let dt = opts.dt.unwrap_or_else(|| default_dt(s));
     let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
     let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
     let a_min = model.pitch.amplitude[0];
     let scale = [h_max.max(1e-12), a_max.max(1e-12)];
-    let a0 = opts.initial_fraction * a_max;
-    let mut it = Integrator::new(model, s, u, dt, [0.0, a0], opts);
+    let (x0, v0) = initial_state(model, opts);
+    let mut it = Integrator::new(model, s, u, dt, x0, v0, opts);
     let energy = |x, v| energy(s, scale, x, v);
     let transient = (3.0 * 2.0 * PI / s.omega_a / dt) as usize;
     let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
@@ -206,7 +239,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
         0.5 * slope(&peak_t, &peak_ln).0
     } else if left_domain {
         // Grew out of the domain before the envelope could be fitted: the average rate.
-        (energy(it.x, it.v) / energy([0.0, a0], [0.0; 2])).ln() / (2.0 * done as f64 * dt)
+        (energy(it.x, it.v) / energy(x0, v0)).ln() / (2.0 * done as f64 * dt)
     } else {
         0.0
     };

@@ -133,12 +133,13 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
     let s = structure(0.01).modal("structure").unwrap();
     let r = default_search(&s);
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
-    // The search's own run: its heave periods, from its fraction of the largest pitch.
+    // The search's own run: its heave periods, from its initial pitch.
     let run = SearchOptions::default().simulation;
+    let (start, _) = aeroelm::dynamics::time_domain::initial_state(m, &run);
     let opts = ResponseOptions {
         wind_speed: u,
         duration: run.heave_periods * 2.0 * std::f64::consts::PI / s.omega_h,
-        initial: [0.0, run.initial_fraction * m.pitch.amplitude[1]],
+        initial: start,
         dt: None,
         every: 100,
     };
@@ -168,7 +169,15 @@ fn the_integrators_forces_are_the_models_at_its_state() {
     let (u, b) = (78.0, m.section.width);
     let dt = aeroelm::dynamics::time_domain::default_dt(&s);
     let opts = SimulationOptions::default();
-    let mut it = Integrator::new(m, &s, u, dt, [0.0, 0.5 * m.pitch.amplitude[1]], &opts);
+    let mut it = Integrator::new(
+        m,
+        &s,
+        u,
+        dt,
+        [0.0, 0.5 * m.pitch.amplitude[1]],
+        [0.0; 2],
+        &opts,
+    );
     let mut scratch = Scratch::default();
     let mut model = |h: [f64; 3], a: [f64; 3]| {
         let fh = Motion::Heave.features(b, u, h[0], h[1], h[2]);

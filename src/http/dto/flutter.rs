@@ -84,9 +84,13 @@ pub struct ModelFlutterRequest {
     /// A V-f / V-g diagram at these wind speeds (frequency domain).
     pub diagram: Option<DiagramRequest>,
     /// Time domain: the initial pitch displacement (rad) of every run, at most the
-    /// largest trained pitch amplitude; default half of it. For an amplitude-dependent
-    /// (non-linear) section the onset found depends on it: a small one gives the linear
-    /// onset (see also `/models/{id}/limit-cycles`).
+    /// largest trained pitch amplitude; default the middle of the trained pitch
+    /// amplitudes. Each run starts in the shape of the frequency-domain flutter mode of
+    /// the model's derivatives (heave in its ratio and phase to the pitch; the pitch is
+    /// lowered if that heave would exceed 90 % of the largest trained heave), or from
+    /// pitch alone when the frequency domain finds no flutter. For an
+    /// amplitude-dependent (non-linear) section the onset found depends on it: a small
+    /// one gives the linear onset (see also `/models/{id}/limit-cycles`).
     pub initial_pitch: Option<f64>,
 }
 

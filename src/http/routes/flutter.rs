@@ -9,8 +9,11 @@ use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::interval::intervals;
 use crate::dynamics::modal::{ModalInput, ModalStructure};
-use crate::dynamics::search::{SearchOptions, check_options, time_domain_search};
+use crate::dynamics::search::{
+    SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
+};
 use crate::dynamics::structure::{Modal, Structure};
+use crate::dynamics::time_domain::initial_state;
 use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
     StructureDto, TableFlutterRequest, parse_model_flutter,
@@ -202,7 +205,7 @@ async fn run_model_flutter(
                         ),
                     ));
                 }
-                opts.simulation.initial_fraction = a / a_max;
+                opts.simulation.initial_fraction = Some(a / a_max);
             }
             check_options(&opts)?;
             return run_heavy(st, sub, title, move |par, ctl| {
@@ -283,6 +286,7 @@ fn section_flutter(
     ctl: Control<'_>,
     par: Par,
 ) -> Result<FlutterResponse, Problem> {
+    let mut opts = *opts;
     let t = Instant::now();
     // The derivatives on the model's range: the frequency-domain solution, and the bands
     // the intervals of either method come from.
@@ -293,7 +297,11 @@ fn section_flutter(
         .collect();
     let ex = extract(&m.model, &grid, None, None, ctl)?;
     let mut result = match method {
-        Method::TimeDomain => time_domain_search(&m.model, s, opts, ctl, par)?,
+        Method::TimeDomain => {
+            let fd = frequency_domain(&ex.table, &m.model.section, s, opts.range)?;
+            start_in_flutter_mode(&mut opts, &fd, &ex.table, &m.model.section, s)?;
+            time_domain_search(&m.model, s, &opts, ctl, par)?
+        }
         Method::FrequencyDomain => frequency_domain(&ex.table, &m.model.section, s, opts.range)?,
     };
     let iv = match &ex.bands {
@@ -302,10 +310,17 @@ fn section_flutter(
     };
     // Which amplitudes the answer is at: for an amplitude-dependent section it matters.
     result.warnings.push(match method {
-        Method::TimeDomain => format!(
-            "time domain from an initial pitch of {:.4} rad: for an amplitude-dependent section the onset depends on it (initial_pitch)",
-            opts.simulation.initial_fraction * m.model.pitch.amplitude[1]
-        ),
+        Method::TimeDomain => {
+            let ([h, a], _) = initial_state(&m.model, &opts.simulation);
+            let shape = if opts.simulation.mode.is_some() {
+                "in the shape of the frequency-domain flutter mode"
+            } else {
+                "pitch alone (the frequency domain found no flutter mode)"
+            };
+            format!(
+                "time domain from an initial pitch of {a:.4} rad and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
+            )
+        }
         Method::FrequencyDomain => format!(
             "derivatives at heave {:.4} m and pitch {:.4} rad (the middle of the trained amplitudes); for an amplitude-dependent section see /derivatives with amplitudes",
             ex.heave_amplitude, ex.pitch_amplitude

@@ -1,0 +1,105 @@
+//! The time domain started in the frequency-domain flutter mode (the flutter route's
+//! start, `search::start_in_flutter_mode`) on the bundled model: the run holds that one
+//! mode, where a start from pitch alone holds both, and its frequency is the frequency
+//! domain's.
+
+use crate::common::{bundled, structure};
+use aeroelm::aero::derivatives::extract;
+use aeroelm::control::Control;
+use aeroelm::dynamics::frequency::frequency_domain;
+use aeroelm::dynamics::integrator::Integrator;
+use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode};
+use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, initial_state, simulate};
+use std::f64::consts::PI;
+
+/// Per pitch period of a run of `periods` pitch periods from `(x0, v0)` at `u`, after the
+/// first three: the heave-to-pitch ratio of its largest displacements, and its largest
+/// pitch.
+fn envelopes(u: f64, x0: [f64; 2], v0: [f64; 2], periods: usize) -> Vec<(f64, f64)> {
+    let (m, s) = (bundled(), structure(0.01).modal("structure").unwrap());
+    let dt = default_dt(&s);
+    let per = (2.0 * PI / s.omega_a / dt).round() as usize;
+    let mut it = Integrator::new(m, &s, u, dt, x0, v0, &SimulationOptions::default());
+    let mut out = Vec::new();
+    for p in 0..periods {
+        let (mut h, mut a) = (0.0f64, 0.0f64);
+        for _ in 0..per {
+            assert!(it.step(), "converged");
+            h = h.max(it.x[0].abs());
+            a = a.max(it.x[1].abs());
+        }
+        if p >= 3 {
+            out.push((h / a, a));
+        }
+    }
+    out
+}
+
+/// The range (lowest, highest) of `values`.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    })
+}
+
+/// Measured on the bundled model at the frequency-domain U_cr (78.55 m/s, 30 pitch
+/// periods): started in the mode, the heave-to-pitch ratio of each period's peaks stays
+/// within 1.1 % of the mode's |h / a| (20.4 m/rad); from pitch alone at the same pitch it
+/// swings over 0.9-2.3 times it (the heave mode beats with the flutter mode). The
+/// run's frequency from the mode start is the frequency domain's within 0.03 %
+/// (asserted: the 0.3 %).
+#[test]
+fn a_run_started_in_the_flutter_mode_holds_that_mode() {
+    let m = bundled();
+    let s = structure(0.01).modal("structure").unwrap();
+    let [lo, hi] = m.pitch.reduced_velocity;
+    let grid: Vec<f64> = (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
+    let ex = extract(m, &grid, None, None, Control::none()).unwrap();
+    let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
+    let (u, f_fd) = (
+        fd.critical_wind_speed.unwrap(),
+        fd.flutter_frequency.unwrap(),
+    );
+    let mut opts = SearchOptions::default();
+    start_in_flutter_mode(&mut opts, &fd, &ex.table, &m.section, &s).unwrap();
+    let mode = opts.simulation.mode.expect("a flutter mode");
+    assert!(
+        (mode.omega / (2.0 * PI) / f_fd - 1.0).abs() < 1e-3,
+        "{mode:?}"
+    );
+    // The start: Re(phi a0 e^{i omega t}) at t = 0, the pitch at the middle of the trained
+    // amplitudes unless its heave would pass 90 % of the largest trained heave.
+    let (x0, v0) = initial_state(m, &opts.simulation);
+    let phi = mode.heave_per_pitch;
+    let [a_lo, a_hi] = m.pitch.amplitude;
+    let a0 = (0.5 * (a_lo + a_hi)).min(0.9 * m.heave.amplitude[1] / phi.norm());
+    assert!((x0[1] - a0).abs() < 1e-12 * a0, "{x0:?}");
+    assert!((x0[0] - phi.re * a0).abs() < 1e-9, "{x0:?}");
+    assert!(
+        (v0[0] + mode.omega * phi.im * a0).abs() < 1e-9 && v0[1] == 0.0,
+        "{v0:?}"
+    );
+    let in_mode = envelopes(u, x0, v0, 30);
+    let alone = envelopes(u, [0.0, a0], [0.0; 2], 30);
+    let ratio = |e: &[(f64, f64)]| range(e.iter().map(|p| p.0 / phi.norm()));
+    let pitch = |e: &[(f64, f64)]| range(e.iter().map(|p| p.1 / a0));
+    eprintln!(
+        "|phi| {:.3} m/rad; in the mode: ratio / |phi| {:?}, pitch / a0 {:?}; pitch alone: {:?}, {:?}",
+        phi.norm(),
+        ratio(&in_mode),
+        pitch(&in_mode),
+        ratio(&alone),
+        pitch(&alone)
+    );
+    let (r, p) = (ratio(&in_mode), pitch(&in_mode));
+    assert!(r.0 > 0.97 && r.1 < 1.03, "in the mode: ratio {r:?}");
+    assert!(p.0 > 0.97 && p.1 < 1.03, "in the mode: pitch {p:?}");
+    let p = pitch(&alone);
+    assert!(
+        p.1 < 0.9,
+        "from pitch alone the flutter mode keeps {p:?} of it"
+    );
+    let f = simulate(m, &s, u, &opts.simulation).frequency.unwrap();
+    eprintln!("frequency at {u:.3} m/s: time domain {f:.5}, frequency domain {f_fd:.5} Hz");
+    assert!((f / f_fd - 1.0).abs() < 3e-3, "{f} against {f_fd}");
+}
