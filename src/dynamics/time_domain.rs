@@ -164,16 +164,21 @@ pub(crate) fn mode_frequency(s: &Modal, dt: f64, heave: &[f64], pitch: &[f64]) -
 /// heave: the run starts inside the trained states.
 const HEAVE_START_CAP: f64 = 0.9;
 
+/// The initial pitch a run is asked to start at ([`SimulationOptions::initial_fraction`];
+/// [`initial_state`] lowers it if the mode's heave would leave the trained heave).
+pub fn asked_pitch(model: &SectionModel, opts: &SimulationOptions) -> f64 {
+    let [a_lo, a_hi] = model.pitch.amplitude;
+    opts.initial_fraction
+        .map_or(0.5 * (a_lo + a_hi), |f| f * a_hi)
+}
+
 /// The initial displacements and velocities of a run: the pitch
 /// ([`SimulationOptions::initial_fraction`]) and, in a mode's shape, the heave with it
 /// (both scaled down together if that heave exceeds [`HEAVE_START_CAP`] of the largest
 /// trained heave).
 pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> ([f64; 2], [f64; 2]) {
     let h_max = model.heave.amplitude[1];
-    let [a_lo, a_hi] = model.pitch.amplitude;
-    let a0 = opts
-        .initial_fraction
-        .map_or(0.5 * (a_lo + a_hi), |f| f * a_hi);
+    let a0 = asked_pitch(model, opts);
     match opts.mode {
         None => ([0.0, a0], [0.0; 2]),
         Some(m) => {

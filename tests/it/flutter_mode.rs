@@ -103,3 +103,37 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     eprintln!("frequency at {u:.3} m/s: time domain {f:.5}, frequency domain {f_fd:.5} Hz");
     assert!((f / f_fd - 1.0).abs() < 3e-3, "{f} against {f_fd}");
 }
+
+/// A mode whose heave at the asked pitch would leave the trained heave: the start lowers
+/// the pitch until the heave is 90 % of the largest trained, and says it was lowered
+/// (`asked_pitch` above what it started at; the flutter route's warning).
+#[test]
+fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
+    use aeroelm::dynamics::frequency::ModeShape;
+    use aeroelm::dynamics::time_domain::asked_pitch;
+    use num_complex::Complex64;
+    let m = bundled();
+    let h_max = m.heave.amplitude[1];
+    let asked = asked_pitch(m, &SimulationOptions::default());
+    let [a_lo, a_hi] = m.pitch.amplitude;
+    assert_eq!(asked, 0.5 * (a_lo + a_hi));
+    // |h / a| = 4 h_max / asked, heave leading by 60 degrees.
+    let phi = Complex64::from_polar(4.0 * h_max / asked, 60f64.to_radians());
+    let opts = SimulationOptions {
+        mode: Some(ModeShape {
+            heave_per_pitch: phi,
+            omega: 1.2,
+        }),
+        ..SimulationOptions::default()
+    };
+    let (x0, v0) = initial_state(m, &opts);
+    assert!((x0[1] - asked / 4.0 * 0.9).abs() < 1e-12, "{x0:?}");
+    let heave = x0[0].hypot(v0[0] / 1.2);
+    assert!(
+        (heave - 0.9 * h_max).abs() < 1e-9 * h_max,
+        "{heave} against {h_max}"
+    );
+    // Without a mode: pitch alone, at the asked pitch, at rest.
+    let (x0, v0) = initial_state(m, &SimulationOptions::default());
+    assert_eq!((x0, v0), ([0.0, asked], [0.0; 2]));
+}

@@ -121,6 +121,13 @@ fn reads_and_analyses_on_the_bundled_model() {
     let u = f["critical_wind_speed"].as_f64().unwrap();
     assert!((u - 79.078).abs() / 79.078 < 0.01, "{u}");
     assert_eq!(f["method"], "time-domain");
+    // The runs start in the frequency-domain flutter mode at the middle pitch, unlowered.
+    let said = f["warnings"].to_string();
+    assert!(
+        said.contains("in the shape of the frequency-domain flutter mode")
+            && !said.contains("lowered"),
+        "{said}"
+    );
     // Intervals from the bands: around the answer, and holding Theodorsen's flutter point.
     let iv = |k: &str| -> [f64; 2] { serde_json::from_value(f[k].clone()).unwrap() };
     let ([lo, hi], [flo, fhi]) = (

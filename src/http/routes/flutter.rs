@@ -13,7 +13,7 @@ use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
 use crate::dynamics::structure::{Modal, Structure};
-use crate::dynamics::time_domain::initial_state;
+use crate::dynamics::time_domain::{asked_pitch, initial_state};
 use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
     StructureDto, TableFlutterRequest, parse_model_flutter,
@@ -317,8 +317,17 @@ fn section_flutter(
             } else {
                 "pitch alone (the frequency domain found no flutter mode)"
             };
+            let asked = asked_pitch(&m.model, &opts.simulation);
+            let lowered = if a < asked * (1.0 - 1e-9) {
+                format!(
+                    " (lowered from {asked:.4} rad: the mode's heave there would leave the trained heave, {:.3} m, and the model is not read at the pitch asked)",
+                    m.model.heave.amplitude[1]
+                )
+            } else {
+                String::new()
+            };
             format!(
-                "time domain from an initial pitch of {a:.4} rad and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
+                "time domain from an initial pitch of {a:.4} rad{lowered} and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
             )
         }
         Method::FrequencyDomain => format!(
