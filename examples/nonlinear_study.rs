@@ -7,7 +7,9 @@
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
 //! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
 //! NL_NEURON_GRID, comma-separated; NL_LAMBDA, a fixed lambda; NL_HOMOGENEOUS=1,
-//! homogeneous hidden features instead of the default plain ones).
+//! homogeneous hidden features instead of the default plain ones; NL_MODE_START=0, the
+//! onset searches' runs from pitch alone instead of in the frequency-domain flutter
+//! mode, as the flutter route starts them).
 
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
@@ -152,7 +154,7 @@ fn bands(model: &SectionModel, spec: &NonlinearPlateRecords) {
 /// The onset, the speed figures, the diagram and the two limit cycles of one model.
 fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) {
     for fraction in [0.05, 0.5] {
-        let opts = SearchOptions {
+        let mut opts = SearchOptions {
             range: Some([60.0, 100.0]),
             simulation: SimulationOptions {
                 initial_fraction: Some(fraction),
@@ -160,7 +162,6 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
             },
             ..SearchOptions::default()
         };
-        let mut opts = opts;
         if std::env::var("NL_MODE_START").as_deref() != Ok("0") {
             // As the flutter route does: every run in the frequency-domain flutter mode.
             let [v0, v1] = model.pitch.reduced_velocity;

@@ -10,7 +10,9 @@
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
 //! 5), `STUDY_CRITERION` (the selection's: `forces`, `derivatives` or `both`, the
 //! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
-//! `STUDY_CACHE` (a folder for the trained models).
+//! `STUDY_CACHE` (a folder for the trained models), `STUDY_MODE_START` (0: the time
+//! domain's runs from pitch alone instead of in the frequency-domain flutter mode, as the
+//! flutter route starts them).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::study::{self, StudyCase};

@@ -91,8 +91,10 @@ fn iteration(sim: &Simulation) -> Iteration {
 
 /// Makes the search's runs start in the frequency-domain flutter mode `fd` of the same
 /// model's derivatives `table` (no change when it found none): the runs then hold the
-/// critical mode alone instead of both (a pitch displacement excites the heave mode as
-/// much), and read the model at the heave the mode carries with the pitch.
+/// critical mode at the pitch they start at, and read the model there and at the heave
+/// the mode carries with it. From a pitch displacement alone part of it goes into the
+/// heave mode (on the bundled model at U_cr the flutter mode keeps 0.78-0.87 of it), so
+/// the model is read at an amplitude nobody chose.
 pub fn start_in_flutter_mode(
     opts: &mut SearchOptions,
     fd: &FlutterResult,

@@ -38,7 +38,8 @@ pub struct SimulationOptions {
     pub early_stop: bool,
     /// Start in this mode's shape (heave in its ratio and phase to the pitch, velocities
     /// of its frequency) instead of from a pitch displacement alone, which excites both
-    /// modes (see [`crate::dynamics::search::start_in_flutter_mode`]).
+    /// modes and leaves the flutter mode with only part of the pitch (see
+    /// [`crate::dynamics::search::start_in_flutter_mode`]).
     pub mode: Option<ModeShape>,
 }
 
