@@ -42,12 +42,14 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     })
 }
 
-/// Measured on the bundled model at the frequency-domain U_cr (78.55 m/s, 30 pitch
-/// periods): started in the mode, the heave-to-pitch ratio of each period's peaks stays
-/// within 1.1 % of the mode's |h / a| (20.4 m/rad); from pitch alone at the same pitch it
-/// swings over 0.9-2.3 times it (the heave mode beats with the flutter mode). The
-/// run's frequency from the mode start is the frequency domain's within 0.03 %
-/// (asserted: the 0.3 %).
+/// Measured on the bundled model at the frequency-domain U_cr (78.55 m/s, periods 4-30
+/// of the pitch): started in the mode (|h / a| = 21.3 m/rad), each period's heave-to-pitch
+/// peak ratio stays within -1.5 / +2.0 % of the mode's and its pitch peak within
+/// 0.981-1.007 of the start's; from pitch alone the ratio is the mode's as well (the heave
+/// mode has decayed by then), but the pitch has settled at 0.78-0.87 of the start: the
+/// rest went into the heave mode, and the run reads the model at an amplitude nobody
+/// asked for. The mode start's frequency is the frequency domain's within 0.10 % (0.19129
+/// against 0.19149 Hz; asserted: the 0.3 %).
 #[test]
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     let m = bundled();
