@@ -11,7 +11,7 @@
 //! onset searches' runs from pitch alone instead of in the frequency-domain flutter
 //! mode, as the flutter route starts them).
 
-use aeroelm::aero::derivatives::{DerivativeTable, extract};
+use aeroelm::aero::derivatives::{DerivativeTable, extract, flutter_grid};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
 use aeroelm::aero::records::Motion;
@@ -153,6 +153,15 @@ fn bands(model: &SectionModel, spec: &NonlinearPlateRecords) {
 
 /// The onset, the speed figures, the diagram and the two limit cycles of one model.
 fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) {
+    // As the flutter route does: every run in the frequency-domain flutter mode of the
+    // model's derivatives (their flutter point does not depend on the initial pitch).
+    let mode_start = std::env::var("NL_MODE_START").as_deref() != Ok("0");
+    let flutter_mode = mode_start.then(|| {
+        let ex = extract(model, &flutter_grid(model), None, None, Control::none()).unwrap();
+        let fd = aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)
+            .unwrap();
+        (ex, fd)
+    });
     for fraction in [0.05, 0.5] {
         let mut opts = SearchOptions {
             range: Some([60.0, 100.0]),
@@ -162,15 +171,8 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
             },
             ..SearchOptions::default()
         };
-        if std::env::var("NL_MODE_START").as_deref() != Ok("0") {
-            // As the flutter route does: every run in the frequency-domain flutter mode.
-            let [v0, v1] = model.pitch.reduced_velocity;
-            let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
-            let ex = extract(model, &grid, None, None, Control::none()).unwrap();
-            let fd =
-                aeroelm::dynamics::frequency::frequency_domain(&ex.table, &model.section, s, None)
-                    .unwrap();
-            start_in_flutter_mode(&mut opts, &fd, &ex.table, &model.section, s).unwrap();
+        if let Some((ex, fd)) = &flutter_mode {
+            start_in_flutter_mode(&mut opts, fd, &ex.table, &model.section, s).unwrap();
         }
         let r = time_domain_search(model, s, &opts, Control::none(), Par::Seq).unwrap();
         let u = r.critical_wind_speed.unwrap_or(f64::NAN);
@@ -183,8 +185,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
     // The frequency-domain onset from the derivatives at the smallest trained amplitudes
     // of both motions, and with heave at the middle of its range (as the describing
     // function takes it).
-    let [v0, v1] = model.pitch.reduced_velocity;
-    let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
+    let grid = flutter_grid(model);
     for (name, h) in [
         ("smallest", Some(model.heave.amplitude[0])),
         ("middle", None),

@@ -279,6 +279,20 @@ fn check_reduced_velocities(reduced_velocities: &[f64]) -> Result<(), AeroError>
     Ok(())
 }
 
+/// Points of [`flutter_grid`].
+const FLUTTER_GRID_STEPS: usize = 60;
+
+/// The reduced velocities a model's derivatives are extracted at for its flutter answers
+/// (the route's, the bridge's, the describing function's): 61 evenly spaced over its
+/// trained pitch range.
+pub fn flutter_grid(model: &SectionModel) -> Vec<f64> {
+    let [lo, hi] = model.pitch.reduced_velocity;
+    let n = FLUTTER_GRID_STEPS;
+    (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect()
+}
+
 /// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
 /// of each motion's trained range. `ctl` is polled (and told the progress) between
 /// reduced velocities.

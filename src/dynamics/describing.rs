@@ -11,7 +11,7 @@
 use super::frequency::{frequency_domain, mode_ratio};
 use super::structure::Modal;
 use crate::aero::AeroError;
-use crate::aero::derivatives::extract;
+use crate::aero::derivatives::{extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::control::Control;
 
@@ -38,8 +38,7 @@ pub fn flutter_by_amplitude(
     ctl: Control<'_>,
 ) -> Result<Vec<AmplitudeFlutter>, AeroError> {
     let [lo, hi] = model.pitch.amplitude;
-    let [v0, v1] = model.pitch.reduced_velocity;
-    let grid: Vec<f64> = (0..=60).map(|i| v0 + (v1 - v0) * i as f64 / 60.0).collect();
+    let grid = flutter_grid(model);
     let [h_lo, h_hi] = model.heave.amplitude;
     (0..AMPLITUDES)
         .map(|k| {

@@ -4,7 +4,7 @@
 //! domain's.
 
 use crate::common::{bundled, structure};
-use aeroelm::aero::derivatives::extract;
+use aeroelm::aero::derivatives::{extract, flutter_grid};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::integrator::Integrator;
@@ -54,9 +54,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     let m = bundled();
     let s = structure(0.01).modal("structure").unwrap();
-    let [lo, hi] = m.pitch.reduced_velocity;
-    let grid: Vec<f64> = (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
-    let ex = extract(m, &grid, None, None, Control::none()).unwrap();
+    let ex = extract(m, &flutter_grid(m), None, None, Control::none()).unwrap();
     let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
     let (u, f_fd) = (
         fd.critical_wind_speed.unwrap(),

@@ -1,7 +1,7 @@
 //! Multimode requests: which tables act where (the request's, stored models', the
 //! sections'), resolved before the work, and the work itself on a worker.
 
-use crate::aero::derivatives::extract;
+use crate::aero::derivatives::{extract, flutter_grid};
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
@@ -169,8 +169,7 @@ impl BridgePlan {
                     Some(t) => ScanlanTable::clone(t),
                     None => {
                         let [lo, hi] = m.model.pitch.reduced_velocity;
-                        let grid: Vec<f64> =
-                            (0..=60).map(|i| lo + (hi - lo) * i as f64 / 60.0).collect();
+                        let grid = flutter_grid(&m.model);
                         let ex = extract(&m.model, &grid, None, None, Control::none())?;
                         warnings.push(format!(
                             "the derivatives of model {:?} (H1..A4; the lateral terms are zero) are held at their end values outside v_r {lo:.2}..{hi:.2}",

@@ -3,7 +3,7 @@
 
 use super::analysis::svg_response;
 use super::bridge::{BridgePlan, Whole};
-use crate::aero::derivatives::extract;
+use crate::aero::derivatives::{extract, flutter_grid};
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
@@ -209,7 +209,7 @@ async fn run_model_flutter(
             }
             check_options(&opts)?;
             return run_heavy(st, sub, title, move |par, ctl| {
-                section_flutter(&m, &s, &opts, method, ctl, par)
+                section_flutter(&m, &s, opts, method, ctl, par)
             })
             .await;
         }
@@ -281,21 +281,15 @@ async fn table_flutter(
 fn section_flutter(
     m: &StoredModel,
     s: &Modal,
-    opts: &SearchOptions,
+    mut opts: SearchOptions,
     method: Method,
     ctl: Control<'_>,
     par: Par,
 ) -> Result<FlutterResponse, Problem> {
-    let mut opts = *opts;
     let t = Instant::now();
     // The derivatives on the model's range: the frequency-domain solution, and the bands
     // the intervals of either method come from.
-    let [lo, hi] = m.model.pitch.reduced_velocity;
-    let n = 60;
-    let grid: Vec<f64> = (0..=n)
-        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
-        .collect();
-    let ex = extract(&m.model, &grid, None, None, ctl)?;
+    let ex = extract(&m.model, &flutter_grid(&m.model), None, None, ctl)?;
     let mut result = match method {
         Method::TimeDomain => {
             let fd = frequency_domain(&ex.table, &m.model.section, s, opts.range)?;
