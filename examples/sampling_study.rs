@@ -163,16 +163,18 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 let o = frequency_domain(&oracle_table, &section, &modal, None).expect("oracle");
                 let (uo, fo) = (o.critical_wind_speed.unwrap(), o.flutter_frequency.unwrap());
                 let rel = |a: Option<f64>, b: f64| a.map_or(f64::NAN, |a| a / b - 1.0);
+                let mut m = frequency_domain(&ex.table, &section, &modal, None).expect("flutter");
+                let fd_point = m.point();
                 let judge = |r: &mut aeroelm::dynamics::frequency::FlutterResult| {
                     let iv = ex.bands.as_ref().and_then(|b| {
-                        intervals(&ex.table, b, &section, &modal, None, r).expect("interval")
+                        intervals(&ex.table, b, &section, &modal, None, fd_point, r)
+                            .expect("interval")
                     });
                     iv.map_or((false, f64::NAN), |iv| {
                         let [lo, hi] = iv.critical_wind_speed;
                         (lo <= uo && uo <= hi, 0.5 * (hi - lo) / uo)
                     })
                 };
-                let mut m = frequency_domain(&ex.table, &section, &modal, None).expect("flutter");
                 s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
                 s.fd_interval.push(judge(&mut m));
                 if time_domain && size == options.ensemble {

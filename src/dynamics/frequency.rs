@@ -48,6 +48,13 @@ pub struct FlutterResult {
     pub warnings: Vec<String>,
 }
 
+impl FlutterResult {
+    /// The flutter point (U_cr m/s, f_cr Hz), when there is one.
+    pub fn point(&self) -> Option<(f64, f64)> {
+        self.critical_wind_speed.zip(self.flutter_frequency)
+    }
+}
+
 /// Validated, interpolated derivative tables: the eighteen-derivative curves, of which
 /// the 2-DOF determinant reads H1..H4 and A1..A4.
 pub struct DerivativeCurves(ScanlanCurves);

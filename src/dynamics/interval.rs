@@ -68,7 +68,7 @@ fn offsets(
                 );
             }
             let r = frequency_domain(&moved, section, s, range)?;
-            let (Some(u), Some(f)) = (r.critical_wind_speed, r.flutter_frequency) else {
+            let Some((u, f)) = r.point() else {
                 return Ok(None);
             };
             for (q, d) in [u - u0, f - f0].into_iter().enumerate() {
@@ -86,7 +86,9 @@ fn offsets(
 }
 
 /// The intervals of a flutter point `result` (either method) of a model whose
-/// derivatives on a grid are `table` with `bands`. Adds a warning and returns `None`
+/// derivatives on a grid are `table` with `bands`; `fd_point` is the frequency-domain
+/// flutter point of `table` ([`FlutterResult::point`]; the caller has solved it, for the
+/// answer itself or for a time-domain run's start). Adds a warning and returns `None`
 /// when an interval would be open.
 pub fn intervals(
     table: &DerivativeTable,
@@ -94,13 +96,13 @@ pub fn intervals(
     section: &Section,
     s: &Modal,
     range: Option<[f64; 2]>,
+    fd_point: Option<(f64, f64)>,
     result: &mut FlutterResult,
 ) -> Result<Option<Intervals>, AeroError> {
-    let (Some(u), Some(f)) = (result.critical_wind_speed, result.flutter_frequency) else {
+    let Some((u, f)) = result.point() else {
         return Ok(None);
     };
-    let base = frequency_domain(table, section, s, range)?;
-    let (Some(u0), Some(f0)) = (base.critical_wind_speed, base.flutter_frequency) else {
+    let Some((u0, f0)) = fd_point else {
         result
             .warnings
             .push("no interval: the model's derivatives show no flutter in the range".into());
@@ -163,16 +165,13 @@ mod tests {
     fn another_methods_point_gets_an_interval_that_spans_the_frequency_domains() {
         let (t, section, s) = case();
         let base = frequency_domain(&t, &section, &s, None).unwrap();
-        let (u0, f0) = (
-            base.critical_wind_speed.unwrap(),
-            base.flutter_frequency.unwrap(),
-        );
+        let (u0, f0) = base.point().unwrap();
         let bands = Bands {
             lower: scaled(&t, 0.99),
             upper: scaled(&t, 1.01),
         };
         let mut same = base.clone();
-        let own = intervals(&t, &bands, &section, &s, None, &mut same)
+        let own = intervals(&t, &bands, &section, &s, None, base.point(), &mut same)
             .unwrap()
             .unwrap();
         assert!(same.warnings.is_empty(), "{:?}", same.warnings);
@@ -181,7 +180,7 @@ mod tests {
             let mut other = base.clone();
             other.critical_wind_speed = Some(k * u0);
             other.flutter_frequency = Some(f0);
-            let iv = intervals(&t, &bands, &section, &s, None, &mut other)
+            let iv = intervals(&t, &bands, &section, &s, None, base.point(), &mut other)
                 .unwrap()
                 .unwrap();
             let [lo, hi] = iv.critical_wind_speed;
@@ -201,12 +200,12 @@ mod tests {
     fn bands_of_zero_width_give_the_point_and_wider_bands_a_wider_interval() {
         let (t, section, s) = case();
         let mut r = frequency_domain(&t, &section, &s, None).unwrap();
-        let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
+        let (u, f) = r.point().unwrap();
         let point = Bands {
             lower: t.clone(),
             upper: t.clone(),
         };
-        let iv = intervals(&t, &point, &section, &s, None, &mut r)
+        let iv = intervals(&t, &point, &section, &s, None, Some((u, f)), &mut r)
             .unwrap()
             .unwrap();
         assert_eq!(iv.critical_wind_speed, [u, u]);
@@ -217,7 +216,7 @@ mod tests {
                 lower: scaled(&t, 1.0 - rel),
                 upper: scaled(&t, 1.0 + rel),
             };
-            let iv = intervals(&t, &bands, &section, &s, None, &mut r)
+            let iv = intervals(&t, &bands, &section, &s, None, Some((u, f)), &mut r)
                 .unwrap()
                 .unwrap();
             let [lo, hi] = iv.critical_wind_speed;

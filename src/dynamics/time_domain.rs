@@ -191,6 +191,42 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> ([f64; 2
     }
 }
 
+/// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
+/// heave, whether in a mode's shape, and whether (and from what) the pitch was lowered to
+/// keep the mode's heave inside the trained heave. For an amplitude-dependent section the
+/// onset depends on it.
+pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String {
+    let ([h, a], _) = initial_state(model, opts);
+    let shape = if opts.mode.is_some() {
+        "in the shape of the frequency-domain flutter mode"
+    } else {
+        "pitch alone (the frequency domain found no flutter mode)"
+    };
+    let asked = asked_pitch(model, opts);
+    let a_lo = model.pitch.amplitude[0];
+    let lowered = if a < asked * (1.0 - 1e-9) {
+        // With one trained pitch amplitude (or a heave range far short of the mode's)
+        // the lowered pitch is one the model never saw: the sampling study's time-domain
+        // frequencies were 7.5-10 % off there (BENCHMARKS.md).
+        let below = if a < a_lo * (1.0 - 1e-9) {
+            format!(
+                "; that is below the smallest trained pitch, {a_lo:.4} rad, where the model is extrapolated in amplitude: the frequency-domain answer, which reads each motion at its own trained amplitudes, is the one to trust"
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            " (lowered from {asked:.4} rad: the mode's heave there would leave the trained heave, {:.3} m, and the model is not read at the pitch asked{below})",
+            model.heave.amplitude[1]
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "time domain from an initial pitch of {a:.4} rad{lowered} and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
+    )
+}
+
 /// Simulates the section at wind speed `u` from an initial displacement
 /// ([`SimulationOptions::initial_fraction`], [`SimulationOptions::mode`]).
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {

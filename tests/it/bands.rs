@@ -79,7 +79,7 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
     // 5 % wide on a side, and holds Theodorsen's 79.08 m/s.
     let modal = study::structures()[0].modal("s").unwrap();
     let mut r = frequency_domain(&ex.table, &section, &modal, None).unwrap();
-    let iv = intervals(&ex.table, bands, &section, &modal, None, &mut r)
+    let iv = intervals(&ex.table, bands, &section, &modal, None, r.point(), &mut r)
         .unwrap()
         .expect("a closed interval");
     let (u, [lo, hi]) = (r.critical_wind_speed.unwrap(), iv.critical_wind_speed);

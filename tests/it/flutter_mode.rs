@@ -9,7 +9,9 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode};
-use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, initial_state, simulate};
+use aeroelm::dynamics::time_domain::{
+    SimulationOptions, default_dt, describe_start, initial_state, simulate,
+};
 use std::f64::consts::PI;
 
 /// Per pitch period of a run of `periods` pitch periods from `(x0, v0)` at `u`, after the
@@ -106,7 +108,9 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
 
 /// A mode whose heave at the asked pitch would leave the trained heave: the start lowers
 /// the pitch until the heave is 90 % of the largest trained, and says it was lowered
-/// (`asked_pitch` above what it started at; the flutter route's warning).
+/// (`asked_pitch` above what it started at; `describe_start`, the flutter route's
+/// warning), and when that is below the smallest trained pitch, that the model is
+/// extrapolated there (the sampling study's one-pitch-amplitude samplings).
 #[test]
 fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     use aeroelm::dynamics::frequency::ModeShape;
@@ -117,8 +121,8 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     let asked = asked_pitch(m, &SimulationOptions::default());
     let [a_lo, a_hi] = m.pitch.amplitude;
     assert_eq!(asked, 0.5 * (a_lo + a_hi));
-    // |h / a| = 4 h_max / asked, heave leading by 60 degrees.
-    let phi = Complex64::from_polar(4.0 * h_max / asked, 60f64.to_radians());
+    // |h / a| = 1.5 h_max / asked, heave leading by 60 degrees: lowered to 0.6 asked.
+    let phi = Complex64::from_polar(1.5 * h_max / asked, 60f64.to_radians());
     let opts = SimulationOptions {
         mode: Some(ModeShape {
             heave_per_pitch: phi,
@@ -127,13 +131,42 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
         ..SimulationOptions::default()
     };
     let (x0, v0) = initial_state(m, &opts);
-    assert!((x0[1] - asked / 4.0 * 0.9).abs() < 1e-12, "{x0:?}");
+    assert!((x0[1] - asked / 1.5 * 0.9).abs() < 1e-12, "{x0:?}");
     let heave = x0[0].hypot(v0[0] / 1.2);
     assert!(
         (heave - 0.9 * h_max).abs() < 1e-9 * h_max,
         "{heave} against {h_max}"
     );
-    // Without a mode: pitch alone, at the asked pitch, at rest.
+    // The answer's warning says so; the lowered pitch is still inside the trained ones.
+    let said = describe_start(m, &opts);
+    assert!(
+        said.contains("in the shape of the frequency-domain flutter mode")
+            && said.contains(&format!("lowered from {asked:.4} rad"))
+            && !said.contains("below the smallest trained pitch"),
+        "{said}"
+    );
+    assert!(x0[1] > a_lo, "{} inside [{a_lo}, {a_hi}]", x0[1]);
+    // A heave far beyond the trained one lowers the pitch below the smallest trained
+    // pitch, where the model is extrapolated: the warning says that too.
+    let far = SimulationOptions {
+        mode: Some(ModeShape {
+            heave_per_pitch: phi * (2.0 * asked / a_lo),
+            omega: 1.2,
+        }),
+        ..SimulationOptions::default()
+    };
+    assert!(initial_state(m, &far).0[1] < a_lo);
+    let said = describe_start(m, &far);
+    assert!(
+        said.contains(&format!("below the smallest trained pitch, {a_lo:.4} rad")),
+        "{said}"
+    );
+    // Without a mode: pitch alone, at the asked pitch, at rest, and not lowered.
     let (x0, v0) = initial_state(m, &SimulationOptions::default());
     assert_eq!((x0, v0), ([0.0, asked], [0.0; 2]));
+    let said = describe_start(m, &SimulationOptions::default());
+    assert!(
+        said.contains("pitch alone") && !said.contains("lowered"),
+        "{said}"
+    );
 }

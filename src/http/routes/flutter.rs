@@ -13,7 +13,7 @@ use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
 use crate::dynamics::structure::{Modal, Structure};
-use crate::dynamics::time_domain::{asked_pitch, initial_state};
+use crate::dynamics::time_domain::describe_start;
 use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
     StructureDto, TableFlutterRequest, parse_model_flutter,
@@ -290,40 +290,27 @@ fn section_flutter(
     // The derivatives on the model's range: the frequency-domain solution, and the bands
     // the intervals of either method come from.
     let ex = extract(&m.model, &flutter_grid(&m.model), None, None, ctl)?;
+    // The frequency domain of those derivatives: the answer of that method, the start of
+    // the time domain's runs, and the point both methods' intervals span.
+    let fd = frequency_domain(&ex.table, &m.model.section, s, opts.range)?;
+    let fd_point = fd.point();
     let mut result = match method {
         Method::TimeDomain => {
-            let fd = frequency_domain(&ex.table, &m.model.section, s, opts.range)?;
             start_in_flutter_mode(&mut opts, &fd, &ex.table, &m.model.section, s)?;
             time_domain_search(&m.model, s, &opts, ctl, par)?
         }
-        Method::FrequencyDomain => frequency_domain(&ex.table, &m.model.section, s, opts.range)?,
+        Method::FrequencyDomain => fd,
     };
     let iv = match &ex.bands {
-        Some(b) => intervals(&ex.table, b, &m.model.section, s, opts.range, &mut result)?,
+        Some(b) => {
+            let section = &m.model.section;
+            intervals(&ex.table, b, section, s, opts.range, fd_point, &mut result)?
+        }
         None => None,
     };
     // Which amplitudes the answer is at: for an amplitude-dependent section it matters.
     result.warnings.push(match method {
-        Method::TimeDomain => {
-            let ([h, a], _) = initial_state(&m.model, &opts.simulation);
-            let shape = if opts.simulation.mode.is_some() {
-                "in the shape of the frequency-domain flutter mode"
-            } else {
-                "pitch alone (the frequency domain found no flutter mode)"
-            };
-            let asked = asked_pitch(&m.model, &opts.simulation);
-            let lowered = if a < asked * (1.0 - 1e-9) {
-                format!(
-                    " (lowered from {asked:.4} rad: the mode's heave there would leave the trained heave, {:.3} m, and the model is not read at the pitch asked)",
-                    m.model.heave.amplitude[1]
-                )
-            } else {
-                String::new()
-            };
-            format!(
-                "time domain from an initial pitch of {a:.4} rad{lowered} and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
-            )
-        }
+        Method::TimeDomain => describe_start(&m.model, &opts.simulation),
         Method::FrequencyDomain => format!(
             "derivatives at heave {:.4} m and pitch {:.4} rad (the middle of the trained amplitudes); for an amplitude-dependent section see /derivatives with amplitudes",
             ex.heave_amplitude, ex.pitch_amplitude
