@@ -9,7 +9,7 @@ use aeroelm::aero::training::{Choice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Structure;
-use aeroelm::dynamics::time_domain::{SimulationOptions, simulate};
+use aeroelm::dynamics::time_domain::{SimulationOptions, initial_state, simulate};
 use faer::{MatRef, Par};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -63,6 +63,9 @@ fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
         "pitch_frequency": st.pitch_frequency, "damping_ratio": st.damping_ratio,
         "heave_amplitude_max": model.heave.amplitude[1],
         "pitch_amplitude_max": model.pitch.amplitude[1],
+        // The Rust runs' start (pitch alone, the middle of the trained pitch amplitudes),
+        // so that both simulate the same motion.
+        "initial_pitch": initial_state(model, &SimulationOptions::default()).0[1],
     });
     std::fs::write(dir.join("structure.json"), json.to_string()).unwrap();
 }

@@ -64,7 +64,7 @@ def main():
         c = forces(x, v, acc) - c0
         return np.array([c[0] * scale_l, c[1] * scale_m])
 
-    x = np.array([0.0, 0.5 * st["pitch_amplitude_max"]])
+    x = np.array([0.0, st["initial_pitch"]])
     v = np.zeros(2)
     acc = (loads(x, v, np.zeros(2)) - K * x) / M
     ref = np.array([wh * wh * st["heave_amplitude_max"], wa * wa * st["pitch_amplitude_max"]])
