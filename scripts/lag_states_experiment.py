@@ -266,8 +266,9 @@ def limit_cycle(force, u, lag, duration=1500.0, a0=np.radians(3.0)):
                 np.array([x[1], v[1] * B / u, a[1] * B**2 / u**2])]
 
     def advance(z, prev, new):
-        # z' = beta (x - z): exact for x linear over the step.
-        return [e * z[k] + w1 * new[k] - w2 * (new[k] - prev[k]) for k in range(2)]
+        # z' = beta (x - z), exact for x linear over the step: the convolution of
+        # beta e^{-beta (h - t)} with x_n + (x_{n+1} - x_n) t / h.
+        return [e * z[k] + w1 * prev[k] + w2 * (new[k] - prev[k]) for k in range(2)]
 
     def inputs(nd, z):
         out = []
