@@ -194,7 +194,9 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> ([f64; 2
 /// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
 /// heave, whether in a mode's shape, and whether (and from what) the pitch was lowered to
 /// keep the mode's heave inside the trained heave. For an amplitude-dependent section the
-/// onset depends on it.
+/// onset depends on it. For runs set up by [`super::search::start_in_flutter_mode`]: an
+/// empty `opts.mode` is described as the frequency domain having found no flutter mode,
+/// the only case in which that function leaves it empty.
 pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String {
     let ([h, a], _) = initial_state(model, opts);
     let shape = if opts.mode.is_some() {
