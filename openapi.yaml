@@ -852,6 +852,12 @@ paths:
         required: false
         schema:
           $ref: '#/components/schemas/SelectionCriterion'
+      - name: lag_poles
+        in: query
+        description: Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`).
+        required: false
+        schema:
+          type: string
       requestBody:
         content:
           application/json:
@@ -2514,6 +2520,7 @@ components:
       - section
       - form
       - features
+      - lag_poles
       - components
       - rows
       - domain
@@ -2553,6 +2560,14 @@ components:
         id:
           type: string
           description: Id.
+        lag_poles:
+          type: array
+          items:
+            type: number
+            format: double
+          description: |-
+            Poles (on K) of the lag states the networks read beside each motion's state;
+            empty: a memoryless model.
         rows:
           $ref: '#/components/schemas/Rows'
           description: |-
@@ -3478,6 +3493,18 @@ components:
             description: |-
               `superposed` (a network per motion, forces added) or `coupled` (one network on
               both motions); default coupled when any record is coupled, else superposed.
+        lag_poles:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            Poles (on K = B omega / U, at most 4, each in [0.01, 100]) of lag states of each
+            motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
+            to the networks beside the instantaneous motion: a memory, for frequency-dependent
+            aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs").
         neuron_grid:
           type:
           - array

@@ -11,6 +11,7 @@
 //! parts use plain features, the numpy reference's; the training part the defaults.
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
+use aeroelm::aero::memory::Memory;
 use aeroelm::aero::records::{Motion, Record, Sampling};
 use aeroelm::aero::training::{Inputs, training_arrays};
 use aeroelm::control::Control;
@@ -121,7 +122,14 @@ fn bench_fit(par: Par) {
     };
     let mut arrays = Vec::new();
     for m in Motion::ALL {
-        let a = training_arrays(&section, &recs, Inputs::Single(m), &Sampling::default()).unwrap();
+        let a = training_arrays(
+            &section,
+            &recs,
+            Inputs::Single(m),
+            &Sampling::default(),
+            &Memory::default(),
+        )
+        .unwrap();
         let (x, y, g) = (a.inputs, a.targets, a.groups);
         let layer = elm::hidden::HiddenLayer::random(3, p.neurons, p.seed, p.features);
         write_npy(&dir.join(format!("{}_x.npy", m.name())), x.as_ref());
@@ -197,6 +205,7 @@ fn bench_select(par: Par) {
         &recs,
         Inputs::Single(Motion::Heave),
         &Sampling::default(),
+        &Memory::default(),
     )
     .unwrap();
     let (x, y, g) = (a.inputs, a.targets, a.groups);
@@ -260,6 +269,7 @@ fn paper_scale_child(par: Par) {
         &recs,
         Inputs::Single(Motion::Heave),
         &Sampling::default(),
+        &Memory::default(),
     )
     .unwrap();
     let (x, y) = (a.inputs, a.targets);

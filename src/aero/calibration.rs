@@ -33,6 +33,7 @@
 //! force error grow with amplitude.
 
 use super::derivatives::{harmonic_fit, scanlan_fit};
+use super::memory::Memory;
 use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
@@ -102,8 +103,8 @@ fn conformal_quantile(mut scores: Vec<f64>, level: f64) -> f64 {
 pub struct Scored<'a> {
     /// The motion.
     pub motion: Motion,
-    /// The data's column of its first feature (0 for a one-motion network, 0 or 3 for a
-    /// coupled one).
+    /// The data's column of its first input (0 for a one-motion network, 0 or the
+    /// memory's width for a coupled one).
     pub column: usize,
     /// Where it was trained (its amplitudes set the scores' reference).
     pub domain: &'a MotionDomain,
@@ -133,6 +134,8 @@ pub struct CalibrationInput<'a> {
     pub scored: &'a [Scored<'a>],
     /// Most rows a fold network is fitted on (thinned by a whole stride above).
     pub max_rows: usize,
+    /// The lag states of the network's inputs.
+    pub memory: &'a Memory,
 }
 
 /// The calibration of each scored motion (see the module documentation), from the same
@@ -174,13 +177,14 @@ pub fn calibrate(
             let u = s.domain.mean_wind_speed;
             // The other motion at rest (a coupled network's other columns).
             x.fill(0.0);
-            let mut forces = |f: &[f64; 3]| {
-                x[s.column..s.column + 3].copy_from_slice(f);
+            let mut forces = |f: &[f64]| {
+                x[s.column..s.column + f.len()].copy_from_slice(f);
                 let mut out = [0.0; 2];
                 elm.predict_one(&x, &mut scratch, &mut out);
                 (out[0], out[1])
             };
-            let (fold, _) = harmonic_fit(&mut forces, s.motion, b, u, v_r, m.amplitude * scale);
+            let amp = m.amplitude * scale;
+            let (fold, _) = harmonic_fit(&mut forces, input.memory, s.motion, b, u, v_r, amp);
             let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
             for j in 0..4 {
                 let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);

@@ -3,6 +3,7 @@
 
 use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
+use super::memory::{MAX_WIDTH, Memory};
 use super::model::{Calibrations, SectionModel};
 use super::records::Motion;
 use super::theodorsen::Derivatives;
@@ -216,11 +217,13 @@ impl Derivatives {
 }
 
 /// Four derivatives of motion `m` at `v_r` from `forces` (C_L, C_M of the motion's
-/// non-dimensional state) for harmonic motion of amplitude `amp` at wind speed `u`:
-/// (velocity, displacement) coefficients of C_L, then of C_M, i.e. (H1, H4, A1, A4) for
-/// heave and (H2, H3, A2, A3) for pitch; and the two fits' R^2.
+/// inputs: its non-dimensional state and, with `memory`, the lag states' steady state)
+/// for harmonic motion of amplitude `amp` at wind speed `u`: (velocity, displacement)
+/// coefficients of C_L, then of C_M, i.e. (H1, H4, A1, A4) for heave and (H2, H3, A2,
+/// A3) for pitch; and the two fits' R^2.
 pub(crate) fn harmonic_fit(
-    forces: &mut dyn FnMut(&[f64; 3]) -> (f64, f64),
+    forces: &mut dyn FnMut(&[f64]) -> (f64, f64),
+    memory: &Memory,
     m: Motion,
     b: f64,
     u: f64,
@@ -233,10 +236,13 @@ pub(crate) fn harmonic_fit(
     let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
     let mut features = Vec::with_capacity(n);
     let (mut cl, mut cm) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut x = [0.0; MAX_WIDTH];
+    let x = &mut x[..memory.width()];
     for i in 0..n {
         let (s, c) = (w * i as f64 * dt).sin_cos();
         let f = m.features(b, u, amp * s, amp * w * c, -amp * w * w * s);
-        let (l, mo) = forces(&f);
+        memory.inputs(&f, &memory.steady(&f, kk), x);
+        let (l, mo) = forces(x);
         features.push(f);
         cl.push(l);
         cm.push(mo);
@@ -342,8 +348,8 @@ pub fn extract(
         let mut out = Derivatives::default();
         for m in Motion::ALL {
             let amp = if m == Motion::Heave { h0 } else { a0 };
-            let mut forces = |f: &[f64; 3]| model.single(m, f, &mut scratch);
-            let (d, r2) = harmonic_fit(&mut forces, m, b, u, v_r, amp);
+            let mut forces = |f: &[f64]| model.single(m, f, &mut scratch);
+            let (d, r2) = harmonic_fit(&mut forces, &model.memory, m, b, u, v_r, amp);
             out.set_motion(m, d);
             match m {
                 Motion::Heave => {

@@ -12,6 +12,7 @@
 use super::AeroError;
 use super::derivatives::{PITCH_AMPLITUDE_RANGE, harmonic_fit};
 use super::error::{MAX_WIND_SPEED, REDUCED_VELOCITY_RANGE, positive_at_most, within};
+use super::memory::history_inputs;
 use super::metrics::{CompareOptions, Metrics, compare};
 use super::model::SectionModel;
 use super::records::{Motion, Record};
@@ -230,15 +231,15 @@ fn compare_kinematics(
     let kk = 2.0 * PI / v_r;
     let len = k.motions[0].1.len();
     let mut scratch = Scratch::default();
-    // Per motion its features on every sample (zero for a motion at rest).
-    let mut features = [vec![[0.0; 3]; len], vec![[0.0; 3]; len]];
+    // Per motion its inputs on every sample (zero for a motion at rest; lag states from
+    // the steady state at the motion's frequency).
+    let w = model.memory.width();
+    let mut inputs = [vec![0.0; len * w], vec![0.0; len * w]];
     for &(m, x, v, a) in &k.motions {
-        features[m as usize] = (0..len)
-            .map(|i| m.features(b, u, x[i], v[i], a[i]))
-            .collect();
+        inputs[m as usize] = history_inputs(&model.memory, m, b, u, dt, kk, (x, v, a));
     }
     let (mut cl, mut cm) = (Vec::new(), Vec::new());
-    for (h, a) in features[0].iter().zip(&features[1]) {
+    for (h, a) in inputs[0].chunks_exact(w).zip(inputs[1].chunks_exact(w)) {
         let (l, m) = model.coefficients(h, a, &mut scratch);
         cl.push(l);
         cm.push(m);
@@ -251,9 +252,9 @@ fn compare_kinematics(
     let mut amplitude = 0.0;
     for &(m, x, _, _) in &k.motions {
         amplitude = amplitudes(x, dt, f, 1)[0];
-        let mut forces = |s: &[f64; 3]| model.single(m, s, &mut scratch);
-        let (d, _) = harmonic_fit(&mut forces, m, b, u, v_r, amplitude);
-        for (i, s) in features[m as usize].iter().enumerate() {
+        let mut forces = |s: &[f64]| model.single(m, s, &mut scratch);
+        let (d, _) = harmonic_fit(&mut forces, &model.memory, m, b, u, v_r, amplitude);
+        for (i, s) in inputs[m as usize].chunks_exact(w).enumerate() {
             lin_cl[i] += d[0] * kk * s[1] + d[1] * kk * kk * s[0];
             lin_cm[i] += d[2] * kk * s[1] + d[3] * kk * kk * s[0];
         }

@@ -7,6 +7,7 @@ pub mod derivatives;
 pub mod error;
 pub mod flat_plate;
 pub mod harmonics;
+pub mod memory;
 pub mod metrics;
 pub mod model;
 pub mod nonlinear_plate;

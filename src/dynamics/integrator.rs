@@ -16,50 +16,104 @@
 
 use super::structure::Modal;
 use super::time_domain::SimulationOptions;
+use crate::aero::memory::{Lags, MAX_POLES, MAX_WIDTH};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
 
-/// The self-excited forces of a section model at one wind speed.
+/// The self-excited forces of a section model at one wind speed, and the lag states of
+/// its inputs ([`crate::aero::memory`]) at the last committed step.
 struct Aero<'m> {
     model: &'m SectionModel,
     b: f64,
     u: f64,
+    /// Reduced time per step, U dt / B.
+    ds: f64,
     lift_scale: f64,
     moment_scale: f64,
     offset: [f64; 2],
     scratch: Scratch,
+    /// Per motion, the non-dimensional state and its lag states at the committed step.
+    committed: [([f64; 3], Lags); 2],
 }
 
 impl<'m> Aero<'m> {
-    fn new(model: &'m SectionModel, u: f64) -> Self {
-        let mut a = Self {
+    /// At the state `h`, `a` (m, rad and their rates) whose lag states are in the steady
+    /// state of a harmonic motion at reduced frequency `kk` (0: held there at rest).
+    fn new(model: &'m SectionModel, u: f64, dt: f64, kk: f64, h: [f64; 3], a: [f64; 3]) -> Self {
+        let b = model.section.width;
+        let mut aero = Self {
             model,
-            b: model.section.width,
+            b,
             u,
+            ds: u * dt / b,
             lift_scale: model.section.lift_scale(u),
             moment_scale: model.section.moment_scale(u),
             offset: [0.0; 2],
             scratch: Scratch::default(),
+            committed: [([0.0; 3], [0.0; 2 * MAX_POLES]); 2],
         };
-        a.offset = a.coefficients([0.0; 3], [0.0; 3]);
-        a
+        let rest = [[0.0; MAX_WIDTH]; 2];
+        aero.offset = aero.coefficients(&rest);
+        aero.commit_steady(h, a, kk);
+        aero
     }
 
-    fn coefficients(&mut self, h: [f64; 3], a: [f64; 3]) -> [f64; 2] {
-        let fh = Motion::Heave.features(self.b, self.u, h[0], h[1], h[2]);
-        let fa = Motion::Pitch.features(self.b, self.u, a[0], a[1], a[2]);
-        let (l, m) = self.model.coefficients(&fh, &fa, &mut self.scratch);
+    fn coefficients(&mut self, x: &[[f64; MAX_WIDTH]; 2]) -> [f64; 2] {
+        let w = self.model.memory.width();
+        let (l, m) = (self.model).coefficients(&x[0][..w], &x[1][..w], &mut self.scratch);
         [l, m]
     }
 
-    /// Lift (N/m) and moment (N m/m).
-    fn forces(&mut self, h: [f64; 3], a: [f64; 3]) -> (f64, f64) {
-        let c = self.coefficients(h, a);
+    /// The non-dimensional states of `h`, `a`.
+    fn states(&self, h: [f64; 3], a: [f64; 3]) -> [[f64; 3]; 2] {
+        let (b, u) = (self.b, self.u);
+        [
+            Motion::Heave.features(b, u, h[0], h[1], h[2]),
+            Motion::Pitch.features(b, u, a[0], a[1], a[2]),
+        ]
+    }
+
+    /// Sets the committed state to `h`, `a` with its lag states in the steady state at
+    /// `kk`.
+    fn commit_steady(&mut self, h: [f64; 3], a: [f64; 3], kk: f64) {
+        let memory = &self.model.memory;
+        self.committed = self.states(h, a).map(|s| (s, memory.steady(&s, kk)));
+    }
+
+    /// The committed state and lag states advanced over a step to `h`, `a`.
+    fn advanced(&self, h: [f64; 3], a: [f64; 3]) -> [([f64; 3], Lags); 2] {
+        let memory = &self.model.memory;
+        let states = self.states(h, a);
+        [0, 1].map(|k| {
+            let (prev, z) = &self.committed[k];
+            (states[k], memory.advance(z, prev, &states[k], self.ds))
+        })
+    }
+
+    /// Makes the end of a step to `h`, `a` the committed state.
+    fn commit(&mut self, h: [f64; 3], a: [f64; 3]) {
+        self.committed = self.advanced(h, a);
+    }
+
+    /// Lift (N/m) and moment (N m/m) of `at`'s states and lag states.
+    fn forces_of(&mut self, at: &[([f64; 3], Lags); 2]) -> (f64, f64) {
+        let memory = &self.model.memory;
+        let mut x = [[0.0; MAX_WIDTH]; 2];
+        for (row, (state, z)) in x.iter_mut().zip(at) {
+            memory.inputs(state, z, row);
+        }
+        let c = self.coefficients(&x);
         (
             (c[0] - self.offset[0]) * self.lift_scale,
             (c[1] - self.offset[1]) * self.moment_scale,
         )
+    }
+
+    /// Lift and moment at the end of a step from the committed state to `h`, `a`.
+    fn forces(&mut self, h: [f64; 3], a: [f64; 3]) -> (f64, f64) {
+        let at = self.advanced(h, a);
+        self.forces_of(&at)
     }
 }
 /// The Newmark integrator of the section under the model's forces, one step at a time:
@@ -103,7 +157,13 @@ impl<'m> Integrator<'m> {
         velocity: [f64; 2],
         opts: &SimulationOptions,
     ) -> Self {
-        let mut aero = Aero::new(model, u);
+        // A run in a mode starts with the lag states of that harmonic motion; otherwise
+        // the section was held at its initial displacement.
+        let omega = opts.mode.map_or(0.0, |m| m.omega);
+        let kk = omega * model.section.width / u;
+        let (x, v) = (initial, velocity);
+        let at_rest = [0, 1].map(|i| [x[i], v[i], -omega * omega * x[i]]);
+        let mut aero = Aero::new(model, u, dt, kk, at_rest[0], at_rest[1]);
         let (hs, as_) = (
             model.heave.amplitude[1].max(1e-12),
             model.pitch.amplitude[1].max(1e-12),
@@ -121,9 +181,9 @@ impl<'m> Integrator<'m> {
             ),
         ];
         let eff = dofs.map(|(m, c, k)| m + c * dt / 2.0 + k * dt * dt / 4.0);
-        let (x, v) = (initial, velocity);
         let a = {
-            let (l, m) = aero.forces([x[0], v[0], 0.0], [x[1], v[1], 0.0]);
+            let committed = aero.committed;
+            let (l, m) = aero.forces_of(&committed);
             [
                 (l - dofs[0].1 * v[0] - dofs[0].2 * x[0]) / dofs[0].0,
                 (m - dofs[1].1 * v[1] - dofs[1].2 * x[1]) / dofs[1].0,
@@ -229,6 +289,8 @@ impl<'m> Integrator<'m> {
         self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
         self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
         self.a = an;
+        let state = |i: usize| [self.x[i], self.v[i], self.a[i]];
+        self.aero.commit(state(0), state(1));
         converged
     }
 

@@ -21,6 +21,7 @@ mod homogeneous;
 mod hostile;
 mod http;
 mod http_limits;
+mod memory;
 mod modal_http;
 mod multimode;
 mod nonlinear;

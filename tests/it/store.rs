@@ -145,13 +145,14 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let old = record::decode(&v1).unwrap();
     assert_eq!(old, record::decode(&v2).unwrap());
     assert!(old.model.calibration.is_none());
+    // A memoryless model is written as version 6, which the previous release reads.
     let current = record::encode(&old).unwrap();
-    assert_eq!(format::open(&current).unwrap().0, record::CURRENT_VERSION);
+    assert_eq!(format::open(&current).unwrap().0, 6);
     let new = record::decode(&current).unwrap();
     assert_eq!(old, new);
-    // The bundled model is written in the current version and carries its bands.
+    // The bundled model (memoryless) is written in version 6 and carries its bands.
     let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
-    assert_eq!(format::open(&bundled).unwrap().0, record::CURRENT_VERSION);
+    assert_eq!(format::open(&bundled).unwrap().0, 6);
     let bundled = record::decode(&bundled).unwrap();
     assert!(bundled.model.calibration.is_some());
     // The bundled model's selections minimised the forces' and the derivatives' errors

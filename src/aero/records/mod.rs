@@ -220,15 +220,4 @@ impl Record {
             Motion::Pitch => &self.pitch,
         }
     }
-
-    /// The six non-dimensional inputs of sample `i`: heave's three, then pitch's.
-    pub fn features(&self, b: f64, i: usize) -> [f64; 6] {
-        let u = self.wind_speed;
-        let f = |m: Motion| {
-            let s = self.state(m);
-            m.features(b, u, s.displacement[i], s.velocity[i], s.acceleration[i])
-        };
-        let (h, a) = (f(Motion::Heave), f(Motion::Pitch));
-        [h[0], h[1], h[2], a[0], a[1], a[2]]
-    }
 }

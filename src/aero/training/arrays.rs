@@ -2,13 +2,16 @@
 //! from, their cross-validation groups, and where each motion was trained.
 
 use crate::aero::error::AeroError;
+use crate::aero::memory::{Memory, history_inputs};
 use crate::aero::model::MotionDomain;
 use crate::aero::records::{Motion, Record, RecordKind, Sampling, Section};
 use faer::Mat;
+use std::f64::consts::PI;
 
 /// The training arrays of one network.
 pub struct TrainingArrays {
-    /// Features, rows x 3 (one motion's) or rows x 6 (heave's, then pitch's).
+    /// Inputs, rows x width (one motion's, [`Memory::width`]) or rows x 2 width (heave's,
+    /// then pitch's).
     pub inputs: Mat<f64>,
     /// Targets, rows x 2: C_L, C_M.
     pub targets: Mat<f64>,
@@ -39,21 +42,25 @@ impl TrainingArrays {
 /// Which records a network learns from, and its inputs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Inputs {
-    /// The single-motion records of one motion; its three features.
+    /// The single-motion records of one motion; its inputs.
     Single(Motion),
-    /// Every record; both motions' six features.
+    /// Every record; both motions' inputs.
     Both,
 }
 
-/// Applies sampling to validated records and returns the training arrays of a network.
+/// Applies sampling to validated records and returns the training arrays of a network
+/// whose inputs carry the lag states of `memory` (computed over each whole record, then
+/// sampled).
 pub fn training_arrays(
     section: &Section,
     records: &[Record],
     inputs: Inputs,
     sampling: &Sampling,
+    memory: &Memory,
 ) -> Result<TrainingArrays, AeroError> {
     let b = section.width;
-    let cols = if inputs == Inputs::Both { 6 } else { 3 };
+    let w = memory.width();
+    let cols = if inputs == Inputs::Both { 2 * w } else { w };
     let (mut feats, mut targets): (Vec<f64>, Vec<[f64; 2]>) = (Vec::new(), Vec::new());
     let (mut groups, mut kinds, mut rows_record) = (Vec::new(), Vec::new(), Vec::new());
     // Cross-validation groups: records at the same reduced velocity (to 0.5%) form one
@@ -75,12 +82,16 @@ pub fn training_arrays(
                 group_vr.len() - 1
             }
         };
+        let [h, a] = record_inputs(r, b, memory);
         for i in keep {
-            let f = r.features(b, i);
+            let (h, a) = (&h[i * w..(i + 1) * w], &a[i * w..(i + 1) * w]);
             match inputs {
-                Inputs::Single(Motion::Heave) => feats.extend_from_slice(&f[..3]),
-                Inputs::Single(Motion::Pitch) => feats.extend_from_slice(&f[3..]),
-                Inputs::Both => feats.extend_from_slice(&f),
+                Inputs::Single(Motion::Heave) => feats.extend_from_slice(h),
+                Inputs::Single(Motion::Pitch) => feats.extend_from_slice(a),
+                Inputs::Both => {
+                    feats.extend_from_slice(h);
+                    feats.extend_from_slice(a);
+                }
             }
             targets.push([r.cl[i], r.cm[i]]);
             groups.push(group);
@@ -105,6 +116,17 @@ pub fn training_arrays(
         kinds,
         records: rows_record,
         group_reduced_velocity: group_vr,
+    })
+}
+
+/// Heave's and pitch's inputs on every sample of a record (row-major, [`Memory::width`]
+/// per sample): its lag states start in the steady state of the record's frequency.
+pub fn record_inputs(r: &Record, b: f64, memory: &Memory) -> [Vec<f64>; 2] {
+    let kk = 2.0 * PI * r.frequency * b / r.wind_speed;
+    Motion::ALL.map(|m| {
+        let s = r.state(m);
+        let history = (&s.displacement[..], &s.velocity[..], &s.acceleration[..]);
+        history_inputs(memory, m, b, r.wind_speed, r.dt, kk, history)
     })
 }
 

@@ -3,6 +3,7 @@
 
 use super::calibration::{CalibrationInput, Scored, calibrate, measure_groups};
 use super::error::AeroError;
+use super::memory::Memory;
 use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
 use crate::control::Control;
@@ -67,6 +68,9 @@ pub struct TrainingOptions {
     /// derivatives at the middle of the trained amplitudes ([`DerivativeProbe`]), or both
     /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
     pub criterion: Criterion,
+    /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]); none by
+    /// default.
+    pub lag_poles: Vec<f64>,
 }
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
@@ -107,6 +111,7 @@ impl Default for TrainingOptions {
             tolerance: None,
             features: Features::Plain,
             criterion: Criterion::Sum,
+            lag_poles: Vec::new(),
         }
     }
 }
@@ -135,6 +140,7 @@ pub fn train(
             format!("must be an integer in 1..={MAX_ENSEMBLE}"),
         ));
     }
+    let memory = Memory::new(options.lag_poles.clone())?;
     if inputs.is_empty() {
         return Err(AeroError::invalid("records", "must not be empty"));
     }
@@ -161,16 +167,13 @@ pub fn train(
     let heave = motion_domain(section, &records, Motion::Heave, sampling)?;
     let pitch = motion_domain(section, &records, Motion::Pitch, sampling)?;
     let fit = |inputs: Inputs, ctl: Control<'_>| {
-        let arr = training_arrays(section, &records, inputs, sampling)?;
-        train_networks(
-            section.width,
-            inputs,
-            &arr,
-            [&heave, &pitch],
-            options,
-            ctl,
-            par,
-        )
+        let arr = training_arrays(section, &records, inputs, sampling, &memory)?;
+        let shared = Shared {
+            width: section.width,
+            domains: [&heave, &pitch],
+            memory: &memory,
+        };
+        train_networks(&shared, inputs, &arr, options, ctl, par)
     };
     let (form, calibration) = match form {
         FormChoice::Superposed => {
@@ -203,6 +206,7 @@ pub fn train(
         heave,
         pitch,
         form,
+        memory,
         calibration,
         seed: options.seed,
         training_seconds: start.elapsed().as_secs_f64(),
@@ -222,18 +226,32 @@ fn edge_groups(group_vr: &[f64]) -> Vec<usize> {
     }
 }
 
+/// What every network of one training shares.
+struct Shared<'a> {
+    /// Chord B (m).
+    width: f64,
+    /// Where heave and pitch were trained.
+    domains: [&'a MotionDomain; 2],
+    /// The lag states of the inputs.
+    memory: &'a Memory,
+}
+
 /// A network's ensemble: the selection (on at most [`SELECTION_ROWS`] rows) or the fixed
 /// fit, then the members on every row; and, after a selection, the bands' calibration of
-/// each motion the network's single-motion records show (`domains`: heave's, pitch's).
+/// each motion the network's single-motion records show.
 fn train_networks(
-    section_width: f64,
+    shared: &Shared<'_>,
     inputs: Inputs,
     arr: &TrainingArrays,
-    domains: [&MotionDomain; 2],
     options: &TrainingOptions,
     ctl: Control<'_>,
     par: Par,
 ) -> Result<(Networks, Vec<super::calibration::Calibration>), AeroError> {
+    let Shared {
+        width: section_width,
+        domains,
+        memory,
+    } = *shared;
     let (x, y) = (&arr.inputs, &arr.targets);
     let group_reduced_velocity = &arr.group_reduced_velocity;
     let context = match inputs {
@@ -254,7 +272,7 @@ fn train_networks(
             .into_iter()
             .map(|m| Scored {
                 motion: m,
-                column: 3 * m as usize,
+                column: memory.width() * m as usize,
                 domain: domains[m as usize],
             })
             .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
@@ -299,7 +317,8 @@ fn train_networks(
             let (kinds, records) = (&arr.kinds, &arr.records);
             let measures = measure_groups(&data, kinds, records, group_reduced_velocity, &scored);
             let columns = data.inputs().ncols();
-            let probe = DerivativeProbe::new(&measures, &scored, group_reduced_velocity, columns);
+            let vr = group_reduced_velocity;
+            let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
             // Thinned: the selection's own refit saw a subset; every member is refitted.
@@ -321,6 +340,7 @@ fn train_networks(
                 targets: &report.targets,
                 scored: &scored,
                 max_rows: SELECTION_ROWS,
+                memory,
             },
             ctl,
             par,

@@ -5,6 +5,7 @@
 
 use crate::aero::calibration::{GroupMeasure, Scored, magnitudes};
 use crate::aero::derivatives::scanlan_fit;
+use crate::aero::memory::Memory;
 use crate::elm::probe::Probe;
 use faer::Mat;
 use std::f64::consts::PI;
@@ -21,6 +22,8 @@ struct Block {
     kk: f64,
     /// The cycle's non-dimensional states (displacement, velocity, acceleration).
     states: Vec<[f64; 3]>,
+    /// The cycle's inputs of the motion (the states and their lag states), `width` each.
+    inputs: Vec<f64>,
     /// The records' derivatives there, in [`scanlan_fit`]'s order.
     measured: [f64; 4],
     /// a / a_ref: the score of a group measured away from a_ref is taken to it.
@@ -31,18 +34,22 @@ struct Block {
 pub struct DerivativeProbe {
     blocks: Vec<Block>,
     columns: usize,
+    width: usize,
 }
 
 impl DerivativeProbe {
-    /// The probe of a network whose inputs have `columns` columns, from its groups'
-    /// `measures` ([`crate::aero::calibration::measure_groups`] of the motions `scored`;
+    /// The probe of a network whose inputs have `columns` columns, each motion's with the
+    /// lag states of `memory`, from its groups' `measures`
+    /// ([`crate::aero::calibration::measure_groups`] of the motions `scored`;
     /// `group_reduced_velocity`: each group's v_r).
     pub fn new(
         measures: &[GroupMeasure],
         scored: &[Scored<'_>],
         group_reduced_velocity: &[f64],
         columns: usize,
+        memory: &Memory,
     ) -> Self {
+        let width = memory.width();
         let blocks = measures
             .iter()
             .map(|m| {
@@ -52,18 +59,27 @@ impl DerivativeProbe {
                         let (sn, cs) = (2.0 * PI * i as f64 / POINTS as f64).sin_cos();
                         [a * sn, a * kk * cs, -a * kk * kk * sn]
                     })
-                    .collect();
+                    .collect::<Vec<[f64; 3]>>();
+                let mut inputs = vec![0.0; POINTS * width];
+                for (st, row) in states.iter().zip(inputs.chunks_exact_mut(width)) {
+                    memory.inputs(st, &memory.steady(st, kk), row);
+                }
                 Block {
                     group: m.group,
                     column: scored[m.scored].column,
                     kk,
                     states,
+                    inputs,
                     measured: m.derivatives,
                     weight: m.weight,
                 }
             })
             .collect();
-        Self { blocks, columns }
+        Self {
+            blocks,
+            columns,
+            width,
+        }
     }
 
     fn held<'a>(&'a self, held: &'a [usize]) -> impl Iterator<Item = &'a Block> + 'a {
@@ -78,8 +94,8 @@ impl Probe for DerivativeProbe {
         let blocks: Vec<&Block> = self.held(held).collect();
         let mut x = Mat::zeros(blocks.len() * POINTS, self.columns);
         for (i, b) in blocks.iter().enumerate() {
-            for (p, st) in b.states.iter().enumerate() {
-                for (d, &v) in st.iter().enumerate() {
+            for (p, row) in b.inputs.chunks_exact(self.width).enumerate() {
+                for (d, &v) in row.iter().enumerate() {
                     x[(i * POINTS + p, b.column + d)] = v;
                 }
             }

@@ -55,6 +55,8 @@ pub struct CsvQuery {
     /// What the selection minimises: `both` (default), `forces` or `derivatives` (see
     /// the JSON body's `training.selection_criterion`).
     pub selection_criterion: Option<SelectionCriterion>,
+    /// Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`).
+    pub lag_poles: Option<String>,
 }
 
 impl CsvQuery {
@@ -96,6 +98,20 @@ fn auto_or<T: std::str::FromStr>(
             )
         }),
     }
+}
+
+/// A comma-separated list of numbers.
+fn numbers(v: &Option<String>, name: &str) -> Result<Option<Vec<f64>>, Problem> {
+    let Some(v) = v.as_deref() else {
+        return Ok(None);
+    };
+    let list = v.split(',').map(|x| x.trim().parse::<f64>());
+    list.collect::<Result<Vec<_>, _>>().map(Some).map_err(|_| {
+        Problem::invalid(
+            format!("/query/{name}"),
+            format!("{v:?} is not a comma-separated list of numbers"),
+        )
+    })
 }
 
 fn bad(line: u64, detail: impl std::fmt::Display) -> Problem {
@@ -182,6 +198,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         form: query.form,
         features: query.features,
         selection_criterion: query.selection_criterion,
+        lag_poles: numbers(&query.lag_poles, "lag_poles")?,
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()

@@ -174,6 +174,9 @@ pub struct ModelSummary {
     pub form: ModelForm,
     /// What the networks' hidden neurons compute (all networks of a model share it).
     pub features: HiddenFeatures,
+    /// Poles (on K) of the lag states the networks read beside each motion's state;
+    /// empty: a memoryless model.
+    pub lag_poles: Vec<f64>,
     /// The four components' networks (in the coupled form one network gives C_L and C_M
     /// of both motions: `cl_h` equals `cl_a`, `cm_h` equals `cm_a`).
     pub components: ComponentSummaries,
@@ -235,6 +238,7 @@ impl ModelSummary {
             section: SectionDto::from(&sm.section),
             form,
             features: nh.members[0].hidden.features().into(),
+            lag_poles: sm.memory.poles().to_vec(),
             components: ComponentSummaries {
                 cl_h: component(nh, 0),
                 cm_h: component(nh, 1),

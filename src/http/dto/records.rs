@@ -231,6 +231,12 @@ pub struct TrainingDto {
     /// or `derivatives`.
     #[serde(default)]
     pub selection_criterion: Option<SelectionCriterion>,
+    /// Poles (on K = B omega / U, at most 4, each in [0.01, 100]) of lag states of each
+    /// motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
+    /// to the networks beside the instantaneous motion: a memory, for frequency-dependent
+    /// aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs").
+    #[serde(default)]
+    pub lag_poles: Option<Vec<f64>>,
 }
 
 impl TrainingDto {
@@ -258,6 +264,7 @@ impl TrainingDto {
             criterion: self
                 .selection_criterion
                 .map_or(d.criterion, Criterion::from),
+            lag_poles: self.lag_poles.clone().unwrap_or_default(),
             ..d
         }
     }

@@ -1,11 +1,14 @@
-//! Versions 4-6. Version 4: the training facts and each motion's domain at the top,
+//! Versions 4-7. Version 4: the training facts and each motion's domain at the top,
 //! the networks under the form tag (an ensemble per motion, or one on both motions), the
 //! bands' calibration of both motions. Version 5: version 4 followed by the networks'
-//! hidden features, which every network of a model shares. Version 6, written now:
-//! version 5 followed by each network's selection criterion and derivative-error grids
+//! hidden features, which every network of a model shares. Version 6 (written for
+//! a memoryless model): version 5 followed by each network's selection criterion and derivative-error grids
 //! (in the form's network order); versions 4 and 5 load as selected on the forces' MSE.
+//! Version 7: version 6 followed by the lag states' poles (written only for a model that
+//! has them).
 
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
+use crate::aero::memory::Memory;
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::elm::hidden::Features;
 use crate::elm::probe::Criterion;
@@ -14,8 +17,9 @@ use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
-/// The format version [`encode`] writes.
-pub const CURRENT_VERSION: u32 = 6;
+/// The newest format version, which [`encode`] writes for a model with lag states (a
+/// memoryless model is written as version 6, which the previous release reads).
+pub const CURRENT_VERSION: u32 = 7;
 
 #[derive(Serialize, Deserialize)]
 enum FeaturesV5 {
@@ -67,6 +71,13 @@ struct FileV6 {
     file: FileV5,
     /// Per network (the form's order), its selection's version-6 part.
     selections: Vec<Option<SelectionV6>>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV7 {
+    file: FileV6,
+    /// The lag states' poles (on K).
+    lag_poles: Vec<f64>,
 }
 
 impl From<Criterion> for CriterionV6 {
@@ -207,31 +218,49 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
             })
         })
         .collect();
-    let file = FileV5 { file, features };
-    format::encode(CURRENT_VERSION, &FileV6 { file, selections })
+    let file = FileV6 {
+        file: FileV5 { file, features },
+        selections,
+    };
+    match sm.memory.poles() {
+        [] => format::encode(6, &file),
+        poles => format::encode(
+            CURRENT_VERSION,
+            &FileV7 {
+                file,
+                lag_poles: poles.to_vec(),
+            },
+        ),
+    }
 }
 
-/// A version-4, 5 or 6 payload.
+/// A version-4 to 7 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let (v5, selections) = match version {
+    let (v5, selections, poles) = match version {
         4 => {
             let file = format::decode_payload::<FileV4>(payload)?;
             let features = FeaturesV5::Plain;
-            (FileV5 { file, features }, None)
+            (FileV5 { file, features }, None, Vec::new())
         }
-        5 => (format::decode_payload::<FileV5>(payload)?, None),
-        _ => {
+        5 => (format::decode_payload::<FileV5>(payload)?, None, Vec::new()),
+        6 => {
             let v6: FileV6 = format::decode_payload(payload)?;
-            (v6.file, Some(v6.selections))
+            (v6.file, Some(v6.selections), Vec::new())
+        }
+        _ => {
+            let v7: FileV7 = format::decode_payload(payload)?;
+            (v7.file.file, Some(v7.file.selections), v7.lag_poles)
         }
     };
+    let memory = Memory::new(poles).map_err(|e| FormatError::Decode(e.to_string()))?;
     let (f, features) = (v5.file, Features::from(v5.features));
+    let w = memory.width();
     let mut form = match f.form {
         FormV4::Superposed { heave, pitch } => Form::Superposed {
-            heave: networks(heave, 3, features)?,
-            pitch: networks(pitch, 3, features)?,
+            heave: networks(heave, w, features)?,
+            pitch: networks(pitch, w, features)?,
         },
-        FormV4::Coupled(n) => Form::Coupled(networks(n, 6, features)?),
+        FormV4::Coupled(n) => Form::Coupled(networks(n, 2 * w, features)?),
     };
     if let Some(selections) = selections {
         restore(&mut form, selections)?;
@@ -245,6 +274,7 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             heave: f.heave.into(),
             pitch: f.pitch.into(),
             form,
+            memory,
             calibration: f.calibration.map(|c| Calibrations {
                 heave: c.heave.into(),
                 pitch: c.pitch.into(),

@@ -15,13 +15,18 @@
 //!   versions 1-3 load as superposed models.
 //! - Version 5 is version 4 followed by what the networks' hidden neurons compute
 //!   ([`Features`]); versions 1-4 load as plain networks.
-//! - Version 6 (written now, [`current`]) is version 5 followed by each network's
-//!   selection criterion and derivative-error grids; versions 1-5 load as selected on
-//!   the forces' MSE, without those grids.
+//! - Version 6 is version 5 followed by each network's selection criterion and
+//!   derivative-error grids; versions 1-5 load as selected on the forces' MSE, without
+//!   those grids.
+//! - Version 7 is version 6 followed by the poles of the inputs' lag states
+//!   ([`crate::aero::memory`]); versions 1-6 load as memoryless. [`current`] writes
+//!   version 6 for a memoryless model (replicas of the previous release read it) and 7
+//!   only for a model with lag states.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
 use crate::aero::calibration::Calibration;
+use crate::aero::memory::Memory;
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::aero::records::Section;
 use crate::elm::hidden::{Features, HiddenLayer};
@@ -213,6 +218,7 @@ fn superposed(
             heave: heave.networks,
             pitch: pitch.networks,
         },
+        memory: Memory::default(),
         calibration,
         seed,
         training_seconds,
@@ -268,7 +274,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4..=6 => current::decode(version, payload),
+        4..=7 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }

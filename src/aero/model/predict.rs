@@ -1,129 +1,14 @@
-//! The section model: where each motion was trained, and the networks of its form:
-//! superposed (an ensemble per motion, outputs (C_L, C_M): the four components C_Lh, C_Mh,
-//! C_La, C_Ma added) or coupled (one ensemble on both motions); prediction for arbitrary
-//! motion histories (training is in [`super::training`]).
+//! Forces for arbitrary motion histories: each motion's inputs along its history (lag
+//! states from its dominant frequency), the networks of the form, domain warnings.
 
-use super::calculus::{derivative, dominant_frequency};
-use super::calibration::Calibration;
-use super::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
-use super::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion, Section};
-use super::training::engine;
-use crate::elm::hidden::Features;
-use crate::elm::{Elm, Scratch, SelectionReport};
+use super::{Form, MotionDomain, Networks, SectionModel};
+use crate::aero::calculus::{derivative, dominant_frequency};
+use crate::aero::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
+use crate::aero::memory::history_inputs;
+use crate::aero::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion};
+use crate::aero::training::engine;
 use faer::{Mat, Par};
-
-/// Where a motion was trained (the records that move in it): what it may be asked
-/// without extrapolating.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MotionDomain {
-    /// Reduced velocities U / (f B) of the records, [lo, hi].
-    pub reduced_velocity: [f64; 2],
-    /// Amplitudes (m or rad), [lo, hi].
-    pub amplitude: [f64; 2],
-    /// Non-dimensional amplitudes (h/B or a), [lo, hi].
-    pub amplitude_nondimensional: [f64; 2],
-    /// Mean wind speed of the records (m/s).
-    pub mean_wind_speed: f64,
-}
-
-/// An ensemble of ELMs with one input set (one motion's three features, or both motions'
-/// six) and targets C_L, C_M, and its training facts.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Networks {
-    /// The networks (at least one): member 0 from the training seed, the others from
-    /// [`super::training::member_seed`]. Predictions are their mean.
-    pub members: Vec<Elm>,
-    /// The cross-validation grid and choice (absent when both hyper-parameters were fixed).
-    pub selection: Option<SelectionReport>,
-    /// Training rows.
-    pub rows: usize,
-    /// Per input, the smallest and largest training value.
-    pub feature_min: Vec<f64>,
-    /// See `feature_min`.
-    pub feature_max: Vec<f64>,
-}
-
-/// How the networks make the section's forces.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Form {
-    /// One ensemble per motion (inputs its three features), forces added: the paper's
-    /// four components C_Lh, C_Mh, C_La, C_Ma. Linear in the sense of superposition.
-    Superposed {
-        /// Heave's networks.
-        heave: Networks,
-        /// Pitch's networks.
-        pitch: Networks,
-    },
-    /// One ensemble on both motions' six features: interaction between the motions (a
-    /// non-linear section's) is learnt, not assumed away.
-    Coupled(Networks),
-}
-
-impl Form {
-    /// `superposed` or `coupled`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Form::Superposed { .. } => "superposed",
-            Form::Coupled(_) => "coupled",
-        }
-    }
-
-    /// The ensembles, mutably (superposed: heave's, then pitch's).
-    pub fn networks_mut(&mut self) -> Vec<&mut Networks> {
-        match self {
-            Form::Superposed { heave, pitch } => vec![heave, pitch],
-            Form::Coupled(n) => vec![n],
-        }
-    }
-
-    /// The ensembles with their names (`heave`, `pitch`; or `coupled`).
-    pub fn networks(&self) -> Vec<(&'static str, &Networks)> {
-        match self {
-            Form::Superposed { heave, pitch } => vec![("heave", heave), ("pitch", pitch)],
-            Form::Coupled(n) => vec![("coupled", n)],
-        }
-    }
-
-    /// What the networks' hidden neurons compute; `None` when they differ (no training
-    /// makes such a model).
-    pub fn features(&self) -> Option<Features> {
-        let mut kinds = self
-            .networks()
-            .into_iter()
-            .flat_map(|(_, n)| n.members.iter().map(|e| e.hidden.features()));
-        let first = kinds.next()?;
-        kinds.all(|f| f == first).then_some(first)
-    }
-}
-
-/// The derivative bands' calibration of both motions.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Calibrations {
-    /// H1, H4, A1, A4.
-    pub heave: Calibration,
-    /// H2, H3, A2, A3.
-    pub pitch: Calibration,
-}
-
-/// A trained section.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SectionModel {
-    /// The section.
-    pub section: Section,
-    /// Where heave was trained.
-    pub heave: MotionDomain,
-    /// Where pitch was trained.
-    pub pitch: MotionDomain,
-    /// The networks.
-    pub form: Form,
-    /// The derivative bands' calibration (absent with fixed hyper-parameters and in files
-    /// written before bands existed).
-    pub calibration: Option<Calibrations>,
-    /// Seed used.
-    pub seed: u64,
-    /// Wall time of training (s).
-    pub training_seconds: f64,
-}
+use std::f64::consts::PI;
 
 /// A motion history to predict forces for.
 #[derive(Debug, Clone, PartialEq)]
@@ -177,20 +62,6 @@ struct Sampled {
 }
 
 impl Networks {
-    /// (C_L, C_M) for one input vector; allocation-free with a reused scratch.
-    #[inline]
-    pub fn coefficients(&self, x: &[f64], scratch: &mut Scratch) -> (f64, f64) {
-        let (mut cl, mut cm) = (0.0, 0.0);
-        let mut out = [0.0; 2];
-        for m in &self.members {
-            m.predict_one(x, scratch, &mut out);
-            cl += out[0];
-            cm += out[1];
-        }
-        let k = self.members.len() as f64;
-        (cl / k, cm / k)
-    }
-
     /// (C_L, C_M) for rows of inputs.
     fn predict(
         &self,
@@ -255,42 +126,6 @@ impl MotionDomain {
 }
 
 impl SectionModel {
-    /// Where motion `m` was trained.
-    pub fn domain(&self, m: Motion) -> &MotionDomain {
-        match m {
-            Motion::Heave => &self.heave,
-            Motion::Pitch => &self.pitch,
-        }
-    }
-
-    /// Members per ensemble.
-    pub fn ensemble(&self) -> usize {
-        self.form.networks()[0].1.members.len()
-    }
-
-    /// (C_L, C_M) for the non-dimensional states of heave `h` and pitch `a` (see
-    /// [`Motion::features`]); allocation-free with a reused scratch.
-    #[inline]
-    pub fn coefficients(&self, h: &[f64; 3], a: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
-        match &self.form {
-            Form::Superposed { heave, pitch } => {
-                let (l1, m1) = heave.coefficients(h, scratch);
-                let (l2, m2) = pitch.coefficients(a, scratch);
-                (l1 + l2, m1 + m2)
-            }
-            Form::Coupled(n) => n.coefficients(&[h[0], h[1], h[2], a[0], a[1], a[2]], scratch),
-        }
-    }
-
-    /// (C_L, C_M) for the state `x` of motion `m` alone (the other at rest).
-    #[inline]
-    pub fn single(&self, m: Motion, x: &[f64; 3], scratch: &mut Scratch) -> (f64, f64) {
-        match m {
-            Motion::Heave => self.coefficients(x, &[0.0; 3], scratch),
-            Motion::Pitch => self.coefficients(&[0.0; 3], x, scratch),
-        }
-    }
-
     /// Forces for arbitrary histories h(t), a(t) at wind speed U.
     pub fn predict(&self, input: &PredictionInput, par: Par) -> Result<Prediction, AeroError> {
         let u = positive_at_most("wind_speed", input.wind_speed, MAX_WIND_SPEED)?;
@@ -329,8 +164,10 @@ impl SectionModel {
             dt,
         };
         let mut warnings: Vec<String> = self.features_warning().into_iter().collect();
-        // Per motion, its features (zero when absent).
-        let mut feats = [Mat::zeros(n, 3), Mat::zeros(n, 3)];
+        // Per motion, its inputs (zero when absent); lag states start in the steady state
+        // of the motion's dominant frequency (none: held at its first sample).
+        let w = self.memory.width();
+        let mut feats = [Mat::zeros(n, w), Mat::zeros(n, w)];
         for (k, m) in Motion::ALL.into_iter().enumerate() {
             let x = match m {
                 Motion::Heave => &input.heave,
@@ -339,7 +176,9 @@ impl SectionModel {
             if let Some(x) = x {
                 finite_all(m.name(), x)?;
                 let (xd, xdd) = (derivative(x, dt, 1), derivative(x, dt, 2));
-                feats[k] = Mat::from_fn(n, 3, |i, d| m.features(at.b, u, x[i], xd[i], xdd[i])[d]);
+                let kk = dominant_frequency(x, dt).map_or(0.0, |f| 2.0 * PI * f * at.b / u);
+                let rows = history_inputs(&self.memory, m, at.b, u, dt, kk, (x, &xd, &xdd));
+                feats[k] = Mat::from_fn(n, w, |i, d| rows[i * w + d]);
                 self.domain(m).check(m, at, x, &mut warnings);
             }
         }
@@ -362,10 +201,13 @@ impl SectionModel {
                 ([cl_h, cm_h, cl_a, cm_a], cl, cm)
             }
             Form::Coupled(net) => {
-                let both =
-                    Mat::from_fn(n, 6, |i, d| if d < 3 { fh[(i, d)] } else { fa[(i, d - 3)] });
+                let both = Mat::from_fn(
+                    n,
+                    2 * w,
+                    |i, d| if d < w { fh[(i, d)] } else { fa[(i, d - w)] },
+                );
                 let alone = |k: usize| {
-                    Mat::from_fn(n, 6, |i, d| if d / 3 == k { both[(i, d)] } else { 0.0 })
+                    Mat::from_fn(n, 2 * w, |i, d| if d / w == k { both[(i, d)] } else { 0.0 })
                 };
                 let (cl, cm) = net.predict(both.as_ref(), par, "coupled")?;
                 let (cl_h, cm_h) = net.predict(alone(0).as_ref(), par, "coupled")?;
@@ -389,20 +231,6 @@ impl SectionModel {
             cm,
             components: comps,
             warnings,
-        })
-    }
-}
-
-impl SectionModel {
-    /// The caveat of homogeneous networks, for every answer built from time histories:
-    /// they are fitted on the records' states (harmonic motion) and extrapolate badly
-    /// off them (measured in BENCHMARKS.md, "Homogeneous features").
-    pub fn features_warning(&self) -> Option<String> {
-        (self.form.features() == Some(Features::Homogeneous)).then(|| {
-            "homogeneous hidden features: forces are fitted for harmonic motion like the records'; \
-             under motion of several frequencies or with transients they can be far off \
-             (train with plain features for arbitrary motion)"
-                .to_string()
         })
     }
 }
