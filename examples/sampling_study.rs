@@ -9,7 +9,8 @@
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
 //! 5), `STUDY_CRITERION` (the selection's: `forces`, `derivatives` or `both`, the
-//! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones),
+//! `STUDY_LAG_POLES` (comma-separated poles of lag-state inputs; default none), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
 //! `STUDY_CACHE` (a folder for the trained models), `STUDY_MODE_START` (0: the time
 //! domain's runs from pitch alone instead of in the frequency-domain flutter mode, as the
 //! flutter route starts them).
@@ -98,14 +99,19 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         return fit();
     };
     let file = std::path::Path::new(&dir).join(format!(
-        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}.aeroelm",
+        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}{}.aeroelm",
         case.index,
         case.noise,
         options.ensemble,
         options.tolerance,
         options.folds,
         options.features,
-        options.criterion
+        options.criterion,
+        options
+            .lag_poles
+            .iter()
+            .map(|p| format!("-lag{p}"))
+            .collect::<String>()
     ));
     if let Ok(bytes) = std::fs::read(&file) {
         return decode(&bytes).expect("cached study model").model;
@@ -303,6 +309,12 @@ fn main() {
     };
     if env("STUDY_HOMOGENEOUS", 0) == 1 {
         options.features = Features::Homogeneous;
+    }
+    if let Ok(poles) = std::env::var("STUDY_LAG_POLES") {
+        let poles = poles
+            .split(',')
+            .map(|p| p.parse().expect("STUDY_LAG_POLES"));
+        options.lag_poles = poles.collect();
     }
     options.tolerance = std::env::var("STUDY_TOLERANCE")
         .ok()
