@@ -3504,7 +3504,7 @@ components:
             Poles (on K = B omega / U, at most 4, each in [0.01, 100]) of lag states of each
             motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
             to the networks beside the instantaneous motion: a memory, for frequency-dependent
-            aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs").
+            aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs in the service").
         neuron_grid:
           type:
           - array

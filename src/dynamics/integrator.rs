@@ -157,13 +157,15 @@ impl<'m> Integrator<'m> {
         velocity: [f64; 2],
         opts: &SimulationOptions,
     ) -> Self {
-        // A run in a mode starts with the lag states of that harmonic motion; otherwise
-        // the section was held at its initial displacement.
+        // A run in a mode starts in that harmonic motion: its acceleration -omega^2 x
+        // (the first force evaluation's, before the equilibrium below sets it) and the
+        // lag states' steady state; otherwise the section was held at its initial
+        // displacement (omega 0: acceleration zero, lag states at the displacement).
         let omega = opts.mode.map_or(0.0, |m| m.omega);
         let kk = omega * model.section.width / u;
         let (x, v) = (initial, velocity);
-        let at_rest = [0, 1].map(|i| [x[i], v[i], -omega * omega * x[i]]);
-        let mut aero = Aero::new(model, u, dt, kk, at_rest[0], at_rest[1]);
+        let start = [0, 1].map(|i| [x[i], v[i], -omega * omega * x[i]]);
+        let mut aero = Aero::new(model, u, dt, kk, start[0], start[1]);
         let (hs, as_) = (
             model.heave.amplitude[1].max(1e-12),
             model.pitch.amplitude[1].max(1e-12),

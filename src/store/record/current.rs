@@ -1,11 +1,11 @@
 //! Versions 4-7. Version 4: the training facts and each motion's domain at the top,
 //! the networks under the form tag (an ensemble per motion, or one on both motions), the
 //! bands' calibration of both motions. Version 5: version 4 followed by the networks'
-//! hidden features, which every network of a model shares. Version 6 (written for
-//! a memoryless model): version 5 followed by each network's selection criterion and derivative-error grids
-//! (in the form's network order); versions 4 and 5 load as selected on the forces' MSE.
-//! Version 7: version 6 followed by the lag states' poles (written only for a model that
-//! has them).
+//! hidden features, which every network of a model shares. Version 6 (written for a
+//! memoryless model): version 5 followed by each network's selection criterion and
+//! derivative-error grids (in the form's network order); versions 4 and 5 load as
+//! selected on the forces' MSE. Version 7: version 6 followed by the lag states' poles
+//! (written only for a model that has them).
 
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
 use crate::aero::memory::Memory;
