@@ -142,7 +142,7 @@ fn lag_states_put_the_nonlinear_plates_onset_where_the_sections_is() {
     let record = held[1].validate(1, &plate.section).unwrap();
     assert_eq!(record.kind.single(), Some(Motion::Pitch));
     let h = compare_record(&model, &record, 5).unwrap();
-    let score = h.model.scores.unwrap();
+    let score = h.model.scores.clone().unwrap();
     eprintln!(
         "onset {onset:.3}: TD {td_onset:.3} ({:+.2} %), FD {fd_onset:.3} ({:+.2} %); 9 deg NRMSE {:.4} / {:.4}",
         100.0 * (td_onset / onset - 1.0),
@@ -170,4 +170,21 @@ fn lag_states_put_the_nonlinear_plates_onset_where_the_sections_is() {
     let (rec3, mod3) = (third(&h.record.unwrap().cm), third(&h.model.content.cm));
     eprintln!("third C_M harmonic {mod3:.5} vs the record's {rec3:.5}");
     assert!((mod3 / rec3 - 1.0).abs() < 0.015, "{mod3} vs {rec3}");
+    // And it beats Scanlan's linear model (its own derivatives at this v_r and amplitude)
+    // on magnitude, peak and R^2 of both coefficients, which the memoryless model misses
+    // on the C_M peak. Measured: C_L 0.9992 / 0.9998 / 1.0000 against 0.960 / 0.933 /
+    // 0.991, C_M 0.9992 / 0.9990 / 1.0000 against 0.969 / 0.976 / 0.992.
+    let linear = h.linear.scores.unwrap();
+    for (m, l) in [
+        (&score.metrics_cl, &linear.metrics_cl),
+        (&score.metrics_cm, &linear.metrics_cm),
+    ] {
+        for (name, mv, lv) in [
+            ("magnitude", m.magnitude, l.magnitude),
+            ("peak", m.peak, l.peak),
+            ("r2", m.r2, l.r2),
+        ] {
+            assert!(mv > lv, "{name}: model {mv} vs linear {lv}");
+        }
+    }
 }
