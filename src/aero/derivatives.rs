@@ -241,7 +241,7 @@ pub(crate) fn harmonic_fit(
     for i in 0..n {
         let (s, c) = (w * i as f64 * dt).sin_cos();
         let f = m.features(b, u, amp * s, amp * w * c, -amp * w * w * s);
-        memory.inputs(&f, &memory.steady(&f, kk), x);
+        memory.harmonic_inputs(&f, kk, x);
         let (l, mo) = forces(x);
         features.push(f);
         cl.push(l);

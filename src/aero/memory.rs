@@ -80,6 +80,13 @@ impl Memory {
         out[3 + p..3 + 2 * p].copy_from_slice(&lags[MAX_POLES..MAX_POLES + p]);
     }
 
+    /// One motion's inputs at its state (x, x', x'') of a harmonic motion at reduced
+    /// frequency `kk`: the state and its lag states' steady state, into `out[..width]`.
+    #[inline]
+    pub fn harmonic_inputs(&self, state: &[f64; 3], kk: f64, out: &mut [f64]) {
+        self.inputs(state, &self.steady(state, kk), out);
+    }
+
     /// The lag states of a harmonic motion at reduced frequency `kk` in its steady
     /// state, at the motion's state (x, x', x''). At `kk` = 0 with the motion at rest:
     /// a section held at x (z = x, the velocity's lag zero).

@@ -48,7 +48,7 @@ pub struct Networks {
 /// How the networks make the section's forces.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Form {
-    /// One ensemble per motion (inputs its three features), forces added: the paper's
+    /// One ensemble per motion (inputs the motion's own), forces added: the paper's
     /// four components C_Lh, C_Mh, C_La, C_Ma. Linear in the sense of superposition.
     Superposed {
         /// Heave's networks.
@@ -56,7 +56,7 @@ pub enum Form {
         /// Pitch's networks.
         pitch: Networks,
     },
-    /// One ensemble on both motions' six features: interaction between the motions (a
+    /// One ensemble on both motions' inputs: interaction between the motions (a
     /// non-linear section's) is learnt, not assumed away.
     Coupled(Networks),
 }

@@ -62,7 +62,7 @@ impl DerivativeProbe {
                     .collect::<Vec<[f64; 3]>>();
                 let mut inputs = vec![0.0; POINTS * width];
                 for (st, row) in states.iter().zip(inputs.chunks_exact_mut(width)) {
-                    memory.inputs(st, &memory.steady(st, kk), row);
+                    memory.harmonic_inputs(st, kk, row);
                 }
                 Block {
                     group: m.group,

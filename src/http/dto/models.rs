@@ -55,10 +55,11 @@ pub struct Selections {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, ToSchema, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelForm {
-    /// One network per motion (inputs its displacement, velocity, acceleration), forces
-    /// added: the four components C_Lh, C_Mh, C_La, C_Ma.
+    /// One network per motion (inputs its displacement, velocity, acceleration and, with
+    /// `lag_poles`, their lag states), forces added: the four components C_Lh, C_Mh,
+    /// C_La, C_Ma.
     Superposed,
-    /// One network on both motions' six inputs: their interaction is learnt.
+    /// One network on both motions' inputs: their interaction is learnt.
     Coupled,
 }
 

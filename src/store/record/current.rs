@@ -154,7 +154,8 @@ enum FormV4 {
         heave: NetworksV4,
         pitch: NetworksV4,
     },
-    /// One ensemble on both motions (six inputs).
+    /// One ensemble on both motions (both motions' inputs, each three features and its lag
+    /// states).
     Coupled(NetworksV4),
 }
 
