@@ -854,7 +854,9 @@ paths:
           $ref: '#/components/schemas/SelectionCriterion'
       - name: lag_poles
         in: query
-        description: Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`).
+        description: |-
+          Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`);
+          empty for none.
         required: false
         schema:
           type: string
@@ -3504,7 +3506,9 @@ components:
             Poles (on K = B omega / U, at most 4, each in [0.01, 100]) of lag states of each
             motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
             to the networks beside the instantaneous motion: a memory, for frequency-dependent
-            aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs in the service").
+            aerodynamics. `[]` for none (a network of the instantaneous motion alone); default
+            `[0.45]` for the superposed form, none for the coupled one, whose selection is not
+            yet right for the wider inputs (BENCHMARKS.md, "Lag-state inputs in the service").
         neuron_grid:
           type:
           - array

@@ -65,7 +65,7 @@ fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
         "pitch_amplitude_max": model.pitch.amplitude[1],
         // The Rust runs' start (pitch alone, the middle of the trained pitch amplitudes),
         // so that both simulate the same motion.
-        "initial_pitch": initial_state(model, &SimulationOptions::default()).0[1],
+        "initial_pitch": initial_state(model, &SimulationOptions::default()).displacement[1],
     });
     std::fs::write(dir.join("structure.json"), json.to_string()).unwrap();
 }

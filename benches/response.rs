@@ -14,7 +14,7 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
 use aeroelm::dynamics::structure::{Modal, Structure};
-use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, simulate};
+use aeroelm::dynamics::time_domain::{SimulationOptions, Start, default_dt, simulate};
 use faer::Par;
 use std::time::Instant;
 
@@ -22,7 +22,7 @@ use std::time::Instant;
 fn evaluations_per_step(model: &SectionModel, s: &Modal, u: f64, steps: usize) -> f64 {
     let dt = default_dt(s);
     let opts = SimulationOptions::default();
-    let mut it = Integrator::new(model, s, u, dt, [0.0, 0.01], [0.0; 2], &opts);
+    let mut it = Integrator::new(model, s, u, dt, &Start::at([0.0, 0.01], [0.0; 2]), &opts);
     let start = it.evaluations;
     for _ in 0..steps {
         it.step();

@@ -10,7 +10,8 @@
 //! homogeneous hidden features instead of the default plain ones; NL_MODE_START=0, the
 //! onset searches' runs from pitch alone instead of in the frequency-domain flutter
 //! mode, as the flutter route starts them; NL_LAG_POLES, comma-separated poles of
-//! lag-state inputs, default none; NL_LAMBDA_GRID, comma-separated).
+//! lag-state inputs, empty for none, default the training's; NL_LAMBDA_GRID,
+//! comma-separated).
 
 use aeroelm::aero::derivatives::{DerivativeTable, extract, flutter_grid};
 use aeroelm::aero::model::SectionModel;
@@ -80,7 +81,8 @@ fn main() {
         let lambda: Option<f64> = std::env::var("NL_LAMBDA").ok().and_then(|v| v.parse().ok());
         let list = |name: &str| -> Option<Vec<f64>> {
             let v = std::env::var(name).ok()?;
-            Some(v.split(',').map(|x| x.parse().expect(name)).collect())
+            let items = v.split(',').filter(|x| !x.trim().is_empty());
+            Some(items.map(|x| x.trim().parse().expect(name)).collect())
         };
         let opts = TrainingOptions {
             form: Some(choice),
@@ -91,7 +93,7 @@ fn main() {
                 _ => Features::Plain,
             },
             regularization_grid: list("NL_LAMBDA_GRID"),
-            lag_poles: list("NL_LAG_POLES").unwrap_or_default(),
+            lag_poles: list("NL_LAG_POLES"),
             ..TrainingOptions::default()
         };
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();

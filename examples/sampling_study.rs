@@ -10,14 +10,16 @@
 //! `STUDY_TOLERANCE` (the selection rule's), `STUDY_FOLDS` (the selection's folds, default
 //! 5), `STUDY_CRITERION` (the selection's: `forces`, `derivatives` or `both`, the
 //! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones),
-//! `STUDY_LAG_POLES` (comma-separated poles of lag-state inputs; default none), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! `STUDY_LAG_POLES` (comma-separated poles of lag-state inputs, empty for none; default the
+//! training's), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
+//! `STUDY_ONLY` (comma-separated case indices: those cases alone),
 //! `STUDY_CACHE` (a folder for the trained models), `STUDY_MODE_START` (0: the time
 //! domain's runs from pitch alone instead of in the frequency-domain flutter mode, as the
 //! flutter route starts them).
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::study::{self, StudyCase};
-use aeroelm::aero::training::{TrainingOptions, train};
+use aeroelm::aero::training::{FormChoice, TrainingOptions, default_lag_poles, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
@@ -98,8 +100,14 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
     let Ok(dir) = std::env::var("STUDY_CACHE") else {
         return fit();
     };
+    // The paper's sampling is case 0 of its own one-case family: its own name.
+    let family = if env("STUDY_PAPER", 0) == 1 {
+        "paper"
+    } else {
+        "case"
+    };
     let file = std::path::Path::new(&dir).join(format!(
-        "case-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}{}.aeroelm",
+        "{family}-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}{}.aeroelm",
         case.index,
         case.noise,
         options.ensemble,
@@ -107,8 +115,8 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         options.folds,
         options.features,
         options.criterion,
-        options
-            .lag_poles
+        (options.lag_poles.clone())
+            .unwrap_or_else(|| default_lag_poles(FormChoice::Superposed))
             .iter()
             .map(|p| format!("-lag{p}"))
             .collect::<String>()
@@ -311,19 +319,24 @@ fn main() {
         options.features = Features::Homogeneous;
     }
     if let Ok(poles) = std::env::var("STUDY_LAG_POLES") {
-        let poles = poles
-            .split(',')
-            .map(|p| p.parse().expect("STUDY_LAG_POLES"));
-        options.lag_poles = poles.collect();
+        let poles = (poles.split(',').filter(|p| !p.trim().is_empty()))
+            .map(|p| p.trim().parse().expect("STUDY_LAG_POLES"));
+        options.lag_poles = Some(poles.collect());
     }
     options.tolerance = std::env::var("STUDY_TOLERANCE")
         .ok()
         .map(|v| v.parse().expect("STUDY_TOLERANCE"));
-    let family = if env("STUDY_PAPER", 0) == 1 {
+    let mut family = if env("STUDY_PAPER", 0) == 1 {
         vec![study::paper_sampling()]
     } else {
         study::family(cases, seed)
     };
+    if let Ok(only) = std::env::var("STUDY_ONLY") {
+        let keep: Vec<usize> = (only.split(','))
+            .map(|i| i.parse().expect("STUDY_ONLY"))
+            .collect();
+        family.retain(|c| keep.contains(&c.index));
+    }
     for level in noise
         .split(',')
         .map(|s| s.parse::<f64>().expect("STUDY_NOISE"))

@@ -15,14 +15,15 @@
 //! offset, e.g. a model's bias) is subtracted.
 
 use super::structure::Modal;
-use super::time_domain::SimulationOptions;
+use super::time_domain::{SimulationOptions, Start};
 use crate::aero::memory::{Lags, MAX_POLES, MAX_WIDTH};
-use crate::aero::model::SectionModel;
+use crate::aero::model::{Form, SectionModel};
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
 
-/// The self-excited forces of a section model at one wind speed, and the lag states of
-/// its inputs ([`crate::aero::memory`]) at the last committed step.
+/// The self-excited forces of a section model at one wind speed, read at each motion's
+/// gain ([`Start::gains`]), and the lag states of its inputs ([`crate::aero::memory`]) at
+/// the last committed step.
 struct Aero<'m> {
     model: &'m SectionModel,
     b: f64,
@@ -32,6 +33,8 @@ struct Aero<'m> {
     lift_scale: f64,
     moment_scale: f64,
     offset: [f64; 2],
+    /// Per motion, the factor its inputs are read at (a superposed model's only).
+    gains: [f64; 2],
     scratch: Scratch,
     /// Per motion, the non-dimensional state and its lag states at the committed step.
     committed: [([f64; 3], Lags); 2],
@@ -39,8 +42,14 @@ struct Aero<'m> {
 
 impl<'m> Aero<'m> {
     /// At the state `h`, `a` (m, rad and their rates) whose lag states are in the steady
-    /// state of a harmonic motion at reduced frequency `kk` (0: held there at rest).
-    fn new(model: &'m SectionModel, u: f64, dt: f64, kk: f64, h: [f64; 3], a: [f64; 3]) -> Self {
+    /// state of a harmonic motion at reduced frequency `kk` (0: held there at rest), each
+    /// motion read at its gain.
+    fn new(
+        model: &'m SectionModel,
+        (u, dt, kk): (f64, f64, f64),
+        [h, a]: [[f64; 3]; 2],
+        gains: [f64; 2],
+    ) -> Self {
         let b = model.section.width;
         let mut aero = Self {
             model,
@@ -50,6 +59,7 @@ impl<'m> Aero<'m> {
             lift_scale: model.section.lift_scale(u),
             moment_scale: model.section.moment_scale(u),
             offset: [0.0; 2],
+            gains,
             scratch: Scratch::default(),
             committed: [([0.0; 3], [0.0; 2 * MAX_POLES]); 2],
         };
@@ -59,10 +69,30 @@ impl<'m> Aero<'m> {
         aero
     }
 
+    /// (C_L, C_M) of the inputs `x` of heave and pitch, each motion's network read at
+    /// its gain g as C(g x) / g.
     fn coefficients(&mut self, x: &[[f64; MAX_WIDTH]; 2]) -> [f64; 2] {
         let w = self.model.memory.width();
-        let (l, m) = (self.model).coefficients(&x[0][..w], &x[1][..w], &mut self.scratch);
-        [l, m]
+        match &self.model.form {
+            Form::Superposed { heave, pitch } if self.gains != [1.0; 2] => {
+                let mut c = [0.0; 2];
+                for ((net, row), g) in [heave, pitch].into_iter().zip(x).zip(self.gains) {
+                    let mut read = [0.0; MAX_WIDTH];
+                    for (r, v) in read.iter_mut().zip(&row[..w]) {
+                        *r = g * v;
+                    }
+                    let (l, m) = net.coefficients(&read[..w], &mut self.scratch);
+                    c[0] += l / g;
+                    c[1] += m / g;
+                }
+                c
+            }
+            _ => {
+                let (h, a) = (&x[0][..w], &x[1][..w]);
+                let (l, m) = self.model.coefficients(h, a, &mut self.scratch);
+                [l, m]
+            }
+        }
     }
 
     /// The non-dimensional states of `h`, `a`.
@@ -146,15 +176,14 @@ pub struct Integrator<'m> {
 }
 
 impl<'m> Integrator<'m> {
-    /// At the displacements `initial` [h, a] with the velocities `velocity` [h', a']
-    /// (the trained amplitudes scale the iteration's tolerance).
+    /// At `start` (its displacements, velocities and the gains each motion is read at;
+    /// the trained amplitudes scale the iteration's tolerance).
     pub fn new(
         model: &'m SectionModel,
         s: &Modal,
         u: f64,
         dt: f64,
-        initial: [f64; 2],
-        velocity: [f64; 2],
+        start: &Start,
         opts: &SimulationOptions,
     ) -> Self {
         // A run in a mode starts in that harmonic motion: its acceleration -omega^2 x
@@ -163,9 +192,9 @@ impl<'m> Integrator<'m> {
         // displacement (omega 0: acceleration zero, lag states at the displacement).
         let omega = opts.mode.map_or(0.0, |m| m.omega);
         let kk = omega * model.section.width / u;
-        let (x, v) = (initial, velocity);
-        let start = [0, 1].map(|i| [x[i], v[i], -omega * omega * x[i]]);
-        let mut aero = Aero::new(model, u, dt, kk, start[0], start[1]);
+        let (x, v) = (start.displacement, start.velocity);
+        let states = [0, 1].map(|i| [x[i], v[i], -omega * omega * x[i]]);
+        let mut aero = Aero::new(model, (u, dt, kk), states, start.gains);
         let (hs, as_) = (
             model.heave.amplitude[1].max(1e-12),
             model.pitch.amplitude[1].max(1e-12),

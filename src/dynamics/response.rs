@@ -10,7 +10,7 @@
 use super::integrator::Integrator;
 use super::structure::Modal;
 use super::time_domain::{
-    SimulationOptions, default_dt, energy, mode_frequency, mode_warnings, slope,
+    SimulationOptions, Start, default_dt, energy, mode_frequency, mode_warnings, slope,
 };
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
@@ -166,7 +166,9 @@ pub fn respond(
         ));
     }
     let sim = SimulationOptions::default();
-    let mut it = Integrator::new(model, s, opts.wind_speed, dt, opts.initial, [0.0; 2], &sim);
+    // Read as it is: a response's amplitude dependence is the point.
+    let start = Start::at(opts.initial, [0.0; 2]);
+    let mut it = Integrator::new(model, s, opts.wind_speed, dt, &start, &sim);
     let scale = [h_max.max(1e-12), a_max.max(1e-12)];
     // Every step's displacements (for the windows), the kept samples for the answer.
     let (mut hs, mut als) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));

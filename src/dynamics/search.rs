@@ -229,14 +229,14 @@ pub fn time_domain_search(
     }
     for m in Motion::ALL {
         let [lo, hi] = model.domain(m).amplitude;
-        // One amplitude (to 5 %): the network saw one motion ellipse per v_r and the
-        // simulation's amplitude drifts off it (the sampling study: U_cr 2-53 % off on
-        // such records while the frequency domain at that amplitude stayed within 1 %).
+        // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A run starts
+        // reading it there (a superposed model's, `time_domain::reading_gain`), but its
+        // amplitude drifts off it as it grows or decays.
         if hi <= 1.05 * lo {
             warnings.push(format!(
-                "the {} records have one amplitude: the time domain evaluates the model at \
-                 others, where it is untested; prefer the frequency domain or train on \
-                 several amplitudes",
+                "the {} records have one amplitude: a time-domain run that grows or decays \
+                 reads the model at others, where it is untested; prefer the frequency \
+                 domain or train on several amplitudes",
                 m.name()
             ));
         }

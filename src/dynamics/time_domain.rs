@@ -12,7 +12,7 @@ use super::frequency::ModeShape;
 use super::integrator::Integrator;
 use super::pencil;
 use super::structure::Modal;
-use crate::aero::model::SectionModel;
+use crate::aero::model::{Form, SectionModel};
 use crate::aero::records::Motion;
 use std::f64::consts::PI;
 
@@ -173,59 +173,126 @@ pub fn asked_pitch(model: &SectionModel, opts: &SimulationOptions) -> f64 {
         .map_or(0.5 * (a_lo + a_hi), |f| f * a_hi)
 }
 
-/// The initial displacements and velocities of a run: the pitch
-/// ([`SimulationOptions::initial_fraction`]) and, in a mode's shape, the heave with it
-/// (both scaled down together if that heave exceeds [`HEAVE_START_CAP`] of the largest
-/// trained heave).
-pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> ([f64; 2], [f64; 2]) {
-    let h_max = model.heave.amplitude[1];
-    let a0 = asked_pitch(model, opts);
-    match opts.mode {
-        None => ([0.0, a0], [0.0; 2]),
-        Some(m) => {
-            let phi = m.heave_per_pitch;
-            let a0 = a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300));
-            // Re(phi a0 e^{i omega t}) and its derivative at t = 0.
-            ([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0])
+/// Where a run starts, and at what amplitude it reads each motion's forces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Start {
+    /// Heave, pitch displacement (m, rad).
+    pub displacement: [f64; 2],
+    /// Their velocities.
+    pub velocity: [f64; 2],
+    /// Per motion (heave, pitch), the factor its inputs are multiplied by before the
+    /// model reads them, its forces divided by after: 1, unless a superposed model's motion
+    /// starts outside its trained amplitudes (see [`reading_gain`]).
+    pub gains: [f64; 2],
+}
+
+impl Start {
+    /// At `displacement` with `velocity`, every motion read as it is (gains 1).
+    pub fn at(displacement: [f64; 2], velocity: [f64; 2]) -> Self {
+        Self {
+            displacement,
+            velocity,
+            gains: [1.0; 2],
         }
     }
 }
 
+/// The gain a flutter run reads a motion at whose start amplitude is `amplitude` and
+/// whose trained amplitudes are `[lo, hi]`: 1 inside them, else the nearest trained
+/// amplitude over the start's, so that the model is read where it was trained, its forces
+/// scaled linearly in amplitude. A linear section's forces are, and the records hold
+/// nothing else on that motion's amplitude dependence: the frequency domain reads its
+/// derivatives at the trained amplitudes too. (Read as it is, a model trained on one pitch
+/// amplitude and started below it was extrapolated: the sampling study's time-domain U_cr
+/// were 1-3.5 % off on such samplings, its frequencies 2-10 %, where the frequency domain
+/// stayed within 0.3 %; BENCHMARKS.md.)
+pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
+    if amplitude > 0.0 && lo > 0.0 {
+        amplitude.clamp(lo, hi) / amplitude
+    } else {
+        1.0
+    }
+}
+
+/// The start of a flutter run: the pitch ([`SimulationOptions::initial_fraction`]) and,
+/// in a mode's shape, the heave with it (both scaled down together if that heave exceeds
+/// [`HEAVE_START_CAP`] of the largest trained heave); for a superposed model, each
+/// motion's [`reading_gain`] at its start amplitude. (A coupled model's network reads both
+/// motions at once, and the coupling would not survive scaling them apart: it is read as
+/// it is, gains 1.)
+pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
+    let h_max = model.heave.amplitude[1];
+    let a0 = asked_pitch(model, opts);
+    let (mut start, heave) = match opts.mode {
+        None => (Start::at([0.0, a0], [0.0; 2]), 0.0),
+        Some(m) => {
+            let phi = m.heave_per_pitch;
+            let a0 = a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300));
+            // Re(phi a0 e^{i omega t}) and its derivative at t = 0.
+            let start = Start::at([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0]);
+            (start, phi.norm() * a0)
+        }
+    };
+    if matches!(model.form, Form::Superposed { .. }) {
+        let pitch = start.displacement[1];
+        start.gains = [
+            reading_gain(heave, model.heave.amplitude),
+            reading_gain(pitch, model.pitch.amplitude),
+        ];
+    }
+    start
+}
+
 /// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
-/// heave, whether in a mode's shape, and whether (and from what) the pitch was lowered to
-/// keep the mode's heave inside the trained heave. For an amplitude-dependent section the
-/// onset depends on it. For runs set up by [`super::search::start_in_flutter_mode`]: an
-/// empty `opts.mode` is described as the frequency domain having found no flutter mode,
-/// the only case in which that function leaves it empty.
+/// heave, whether in a mode's shape, whether (and from what) the pitch was lowered to
+/// keep the mode's heave inside the trained heave, and where a motion starting outside
+/// its trained amplitudes is read ([`reading_gain`]), or, when it cannot be (a coupled
+/// model), that it is extrapolated. For an amplitude-dependent section the onset depends
+/// on the start. For runs set up by [`super::search::start_in_flutter_mode`]: an empty
+/// `opts.mode` is described as the frequency domain having found no flutter mode, the
+/// only case in which that function leaves it empty.
 pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String {
-    let ([h, a], _) = initial_state(model, opts);
+    let start = initial_state(model, opts);
+    let [h, a] = start.displacement;
     let shape = if opts.mode.is_some() {
         "in the shape of the frequency-domain flutter mode"
     } else {
         "pitch alone (the frequency domain found no flutter mode)"
     };
     let asked = asked_pitch(model, opts);
-    let a_lo = model.pitch.amplitude[0];
     let lowered = if a < asked * (1.0 - 1e-9) {
-        // With one trained pitch amplitude (or a heave range far short of the mode's)
-        // the lowered pitch is one the model never saw: the sampling study's time-domain
-        // frequencies were 7.5-10 % off there (BENCHMARKS.md).
-        let below = if a < a_lo * (1.0 - 1e-9) {
-            format!(
-                "; that is below the smallest trained pitch, {a_lo:.4} rad, where the model is extrapolated in amplitude: the frequency-domain answer, which reads each motion at its own trained amplitudes, is the one to trust"
-            )
-        } else {
-            String::new()
-        };
         format!(
-            " (lowered from {asked:.4} rad: the mode's heave there would leave the trained heave, {:.3} m, and the model is not read at the pitch asked{below})",
+            " (lowered from {asked:.4} rad: the mode's heave there would leave the trained heave, {:.3} m)",
             model.heave.amplitude[1]
         )
     } else {
         String::new()
     };
+    let mut read = String::new();
+    for (k, m) in Motion::ALL.into_iter().enumerate() {
+        let [lo, hi] = model.domain(m).amplitude;
+        let amplitude = if k == 0 {
+            opts.mode.map_or(0.0, |md| md.heave_per_pitch.norm() * a)
+        } else {
+            a
+        };
+        let outside = amplitude > 0.0 && (amplitude < lo * (1.0 - 1e-9) || amplitude > hi);
+        let unit = if k == 0 { "m" } else { "rad" };
+        if start.gains[k] != 1.0 {
+            let at = amplitude * start.gains[k];
+            read.push_str(&format!(
+                "; its {} amplitude {amplitude:.4} {unit} is outside the trained [{lo:.4}, {hi:.4}] {unit}: the run reads that motion at {at:.4} {unit}, the nearest trained, its forces scaled linearly in amplitude (the frequency domain reads its derivatives at the trained amplitudes too)",
+                m.name()
+            ));
+        } else if outside {
+            read.push_str(&format!(
+                "; its {} amplitude {amplitude:.4} {unit} is outside the trained [{lo:.4}, {hi:.4}] {unit}, where the model is extrapolated: the frequency-domain answer, which reads each motion at its own trained amplitudes, is the one to trust",
+                m.name()
+            ));
+        }
+    }
     format!(
-        "time domain from an initial pitch of {a:.4} rad{lowered} and heave of {h:.4} m, {shape}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
+        "time domain from an initial pitch of {a:.4} rad{lowered} and heave of {h:.4} m, {shape}{read}: for an amplitude-dependent section the onset depends on it (initial_pitch)"
     )
 }
 
@@ -236,9 +303,11 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     let steps = (opts.heave_periods * 2.0 * PI / s.omega_h / dt).ceil() as usize;
     let (h_max, a_max) = (model.heave.amplitude[1], model.pitch.amplitude[1]);
     let a_min = model.pitch.amplitude[0];
-    let scale = [h_max.max(1e-12), a_max.max(1e-12)];
-    let (x0, v0) = initial_state(model, opts);
-    let mut it = Integrator::new(model, s, u, dt, x0, v0, opts);
+    let start = initial_state(model, opts);
+    let (x0, v0, g) = (start.displacement, start.velocity, start.gains);
+    // The run's checks are on the motion as the model reads it (gains applied).
+    let scale = [h_max.max(1e-12) / g[0], a_max.max(1e-12) / g[1]];
+    let mut it = Integrator::new(model, s, u, dt, &start, opts);
     let energy = |x, v| energy(s, scale, x, v);
     let transient = (3.0 * 2.0 * PI / s.omega_a / dt) as usize;
     let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
@@ -263,12 +332,12 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             peak_ln.push(e_prev.ln());
         }
         (e_prev2, e_prev) = (e_prev, e);
-        if x[0].abs() > 1.05 * h_max || x[1].abs() > 1.05 * a_max {
+        if (g[0] * x[0]).abs() > 1.05 * h_max || (g[1] * x[1]).abs() > 1.05 * a_max {
             left_domain = true;
             break;
         }
         if opts.early_stop && peak_t.len() >= 12 {
-            if x[1].abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / scale[1] {
+            if (g[1] * x[1]).abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / a_max.max(1e-12) {
                 break;
             }
             if peak_t.len() % 4 == 0 {

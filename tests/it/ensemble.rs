@@ -1,8 +1,9 @@
 //! Ensembles: networks that differ by seed, averaged. On the paper's own sparse flat-plate
-//! sampling at a large network and small lambda (where single seeds are far off between
-//! the sampled reduced velocities: the variance the issue measured), the mean of eight
-//! seeds is closer to Theodorsen than the typical single seed; and an ensemble survives
-//! the model file.
+//! sampling at a large network and small lambda (where single memoryless seeds are far off
+//! between the sampled reduced velocities: the variance the issue measured), the mean of
+//! eight seeds is closer to Theodorsen than the typical single seed; and an ensemble
+//! survives the model file. (With the default lag pole the single seeds are already within
+//! 2.5 % there, and eight of them do not beat the typical one's max: 3.2 %.)
 
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::model::SectionModel;
@@ -37,6 +38,7 @@ fn model(seed: u64, ensemble: usize) -> SectionModel {
             cycles: Some(1),
             ..Sampling::default()
         },
+        lag_poles: Some(Vec::new()),
         ..TrainingOptions::default()
     };
     train(

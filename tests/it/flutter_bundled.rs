@@ -9,28 +9,33 @@ use aeroelm::dynamics::frequency::FlutterResult;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
 use aeroelm::dynamics::structure::Modal;
-use aeroelm::dynamics::time_domain::SimulationOptions;
+use aeroelm::dynamics::time_domain::{SimulationOptions, Start};
 use faer::Par;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-/// The default time-domain search of the bundled model on the reference structure.
-fn default_search(s: &Modal) -> FlutterResult {
-    time_domain_search(
-        bundled(),
-        s,
-        &SearchOptions::default(),
-        Control::none(),
-        Par::rayon(2),
-    )
-    .unwrap()
+/// The time-domain search of the bundled model on `s` as the flutter route runs it:
+/// started in the flutter mode of the model's own frequency domain. (From pitch alone, held
+/// at rest and released, the deck's static lift at 77 m/s, about 2.7 m of static heave for
+/// the 0.035 rad start, throws the heave out of the trained 0.93 m within 2 s: the search
+/// then counts speeds unstable where the flutter mode is not.)
+fn route_search(s: &Modal) -> (FlutterResult, SearchOptions) {
+    use aeroelm::aero::derivatives::flutter_grid;
+    use aeroelm::dynamics::search::start_in_flutter_mode;
+    let m = bundled();
+    let ex = extract(m, &flutter_grid(m), None, None, Control::none()).unwrap();
+    let fd = frequency_domain(&ex.table, &m.section, s, None).unwrap();
+    let mut opts = SearchOptions::default();
+    start_in_flutter_mode(&mut opts, &fd, &ex.table, &m.section, s).unwrap();
+    let r = time_domain_search(m, s, &opts, Control::none(), Par::rayon(2)).unwrap();
+    (r, opts)
 }
 
 #[test]
 fn time_domain_search_meets_the_oracle_within_1_percent() {
     let s = structure(0.01).modal("structure").unwrap();
     let t = Instant::now();
-    let r = default_search(&s);
+    let (r, _) = route_search(&s);
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
     eprintln!(
         "time domain: U_cr {u:.3} f {f:.5} in {:.2} s, {} simulations, warnings {:?}",
@@ -123,7 +128,7 @@ fn stable_below_and_unstable_above_the_critical_speed() {
 
 /// A response history at the time-domain U_cr reports the frequency the search found
 /// there: both come from the same integration and the same estimator (the matrix pencil
-/// of both motions). Measured 0.19115 against 0.19119 Hz; 1e-3 leaves room for the
+/// of both motions). Measured 0.18964 against 0.18964 Hz; 1e-3 leaves room for the
 /// different record lengths (the response's second half, the search's last 600 thinned
 /// samples).
 #[test]
@@ -131,11 +136,12 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
     use aeroelm::dynamics::response::{ResponseOptions, respond};
     let m = bundled();
     let s = structure(0.01).modal("structure").unwrap();
-    let r = default_search(&s);
+    let (r, search) = route_search(&s);
     let (u, f) = (r.critical_wind_speed.unwrap(), r.flutter_frequency.unwrap());
-    // The search's own run: its heave periods, from its initial pitch.
-    let run = SearchOptions::default().simulation;
-    let (start, _) = aeroelm::dynamics::time_domain::initial_state(m, &run);
+    // The search's own run: its heave periods, from its start's displacements (a response
+    // starts at rest).
+    let run = search.simulation;
+    let start = aeroelm::dynamics::time_domain::initial_state(m, &run).displacement;
     let opts = ResponseOptions {
         wind_speed: u,
         duration: run.heave_periods * 2.0 * std::f64::consts::PI / s.omega_h,
@@ -158,39 +164,82 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
 /// tolerance (1e-6) is on the end acceleration relative to |a| + omega^2 x_max, x_max the
 /// largest trained amplitude, so a force error up to about 2e-6 k x_max per DOF, against
 /// forces of about k x_max / 2 at the start's half amplitude: a bound of about 4e-6 of the
-/// largest force. Measured (78 m/s, every 50th of 2,000 steps): 4.2e-6; asserted 1e-5.
+/// largest force. Measured (78 m/s, every 50th of 2,000 steps): 4.2e-6 on the memoryless
+/// model, 8.5e-7 on the one-pole one (the test tracks its lag states itself); asserted
+/// 1e-5.
+/// Read at gains ([`Start::gains`]), each motion's network is read as C(g x) / g: the
+/// same bound holds against that (the pitch started at a fifth of the largest trained, read
+/// at 2.5 times that).
 #[test]
 fn the_integrators_forces_are_the_models_at_its_state() {
+    let half = 0.5 * bundled().pitch.amplitude[1];
+    forces_match(Start::at([0.0, half], [0.0; 2]));
+    forces_match(Start {
+        gains: [1.0, 2.5],
+        ..Start::at([0.0, half / 2.5], [0.0; 2])
+    });
+}
+
+fn forces_match(start: Start) {
+    use aeroelm::aero::memory::MAX_WIDTH;
+    use aeroelm::aero::model::Form;
     use aeroelm::aero::records::Motion;
     use aeroelm::dynamics::integrator::Integrator;
     use aeroelm::elm::Scratch;
     let m = bundled();
+    let Form::Superposed { heave, pitch } = &m.form else {
+        panic!("the bundled model is superposed");
+    };
     let s = structure(0.01).modal("structure").unwrap();
     let (u, b) = (78.0, m.section.width);
     let dt = aeroelm::dynamics::time_domain::default_dt(&s);
     let opts = SimulationOptions::default();
-    let mut it = Integrator::new(
-        m,
-        &s,
-        u,
-        dt,
-        [0.0, 0.5 * m.pitch.amplitude[1]],
-        [0.0; 2],
-        &opts,
-    );
-    let mut scratch = Scratch::default();
-    let mut model = |h: [f64; 3], a: [f64; 3]| {
-        let fh = Motion::Heave.features(b, u, h[0], h[1], h[2]);
-        let fa = Motion::Pitch.features(b, u, a[0], a[1], a[2]);
-        m.coefficients(&fh, &fa, &mut scratch)
+    let mut it = Integrator::new(m, &s, u, dt, &start, &opts);
+    let (memory, w) = (&m.memory, m.memory.width());
+    // The lag states along the run, by the test itself: from the held start (its
+    // steady state at K = 0, acceleration zero), advanced over each step.
+    let states = |it: &Integrator| {
+        [
+            Motion::Heave.features(b, u, it.x[0], it.v[0], it.a[0]),
+            Motion::Pitch.features(b, u, it.x[1], it.v[1], it.a[1]),
+        ]
     };
-    let rest = model([0.0; 3], [0.0; 3]);
+    let held = [0, 1].map(|k| {
+        let x = start.displacement[k];
+        let motion = [Motion::Heave, Motion::Pitch][k];
+        motion.features(b, u, x, start.velocity[k], 0.0)
+    });
+    let mut prev = held;
+    let mut lags = held.map(|x| memory.steady(&x, 0.0));
+    let mut scratch = Scratch::default();
+    let mut model = |x: &[[f64; MAX_WIDTH]; 2]| {
+        let read = |k: usize| {
+            x[k][..w]
+                .iter()
+                .map(|v| start.gains[k] * v)
+                .collect::<Vec<_>>()
+        };
+        let (l1, m1) = heave.coefficients(&read(0), &mut scratch);
+        let (l2, m2) = pitch.coefficients(&read(1), &mut scratch);
+        let [gh, ga] = start.gains;
+        (l1 / gh + l2 / ga, m1 / gh + m2 / ga)
+    };
+    let rest = model(&[[0.0; MAX_WIDTH]; 2]);
     let (mut worst, mut largest) = (0.0f64, 0.0f64);
     for n in 1..=2000 {
         assert!(it.step());
+        let next = states(&it);
+        for k in 0..2 {
+            lags[k] = memory.advance(&lags[k], &prev[k], &next[k], u * dt / b);
+        }
+        prev = next;
         if n % 50 == 0 {
             let (l, mo) = it.forces();
-            let (cl, cm) = model([it.x[0], it.v[0], it.a[0]], [it.x[1], it.v[1], it.a[1]]);
+            let mut x = [[0.0; MAX_WIDTH]; 2];
+            for k in 0..2 {
+                memory.inputs(&next[k], &lags[k], &mut x[k][..w]);
+            }
+            let (cl, cm) = model(&x);
             let (el, em) = (
                 (cl - rest.0) * m.section.lift_scale(u),
                 (cm - rest.1) * m.section.moment_scale(u),
@@ -202,7 +251,8 @@ fn the_integrators_forces_are_the_models_at_its_state() {
         }
     }
     eprintln!(
-        "largest difference {:.3e} of the largest force",
+        "gains {:?}: largest difference {:.3e} of the largest force",
+        start.gains,
         worst / largest
     );
     assert!(worst <= 1e-5 * largest, "{worst} against {largest}");

@@ -8,20 +8,28 @@ use aeroelm::aero::derivatives::{extract, flutter_grid};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::integrator::Integrator;
-use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode};
+use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};
 use aeroelm::dynamics::time_domain::{
-    SimulationOptions, default_dt, describe_start, initial_state, simulate,
+    SimulationOptions, Start, default_dt, describe_start, initial_state, simulate,
 };
+use faer::Par;
 use std::f64::consts::PI;
 
-/// Per pitch period of a run of `periods` pitch periods from `(x0, v0)` at `u`, after the
-/// first three: the heave-to-pitch ratio of its largest displacements, and its largest
-/// pitch.
-fn envelopes(u: f64, x0: [f64; 2], v0: [f64; 2], periods: usize) -> Vec<(f64, f64)> {
+/// Per period `period` (s) of a run of `periods` of them from `start` at `u` with `opts`
+/// (its mode sets the lag states' start), after the first three: the heave-to-pitch ratio
+/// of its largest displacements, and its largest pitch. (Windows of the flutter mode's
+/// period hold one peak of each motion; the pitch's shorter still-air period missed heave
+/// peaks, a +-3 % ratio from sampling alone.)
+fn envelopes(
+    u: f64,
+    (start, opts): (&Start, &SimulationOptions),
+    period: f64,
+    periods: usize,
+) -> Vec<(f64, f64)> {
     let (m, s) = (bundled(), structure(0.01).modal("structure").unwrap());
     let dt = default_dt(&s);
-    let per = (2.0 * PI / s.omega_a / dt).round() as usize;
-    let mut it = Integrator::new(m, &s, u, dt, x0, v0, &SimulationOptions::default());
+    let per = (period / dt).round() as usize;
+    let mut it = Integrator::new(m, &s, u, dt, start, opts);
     let mut out = Vec::new();
     for p in 0..periods {
         let (mut h, mut a) = (0.0f64, 0.0f64);
@@ -44,34 +52,36 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     })
 }
 
-/// Measured on the bundled model at the frequency-domain U_cr (78.55 m/s, periods 4-30
-/// of the pitch): started in the mode (|h / a| = 21.3 m/rad), each period's heave-to-pitch
-/// peak ratio stays within -1.5 / +2.0 % of the mode's and its pitch peak within
-/// 0.981-1.007 of the start's; from pitch alone the ratio is the mode's as well (the heave
-/// mode has decayed by then), but the pitch has settled at 0.78-0.87 of the start: the
-/// rest went into the heave mode, and the run reads the model at an amplitude nobody
-/// asked for. The mode start's frequency is the frequency domain's within 0.10 % (0.19129
-/// against 0.19149 Hz; asserted: the 0.3 %).
+/// Measured on the bundled model (one lag pole) at its time-domain U_cr (started in the
+/// mode, 79.10 m/s; flutter periods 4-30): started in the mode (|h / a| = 22.3 m/rad), each
+/// period's heave-to-pitch peak ratio stays at +1.8-2.1 % of the mode's and its pitch peak
+/// within 0.991-0.999 of the start's; from pitch alone the ratio is near the mode's as well (the
+/// heave mode has decayed by then), but the pitch has settled at 0.86-0.91 of the start: the
+/// rest went into the heave mode, and the run reads the model at an amplitude nobody asked
+/// for. The mode start's frequency is the frequency domain's within 0.09 % (0.18961 against 0.18944 Hz; asserted: the
+/// issue's 0.3 %).
 #[test]
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     let m = bundled();
     let s = structure(0.01).modal("structure").unwrap();
     let ex = extract(m, &flutter_grid(m), None, None, Control::none()).unwrap();
     let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
-    let (u, f_fd) = (
-        fd.critical_wind_speed.unwrap(),
-        fd.flutter_frequency.unwrap(),
-    );
+    let f_fd = fd.flutter_frequency.unwrap();
     let mut opts = SearchOptions::default();
     start_in_flutter_mode(&mut opts, &fd, &ex.table, &m.section, &s).unwrap();
     let mode = opts.simulation.mode.expect("a flutter mode");
+    // At the time domain's own onset, where the mode neither grows nor decays.
+    let search = time_domain_search(m, &s, &opts, Control::none(), Par::rayon(2)).unwrap();
+    let u = search.critical_wind_speed.unwrap();
     assert!(
         (mode.omega / (2.0 * PI) / f_fd - 1.0).abs() < 1e-3,
         "{mode:?}"
     );
     // The start: Re(phi a0 e^{i omega t}) at t = 0, the pitch at the middle of the trained
     // amplitudes unless its heave would pass 90 % of the largest trained heave.
-    let (x0, v0) = initial_state(m, &opts.simulation);
+    let start = initial_state(m, &opts.simulation);
+    let (x0, v0) = (start.displacement, start.velocity);
+    assert_eq!(start.gains, [1.0; 2], "inside the trained amplitudes");
     let phi = mode.heave_per_pitch;
     let [a_lo, a_hi] = m.pitch.amplitude;
     let a0 = (0.5 * (a_lo + a_hi)).min(0.9 * m.heave.amplitude[1] / phi.norm());
@@ -81,8 +91,10 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
         (v0[0] + mode.omega * phi.im * a0).abs() < 1e-9 && v0[1] == 0.0,
         "{v0:?}"
     );
-    let in_mode = envelopes(u, x0, v0, 30);
-    let alone = envelopes(u, [0.0, a0], [0.0; 2], 30);
+    let period = 2.0 * PI / mode.omega;
+    let in_mode = envelopes(u, (&start, &opts.simulation), period, 30);
+    let rest = Start::at([0.0, a0], [0.0; 2]);
+    let alone = envelopes(u, (&rest, &SimulationOptions::default()), period, 30);
     let ratio = |e: &[(f64, f64)]| range(e.iter().map(|p| p.0 / phi.norm()));
     let pitch = |e: &[(f64, f64)]| range(e.iter().map(|p| p.1 / a0));
     eprintln!(
@@ -98,7 +110,7 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     assert!(p.0 > 0.97 && p.1 < 1.03, "in the mode: pitch {p:?}");
     let p = pitch(&alone);
     assert!(
-        p.1 < 0.9,
+        p.1 < 0.95,
         "from pitch alone the flutter mode keeps {p:?} of it"
     );
     let f = simulate(m, &s, u, &opts.simulation).frequency.unwrap();
@@ -109,8 +121,9 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
 /// A mode whose heave at the asked pitch would leave the trained heave: the start lowers
 /// the pitch until the heave is 90 % of the largest trained, and says it was lowered
 /// (`asked_pitch` above what it started at; `describe_start`, the flutter route's
-/// warning), and when that is below the smallest trained pitch, that the model is
-/// extrapolated there (the sampling study's one-pitch-amplitude samplings).
+/// warning), and when that is below the smallest trained pitch, that the run reads the
+/// pitch there, at the smallest trained pitch, scaled (`reading_gain`; the sampling
+/// study's one-pitch-amplitude samplings).
 #[test]
 fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     use aeroelm::dynamics::frequency::ModeShape;
@@ -130,24 +143,27 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
         }),
         ..SimulationOptions::default()
     };
-    let (x0, v0) = initial_state(m, &opts);
+    let start = initial_state(m, &opts);
+    let (x0, v0) = (start.displacement, start.velocity);
     assert!((x0[1] - asked / 1.5 * 0.9).abs() < 1e-12, "{x0:?}");
     let heave = x0[0].hypot(v0[0] / 1.2);
     assert!(
         (heave - 0.9 * h_max).abs() < 1e-9 * h_max,
         "{heave} against {h_max}"
     );
-    // The answer's warning says so; the lowered pitch is still inside the trained ones.
+    // The answer's warning says so; the lowered pitch is still inside the trained ones,
+    // and both motions are read as they are.
     let said = describe_start(m, &opts);
     assert!(
         said.contains("in the shape of the frequency-domain flutter mode")
             && said.contains(&format!("lowered from {asked:.4} rad"))
-            && !said.contains("below the smallest trained pitch"),
+            && !said.contains("outside the trained"),
         "{said}"
     );
     assert!(x0[1] > a_lo, "{} inside [{a_lo}, {a_hi}]", x0[1]);
+    assert_eq!(start.gains, [1.0; 2]);
     // A heave far beyond the trained one lowers the pitch below the smallest trained
-    // pitch, where the model is extrapolated: the warning says that too.
+    // pitch: the run reads the pitch at the smallest trained, and the warning says so.
     let far = SimulationOptions {
         mode: Some(ModeShape {
             heave_per_pitch: phi * (2.0 * asked / a_lo),
@@ -155,15 +171,25 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
         }),
         ..SimulationOptions::default()
     };
-    assert!(initial_state(m, &far).0[1] < a_lo);
+    let start = initial_state(m, &far);
+    let a0 = start.displacement[1];
+    assert!(a0 < a_lo);
+    assert_eq!(
+        start.gains[0], 1.0,
+        "the heave, 90 % of the largest, is inside"
+    );
+    assert!(
+        (start.gains[1] * a0 / a_lo - 1.0).abs() < 1e-12,
+        "{start:?}"
+    );
     let said = describe_start(m, &far);
     assert!(
-        said.contains(&format!("below the smallest trained pitch, {a_lo:.4} rad")),
+        said.contains(&format!("reads that motion at {a_lo:.4} rad")),
         "{said}"
     );
     // Without a mode: pitch alone, at the asked pitch, at rest, and not lowered.
-    let (x0, v0) = initial_state(m, &SimulationOptions::default());
-    assert_eq!((x0, v0), ([0.0, asked], [0.0; 2]));
+    let start = initial_state(m, &SimulationOptions::default());
+    assert_eq!(start, Start::at([0.0, asked], [0.0; 2]));
     let said = describe_start(m, &SimulationOptions::default());
     assert!(
         said.contains("pitch alone") && !said.contains("lowered"),

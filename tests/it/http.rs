@@ -414,6 +414,21 @@ fn csv_train_bodies() {
     let v: Value = serde_json::from_str(&b).unwrap();
     assert_eq!(v["components"]["cm_a"]["neurons"], 50);
     assert_eq!(v["rows"]["heave"], 6 * 3 * 40);
+    assert_eq!(
+        v["lag_poles"],
+        serde_json::json!([0.45]),
+        "the default pole"
+    );
+    // An empty `lag_poles` is none: networks of the instantaneous motion alone.
+    let (st, _, b) = s.call(
+        "POST",
+        "/models/csv-plain/train?width=31&air_density=1.2&neurons=50&regularization=0.01&lag_poles=",
+        Some(&csv),
+        &csv_ct,
+    );
+    assert_eq!(st, 201, "{b}");
+    let v: Value = serde_json::from_str(&b).unwrap();
+    assert_eq!(v["lag_poles"], serde_json::json!([]));
     let (st, ct, b) = s.call(
         "POST",
         "/models/csv-deck/train?width=31",

@@ -45,6 +45,10 @@ fn lag_poles_are_validated_stored_and_reported() {
     }
     let (st, _) = s.json("GET", "/models/bad", &json!(null));
     assert_eq!(st, 404, "a refused training stores nothing");
+    // `[]` is none, and such a model is written as version 6.
+    body["training"] = json!({"neurons": 60, "regularization": 1e-3, "lag_poles": []});
+    let (st, m) = s.json("POST", "/models/plain/train", &body);
+    assert_eq!((st, &m["lag_poles"]), (201, &json!([])), "{m}");
 
     body["training"] = json!({"neurons": 120, "regularization": 1e-4, "lag_poles": [0.15, 0.45]});
     let (st, m) = s.json("POST", "/models/lagged/train", &body);
@@ -59,9 +63,11 @@ fn lag_poles_are_validated_stored_and_reported() {
     let (st, forces) = s.json("POST", "/models/lagged/predict", &motion);
     assert_eq!(st, 200, "{forces}");
     drop(s);
-    // On disk: version 7 (a memoryless model stays version 6, `store.rs`).
+    // On disk: version 7; the memoryless model version 6.
     let file = std::fs::read(dir.join("lagged.aeroelm")).unwrap();
     assert_eq!(format::open(&file).unwrap().0, 7);
+    let file = std::fs::read(dir.join("plain.aeroelm")).unwrap();
+    assert_eq!(format::open(&file).unwrap().0, 6);
     let s = start(&dir, config(None, 64 << 20));
     let (st, m) = s.json("GET", "/models/lagged", &json!(null));
     assert_eq!((st, &m["lag_poles"]), (200, &json!([0.15, 0.45])));
@@ -86,7 +92,7 @@ fn lag_states_put_the_nonlinear_plates_onset_where_the_sections_is() {
     let onset = plate.linear_onset(&s, 50.0, 100.0, 1e-4).unwrap();
     let opts = TrainingOptions {
         form: Some(FormChoice::Superposed),
-        lag_poles: vec![0.15, 0.45],
+        lag_poles: Some(vec![0.15, 0.45]),
         ..TrainingOptions::default()
     };
     let records = spec.generate().unwrap();

@@ -150,10 +150,18 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(format::open(&current).unwrap().0, 6);
     let new = record::decode(&current).unwrap();
     assert_eq!(old, new);
-    // The bundled model (memoryless) is written in version 6 and carries its bands.
+    // The bundled model before lag states were its default (memoryless, version 6) still
+    // loads and round-trips; today's (one lag pole) is written in version 7. Both carry
+    // their bands.
+    let v6 = fixture("flat-plate.v6.aeroelm");
+    assert_eq!(format::open(&v6).unwrap().0, 6);
+    let v6 = record::decode(&v6).unwrap();
+    assert!(v6.model.memory.poles().is_empty() && v6.model.calibration.is_some());
+    assert_eq!(record::decode(&record::encode(&v6).unwrap()).unwrap(), v6);
     let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
-    assert_eq!(format::open(&bundled).unwrap().0, 6);
+    assert_eq!(format::open(&bundled).unwrap().0, 7);
     let bundled = record::decode(&bundled).unwrap();
+    assert_eq!(bundled.model.memory.poles(), &[0.45]);
     assert!(bundled.model.calibration.is_some());
     // The bundled model's selections minimised the forces' and the derivatives' errors
     // together, and the file keeps the derivative grids.

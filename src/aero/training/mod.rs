@@ -68,9 +68,25 @@ pub struct TrainingOptions {
     /// derivatives at the middle of the trained amplitudes ([`DerivativeProbe`]), or both
     /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
     pub criterion: Criterion,
-    /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]); none by
-    /// default.
-    pub lag_poles: Vec<f64>,
+    /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]), empty for
+    /// none; default (`None`) [`default_lag_poles`] of the form.
+    pub lag_poles: Option<Vec<f64>>,
+}
+
+/// The lag-state poles a form is trained with by default. Superposed: one, at K = 0.45,
+/// chosen from the sampling study (two seeds of 30 samplings, 0 / 1 / 5 % noise) and the
+/// non-linear plate against none, 0.2, 0.3 and the pair 0.15 / 0.45 (BENCHMARKS.md,
+/// "Lag-state inputs in the service"): a memory is what a network of the instantaneous
+/// motion lacks to represent frequency-dependent aerodynamics, and one pole did best in
+/// the time domain, whose histories meet states the records do not hold (fewer inputs to
+/// extrapolate in). Coupled: none, because its selection is not yet right for the wider
+/// inputs (with lags the saturated plate's coupled onset was 1.6-1.8 % late and its
+/// derivatives lost the flutter the section has; BENCHMARKS.md).
+pub fn default_lag_poles(form: FormChoice) -> Vec<f64> {
+    match form {
+        FormChoice::Superposed => vec![0.45],
+        FormChoice::Coupled => Vec::new(),
+    }
 }
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
@@ -111,7 +127,7 @@ impl Default for TrainingOptions {
             tolerance: None,
             features: Features::Plain,
             criterion: Criterion::Sum,
-            lag_poles: Vec::new(),
+            lag_poles: None,
         }
     }
 }
@@ -140,7 +156,6 @@ pub fn train(
             format!("must be an integer in 1..={MAX_ENSEMBLE}"),
         ));
     }
-    let memory = Memory::new(options.lag_poles.clone())?;
     if inputs.is_empty() {
         return Err(AeroError::invalid("records", "must not be empty"));
     }
@@ -163,6 +178,8 @@ pub fn train(
         (None, Some(_)) => FormChoice::Coupled,
         (None, None) => FormChoice::Superposed,
     };
+    let poles = (options.lag_poles.clone()).unwrap_or_else(|| default_lag_poles(form));
+    let memory = Memory::new(poles)?;
     let sampling = &options.sampling;
     let heave = motion_domain(section, &records, Motion::Heave, sampling)?;
     let pitch = motion_domain(section, &records, Motion::Pitch, sampling)?;

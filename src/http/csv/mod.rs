@@ -55,7 +55,8 @@ pub struct CsvQuery {
     /// What the selection minimises: `both` (default), `forces` or `derivatives` (see
     /// the JSON body's `training.selection_criterion`).
     pub selection_criterion: Option<SelectionCriterion>,
-    /// Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`).
+    /// Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`);
+    /// empty for none.
     pub lag_poles: Option<String>,
 }
 
@@ -198,7 +199,10 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         form: query.form,
         features: query.features,
         selection_criterion: query.selection_criterion,
-        lag_poles: numbers(&query.lag_poles, "lag_poles")?,
+        lag_poles: match query.lag_poles.as_deref().map(str::trim) {
+            Some("") => Some(Vec::new()),
+            _ => numbers(&query.lag_poles, "lag_poles")?,
+        },
         ..TrainingDto::default()
     };
     let mut reader = csv::ReaderBuilder::new()

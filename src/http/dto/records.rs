@@ -234,7 +234,9 @@ pub struct TrainingDto {
     /// Poles (on K = B omega / U, at most 4, each in [0.01, 100]) of lag states of each
     /// motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
     /// to the networks beside the instantaneous motion: a memory, for frequency-dependent
-    /// aerodynamics (default none; BENCHMARKS.md, "Lag-state inputs in the service").
+    /// aerodynamics. `[]` for none (a network of the instantaneous motion alone); default
+    /// `[0.45]` for the superposed form, none for the coupled one, whose selection is not
+    /// yet right for the wider inputs (BENCHMARKS.md, "Lag-state inputs in the service").
     #[serde(default)]
     pub lag_poles: Option<Vec<f64>>,
 }
@@ -264,7 +266,7 @@ impl TrainingDto {
             criterion: self
                 .selection_criterion
                 .map_or(d.criterion, Criterion::from),
-            lag_poles: self.lag_poles.clone().unwrap_or_default(),
+            lag_poles: self.lag_poles.clone(),
             ..d
         }
     }
