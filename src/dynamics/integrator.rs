@@ -17,7 +17,7 @@
 use super::structure::Modal;
 use super::time_domain::{SimulationOptions, Start};
 use crate::aero::memory::{Lags, MAX_POLES, MAX_WIDTH};
-use crate::aero::model::{Form, SectionModel};
+use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use crate::elm::Scratch;
 
@@ -73,26 +73,9 @@ impl<'m> Aero<'m> {
     /// its gain g as C(g x) / g.
     fn coefficients(&mut self, x: &[[f64; MAX_WIDTH]; 2]) -> [f64; 2] {
         let w = self.model.memory.width();
-        match &self.model.form {
-            Form::Superposed { heave, pitch } if self.gains != [1.0; 2] => {
-                let mut c = [0.0; 2];
-                for ((net, row), g) in [heave, pitch].into_iter().zip(x).zip(self.gains) {
-                    let mut read = [0.0; MAX_WIDTH];
-                    for (r, v) in read.iter_mut().zip(&row[..w]) {
-                        *r = g * v;
-                    }
-                    let (l, m) = net.coefficients(&read[..w], &mut self.scratch);
-                    c[0] += l / g;
-                    c[1] += m / g;
-                }
-                c
-            }
-            _ => {
-                let (h, a) = (&x[0][..w], &x[1][..w]);
-                let (l, m) = self.model.coefficients(h, a, &mut self.scratch);
-                [l, m]
-            }
-        }
+        let (h, a) = (&x[0][..w], &x[1][..w]);
+        let (l, m) = (self.model).coefficients_at_gains((h, a), self.gains, &mut self.scratch);
+        [l, m]
     }
 
     /// The non-dimensional states of `h`, `a`.

@@ -12,7 +12,7 @@ use super::frequency::ModeShape;
 use super::integrator::Integrator;
 use super::pencil;
 use super::structure::Modal;
-use crate::aero::model::{Form, SectionModel};
+use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use std::f64::consts::PI;
 
@@ -223,24 +223,27 @@ pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
 pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
     let h_max = model.heave.amplitude[1];
     let a0 = asked_pitch(model, opts);
-    let (mut start, heave) = match opts.mode {
-        None => (Start::at([0.0, a0], [0.0; 2]), 0.0),
+    let mut start = match opts.mode {
+        None => Start::at([0.0, a0], [0.0; 2]),
         Some(m) => {
             let phi = m.heave_per_pitch;
             let a0 = a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300));
             // Re(phi a0 e^{i omega t}) and its derivative at t = 0.
-            let start = Start::at([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0]);
-            (start, phi.norm() * a0)
+            Start::at([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0])
         }
     };
-    if matches!(model.form, Form::Superposed { .. }) {
-        let pitch = start.displacement[1];
-        start.gains = [
-            reading_gain(heave, model.heave.amplitude),
-            reading_gain(pitch, model.pitch.amplitude),
-        ];
+    if model.reads_motions_apart() {
+        let amplitudes = start_amplitudes(opts, start.displacement[1]);
+        start.gains =
+            Motion::ALL.map(|m| reading_gain(amplitudes[m as usize], model.domain(m).amplitude));
     }
     start
+}
+
+/// The heave and pitch amplitudes of a run of `opts` starting at pitch `a`: in a mode's
+/// shape the heave is the mode's |h / a| times it; from pitch alone there is none.
+fn start_amplitudes(opts: &SimulationOptions, a: f64) -> [f64; 2] {
+    [opts.mode.map_or(0.0, |m| m.heave_per_pitch.norm() * a), a]
 }
 
 /// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
@@ -269,13 +272,10 @@ pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String 
         String::new()
     };
     let mut read = String::new();
+    let amplitudes = start_amplitudes(opts, a);
     for (k, m) in Motion::ALL.into_iter().enumerate() {
         let [lo, hi] = model.domain(m).amplitude;
-        let amplitude = if k == 0 {
-            opts.mode.map_or(0.0, |md| md.heave_per_pitch.norm() * a)
-        } else {
-            a
-        };
+        let amplitude = amplitudes[k];
         let outside = amplitude > 0.0 && (amplitude < lo * (1.0 - 1e-9) || amplitude > hi);
         let unit = if k == 0 { "m" } else { "rad" };
         if start.gains[k] != 1.0 {

@@ -180,6 +180,44 @@ impl SectionModel {
         }
     }
 
+    /// Whether each motion's forces come from networks of that motion alone (the
+    /// superposed form), so that one motion can be read at another amplitude than the
+    /// other ([`SectionModel::coefficients_at_gains`]).
+    pub fn reads_motions_apart(&self) -> bool {
+        matches!(self.form, Form::Superposed { .. })
+    }
+
+    /// (C_L, C_M) as [`SectionModel::coefficients`] with each motion's inputs read at its
+    /// gain g, C(g x) / g per motion's networks (a flutter run reading a motion at its
+    /// trained amplitude). Gains other than 1 need [`SectionModel::reads_motions_apart`];
+    /// a coupled model ignores them.
+    #[inline]
+    pub fn coefficients_at_gains(
+        &self,
+        (h, a): (&[f64], &[f64]),
+        gains: [f64; 2],
+        scratch: &mut Scratch,
+    ) -> (f64, f64) {
+        let Form::Superposed { heave, pitch } = &self.form else {
+            debug_assert_eq!(gains, [1.0; 2], "a coupled model is read as it is");
+            return self.coefficients(h, a, scratch);
+        };
+        if gains == [1.0; 2] {
+            return self.coefficients(h, a, scratch);
+        }
+        let (mut cl, mut cm) = (0.0, 0.0);
+        for ((net, x), g) in [heave, pitch].into_iter().zip([h, a]).zip(gains) {
+            let mut read = [0.0; MAX_WIDTH];
+            for (r, v) in read.iter_mut().zip(x) {
+                *r = g * v;
+            }
+            let (l, m) = net.coefficients(&read[..x.len()], scratch);
+            cl += l / g;
+            cm += m / g;
+        }
+        (cl, cm)
+    }
+
     /// (C_L, C_M) for the inputs `x` of motion `m` alone (the other at rest).
     #[inline]
     pub fn single(&self, m: Motion, x: &[f64], scratch: &mut Scratch) -> (f64, f64) {
