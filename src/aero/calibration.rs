@@ -38,8 +38,8 @@ use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
 use crate::elm::hidden::Features;
-use crate::elm::select::{TargetGrid, assign_folds, held_groups, refit_member};
-use crate::elm::{Dataset, ElmError, Scratch};
+use crate::elm::select::{TargetGrid, assign_folds, fold_members, held_groups};
+use crate::elm::{Dataset, Elm, ElmError, Scratch};
 use faer::Par;
 use std::f64::consts::PI;
 
@@ -132,7 +132,8 @@ pub struct CalibrationInput<'a> {
     pub width: f64,
     /// The motions to calibrate.
     pub scored: &'a [Scored<'a>],
-    /// Most rows a fold network is fitted on (thinned by a whole stride above).
+    /// Most rows the fold networks are fitted on: the rows are thinned by a whole stride
+    /// above, and each fold network takes the thinned rows outside its fold.
     pub max_rows: usize,
     /// The lag states of the network's inputs.
     pub memory: &'a Memory,
@@ -151,21 +152,10 @@ pub fn calibrate(
     let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
     let mut scratch = Scratch::default();
     let mut x = vec![0.0; data.inputs().ncols()];
-    for k in 0..input.folds {
+    let stride = data.rows().div_ceil(input.max_rows);
+    let rows: Vec<usize> = (0..data.rows()).step_by(stride).collect();
+    let score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
-        let train: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] != k).collect();
-        let stride = train.len().div_ceil(input.max_rows);
-        let rows: Vec<usize> = train.into_iter().step_by(stride).collect();
-        let (xt, yt, groups) = data.take_rows(&rows);
-        let fold_data = Dataset::new(xt.as_ref(), yt.as_ref(), &groups)?;
-        let elm = refit_member(
-            &fold_data,
-            input.targets,
-            input.seed,
-            input.features,
-            control,
-            par,
-        )?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
         let held = held_groups(data.groups(), &held_rows);
         let held_measures =
@@ -191,7 +181,22 @@ pub fn calibrate(
                 scores[m.scored][j].push(e);
             }
         }
-    }
+        Ok(())
+    };
+    let (targets, seed, features) = (input.targets, input.seed, input.features);
+    let folds = input.folds;
+    fold_members(
+        data,
+        &rows,
+        &fold_of_row,
+        folds,
+        targets,
+        seed,
+        features,
+        control,
+        par,
+        score_fold,
+    )?;
     input
         .scored
         .iter()

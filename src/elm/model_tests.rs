@@ -18,7 +18,7 @@ pub(crate) fn harmonic_inputs(rows: usize) -> Mat<f64> {
     })
 }
 
-fn nonlinear_targets(x: MatRef<'_, f64>) -> Mat<f64> {
+pub(crate) fn nonlinear_targets(x: MatRef<'_, f64>) -> Mat<f64> {
     Mat::from_fn(x.nrows(), 2, |i, j| {
         let (a, b, c) = (x[(i, 0)], x[(i, 1)], x[(i, 2)]);
         if j == 0 {

@@ -22,19 +22,22 @@
 
 use super::data::Dataset;
 use super::error::ElmError;
-use super::factor::{Svd, combine_r};
-use super::hidden::{Features, HiddenLayer};
-use super::model::{Elm, Prepared, SolvePath, TargetFit};
+use super::factor::combine_r;
+use super::hidden::HiddenLayer;
+use super::model::{Elm, Prepared};
 use super::probe::{Criterion, Probe};
 use super::random::shuffle;
 use crate::control::Control;
-use faer::{Mat, MatRef, Par};
+use faer::{Mat, Par};
 
 mod folds;
 mod params;
+mod refit;
 
 use folds::{FoldFactors, fold_errors, probed};
 pub use params::{DEFAULT_NEURONS, SelectionParams, default_regularization_grid};
+use refit::refit;
+pub use refit::{fold_members, refit_member};
 
 /// The grid of one target: validation MSE of the standardised target (a fraction of its
 /// variance), mean and standard deviation over folds, `[neuron][lambda]`.
@@ -328,77 +331,6 @@ fn choose(cells: &[Vec<Vec<f64>>], scores: &[Vec<Vec<f64>>], p: &SelectionParams
         std_mse,
         probe_score,
     }
-}
-
-/// Another network with the choices of a selection (each target's neurons and lambda) on
-/// a hidden layer of `features` drawn from `seed`: an ensemble member. One QR factor of
-/// all rows.
-pub fn refit_member(
-    data: &Dataset<'_>,
-    targets: &[TargetGrid],
-    seed: u64,
-    features: Features,
-    control: Control<'_>,
-    par: Par,
-) -> Result<Elm, ElmError> {
-    let prep = Prepared::new(data, features);
-    let n_max = targets.iter().map(|g| g.neurons).max().unwrap_or(1);
-    let layer = HiddenLayer::random(prep.x.ncols(), n_max, seed, features);
-    let rows: Vec<usize> = (0..data.rows()).collect();
-    let full = prep.qr_factor(&layer, n_max, &rows, control, par)?;
-    refit(
-        &prep,
-        &layer,
-        full.as_ref(),
-        n_max,
-        rows.len(),
-        targets,
-        par,
-    )
-}
-
-/// The final model from the full-data factor: one SVD per distinct chosen count.
-fn refit(
-    prep: &Prepared,
-    layer: &HiddenLayer,
-    full: MatRef<'_, f64>,
-    n_max: usize,
-    rows: usize,
-    targets: &[TargetGrid],
-    par: Par,
-) -> Result<Elm, ElmError> {
-    let t = targets.len();
-    let n_used = targets.iter().map(|g| g.neurons).max().unwrap_or(1);
-    let mut beta = vec![0.0; n_used * t];
-    let mut fits = Vec::with_capacity(t);
-    let mut cache: Option<(usize, Svd)> = None;
-    let mut order: Vec<usize> = (0..t).collect();
-    order.sort_by_key(|&j| targets[j].neurons);
-    let mut slots = vec![None; t];
-    for j in order {
-        let n = targets[j].neurons;
-        if cache.as_ref().is_none_or(|(cn, _)| *cn != n) {
-            cache = Some((n, Svd::of(full.submatrix(0, 0, n, n), rows, par)?));
-        }
-        let svd = &cache.as_ref().expect("just set").1;
-        let c: Vec<f64> = (0..n).map(|i| full[(i, n_max + j)]).collect();
-        let b = svd.solve(&c, targets[j].regularization);
-        beta[j * n_used..j * n_used + n].copy_from_slice(&b);
-        slots[j] = Some(TargetFit {
-            neurons: n,
-            regularization: targets[j].regularization,
-            path: SolvePath::Qr,
-            rank: Some(svd.rank()),
-        });
-    }
-    fits.extend(slots.into_iter().map(|s| s.expect("every target fitted")));
-    Ok(Elm {
-        input_scaling: prep.input_scaling.clone(),
-        target_scaling: prep.target_scaling.clone(),
-        hidden: layer.truncated(n_used),
-        beta,
-        fits,
-    })
 }
 
 #[cfg(test)]

@@ -1,8 +1,9 @@
 //! Tests of the selection: folds, the nested factors against direct fits, the rule, the
 //! probe.
 use super::*;
+use crate::elm::hidden::Features;
 use crate::elm::model::tests::harmonic_inputs;
-use crate::elm::model::{FitParams, PathChoice, fit_prepared};
+use crate::elm::model::{FitParams, PathChoice, SolvePath, fit_prepared};
 
 /// 12 records of 50 rows, targets nonlinear in the inputs plus deterministic "noise".
 fn records() -> (Mat<f64>, Mat<f64>, Vec<usize>) {
