@@ -59,7 +59,7 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 /// A motion model's band calibration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
-    /// Half-width of each derivative in [`harmonic_fit`]'s order, relative to its
+    /// Half-width of each derivative in `harmonic_fit`'s order, relative to its
     /// component's transfer-function magnitude.
     pub scale: [f64; 4],
     /// Held-out groups the quantiles came from.
@@ -69,7 +69,7 @@ pub struct Calibration {
 }
 
 impl Calibration {
-    /// Half-width of each of the four derivatives `values` (in [`harmonic_fit`]'s order)
+    /// Half-width of each of the four derivatives `values` (in `harmonic_fit`'s order)
     /// asked at amplitude `amp`.
     pub fn half_width(&self, values: [f64; 4], amp: f64) -> [f64; 4] {
         let grow = (self.amplitude / amp).max(1.0);
@@ -231,7 +231,7 @@ pub fn calibrate(
 }
 
 /// What one group's records say of one scored motion at the reference amplitude a_ref
-/// (see [`measured`]).
+/// (see `measured`).
 pub struct GroupMeasure {
     /// The group.
     pub group: usize,
@@ -240,7 +240,7 @@ pub struct GroupMeasure {
     /// The (non-dimensional) amplitude it is measured at: a_ref, or the nearest record's
     /// when all of the group's records lie on one side of it.
     pub amplitude: f64,
-    /// The derivatives there, in [`harmonic_fit`]'s order.
+    /// The derivatives there, in `harmonic_fit`'s order.
     pub derivatives: [f64; 4],
     /// amplitude / a_ref: a derivative's error goes as 1 / amplitude for a force error
     /// that is the same at every amplitude, so a score measured away from a_ref is taken

@@ -198,7 +198,7 @@ fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
 }
 
 impl Derivatives {
-    /// The four derivatives of motion `m` in [`harmonic_fit`]'s order: (H1, H4, A1, A4)
+    /// The four derivatives of motion `m` in `harmonic_fit`'s order: (H1, H4, A1, A4)
     /// for heave, (H2, H3, A2, A3) for pitch.
     pub fn motion(&self, m: Motion) -> [f64; 4] {
         match m {
@@ -207,7 +207,7 @@ impl Derivatives {
         }
     }
 
-    /// Sets the four derivatives of motion `m` from `d` in [`harmonic_fit`]'s order.
+    /// Sets the four derivatives of motion `m` from `d` in `harmonic_fit`'s order.
     pub fn set_motion(&mut self, m: Motion, d: [f64; 4]) {
         match m {
             Motion::Heave => [self.H1, self.H4, self.A1, self.A4] = d,

@@ -216,7 +216,7 @@ pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
 
 /// The start of a flutter run: the pitch ([`SimulationOptions::initial_fraction`]) and,
 /// in a mode's shape, the heave with it (both scaled down together if that heave exceeds
-/// [`HEAVE_START_CAP`] of the largest trained heave); for a superposed model, each
+/// `HEAVE_START_CAP` of the largest trained heave); for a superposed model, each
 /// motion's [`reading_gain`] at its start amplitude. (A coupled model's network reads both
 /// motions at once, and the coupling would not survive scaling them apart: it is read as
 /// it is, gains 1.)

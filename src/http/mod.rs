@@ -5,7 +5,7 @@
 //!   readiness; [`work`]: the worker pool, time limits, jobs' plumbing; [`jobs`]: the jobs;
 //!   [`replicas`]: with the database, model propagation and the shared job queue.
 //! - [`extract`]: JSON bodies naming the faulty field, model ids, authorisation;
-//!   [`limit`] reads every body under the size limit before a handler runs.
+//!   `limit` reads every body under the size limit before a handler runs.
 //! - `routes`: one router per resource, each handler documented where it is defined;
 //!   [`openapi`]: the contract generated from them; [`dto`]: the wire types; [`csv`]: CSV
 //!   bodies in and tables out; [`figures`]: what each SVG answer draws; [`metrics`]: Prometheus and the access log; [`serve`]:

@@ -243,7 +243,7 @@ impl AppState {
     }
 
     /// Stores a trained model as the next version of `id`, then swaps it in; runs to its
-    /// end even when the request is dropped (see [`to_completion`]).
+    /// end even when the request is dropped (see `to_completion`).
     pub async fn commit(
         self: Arc<Self>,
         id: String,

@@ -1,7 +1,7 @@
 //! The section model: where each motion was trained, and the networks of its form:
 //! superposed (an ensemble per motion, outputs (C_L, C_M): the four components C_Lh, C_Mh,
 //! C_La, C_Ma added) or coupled (one ensemble on both motions); prediction for arbitrary
-//! motion histories in [`predict`] (training is in [`super::training`]).
+//! motion histories in `predict` (training is in [`super::training`]).
 
 use super::calibration::Calibration;
 use super::memory::{MAX_WIDTH, Memory};

@@ -203,7 +203,7 @@ impl NonlinearPlateRecords {
     /// (this spec's sampling), the describing-function derivatives of the saturated
     /// section. They are the oracle of a model's amplitude-dependent derivatives and bands.
     ///
-    /// [`Derivatives::motion`]: crate::aero::derivatives::Derivatives::motion
+    /// [`Derivatives::motion`]: crate::aero::theodorsen::Derivatives::motion
     pub fn derivatives(&self, m: Motion, v_r: f64, amp: f64) -> Result<[f64; 4], AeroError> {
         self.validate()?;
         positive_at_most("v_r", v_r, 1e3)?;

@@ -1,5 +1,5 @@
 //! Deck sections and forced-oscillation records: the request form, the valid form (its
-//! validation in [`validate`]), and the paper's sampling options ([`sampling`]).
+//! validation in `validate`), and the paper's sampling options (`sampling`).
 
 use super::error::{AeroError, MAX_AIR_DENSITY, MAX_WIDTH, positive_at_most};
 

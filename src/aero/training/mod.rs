@@ -1,5 +1,5 @@
 //! Training a section model: options, the networks of its form (selection, ensemble
-//! members), the bands' calibration. The training arrays are in [`arrays`].
+//! members), the bands' calibration. The training arrays are in `arrays`.
 
 use super::calibration::{CalibrationInput, Scored, calibrate, measure_groups};
 use super::error::AeroError;
@@ -65,7 +65,7 @@ pub struct TrainingOptions {
     /// plain).
     pub features: Features,
     /// What the selection minimises: the held-out forces' MSE, the held-out groups'
-    /// derivatives at the middle of the trained amplitudes ([`DerivativeProbe`]), or both
+    /// derivatives at the middle of the trained amplitudes (`DerivativeProbe`), or both
     /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
     pub criterion: Criterion,
     /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]), empty for

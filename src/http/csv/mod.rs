@@ -1,5 +1,5 @@
 //! The CSV edge: train bodies in (through the `csv` crate: quoting, header-named
-//! columns, errors with line and column), derivative tables out ([`tables`]).
+//! columns, errors with line and column), derivative tables out (`tables`).
 //!
 //! Train body header (any order): `record,motion,wind_speed,time` plus either
 //! `lift,moment` or `cl,cm`, and the motion columns: `displacement` (optionally

@@ -1,11 +1,11 @@
 //! Several replicas on one database: what they share and how each learns of it.
 //!
 //! - Models: a commit or delete notifies [`MODELS_CHANNEL`]; every replica listens
-//!   ([`listen`]) and re-syncs: it compares the database's latest versions with what it
-//!   holds (by commit sequence number) and reads the changed ones. A tick every [`TICK`]
+//!   (`listen`) and re-syncs: it compares the database's latest versions with what it
+//!   holds (by commit sequence number) and reads the changed ones. A tick every `TICK`
 //!   does the same, healing any missed notification; that query is also the database
 //!   health check that readiness reports.
-//! - Jobs ([`queue`]): submitted to the shared table by any replica, taken by whichever
+//! - Jobs (`queue`): submitted to the shared table by any replica, taken by whichever
 //!   has a free worker, run as the request that arrived, renewed by heartbeats.
 //!
 //! Invariant: this replica's in-memory models only ever move to what the database holds

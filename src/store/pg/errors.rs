@@ -21,7 +21,7 @@ pub(crate) async fn bounded<T>(
 
 impl From<tokio_postgres::Error> for StoreError {
     /// Lost or refused connections, and a server saying it is going away or cannot take
-    /// the connection now ([`transient_state`]), are the database being unavailable;
+    /// the connection now (`transient_state`), are the database being unavailable;
     /// anything else the database itself answered is a storage fault.
     fn from(e: tokio_postgres::Error) -> Self {
         match e.as_db_error() {

@@ -99,7 +99,7 @@ impl PgStore {
             .map_err(|e| StoreError::Unavailable(format!("database: {e}")))
     }
 
-    /// Applies the migrations not yet applied (see [`migrate`]).
+    /// Applies the migrations not yet applied (see `migrate`).
     pub async fn migrate(&self) -> Result<(), StoreError> {
         bounded(Duration::from_secs(30), async {
             let mut c = self.client().await?;

@@ -19,7 +19,7 @@
 //!   derivative-error grids; versions 1-5 load as selected on the forces' MSE, without
 //!   those grids.
 //! - Version 7 is version 6 followed by the poles of the inputs' lag states
-//!   ([`crate::aero::memory`]); versions 1-6 load as memoryless. [`current`] writes
+//!   ([`crate::aero::memory`]); versions 1-6 load as memoryless. `current` writes
 //!   version 6 for a memoryless model (replicas of the previous release read it) and 7
 //!   only for a model with lag states.
 
