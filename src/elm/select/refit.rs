@@ -4,12 +4,12 @@
 //!
 //! A member and the fold networks take the Gram path where every target's lambda is
 //! [`gram_is_safe`] for its count and the rows: it costs half the QR's flops and, for the
-//! folds, one accumulation serves them all. Fold k's Gram is the training rows' minus the
+//! folds, one accumulation serves them all. Fold k's Gram is all the rows' minus the
 //! held-out fold's (entries of H lie in (0, 1), so the difference keeps at least the
-//! held-out share's magnitude and loses no more than a direct sum's rounding); with K
+//! training share's magnitude and loses no more than a direct sum's rounding); with K
 //! folds that is two accumulations of the rows instead of K QRs of (K - 1) / K of them
-//! (at 8,000 rows and 1,000 neurons, 10 folds: 18 s -> about 2 s). Elsewhere the QR path,
-//! stable for every lambda.
+//! (at 8,000 rows and 1,000 neurons, 10 folds: 14-18 s -> 1.0-1.1 s, BENCHMARKS.md).
+//! Elsewhere the QR path, stable for every lambda.
 
 use super::TargetGrid;
 use crate::control::Control;
@@ -70,7 +70,6 @@ pub fn fold_members(
         false => None,
     };
     for (k, held_k) in held.iter().enumerate() {
-        let train = rows.len() - held_k.len();
         let from_gram = match &all {
             Some(all) => {
                 let mut g = prep.gram(&layer, n_max, held_k, control, par)?;
@@ -89,8 +88,7 @@ pub fn fold_members(
                 let train_rows: Vec<usize> = (rows.iter().copied())
                     .filter(|&r| fold_of_row[r] != k)
                     .collect();
-                let r = prep.qr_factor(&layer, n_max, &train_rows, control, par)?;
-                refit(&prep, &layer, r.as_ref(), n_max, train, targets, par)?
+                qr_fit_rows(&prep, &layer, &train_rows, targets, control, par)?
             }
         };
         each(k, elm)?;
@@ -123,6 +121,19 @@ fn fit_rows(
             return Ok(elm);
         }
     }
+    qr_fit_rows(prep, layer, rows, targets, control, par)
+}
+
+/// The network on the listed rows of `prep` by the QR path.
+fn qr_fit_rows(
+    prep: &Prepared,
+    layer: &HiddenLayer,
+    rows: &[usize],
+    targets: &[TargetGrid],
+    control: Control<'_>,
+    par: Par,
+) -> Result<Elm, ElmError> {
+    let n_max = widest(targets);
     let r = prep.qr_factor(layer, n_max, rows, control, par)?;
     refit(prep, layer, r.as_ref(), n_max, rows.len(), targets, par)
 }
