@@ -3575,13 +3575,15 @@ components:
           items:
             type: number
             format: double
-          description: Heave amplitudes (m), [lo, hi].
+          description: |-
+            Heave amplitudes (m), [lo, hi]: each record's largest sqrt(h^2 + (h' / omega)^2)
+            at its frequency, which is a harmonic record's amplitude however it is sampled.
         pitch_amplitude:
           type: array
           items:
             type: number
             format: double
-          description: Pitch amplitudes (rad), [lo, hi].
+          description: Pitch amplitudes (rad), [lo, hi], read like the heave's.
         reduced_velocity:
           type: array
           items:

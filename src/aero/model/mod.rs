@@ -19,7 +19,8 @@ pub use predict::{Components, Prediction, PredictionInput};
 pub struct MotionDomain {
     /// Reduced velocities U / (f B) of the records, [lo, hi].
     pub reduced_velocity: [f64; 2],
-    /// Amplitudes (m or rad), [lo, hi].
+    /// Amplitudes (m or rad), [lo, hi]: each record's phase-plane amplitude
+    /// sqrt(x^2 + (x' / omega)^2) at its largest, the amplitude of a harmonic record.
     pub amplitude: [f64; 2],
     /// Non-dimensional amplitudes (h/B or a), [lo, hi].
     pub amplitude_nondimensional: [f64; 2],

@@ -130,6 +130,22 @@ pub fn record_inputs(r: &Record, b: f64, memory: &Memory) -> [Vec<f64>; 2] {
     })
 }
 
+/// The amplitude of `motion` in record `r` over the samples `keep`: the largest radius
+/// sqrt(x^2 + (x' / omega)^2) of its phase plane at the record's angular frequency omega.
+/// For a harmonic record that is its amplitude at every sample, where the largest |x| of
+/// the samples falls short of it by up to 1 - cos(pi / N_tp) (0.4 % at 37 samples per
+/// cycle). That shortfall mattered: a model trained on one amplitude, read at the middle
+/// of its trained amplitudes, was read 0.04 % off the one it learnt, and its derivatives
+/// moved by several times their calibrated bands there (two of the sampling study's 30
+/// cases covered 59-60 % instead of 90-96 %, BENCHMARKS.md).
+fn amplitude(r: &Record, motion: Motion, keep: &[usize]) -> f64 {
+    let s = r.state(motion);
+    let w = 2.0 * PI * r.frequency;
+    (keep.iter())
+        .map(|&i| s.displacement[i].hypot(s.velocity[i] / w))
+        .fold(0.0, f64::max)
+}
+
 /// Where `motion` was trained: over the records (after sampling) that move in it.
 pub fn motion_domain(
     section: &Section,
@@ -148,8 +164,7 @@ pub fn motion_domain(
             continue;
         }
         let keep = sampling.indices(r, index)?;
-        let x = &r.state(motion).displacement;
-        let a = keep.iter().map(|&i| x[i].abs()).fold(0.0, f64::max);
+        let a = amplitude(r, motion, &keep);
         // A coupled record with this motion at rest does not train it.
         if a == 0.0 && r.kind == RecordKind::Coupled {
             continue;
@@ -176,4 +191,46 @@ pub fn motion_domain(
         amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
         mean_wind_speed: u_sum / count as f64,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::flat_plate::Harmonic;
+    use crate::aero::study::study_section;
+
+    /// A harmonic record's trained amplitude is its amplitude, however coarsely sampled
+    /// and wherever its samples fall: the largest sampled |x| falls short of it.
+    #[test]
+    fn a_harmonic_records_amplitude_is_read_off_its_phase_plane() {
+        let section = study_section();
+        let (amp, n_tp) = (2f64.to_radians(), 20);
+        let records: Vec<Record> = [0.3, 1.1, 2.9]
+            .iter()
+            .enumerate()
+            .map(|(i, &phase)| {
+                let input = Harmonic {
+                    motion: Motion::Pitch,
+                    width: section.width,
+                    wind_speed: 40.0,
+                    reduced_velocity: 4.0 + 3.0 * i as f64,
+                    amplitude: amp,
+                    points_per_cycle: n_tp,
+                    cycles: 2,
+                    phase,
+                }
+                .record();
+                input.validate(i, &section).unwrap()
+            })
+            .collect();
+        let peak = (records.iter())
+            .flat_map(|r| r.state(Motion::Pitch).displacement.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        // The samples miss the crest by up to 1 - cos(pi / 20) = 1.2 %.
+        assert!(peak < amp * (1.0 - 1e-4), "{peak} vs {amp}");
+        let d = motion_domain(&section, &records, Motion::Pitch, &Sampling::default()).unwrap();
+        for a in d.amplitude.into_iter().chain(d.amplitude_nondimensional) {
+            assert!((a / amp - 1.0).abs() < 1e-12, "{a} vs {amp}");
+        }
+    }
 }

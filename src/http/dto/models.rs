@@ -108,9 +108,10 @@ pub struct Rows {
 pub struct TrainingDomain {
     /// Reduced velocities both motions were trained on, [lo, hi].
     pub reduced_velocity: [f64; 2],
-    /// Heave amplitudes (m), [lo, hi].
+    /// Heave amplitudes (m), [lo, hi]: each record's largest sqrt(h^2 + (h' / omega)^2)
+    /// at its frequency, which is a harmonic record's amplitude however it is sampled.
     pub heave_amplitude: [f64; 2],
-    /// Pitch amplitudes (rad), [lo, hi].
+    /// Pitch amplitudes (rad), [lo, hi], read like the heave's.
     pub pitch_amplitude: [f64; 2],
 }
 
