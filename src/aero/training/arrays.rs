@@ -135,7 +135,7 @@ pub fn record_inputs(r: &Record, b: f64, memory: &Memory) -> [Vec<f64>; 2] {
 /// For a harmonic record that is its amplitude at every sample, where the largest |x| of
 /// the samples falls short of it by up to 1 - cos(pi / N_tp) (0.4 % at 37 samples per
 /// cycle). That shortfall mattered: a model trained on one amplitude, read at the middle
-/// of its trained amplitudes, was read 0.04 % off the one it learnt, and its derivatives
+/// of its trained amplitudes, was read about 0.05 % off the one it learnt, and its derivatives
 /// moved by several times their calibrated bands there (two of the sampling study's 30
 /// cases covered 59-60 % instead of 90-96 %, BENCHMARKS.md).
 fn amplitude(r: &Record, motion: Motion, keep: &[usize]) -> f64 {
