@@ -1270,7 +1270,10 @@ components:
         regularization:
           type: number
           format: double
-          description: Tikhonov lambda.
+          description: |-
+            Tikhonov lambda of the deployed networks: the selection's, times
+            sqrt(rows / selection rows) when the selection saw thinned rows (the same
+            regularisation per row; `selection` shows the chosen cell).
         validation_mse:
           type:
           - number

@@ -5,7 +5,7 @@
 /// a coupled model by default, said so in its summary; a held-out pitch record; its
 /// limit cycle at 1.08 x the
 /// reference onset against the section's own integration. Measured (BENCHMARKS.md,
-/// "Non-linear plate"): pitch +15.9 %, heave -0.1 % (the superposed form on the
+/// "Non-linear plate"; since 2026-12-20): pitch +14.9 %, heave -1.0 % (the superposed form on the
 /// single-motion records: +33.5 %, +4.3 %); asserted at the heave target and
 /// at the measured pitch level plus a margin, so a regression fails.
 #[test]
@@ -63,9 +63,12 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
         third(&model["harmonics"]),
         third(&h["record"])
     );
-    // Measured 4.65 % and 4.63 % (the superposed form: 3.19 %, 2.81 %): the coupled
-    // network spends its capacity on the coupled states too. A regression guard.
-    assert!(e_cl < 0.05 && e_cm < 0.05, "NRMSE {e_cl} {e_cm}");
+    // Measured 4.84 % and 5.46 % (the superposed form: 3.19 %, 2.81 %): the coupled
+    // network spends its capacity on the coupled states too. 4.65 and 4.63 % before the
+    // members took the selection's regularisation per row (BENCHMARKS.md, 2026-12-20):
+    // 33,600 rows, stride 5: the selection saw 8 of each cycle's 40 points, the members
+    // all 40, so this set held more than the selection scored. A regression guard.
+    assert!(e_cl < 0.06 && e_cm < 0.06, "NRMSE {e_cl} {e_cm}");
     // A held-out coupled record (9 degrees, heave at half the rule leading by 60 degrees,
     // v_r 9): the coupled model against Scanlan's linear model superposing each motion's
     // derivatives at its amplitude.

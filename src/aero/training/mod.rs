@@ -90,7 +90,8 @@ pub fn default_lag_poles(form: FormChoice) -> Vec<f64> {
 }
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
-/// for the cross-validation, and the chosen networks are then fitted on every row. The
+/// for the cross-validation, and the chosen networks are then fitted on every row (at
+/// the selection's lambda per row: [`elm::select::member_targets`]). The
 /// choice of (N_n, lambda) depends on how well the records span the motion states, not on
 /// their count once each group keeps hundreds of rows, and selection costs
 /// O(rows x n^2) per fold.
@@ -338,13 +339,18 @@ fn train_networks(
             let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
-            // Thinned: the selection's own refit saw a subset; every member is refitted.
-            ((stride == 1).then_some(elm), Some((report, p, measures)))
+            // Thinned: the selection's own refit saw a subset; every member is refitted,
+            // at the selection's regularisation per row.
+            let targets = elm::select::member_targets(&report.targets, thin.len(), x.nrows());
+            (
+                (stride == 1).then_some(elm),
+                Some((report, p, measures, targets)),
+            )
         }
     };
     let calibration = match &selection {
         // A coupled network's bands need single-motion records of both motions.
-        Some((report, p, measures)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
+        Some((report, p, measures, _)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
             &CalibrationInput {
                 data: &data,
                 measures,
@@ -365,16 +371,19 @@ fn train_networks(
         .map_err(engine(format!("{context} (band calibration)")))?,
         _ => Vec::new(),
     };
-    let selection = selection.map(|(report, _, _)| report);
+    let (selection, member_targets) = match selection {
+        Some((report, _, _, targets)) => (Some(report), targets),
+        None => (None, Vec::new()),
+    };
     // Member 0 has the training seed: the selection's own network when it saw every row.
     let mut members = Vec::with_capacity(options.ensemble);
     members.extend(first);
     for k in members.len()..options.ensemble {
         let seed = member_seed(options.seed, k);
         let member = match &selection {
-            Some(report) => {
-                let f = options.features;
-                elm::select::refit_member(&data, &report.targets, seed, f, ctl, par)
+            Some(_) => {
+                let (t, f) = (&member_targets, options.features);
+                elm::select::refit_member(&data, t, seed, f, ctl, par)
             }
             None => {
                 let fit = &members[0].fits[0];

@@ -36,6 +36,25 @@ pub fn refit_member(
     fit_rows(&prep, &layer, &rows, targets, control, par)
 }
 
+/// A selection's choices for a network fitted on `rows` rows when the selection fitted
+/// its own on `selection_rows`: each lambda times sqrt(rows / selection_rows). H^T H grows
+/// with the rows and lambda^2 I does not, so this keeps the filter's weight per row, the
+/// regularisation the selection scored; unscaled, a member on every row of a selection
+/// thinned by a stride s is regularised sqrt(s) less than any network the selection saw.
+pub fn member_targets(
+    targets: &[TargetGrid],
+    selection_rows: usize,
+    rows: usize,
+) -> Vec<TargetGrid> {
+    let scale = (rows as f64 / selection_rows.max(1) as f64).sqrt();
+    (targets.iter())
+        .map(|g| TargetGrid {
+            regularization: g.regularization * scale,
+            ..g.clone()
+        })
+        .collect()
+}
+
 /// One network per fold with the choices of a selection, all on the hidden layer drawn
 /// from `seed`: fold k's is fitted on the listed `rows` outside fold k (`fold_of_row[r]
 /// != k`; rows of no fold, `>= folds`, train every fold) and handed to `each(k, ..)`,
@@ -327,6 +346,45 @@ mod tests {
             )
             .unwrap();
             assert_eq!(seen, [0, 1, 2, 3]);
+        }
+    }
+
+    #[test]
+    fn a_member_on_repeated_rows_is_the_network_of_the_rows_it_repeats() {
+        // Every row four times: H^T H and H^T y are four times the original's, so the
+        // member at the scaled lambda solves the original's own system. Both paths (1e-5:
+        // QR on both sets, 0.1: Gram), bound 1e-9 of a target's sd: the two solves differ
+        // only by rounding, and an unscaled lambda misses by far more (asserted).
+        let (x, y, groups) = data_set(500);
+        let rep = |m: &Mat<f64>| Mat::from_fn(2000, m.ncols(), |i, j| m[(i % 500, j)]);
+        let (x4, y4) = (rep(&x), rep(&y));
+        let groups4: Vec<usize> = (0..2000).map(|i| groups[i % 500]).collect();
+        let data = Dataset::new(x.as_ref(), y.as_ref(), &groups).unwrap();
+        let data4 = Dataset::new(x4.as_ref(), y4.as_ref(), &groups4).unwrap();
+        let fit = |d: &Dataset<'_>, t: &[TargetGrid]| {
+            let elm = refit_member(d, t, 5, Features::Plain, Control::none(), Par::Seq);
+            elm.unwrap().predict(x.as_ref(), Par::Seq).unwrap()
+        };
+        let sd = Prepared::new(&data, Features::Plain).target_scaling.scale;
+        let worst = |a: &Mat<f64>, b: &Mat<f64>| {
+            let cell = |(i, j): (usize, usize)| (a[(i, j)] - b[(i, j)]).abs() / sd[j];
+            (0..500)
+                .flat_map(|i| (0..2).map(move |j| (i, j)))
+                .map(cell)
+                .fold(0.0, f64::max)
+        };
+        for lambda in [1e-5, 0.1] {
+            let targets = [grid(60, lambda), grid(30, lambda * 3.0)];
+            let scaled = member_targets(&targets, 500, 2000);
+            assert_eq!(scaled[1].regularization, lambda * 6.0);
+            let want = fit(&data, &targets);
+            let got = worst(&fit(&data4, &scaled), &want);
+            assert!(got <= 1e-9, "lambda {lambda:e}: {got:e}");
+            let unscaled = worst(&fit(&data4, &targets), &want);
+            assert!(
+                unscaled > 1e3 * got.max(1e-12),
+                "lambda {lambda:e}: {unscaled:e}"
+            );
         }
     }
 

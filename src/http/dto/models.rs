@@ -16,7 +16,9 @@ use utoipa::ToSchema;
 pub struct ComponentSummary {
     /// Hidden neurons.
     pub neurons: usize,
-    /// Tikhonov lambda.
+    /// Tikhonov lambda of the deployed networks: the selection's, times
+    /// sqrt(rows / selection rows) when the selection saw thinned rows (the same
+    /// regularisation per row; `selection` shows the chosen cell).
     pub regularization: f64,
     /// Mean validation MSE of the standardised target (absent when not cross-validated).
     #[serde(skip_serializing_if = "Option::is_none")]
