@@ -104,9 +104,9 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     let req = json!({"structure": st_json, "wind_speed": u, "duration": 4000.0,
         "initial": {"heave": 0.0, "pitch": start_at[1]}, "every": 100});
     // Flutter of the coupled model (time domain, from a small pitch): the model's onset,
-    // measured 74.1 m/s (-4.5 % against the section's; BENCHMARKS.md), with its interval
+    // measured 74.2 m/s (-4.4 % against the section's; BENCHMARKS.md), with its interval
     // and the heave mode's extrapolation said. From the default initial pitch (half the
-    // largest trained, 6 degrees) the onset is the amplitude-dependent one, 83.9 m/s.
+    // largest trained, 6 degrees) the onset is the amplitude-dependent one, 86.1 m/s.
     let body = json!({"structure": st_json, "initial_pitch": 0.6f64.to_radians()});
     let (st, f) = s.json("POST", "/models/nlc/flutter", &body);
     assert_eq!(st, 200, "{f}");
