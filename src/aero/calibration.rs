@@ -38,7 +38,7 @@ use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
 use crate::elm::hidden::Features;
-use crate::elm::select::{TargetGrid, assign_folds, fold_members, held_groups};
+use crate::elm::select::{Choices, FoldRows, TargetGrid, assign_folds, fold_members, held_groups};
 use crate::elm::{Dataset, Elm, ElmError, Scratch};
 use faer::Par;
 use std::f64::consts::PI;
@@ -183,20 +183,17 @@ pub fn calibrate(
         }
         Ok(())
     };
-    let (targets, seed, features) = (input.targets, input.seed, input.features);
-    let folds = input.folds;
-    fold_members(
-        data,
-        &rows,
-        &fold_of_row,
-        folds,
-        targets,
-        seed,
-        features,
-        control,
-        par,
-        score_fold,
-    )?;
+    let split = FoldRows {
+        rows: &rows,
+        fold_of_row: &fold_of_row,
+        folds: input.folds,
+    };
+    let choices = Choices {
+        targets: input.targets,
+        seed: input.seed,
+        features: input.features,
+    };
+    fold_members(data, split, choices, control, par, score_fold)?;
     input
         .scored
         .iter()

@@ -37,7 +37,7 @@ mod refit;
 use folds::{FoldFactors, fold_errors, probed};
 pub use params::{DEFAULT_NEURONS, SelectionParams, default_regularization_grid};
 use refit::refit;
-pub use refit::{fold_members, member_targets, refit_member};
+pub use refit::{Choices, FoldRows, fold_members, member_targets, refit_member};
 
 /// The grid of one target: validation MSE of the standardised target (a fraction of its
 /// variance), mean and standard deviation over folds, `[neuron][lambda]`.

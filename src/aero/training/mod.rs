@@ -382,8 +382,12 @@ fn train_networks(
         let seed = member_seed(options.seed, k);
         let member = match &selection {
             Some(_) => {
-                let (t, f) = (&member_targets, options.features);
-                elm::select::refit_member(&data, t, seed, f, ctl, par)
+                let choices = elm::select::Choices {
+                    targets: &member_targets,
+                    seed,
+                    features: options.features,
+                };
+                elm::select::refit_member(&data, choices, ctl, par)
             }
             None => {
                 let fit = &members[0].fits[0];
