@@ -1,21 +1,22 @@
 //! Training a section model: options, the networks of its form (selection, ensemble
 //! members), the bands' calibration. The training arrays are in `arrays`.
 
-use super::calibration::{CalibrationInput, Scored, calibrate, measure_groups};
 use super::error::AeroError;
 use super::memory::Memory;
-use super::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
+use super::model::{Calibrations, Form, SectionModel};
 use super::records::{Motion, RecordInput, RecordKind, Sampling, Section};
 use crate::control::Control;
+use crate::elm::ElmError;
 use crate::elm::hidden::Features;
 use crate::elm::probe::Criterion;
-use crate::elm::{self, Dataset, ElmError, FitParams, SelectionParams};
 use faer::Par;
-use probe::DerivativeProbe;
 use std::time::Instant;
 
 mod arrays;
+mod networks;
 mod probe;
+
+use networks::{Shared, train_networks};
 
 pub use arrays::{Inputs, TrainingArrays, motion_domain, training_arrays};
 /// A hyper-parameter that is either chosen by cross-validation or fixed.
@@ -50,7 +51,7 @@ pub struct TrainingOptions {
     pub seed: u64,
     /// Folds of the cross-validation.
     pub folds: usize,
-    /// Neuron grid (default: [`SelectionParams::default_for`]).
+    /// Neuron grid (default: [`crate::elm::SelectionParams::default_for`]).
     pub neuron_grid: Option<Vec<usize>>,
     /// Lambda grid (default 1e-10..1).
     pub regularization_grid: Option<Vec<f64>>,
@@ -59,9 +60,10 @@ pub struct TrainingOptions {
     /// Networks per motion that differ by seed (same hyper-parameters); the model
     /// predicts their mean.
     pub ensemble: usize,
-    /// The selection rule's equivalence tolerance (default: [`SelectionParams::default_for`]).
+    /// The selection rule's equivalence tolerance (default:
+    /// [`crate::elm::SelectionParams::default_for`]).
     pub tolerance: Option<f64>,
-    /// What the hidden neurons compute (default: [`SelectionParams::default_for`]'s,
+    /// What the hidden neurons compute (default: [`crate::elm::SelectionParams::default_for`]'s,
     /// plain).
     pub features: Features,
     /// What the selection minimises: the held-out forces' MSE, the held-out groups'
@@ -91,7 +93,7 @@ pub fn default_lag_poles(form: FormChoice) -> Vec<f64> {
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
 /// for the cross-validation, and the chosen networks are then fitted on every row (at
-/// the selection's lambda per row: [`elm::select::member_targets`]). The
+/// the selection's lambda per row: [`crate::elm::select::member_targets`]). The
 /// choice of (N_n, lambda) depends on how well the records span the motion states, not on
 /// their count once each group keeps hundreds of rows, and selection costs
 /// O(rows x n^2) per fold.
@@ -229,186 +231,4 @@ pub fn train(
         seed: options.seed,
         training_seconds: start.elapsed().as_secs_f64(),
     })
-}
-
-/// The lowest and the highest reduced velocity's groups: never held out when at least
-/// two groups remain between them (see [`SelectionParams::train_only`]).
-fn edge_groups(group_vr: &[f64]) -> Vec<usize> {
-    let order = |a: &usize, b: &usize| group_vr[*a].total_cmp(&group_vr[*b]);
-    match (
-        (0..group_vr.len()).min_by(order),
-        (0..group_vr.len()).max_by(order),
-    ) {
-        (Some(lo), Some(hi)) if group_vr.len() >= 4 => vec![lo, hi],
-        _ => Vec::new(),
-    }
-}
-
-/// What every network of one training shares.
-struct Shared<'a> {
-    /// Chord B (m).
-    width: f64,
-    /// Where heave and pitch were trained.
-    domains: [&'a MotionDomain; 2],
-    /// The lag states of the inputs.
-    memory: &'a Memory,
-}
-
-/// A network's ensemble: the selection (on at most [`SELECTION_ROWS`] rows) or the fixed
-/// fit, then the members on every row; and, after a selection, the bands' calibration of
-/// each motion the network's single-motion records show.
-fn train_networks(
-    shared: &Shared<'_>,
-    inputs: Inputs,
-    arr: &TrainingArrays,
-    options: &TrainingOptions,
-    ctl: Control<'_>,
-    par: Par,
-) -> Result<(Networks, Vec<super::calibration::Calibration>), AeroError> {
-    let Shared {
-        width: section_width,
-        domains,
-        memory,
-    } = *shared;
-    let (x, y) = (&arr.inputs, &arr.targets);
-    let group_reduced_velocity = &arr.group_reduced_velocity;
-    let context = match inputs {
-        Inputs::Single(m) => format!("training/{}", m.name()),
-        Inputs::Both => "training/coupled".to_string(),
-    };
-    let data =
-        Dataset::new(x.as_ref(), y.as_ref(), &arr.groups).map_err(engine(context.clone()))?;
-    // The motions whose single-motion records the bands are calibrated on, with the
-    // column of their first feature.
-    let scored: Vec<Scored<'_>> = match inputs {
-        Inputs::Single(m) => vec![Scored {
-            motion: m,
-            column: 0,
-            domain: domains[m as usize],
-        }],
-        Inputs::Both => Motion::ALL
-            .into_iter()
-            .map(|m| Scored {
-                motion: m,
-                column: memory.width() * m as usize,
-                domain: domains[m as usize],
-            })
-            .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
-            .collect(),
-    };
-    let (first, selection) = match (options.neurons, options.regularization) {
-        (Choice::Fixed(n), Choice::Fixed(l)) => {
-            let p = FitParams {
-                neurons: n,
-                regularization: l,
-                seed: options.seed,
-                features: options.features,
-            };
-            let fit = elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par);
-            (Some(fit.map_err(engine(context.clone()))?), None)
-        }
-        (n, l) => {
-            let stride = x.nrows().div_ceil(SELECTION_ROWS);
-            let thin: Vec<usize> = (0..x.nrows()).step_by(stride).collect();
-            let (xs, ys, gs) = data.take_rows(&thin);
-            let mut p = SelectionParams::default_for(xs.nrows(), options.seed);
-            let train_only = edge_groups(group_reduced_velocity);
-            let held = group_reduced_velocity.len() - train_only.len();
-            p.folds = options.folds.min(held.max(2));
-            p.train_only = train_only;
-            p.tolerance = options.tolerance.unwrap_or(p.tolerance);
-            p.features = options.features;
-            p.criterion = options.criterion;
-            p.neuron_grid = match n {
-                Choice::Fixed(n) => vec![n],
-                Choice::Auto => options.neuron_grid.clone().unwrap_or(p.neuron_grid),
-            };
-            p.regularization_grid = match l {
-                Choice::Fixed(l) => vec![l],
-                Choice::Auto => options
-                    .regularization_grid
-                    .clone()
-                    .unwrap_or(p.regularization_grid),
-            };
-            let sel =
-                Dataset::new(xs.as_ref(), ys.as_ref(), &gs).map_err(engine(context.clone()))?;
-            let (kinds, records) = (&arr.kinds, &arr.records);
-            let measures = measure_groups(&data, kinds, records, group_reduced_velocity, &scored);
-            let columns = data.inputs().ncols();
-            let vr = group_reduced_velocity;
-            let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
-            let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
-                .map_err(engine(context.clone()))?;
-            // Thinned: the selection's own refit saw a subset; every member is refitted,
-            // at the selection's regularisation per row.
-            let targets = elm::select::member_targets(&report.targets, thin.len(), x.nrows());
-            (
-                (stride == 1).then_some(elm),
-                Some((report, p, measures, targets)),
-            )
-        }
-    };
-    let calibration = match &selection {
-        // A coupled network's bands need single-motion records of both motions.
-        Some((report, p, measures, _)) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
-            &CalibrationInput {
-                data: &data,
-                measures,
-                width: section_width,
-                group_reduced_velocity,
-                train_only: &p.train_only,
-                folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - p.train_only.len()),
-                seed: options.seed,
-                features: options.features,
-                targets: &report.targets,
-                scored: &scored,
-                max_rows: SELECTION_ROWS,
-                memory,
-            },
-            ctl,
-            par,
-        )
-        .map_err(engine(format!("{context} (band calibration)")))?,
-        _ => Vec::new(),
-    };
-    let (selection, member_targets) = match selection {
-        Some((report, _, _, targets)) => (Some(report), targets),
-        None => (None, Vec::new()),
-    };
-    // Member 0 has the training seed: the selection's own network when it saw every row.
-    let mut members = Vec::with_capacity(options.ensemble);
-    members.extend(first);
-    for k in members.len()..options.ensemble {
-        let seed = member_seed(options.seed, k);
-        let member = match &selection {
-            Some(_) => {
-                let choices = elm::select::Choices {
-                    targets: &member_targets,
-                    seed,
-                    features: options.features,
-                };
-                elm::select::refit_member(&data, choices, ctl, par)
-            }
-            None => {
-                let fit = &members[0].fits[0];
-                let p = FitParams {
-                    neurons: fit.neurons,
-                    regularization: fit.regularization,
-                    seed,
-                    features: options.features,
-                };
-                elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
-            }
-        };
-        members.push(member.map_err(engine(context.clone()))?);
-    }
-    let (feature_min, feature_max) = arr.feature_bounds();
-    let networks = Networks {
-        members,
-        selection,
-        rows: x.nrows(),
-        feature_min,
-        feature_max,
-    };
-    Ok((networks, calibration))
 }

@@ -1,0 +1,211 @@
+//! One network's training: the selection on at most [`SELECTION_ROWS`] rows (or the
+//! fixed fit), the ensemble members on every row, the bands' calibration.
+
+use super::arrays::{Inputs, TrainingArrays};
+use super::probe::DerivativeProbe;
+use super::{CALIBRATION_FOLDS, Choice, SELECTION_ROWS, TrainingOptions, engine, member_seed};
+use crate::aero::calibration::{
+    Calibration, CalibrationInput, GroupMeasure, Scored, calibrate, measure_groups,
+};
+use crate::aero::error::AeroError;
+use crate::aero::memory::Memory;
+use crate::aero::model::{MotionDomain, Networks};
+use crate::aero::records::Motion;
+use crate::control::Control;
+use crate::elm::select::TargetGrid;
+use crate::elm::{self, Dataset, FitParams, SelectionParams, SelectionReport};
+use faer::Par;
+
+/// The lowest and the highest reduced velocity's groups: never held out when at least
+/// two groups remain between them (see [`SelectionParams::train_only`]).
+fn edge_groups(group_vr: &[f64]) -> Vec<usize> {
+    let order = |a: &usize, b: &usize| group_vr[*a].total_cmp(&group_vr[*b]);
+    match (
+        (0..group_vr.len()).min_by(order),
+        (0..group_vr.len()).max_by(order),
+    ) {
+        (Some(lo), Some(hi)) if group_vr.len() >= 4 => vec![lo, hi],
+        _ => Vec::new(),
+    }
+}
+
+/// What every network of one training shares.
+pub(super) struct Shared<'a> {
+    /// Chord B (m).
+    pub width: f64,
+    /// Where heave and pitch were trained.
+    pub domains: [&'a MotionDomain; 2],
+    /// The lag states of the inputs.
+    pub memory: &'a Memory,
+}
+
+/// What a selection leaves for the rest of a network's training.
+struct Selected {
+    /// The report the model keeps.
+    report: SelectionReport,
+    /// Its parameters (the train-only groups).
+    params: SelectionParams,
+    /// What each group's records say, shared by the probe and the calibration.
+    measures: Vec<GroupMeasure>,
+    /// The choices at every row's regularisation ([`elm::select::member_targets`]).
+    member_targets: Vec<TargetGrid>,
+}
+
+/// A network's ensemble: the selection (on at most [`SELECTION_ROWS`] rows) or the fixed
+/// fit, then the members on every row; and, after a selection, the bands' calibration of
+/// each motion the network's single-motion records show.
+pub(super) fn train_networks(
+    shared: &Shared<'_>,
+    inputs: Inputs,
+    arr: &TrainingArrays,
+    options: &TrainingOptions,
+    ctl: Control<'_>,
+    par: Par,
+) -> Result<(Networks, Vec<Calibration>), AeroError> {
+    let Shared {
+        width: section_width,
+        domains,
+        memory,
+    } = *shared;
+    let (x, y) = (&arr.inputs, &arr.targets);
+    let group_reduced_velocity = &arr.group_reduced_velocity;
+    let context = match inputs {
+        Inputs::Single(m) => format!("training/{}", m.name()),
+        Inputs::Both => "training/coupled".to_string(),
+    };
+    let data =
+        Dataset::new(x.as_ref(), y.as_ref(), &arr.groups).map_err(engine(context.clone()))?;
+    // The motions whose single-motion records the bands are calibrated on, with the
+    // column of their first feature.
+    let scored: Vec<Scored<'_>> = match inputs {
+        Inputs::Single(m) => vec![Scored {
+            motion: m,
+            column: 0,
+            domain: domains[m as usize],
+        }],
+        Inputs::Both => Motion::ALL
+            .into_iter()
+            .map(|m| Scored {
+                motion: m,
+                column: memory.width() * m as usize,
+                domain: domains[m as usize],
+            })
+            .filter(|s| arr.kinds.iter().any(|k| k.single() == Some(s.motion)))
+            .collect(),
+    };
+    let (first, selection) = match (options.neurons, options.regularization) {
+        (Choice::Fixed(n), Choice::Fixed(l)) => {
+            let p = FitParams {
+                neurons: n,
+                regularization: l,
+                seed: options.seed,
+                features: options.features,
+            };
+            let fit = elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par);
+            (Some(fit.map_err(engine(context.clone()))?), None)
+        }
+        (n, l) => {
+            let stride = x.nrows().div_ceil(SELECTION_ROWS);
+            let thin: Vec<usize> = (0..x.nrows()).step_by(stride).collect();
+            let (xs, ys, gs) = data.take_rows(&thin);
+            let mut p = SelectionParams::default_for(xs.nrows(), options.seed);
+            let train_only = edge_groups(group_reduced_velocity);
+            let held = group_reduced_velocity.len() - train_only.len();
+            p.folds = options.folds.min(held.max(2));
+            p.train_only = train_only;
+            p.tolerance = options.tolerance.unwrap_or(p.tolerance);
+            p.features = options.features;
+            p.criterion = options.criterion;
+            p.neuron_grid = match n {
+                Choice::Fixed(n) => vec![n],
+                Choice::Auto => options.neuron_grid.clone().unwrap_or(p.neuron_grid),
+            };
+            p.regularization_grid = match l {
+                Choice::Fixed(l) => vec![l],
+                Choice::Auto => options
+                    .regularization_grid
+                    .clone()
+                    .unwrap_or(p.regularization_grid),
+            };
+            let sel =
+                Dataset::new(xs.as_ref(), ys.as_ref(), &gs).map_err(engine(context.clone()))?;
+            let (kinds, records) = (&arr.kinds, &arr.records);
+            let measures = measure_groups(&data, kinds, records, group_reduced_velocity, &scored);
+            let columns = data.inputs().ncols();
+            let vr = group_reduced_velocity;
+            let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
+            let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
+                .map_err(engine(context.clone()))?;
+            // Thinned: the selection's own refit saw a subset; every member is refitted,
+            // at the selection's regularisation per row.
+            let targets = elm::select::member_targets(&report.targets, thin.len(), x.nrows());
+            let selected = Selected {
+                report,
+                params: p,
+                measures,
+                member_targets: targets,
+            };
+            ((stride == 1).then_some(elm), Some(selected))
+        }
+    };
+    let calibration = match &selection {
+        // A coupled network's bands need single-motion records of both motions.
+        Some(sel) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
+            &CalibrationInput {
+                data: &data,
+                measures: &sel.measures,
+                width: section_width,
+                group_reduced_velocity,
+                train_only: &sel.params.train_only,
+                folds: CALIBRATION_FOLDS
+                    .min(group_reduced_velocity.len() - sel.params.train_only.len()),
+                seed: options.seed,
+                features: options.features,
+                targets: &sel.report.targets,
+                scored: &scored,
+                max_rows: SELECTION_ROWS,
+                memory,
+            },
+            ctl,
+            par,
+        )
+        .map_err(engine(format!("{context} (band calibration)")))?,
+        _ => Vec::new(),
+    };
+    // Member 0 has the training seed: the selection's own network when it saw every row.
+    let mut members = Vec::with_capacity(options.ensemble);
+    members.extend(first);
+    for k in members.len()..options.ensemble {
+        let seed = member_seed(options.seed, k);
+        let member = match &selection {
+            Some(sel) => {
+                let choices = elm::select::Choices {
+                    targets: &sel.member_targets,
+                    seed,
+                    features: options.features,
+                };
+                elm::select::refit_member(&data, choices, ctl, par)
+            }
+            None => {
+                let fit = &members[0].fits[0];
+                let p = FitParams {
+                    neurons: fit.neurons,
+                    regularization: fit.regularization,
+                    seed,
+                    features: options.features,
+                };
+                elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
+            }
+        };
+        members.push(member.map_err(engine(context.clone()))?);
+    }
+    let (feature_min, feature_max) = arr.feature_bounds();
+    let networks = Networks {
+        members,
+        selection: selection.map(|s| s.report),
+        rows: x.nrows(),
+        feature_min,
+        feature_max,
+    };
+    Ok((networks, calibration))
+}
