@@ -37,8 +37,7 @@ use super::memory::Memory;
 use super::model::MotionDomain;
 use super::records::{Motion, RecordKind};
 use crate::control::Control;
-use crate::elm::hidden::Features;
-use crate::elm::select::{Choices, FoldRows, TargetGrid, assign_folds, fold_members, held_groups};
+use crate::elm::select::{Choices, FoldRows, assign_folds, fold_members, held_groups};
 use crate::elm::{Dataset, Elm, ElmError, Scratch};
 use faer::Par;
 use std::f64::consts::PI;
@@ -122,19 +121,15 @@ pub struct CalibrationInput<'a> {
     pub train_only: &'a [usize],
     /// Folds (at most the held-out groups).
     pub folds: usize,
-    /// Seed of the folds and of the fold networks.
-    pub seed: u64,
-    /// The fold networks' hidden features (the model's).
-    pub features: Features,
-    /// The selection's choice per target.
-    pub targets: &'a [TargetGrid],
+    /// The selection's choices (its seed also draws the folds).
+    pub choices: Choices<'a>,
     /// Chord B (m).
     pub width: f64,
     /// The motions to calibrate.
     pub scored: &'a [Scored<'a>],
-    /// Most rows the fold networks are fitted on: the rows are thinned by a whole stride
-    /// above, and each fold network takes the thinned rows outside its fold.
-    pub max_rows: usize,
+    /// The rows the selection saw (every row, or the thinned ones): each fold network
+    /// takes those outside its fold, as the selection's did.
+    pub rows: &'a [usize],
     /// The lag states of the network's inputs.
     pub memory: &'a Memory,
 }
@@ -147,13 +142,12 @@ pub fn calibrate(
     par: Par,
 ) -> Result<Vec<Calibration>, ElmError> {
     let data = input.data;
-    let fold_of_row = assign_folds(data.groups(), input.folds, input.seed, input.train_only)?;
+    let seed = input.choices.seed;
+    let fold_of_row = assign_folds(data.groups(), input.folds, seed, input.train_only)?;
     let b = input.width;
     let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
     let mut scratch = Scratch::default();
     let mut x = vec![0.0; data.inputs().ncols()];
-    let stride = data.rows().div_ceil(input.max_rows);
-    let rows: Vec<usize> = (0..data.rows()).step_by(stride).collect();
     let score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
@@ -184,16 +178,11 @@ pub fn calibrate(
         Ok(())
     };
     let split = FoldRows {
-        rows: &rows,
+        rows: input.rows,
         fold_of_row: &fold_of_row,
         folds: input.folds,
     };
-    let choices = Choices {
-        targets: input.targets,
-        seed: input.seed,
-        features: input.features,
-    };
-    fold_members(data, split, choices, control, par, score_fold)?;
+    fold_members(data, split, input.choices, control, par, score_fold)?;
     input
         .scored
         .iter()

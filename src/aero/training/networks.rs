@@ -43,8 +43,10 @@ pub(super) struct Shared<'a> {
 struct Selected {
     /// The report the model keeps.
     report: SelectionReport,
-    /// Its parameters (the train-only groups).
-    params: SelectionParams,
+    /// The groups it never held out (nor does the calibration).
+    train_only: Vec<usize>,
+    /// The rows it saw: every row, or one per stride.
+    rows: Vec<usize>,
     /// What each group's records say, shared by the probe and the calibration.
     measures: Vec<GroupMeasure>,
     /// The choices at every row's regularisation ([`elm::select::member_targets`]).
@@ -141,7 +143,8 @@ pub(super) fn train_networks(
             let targets = elm::select::member_targets(&report.targets, thin.len(), x.nrows());
             let selected = Selected {
                 report,
-                params: p,
+                train_only: p.train_only,
+                rows: thin,
                 measures,
                 member_targets: targets,
             };
@@ -156,14 +159,15 @@ pub(super) fn train_networks(
                 measures: &sel.measures,
                 width: section_width,
                 group_reduced_velocity,
-                train_only: &sel.params.train_only,
-                folds: CALIBRATION_FOLDS
-                    .min(group_reduced_velocity.len() - sel.params.train_only.len()),
-                seed: options.seed,
-                features: options.features,
-                targets: &sel.report.targets,
+                train_only: &sel.train_only,
+                folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - sel.train_only.len()),
+                choices: elm::select::Choices {
+                    targets: &sel.report.targets,
+                    seed: options.seed,
+                    features: options.features,
+                },
                 scored: &scored,
-                max_rows: SELECTION_ROWS,
+                rows: &sel.rows,
                 memory,
             },
             ctl,
