@@ -3510,8 +3510,7 @@ components:
             motion's displacement and velocity, z' = beta (x - z) in reduced time U t / B, given
             to the networks beside the instantaneous motion: a memory, for frequency-dependent
             aerodynamics. `[]` for none (a network of the instantaneous motion alone); default
-            `[0.45]` for the superposed form, none for the coupled one, whose selection is not
-            yet right for the wider inputs (BENCHMARKS.md, "Lag-state inputs in the service").
+            `[0.45]` for both forms (BENCHMARKS.md, "Lag-state inputs in the service").
         neuron_grid:
           type:
           - array

@@ -19,7 +19,7 @@
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::study::{self, StudyCase};
-use aeroelm::aero::training::{FormChoice, TrainingOptions, default_lag_poles, train};
+use aeroelm::aero::training::{DEFAULT_LAG_POLES, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::interval::intervals;
@@ -116,7 +116,7 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         options.features,
         options.criterion,
         (options.lag_poles.clone())
-            .unwrap_or_else(|| default_lag_poles(FormChoice::Superposed))
+            .unwrap_or_else(|| DEFAULT_LAG_POLES.to_vec())
             .iter()
             .map(|p| format!("-lag{p}"))
             .collect::<String>()

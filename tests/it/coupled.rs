@@ -157,11 +157,15 @@ fn a_superposed_model_refuses_coupled_records() {
 }
 
 /// On the linear plate the coupled network predicts a held-out coupled record (within
-/// 8 % NRMSE; printed beside the superposed form's on the same single-motion records), the
+/// 12 % NRMSE; printed beside the superposed form's on the same single-motion records), the
 /// derivatives follow the plate's within 10 % of Theodorsen (Jones' C(k) is within
-/// 2-3 %; the rest is the network on 8 v_r x 2 amplitudes: the superposed form on the
-/// same single-motion records measures up to 6 % at these v_r, the coupled 8.6 %), and
-/// the model survives its file bit for bit.
+/// 2-3 %; the rest is the network on 8 v_r x 2 amplitudes), and the model survives its
+/// file bit for bit. The record's NRMSE, measured with the default lag state: 8.8 % lift,
+/// 11.4 % moment (without lag states, the coupled default until 2026-12-21: 6.7 %, 6.5 %;
+/// the superposed form, exact in structure for a linear section: 1.1 %). Four coupled
+/// phases of one amplitude pair per v_r span the wider inputs thinly; the lag state is
+/// kept for what it gives a coupled model where it is needed, the onset (this set: time
+/// domain -0.9 % against -3.5 % without; BENCHMARKS.md, "The coupled form's default").
 #[test]
 fn the_coupled_form_learns_a_linear_section_and_survives_its_file() {
     let spec = linear_records();
@@ -178,7 +182,8 @@ fn the_coupled_form_learns_a_linear_section_and_survives_its_file() {
     let Form::Coupled(net) = &m.form else {
         panic!("coupled records make a coupled model by default");
     };
-    assert_eq!(net.feature_min.len(), 6);
+    // Six instantaneous inputs and the default pole's two lag states per motion.
+    assert_eq!(net.feature_min.len(), 10);
     assert!(
         m.calibration.is_some(),
         "bands from the single-motion records"
@@ -242,7 +247,7 @@ fn the_coupled_form_learns_a_linear_section_and_survives_its_file() {
     ] {
         let (ec, es) = (nrmse(c, want), nrmse(s_, want));
         eprintln!("held-out coupled record, {name}: NRMSE coupled {ec:.4}, superposed {es:.4}");
-        assert!(ec < 0.08, "{name}: coupled NRMSE {ec}");
+        assert!(ec < 0.12, "{name}: coupled NRMSE {ec}");
     }
     let stored = StoredModel {
         id: "coupled".into(),

@@ -4,10 +4,10 @@
 /// The default non-linear records (single-motion and coupled, a_s 6 degrees) over HTTP:
 /// a coupled model by default, said so in its summary; a held-out pitch record; its
 /// limit cycle at 1.08 x the
-/// reference onset against the section's own integration. Measured (BENCHMARKS.md,
-/// "Non-linear plate"; since 2026-12-20): pitch +14.9 %, heave -1.0 % (the superposed form on the
-/// single-motion records: +33.5 %, +4.3 %); asserted at the issue's heave target and
-/// at the measured pitch level plus a margin, so a regression fails.
+/// reference onset against the section's own integration. Measured with the default lag
+/// state (BENCHMARKS.md, "The coupled form's default: one pole at 0.45"): pitch +6.7 %,
+/// heave +6.5 % (without lag states, until 2026-12-21: +14.9 %, -1.0 %); asserted at
+/// issue 12's targets (10 %, 15 %).
 #[test]
 fn a_coupled_model_over_http_and_its_limit_cycle() {
     use crate::common::server::{config, start};
@@ -63,12 +63,12 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
         third(&model["harmonics"]),
         third(&h["record"])
     );
-    // Measured 4.84 % and 5.46 % (the superposed form: 3.19 %, 2.81 %): the coupled
-    // network spends its capacity on the coupled states too. 4.65 and 4.63 % before the
-    // members took the selection's regularisation per row (BENCHMARKS.md, 2026-12-20):
-    // 33,600 rows, stride 5: the selection saw 8 of each cycle's 40 points, the members
-    // all 40, so this set held more than the selection scored. A regression guard.
-    assert!(e_cl < 0.06 && e_cm < 0.06, "NRMSE {e_cl} {e_cm}");
+    // Measured 1.59 % and 1.38 %, third harmonic +5.5 %, with the default lag state
+    // (without, until 2026-12-21: 4.84 % and 5.46 %, +21 %): asserted at issue 12's
+    // targets, 3 % and 15 %.
+    assert!(e_cl < 0.03 && e_cm < 0.03, "NRMSE {e_cl} {e_cm}");
+    let ratio = third(&model["harmonics"]) / third(&h["record"]);
+    assert!((ratio - 1.0).abs() <= 0.15, "third C_M harmonic: {ratio}");
     // A held-out coupled record (9 degrees, heave at half the rule leading by 60 degrees,
     // v_r 9): the coupled model against Scanlan's linear model superposing each motion's
     // derivatives at its amplitude.
@@ -104,18 +104,16 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     let req = json!({"structure": st_json, "wind_speed": u, "duration": 4000.0,
         "initial": {"heave": 0.0, "pitch": start_at[1]}, "every": 100});
     // Flutter of the coupled model (time domain, from a small pitch): the model's onset,
-    // measured 74.2 m/s (-4.4 % against the section's; BENCHMARKS.md), with its interval
-    // and the heave mode's extrapolation said. From the default initial pitch (half the
-    // largest trained, 6 degrees) the onset is the amplitude-dependent one, 86.1 m/s.
+    // measured 78.11 m/s (+0.63 % against the section's 77.62; without lag states, the
+    // default until 2026-12-21, 74.2 m/s, -4.4 %; BENCHMARKS.md), asserted at issue 12's
+    // 1 %, with the heave mode's extrapolation said. From the default initial pitch (half
+    // the largest trained, 6 degrees) the onset is the amplitude-dependent one.
     let body = json!({"structure": st_json, "initial_pitch": 0.6f64.to_radians()});
     let (st, f) = s.json("POST", "/models/nlc/flutter", &body);
     assert_eq!(st, 200, "{f}");
     let u_cr = f["critical_wind_speed"].as_f64().unwrap();
     let onset = u / 1.08;
-    assert!(
-        (0.94..1.0).contains(&(u_cr / onset)),
-        "{u_cr} vs {onset}: {f}"
-    );
+    assert!((u_cr / onset - 1.0).abs() <= 0.01, "{u_cr} vs {onset}: {f}");
     // The interval, or why there is none (the bands may allow no flutter in the range).
     let w = f["warnings"].to_string();
     match serde_json::from_value::<[f64; 2]>(f["critical_wind_speed_interval"].clone()) {
@@ -169,5 +167,5 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     );
     assert!(!w.contains("pitch mode"), "{w}");
     assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
-    assert!((a / ra - 1.0).abs() <= 0.2, "pitch {a} vs {ra}");
+    assert!((a / ra - 1.0).abs() <= 0.1, "pitch {a} vs {ra}");
 }

@@ -71,25 +71,20 @@ pub struct TrainingOptions {
     /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
     pub criterion: Criterion,
     /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]), empty for
-    /// none; default (`None`) [`default_lag_poles`] of the form.
+    /// none; default (`None`) [`DEFAULT_LAG_POLES`].
     pub lag_poles: Option<Vec<f64>>,
 }
 
-/// The lag-state poles a form is trained with by default. Superposed: one, at K = 0.45,
-/// chosen from the sampling study (two seeds of 30 samplings, 0 / 1 / 5 % noise) and the
+/// The lag-state poles both forms are trained with by default: one, at K = 0.45, chosen
+/// from the sampling study (two seeds of 30 samplings, 0 / 1 / 5 % noise) and the
 /// non-linear plate against none, 0.2, 0.3 and the pair 0.15 / 0.45 (BENCHMARKS.md,
 /// "Lag-state inputs in the service"): a memory is what a network of the instantaneous
 /// motion lacks to represent frequency-dependent aerodynamics, and one pole did best in
 /// the time domain, whose histories meet states the records do not hold (fewer inputs to
-/// extrapolate in). Coupled: none, because its selection is not yet right for the wider
-/// inputs (with lags the saturated plate's coupled onset was 1.6-1.8 % late and its
-/// derivatives lost the flutter the section has; BENCHMARKS.md).
-pub fn default_lag_poles(form: FormChoice) -> Vec<f64> {
-    match form {
-        FormChoice::Superposed => vec![0.45],
-        FormChoice::Coupled => Vec::new(),
-    }
-}
+/// extrapolate in). The coupled form has had it since 2026-12-21: on the saturated plate
+/// its onset moved from 4.4 % early to 0.6 % late and its limit cycles to within 13 %
+/// (BENCHMARKS.md, "The coupled form's default: one pole at 0.45").
+pub const DEFAULT_LAG_POLES: &[f64] = &[0.45];
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
 /// for the cross-validation, and the chosen networks are then fitted on every row (at
@@ -181,7 +176,7 @@ pub fn train(
         (None, Some(_)) => FormChoice::Coupled,
         (None, None) => FormChoice::Superposed,
     };
-    let poles = (options.lag_poles.clone()).unwrap_or_else(|| default_lag_poles(form));
+    let poles = (options.lag_poles.clone()).unwrap_or_else(|| DEFAULT_LAG_POLES.to_vec());
     let memory = Memory::new(poles)?;
     let sampling = &options.sampling;
     let heave = motion_domain(section, &records, Motion::Heave, sampling)?;
