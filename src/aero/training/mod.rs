@@ -82,8 +82,9 @@ pub struct TrainingOptions {
 /// motion lacks to represent frequency-dependent aerodynamics, and one pole did best in
 /// the time domain, whose histories meet states the records do not hold (fewer inputs to
 /// extrapolate in). The coupled form has had it since 2026-12-21: on the saturated plate
-/// its onset moved from 4.4 % early to 0.6 % late and its limit cycles to within 13 %
-/// (BENCHMARKS.md, "The coupled form's default: one pole at 0.45").
+/// its onset moved from 4.4-4.7 % early to 0.5-1.0 % late, and its limit cycles at 1.08
+/// x the onset to within 7 % (BENCHMARKS.md, "The coupled form's default: one pole at
+/// 0.45").
 pub const DEFAULT_LAG_POLES: &[f64] = &[0.45];
 
 /// Most rows per motion the selection sees: larger sets are thinned by a whole stride
