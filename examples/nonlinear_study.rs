@@ -11,7 +11,8 @@
 //! onset searches' runs from pitch alone instead of in the frequency-domain flutter
 //! mode, as the flutter route starts them; NL_LAG_POLES, comma-separated poles of
 //! lag-state inputs, empty for none, default the training's; NL_LAMBDA_GRID,
-//! comma-separated).
+//! comma-separated; NL_PITCH_DEG, the records' pitch amplitudes in degrees,
+//! comma-separated, default the section's records').
 
 use aeroelm::aero::derivatives::{DerivativeTable, extract, flutter_grid};
 use aeroelm::aero::model::SectionModel;
@@ -53,6 +54,11 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(10);
+    if let Ok(v) = std::env::var("NL_PITCH_DEG") {
+        spec.plate.pitch_amplitudes = (v.split(','))
+            .map(|x| x.trim().parse::<f64>().expect("NL_PITCH_DEG").to_radians())
+            .collect();
+    }
     spec.plate.reduced_velocities = (0..count)
         .map(|i| 2.0 + (vr_max - 2.0) * i as f64 / (count - 1) as f64)
         .collect();
@@ -99,8 +105,9 @@ fn main() {
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();
         let sel: Vec<_> = (model.form.networks().iter())
             .map(|(name, n)| {
-                let r = n.selection.as_ref().map(|r| &r.targets[0]);
-                (name.to_string(), r.map(|t| (t.neurons, t.regularization)))
+                let r = n.selection.as_ref().map(|r| &r.targets);
+                let cells = r.map(|t| t.iter().map(|t| (t.neurons, t.regularization)));
+                (name.to_string(), cells.map(Vec::from_iter))
             })
             .collect();
         println!(
