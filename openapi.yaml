@@ -1262,24 +1262,32 @@ components:
       required:
       - neurons
       - regularization
+      - members
       properties:
+        members:
+          type: array
+          items:
+            $ref: '#/components/schemas/MemberFit'
+          description: Every ensemble member's neurons and lambda, the first member's first.
         neurons:
           type: integer
-          description: Hidden neurons.
+          description: Hidden neurons of the first member.
           minimum: 0
         regularization:
           type: number
           format: double
           description: |-
-            Tikhonov lambda of the deployed networks: the selection's, times
-            sqrt(rows / selection rows) when the selection saw thinned rows (the same
-            regularisation per row; `selection` shows the chosen cell).
+            Tikhonov lambda of the first member: the selection's, times sqrt(rows / selection
+            rows) when the selection saw thinned rows (the same regularisation per row;
+            `selection` shows the chosen cell).
         validation_mse:
           type:
           - number
           - 'null'
           format: double
-          description: Mean validation MSE of the standardised target (absent when not cross-validated).
+          description: |-
+            Mean validation MSE of the standardised target at the chosen cell (absent when
+            not cross-validated).
     DerivativeBands:
       type: object
       description: The 90 % bands of the eight derivatives, calibrated on held-out record groups.
@@ -2295,6 +2303,21 @@ components:
           items:
             type: string
           description: Speeds that did not settle, and why.
+    MemberFit:
+      type: object
+      description: One ensemble member's network of a component.
+      required:
+      - neurons
+      - regularization
+      properties:
+        neurons:
+          type: integer
+          description: Hidden neurons.
+          minimum: 0
+        regularization:
+          type: number
+          format: double
+          description: Tikhonov lambda (as deployed, see [`ComponentSummary::regularization`]).
     Method:
       type: string
       description: Flutter method.
@@ -3473,8 +3496,11 @@ components:
           - integer
           - 'null'
           description: |-
-            Networks per motion differing by seed, 1..=32 (default 1); the model predicts
-            their mean.
+            Networks per motion, 1..=32 (default 2); the model predicts their mean. After a
+            selection, member k takes each component's k-th (neurons, lambda) cell by the
+            selection's rule (member 0 the chosen one) on its own seed, and the bands are
+            calibrated on the ensemble; with fixed neurons and lambda, the members differ by
+            seed alone.
           minimum: 0
         features:
           oneOf:

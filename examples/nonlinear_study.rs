@@ -11,7 +11,8 @@
 //! onset searches' runs from pitch alone instead of in the frequency-domain flutter
 //! mode, as the flutter route starts them; NL_LAG_POLES, comma-separated poles of
 //! lag-state inputs, empty for none, default the training's; NL_LAMBDA_GRID,
-//! comma-separated; NL_PITCH_DEG, the records' pitch amplitudes in degrees,
+//! comma-separated; NL_ENSEMBLE, the members, default the training's; NL_PITCH_DEG, the
+//! records' pitch amplitudes in degrees,
 //! comma-separated, default the section's records').
 
 use aeroelm::aero::derivatives::{DerivativeTable, extract, flutter_grid};
@@ -20,7 +21,7 @@ use aeroelm::aero::nonlinear_plate::{NonlinearPlate, NonlinearPlateRecords};
 use aeroelm::aero::records::Motion;
 use aeroelm::aero::study::{BandPoint, band_coverage, band_points, median_p90};
 use aeroelm::aero::theodorsen::Derivatives;
-use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
+use aeroelm::aero::training::{Choice, DEFAULT_ENSEMBLE, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
@@ -100,6 +101,8 @@ fn main() {
             },
             regularization_grid: list("NL_LAMBDA_GRID"),
             lag_poles: list("NL_LAG_POLES"),
+            ensemble: std::env::var("NL_ENSEMBLE")
+                .map_or(DEFAULT_ENSEMBLE, |v| v.parse().expect("NL_ENSEMBLE")),
             ..TrainingOptions::default()
         };
         let model = train(&plate.section, &recs, &opts, Control::none(), Par::rayon(0)).unwrap();

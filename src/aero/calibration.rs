@@ -1,7 +1,8 @@
 //! Calibrated bands on the derivatives, from held-out record groups.
 //!
-//! For each fold of the grouped cross-validation, a network with the selection's choices
-//! is fitted without the fold's groups, and its derivatives at each held-out group's
+//! For each fold of the grouped cross-validation, the ensemble the model deploys (each
+//! member's cell and seed) is fitted without the fold's groups, and its derivatives (the
+//! members' mean) at each held-out group's
 //! reduced velocity and at the reference amplitude a_ref, the middle of the trained
 //! ones, are compared with what the group's records say there: each record's own
 //! least-squares fit of Scanlan's model, interpolated linearly in amplitude between the
@@ -121,8 +122,10 @@ pub struct CalibrationInput<'a> {
     pub train_only: &'a [usize],
     /// Folds (at most the held-out groups).
     pub folds: usize,
-    /// The selection's choices (its seed also draws the folds).
-    pub choices: Choices<'a>,
+    /// Each ensemble member's choices, member 0's first (its seed, the training's, also
+    /// draws the folds): a fold's network is the ensemble the model deploys, without the
+    /// fold's groups.
+    pub members: &'a [Choices<'a>],
     /// Chord B (m).
     pub width: f64,
     /// The motions to calibrate.
@@ -142,19 +145,27 @@ pub fn calibrate(
     par: Par,
 ) -> Result<Vec<Calibration>, ElmError> {
     let data = input.data;
-    let seed = input.choices.seed;
-    let fold_of_row = assign_folds(data.groups(), input.folds, seed, input.train_only)?;
+    let Some(first) = input.members.first() else {
+        return Err(ElmError::Empty {
+            what: "ensemble members of the band calibration",
+        });
+    };
+    let fold_of_row = assign_folds(data.groups(), input.folds, first.seed, input.train_only)?;
     let b = input.width;
-    let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
+    // The fold ensembles' derivatives of each measure (each group is held out by one
+    // fold): harmonic_fit is linear in the forces, so the members' mean of derivatives is
+    // the derivatives of the ensemble's mean forces.
+    let mut derivatives: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
+    let share = 1.0 / input.members.len() as f64;
     let mut scratch = Scratch::default();
     let mut x = vec![0.0; data.inputs().ncols()];
-    let score_fold = |k: usize, elm: Elm| {
+    let mut score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
         let held = held_groups(data.groups(), &held_rows);
-        let held_measures =
-            (input.measures.iter()).filter(|m| held.binary_search(&m.group).is_ok());
-        for m in held_measures {
+        let held_measures = (input.measures.iter().enumerate())
+            .filter(|(_, m)| held.binary_search(&m.group).is_ok());
+        for (i, m) in held_measures {
             let s = &input.scored[m.scored];
             let v_r = input.group_reduced_velocity[m.group];
             let scale = if s.motion == Motion::Heave { b } else { 1.0 };
@@ -169,10 +180,9 @@ pub fn calibrate(
             };
             let amp = m.amplitude * scale;
             let (fold, _) = harmonic_fit(&mut forces, input.memory, s.motion, b, u, v_r, amp);
-            let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
+            let sum = derivatives[i].get_or_insert([0.0; 4]);
             for j in 0..4 {
-                let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
-                scores[m.scored][j].push(e);
+                sum[j] += share * fold[j];
             }
         }
         Ok(())
@@ -182,7 +192,18 @@ pub fn calibrate(
         fold_of_row: &fold_of_row,
         folds: input.folds,
     };
-    fold_members(data, split, input.choices, control, par, score_fold)?;
+    for &choices in input.members {
+        fold_members(data, split, choices, control, par, &mut score_fold)?;
+    }
+    let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
+    for (m, d) in input.measures.iter().zip(&derivatives) {
+        let Some(fold) = d else { continue };
+        let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
+        for j in 0..4 {
+            let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
+            scores[m.scored][j].push(e);
+        }
+    }
     input
         .scored
         .iter()

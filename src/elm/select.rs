@@ -32,10 +32,12 @@ use faer::{Mat, Par};
 
 mod folds;
 mod params;
+mod ranked;
 mod refit;
 
 use folds::{FoldFactors, fold_errors, probed};
 pub use params::{DEFAULT_NEURONS, SelectionParams, default_regularization_grid};
+pub use ranked::ranked_cell;
 use refit::refit;
 pub use refit::{Choices, FoldRows, fold_members, member_targets, refit_member};
 

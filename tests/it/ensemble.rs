@@ -102,6 +102,59 @@ fn an_ensemble_survives_the_model_file() {
     assert_eq!(back, stored);
 }
 
+/// After a selection, member k sits on each component's k-th cell by the selection's rule
+/// (member 0 on the chosen one), on its own seed.
+#[test]
+fn members_after_a_selection_take_the_rules_next_cells() {
+    let spec = paper_sampling();
+    let opts = TrainingOptions {
+        ensemble: 3,
+        neuron_grid: Some(vec![20, 50, 100]),
+        sampling: Sampling {
+            cycles: Some(1),
+            ..Sampling::default()
+        },
+        ..TrainingOptions::default()
+    };
+    let m = train(
+        &spec.section(),
+        &spec.generate().unwrap(),
+        &opts,
+        Control::none(),
+        Par::Seq,
+    )
+    .unwrap();
+    for (name, n) in m.form.networks() {
+        let report = n.selection.as_ref().expect("selected");
+        for (k, member) in n.members.iter().enumerate() {
+            let cells = aeroelm::elm::select::ranked_cell(report, k);
+            for (fit, cell) in member.fits.iter().zip(&cells) {
+                // Not thinned (200 rows): the cell's lambda as the selection scored it.
+                assert_eq!(
+                    (fit.neurons, fit.regularization),
+                    (cell.neurons, cell.regularization),
+                    "{name} member {k}"
+                );
+            }
+        }
+        let chosen: Vec<_> = (report.targets.iter())
+            .map(|t| (t.neurons, t.regularization))
+            .collect();
+        let first: Vec<_> = (n.members[0].fits.iter())
+            .map(|f| (f.neurons, f.regularization))
+            .collect();
+        assert_eq!(first, chosen, "{name}: member 0 is the selection's choice");
+        let second: Vec<_> = (n.members[1].fits.iter())
+            .map(|f| (f.neurons, f.regularization))
+            .collect();
+        assert_ne!(second, chosen, "{name}: member 1 is on other cells");
+        assert_ne!(
+            n.members[0].hidden, n.members[1].hidden,
+            "{name}: other seed"
+        );
+    }
+}
+
 #[test]
 fn records_of_one_amplitude_warn_in_the_time_domain() {
     use aeroelm::dynamics::search::{SearchOptions, time_domain_search};

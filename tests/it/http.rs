@@ -20,6 +20,13 @@ fn reads_and_analyses_on_the_bundled_model() {
             .unwrap()
             >= 10
     );
+    // The bundled model is the default training: two members, the first on the chosen cell.
+    let summary = &list["models"][0];
+    assert_eq!(summary["ensemble"], 2);
+    let cm_a = &summary["components"]["cm_a"];
+    assert_eq!(cm_a["members"].as_array().unwrap().len(), 2);
+    assert_eq!(cm_a["members"][0]["neurons"], cm_a["neurons"]);
+    assert_eq!(cm_a["members"][0]["regularization"], cm_a["regularization"]);
 
     // Prediction equals the domain's, bit for bit.
     let heave: Vec<f64> = (0..64).map(|i| 0.5 * (i as f64 * 0.3).sin()).collect();

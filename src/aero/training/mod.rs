@@ -57,8 +57,10 @@ pub struct TrainingOptions {
     pub regularization_grid: Option<Vec<f64>>,
     /// Sampling of the records.
     pub sampling: Sampling,
-    /// Networks per motion that differ by seed (same hyper-parameters); the model
-    /// predicts their mean.
+    /// Networks per motion; the model predicts their mean. After a selection, member k
+    /// takes each target's k-th cell by the selection's rule
+    /// ([`crate::elm::select::ranked_cell`]: member 0 the chosen one) on its own seed
+    /// ([`member_seed`]); with fixed hyper-parameters, the members differ by seed alone.
     pub ensemble: usize,
     /// The selection rule's equivalence tolerance (default:
     /// [`crate::elm::SelectionParams::default_for`]).
@@ -102,6 +104,13 @@ pub const SELECTION_ROWS: usize = 8_000;
 /// selection.
 pub const CALIBRATION_FOLDS: usize = 10;
 
+/// Members of an ensemble by default: two, each on its own cell of the selection's grid
+/// and its own seed. In the sampling study (seed 2026, noise-free) two members cut the 90th
+/// percentile of the samplings' worst transfer-function error from 4.5 to 3.1 % (four:
+/// 3.4 %, eight: 3.3 %) and a second member costs about a fifth of the default training
+/// at 48,000 rows (BENCHMARKS.md, "Ensembles over the selection's cells").
+pub const DEFAULT_ENSEMBLE: usize = 2;
+
 /// Most members of an ensemble.
 pub const MAX_ENSEMBLE: usize = 32;
 
@@ -122,7 +131,7 @@ impl Default for TrainingOptions {
             neuron_grid: None,
             regularization_grid: None,
             sampling: Sampling::default(),
-            ensemble: 1,
+            ensemble: DEFAULT_ENSEMBLE,
             tolerance: None,
             features: Features::Plain,
             criterion: Criterion::Sum,

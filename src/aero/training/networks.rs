@@ -49,8 +49,8 @@ struct Selected {
     rows: Vec<usize>,
     /// What each group's records say, shared by the probe and the calibration.
     measures: Vec<GroupMeasure>,
-    /// The choices at every row's regularisation ([`elm::select::member_targets`]).
-    member_targets: Vec<TargetGrid>,
+    /// Each member's cells, on the selection's rows ([`elm::select::ranked_cell`]).
+    cells: Vec<Vec<TargetGrid>>,
 }
 
 /// A network's ensemble: the selection (on at most [`SELECTION_ROWS`] rows) or the fixed
@@ -138,15 +138,15 @@ pub(super) fn train_networks(
             let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
-            // Thinned: the selection's own refit saw a subset; every member is refitted,
-            // at the selection's regularisation per row.
-            let targets = elm::select::member_targets(&report.targets, thin.len(), x.nrows());
+            let cells = (0..options.ensemble)
+                .map(|k| elm::select::ranked_cell(&report, k))
+                .collect();
             let selected = Selected {
                 report,
                 train_only: p.train_only,
                 rows: thin,
                 measures,
-                member_targets: targets,
+                cells,
             };
             ((stride == 1).then_some(elm), Some(selected))
         }
@@ -161,11 +161,9 @@ pub(super) fn train_networks(
                 group_reduced_velocity,
                 train_only: &sel.train_only,
                 folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - sel.train_only.len()),
-                choices: elm::select::Choices {
-                    targets: &sel.report.targets,
-                    seed: options.seed,
-                    features: options.features,
-                },
+                members: &(sel.cells.iter().enumerate())
+                    .map(|(k, cells)| choices(cells, k, options))
+                    .collect::<Vec<_>>(),
                 scored: &scored,
                 rows: &sel.rows,
                 memory,
@@ -180,22 +178,19 @@ pub(super) fn train_networks(
     let mut members = Vec::with_capacity(options.ensemble);
     members.extend(first);
     for k in members.len()..options.ensemble {
-        let seed = member_seed(options.seed, k);
         let member = match &selection {
             Some(sel) => {
-                let choices = elm::select::Choices {
-                    targets: &sel.member_targets,
-                    seed,
-                    features: options.features,
-                };
-                elm::select::refit_member(&data, choices, ctl, par)
+                // Thinned: the selection saw a subset; a member on every row takes its
+                // cell's regularisation per row.
+                let targets = elm::select::member_targets(&sel.cells[k], sel.rows.len(), x.nrows());
+                elm::select::refit_member(&data, choices(&targets, k, options), ctl, par)
             }
             None => {
                 let fit = &members[0].fits[0];
                 let p = FitParams {
                     neurons: fit.neurons,
                     regularization: fit.regularization,
-                    seed,
+                    seed: member_seed(options.seed, k),
                     features: options.features,
                 };
                 elm::fit_with(&data, &p, elm::PathChoice::Auto, ctl, par)
@@ -212,4 +207,17 @@ pub(super) fn train_networks(
         feature_max,
     };
     Ok((networks, calibration))
+}
+
+/// Ensemble member `k`'s choices: `cells` on the member's seed.
+fn choices<'a>(
+    cells: &'a [TargetGrid],
+    k: usize,
+    options: &TrainingOptions,
+) -> elm::select::Choices<'a> {
+    elm::select::Choices {
+        targets: cells,
+        seed: member_seed(options.seed, k),
+        features: options.features,
+    }
 }

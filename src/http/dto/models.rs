@@ -14,15 +14,27 @@ use utoipa::ToSchema;
 /// One component (target) of a motion model.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ComponentSummary {
-    /// Hidden neurons.
+    /// Hidden neurons of the first member.
     pub neurons: usize,
-    /// Tikhonov lambda of the deployed networks: the selection's, times
-    /// sqrt(rows / selection rows) when the selection saw thinned rows (the same
-    /// regularisation per row; `selection` shows the chosen cell).
+    /// Tikhonov lambda of the first member: the selection's, times sqrt(rows / selection
+    /// rows) when the selection saw thinned rows (the same regularisation per row;
+    /// `selection` shows the chosen cell).
     pub regularization: f64,
-    /// Mean validation MSE of the standardised target (absent when not cross-validated).
+    /// Mean validation MSE of the standardised target at the chosen cell (absent when
+    /// not cross-validated).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub validation_mse: Option<f64>,
+    /// Every ensemble member's neurons and lambda, the first member's first.
+    pub members: Vec<MemberFit>,
+}
+
+/// One ensemble member's network of a component.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct MemberFit {
+    /// Hidden neurons.
+    pub neurons: usize,
+    /// Tikhonov lambda (as deployed, see [`ComponentSummary::regularization`]).
+    pub regularization: f64,
 }
 
 /// The four components.
@@ -210,6 +222,12 @@ fn component(n: &Networks, j: usize) -> ComponentSummary {
         neurons: fit.neurons,
         regularization: fit.regularization,
         validation_mse: n.selection.as_ref().map(|s| s.targets[j].validation_mse),
+        members: (n.members.iter())
+            .map(|m| MemberFit {
+                neurons: m.fits[j].neurons,
+                regularization: m.fits[j].regularization,
+            })
+            .collect(),
     }
 }
 

@@ -214,8 +214,11 @@ pub struct TrainingDto {
     pub cycles: Option<usize>,
     /// Cycles to skip at the start.
     pub skip_cycles: Option<usize>,
-    /// Networks per motion differing by seed, 1..=32 (default 1); the model predicts
-    /// their mean.
+    /// Networks per motion, 1..=32 (default 2); the model predicts their mean. After a
+    /// selection, member k takes each component's k-th (neurons, lambda) cell by the
+    /// selection's rule (member 0 the chosen one) on its own seed, and the bands are
+    /// calibrated on the ensemble; with fixed neurons and lambda, the members differ by
+    /// seed alone.
     pub ensemble: Option<usize>,
     /// `superposed` (a network per motion, forces added) or `coupled` (one network on
     /// both motions); default coupled when any record is coupled, else superposed.
