@@ -52,13 +52,14 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     })
 }
 
-/// Measured on the bundled model (one lag pole) at its time-domain U_cr (started in the
+/// Measured on the one-member bundled model (one lag pole) at its time-domain U_cr (started in the
 /// mode, 79.10 m/s; flutter periods 4-30): started in the mode (|h / a| = 22.3 m/rad), each
 /// period's heave-to-pitch peak ratio stays at +1.8-2.1 % of the mode's and its pitch peak
 /// within 0.991-0.999 of the start's; from pitch alone the ratio is near the mode's as well (the
 /// heave mode has decayed by then), but the pitch has settled at 0.86-0.91 of the start: the
 /// rest went into the heave mode, and the run reads the model at an amplitude nobody asked
-/// for. The mode start's frequency is the frequency domain's within 0.09 % (0.18961 against 0.18944 Hz; asserted: the
+/// for. The mode start's frequency is the frequency domain's within 0.09 % (0.18961 against 0.18944 Hz;
+/// the two-member bundled model of 2026-12-21: 0.18989 against 0.18980 Hz, 0.05 %; asserted: the
 /// issue's 0.3 %).
 #[test]
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
