@@ -1,7 +1,8 @@
 //! The cells of a selection's grid in the order its rule prefers them: the chosen cell
-//! first, then the rest by ascending criterion. Ensemble members may each take the next
-//! cell (`member`'s), so that the ensemble's mean does not hinge on one cell of a grid whose
-//! score is flat near its optimum.
+//! first, then the rest by ascending criterion. Ensemble member k takes the k-th, so
+//! that the ensemble's mean does not hinge on one cell of a grid whose score is flat near
+//! its optimum (where which cell wins moves what the score does not weigh: BENCHMARKS.md,
+//! "Members over the selection's cells").
 
 use super::{SelectionReport, TargetGrid};
 

@@ -1,6 +1,6 @@
 //! Networks with a selection's choices (each target's neurons and lambda): the final
-//! model from the selection's full-data factor, another seed's ensemble member on every
-//! row, and the band calibration's fold networks.
+//! model from the selection's full-data factor, an ensemble member (its own cells and
+//! seed) on every row, and the band calibration's fold networks.
 //!
 //! A member and the fold networks take the Gram path where every target's lambda is
 //! [`gram_is_safe`] for its count and the rows: it costs half the QR's flops and, for the
