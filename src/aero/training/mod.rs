@@ -85,7 +85,8 @@ pub struct TrainingOptions {
 /// the time domain, whose histories meet states the records do not hold (fewer inputs to
 /// extrapolate in). The coupled form has had it since 2026-12-21: on the saturated plate
 /// its onset moved from 4.4-4.7 % early to 0.5-1.0 % late, and its limit cycles at 1.08
-/// x the onset to within 7 % (BENCHMARKS.md, "The coupled form's default: one pole at
+/// x the onset to within 7 % (with the two-member default since: 0.1-1.2 % late, within
+/// 9 %; BENCHMARKS.md, "The coupled form's default: one pole at
 /// 0.45").
 pub const DEFAULT_LAG_POLES: &[f64] = &[0.45];
 
