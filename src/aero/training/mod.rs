@@ -106,10 +106,11 @@ pub const SELECTION_ROWS: usize = 8_000;
 pub const CALIBRATION_FOLDS: usize = 10;
 
 /// Members of an ensemble by default: two, each on its own cell of the selection's grid
-/// and its own seed. In the sampling study (seed 2026, noise-free) two members cut the 90th
-/// percentile of the samplings' worst transfer-function error from 4.5 to 3.1 % (four:
-/// 3.4 %, eight: 3.3 %) and a second member costs about a fifth of the default training
-/// at 48,000 rows (BENCHMARKS.md, "Ensembles over the selection's cells").
+/// and its own seed. In the sampling study (noise-free) two members cut the 90th
+/// percentile of the samplings' worst transfer-function error from 4.5 to 3.1 % (seed
+/// 2026; four: 3.4 %, eight: 3.3 %) and from 5.0 to 3.6 % (seed 2027), and a second
+/// member costs about a fifth of the default training at 48,000 rows (BENCHMARKS.md,
+/// "Members over the selection's cells; the default, two").
 pub const DEFAULT_ENSEMBLE: usize = 2;
 
 /// Most members of an ensemble.
