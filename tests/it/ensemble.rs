@@ -28,7 +28,6 @@ fn paper_sampling() -> FlatPlateRecords {
 }
 
 fn model(seed: u64, ensemble: usize) -> SectionModel {
-    let spec = paper_sampling();
     let opts = TrainingOptions {
         neurons: Choice::Fixed(210),
         regularization: Choice::Fixed(1e-3),
@@ -41,14 +40,25 @@ fn model(seed: u64, ensemble: usize) -> SectionModel {
         lag_poles: Some(Vec::new()),
         ..TrainingOptions::default()
     };
+    trained(&opts)
+}
+
+/// The paper's sampling trained with `opts`.
+fn trained(opts: &TrainingOptions) -> SectionModel {
+    let spec = paper_sampling();
     train(
         &spec.section(),
         &spec.generate().unwrap(),
-        &opts,
+        opts,
         Control::none(),
         Par::Seq,
     )
     .unwrap()
+}
+
+/// Each target's (neurons, lambda) of a network.
+fn cells_of(fits: &[aeroelm::elm::TargetFit]) -> Vec<(usize, f64)> {
+    fits.iter().map(|f| (f.neurons, f.regularization)).collect()
 }
 
 /// Median and max transfer-function error against Theodorsen on v_r 2.5..15.5.
@@ -106,7 +116,6 @@ fn an_ensemble_survives_the_model_file() {
 /// (member 0 on the chosen one), on its own seed.
 #[test]
 fn members_after_a_selection_take_the_rules_next_cells() {
-    let spec = paper_sampling();
     let opts = TrainingOptions {
         ensemble: 3,
         neuron_grid: Some(vec![20, 50, 100]),
@@ -116,14 +125,7 @@ fn members_after_a_selection_take_the_rules_next_cells() {
         },
         ..TrainingOptions::default()
     };
-    let m = train(
-        &spec.section(),
-        &spec.generate().unwrap(),
-        &opts,
-        Control::none(),
-        Par::Seq,
-    )
-    .unwrap();
+    let m = trained(&opts);
     for (name, n) in m.form.networks() {
         let report = n.selection.as_ref().expect("selected");
         for (k, member) in n.members.iter().enumerate() {
@@ -140,13 +142,9 @@ fn members_after_a_selection_take_the_rules_next_cells() {
         let chosen: Vec<_> = (report.targets.iter())
             .map(|t| (t.neurons, t.regularization))
             .collect();
-        let first: Vec<_> = (n.members[0].fits.iter())
-            .map(|f| (f.neurons, f.regularization))
-            .collect();
+        let first = cells_of(&n.members[0].fits);
         assert_eq!(first, chosen, "{name}: member 0 is the selection's choice");
-        let second: Vec<_> = (n.members[1].fits.iter())
-            .map(|f| (f.neurons, f.regularization))
-            .collect();
+        let second = cells_of(&n.members[1].fits);
         assert_ne!(second, chosen, "{name}: member 1 is on other cells");
         assert_ne!(
             n.members[0].hidden, n.members[1].hidden,
