@@ -145,9 +145,9 @@ fn bands(model: &SectionModel, spec: &NonlinearPlateRecords) {
             }
             oracle.push(v_r, &d);
         }
-        let [inside, ratio] = band_coverage(&ex.table, &bands, &oracle);
         // The model's error and the band's half-width relative to the oracle, per point.
         let points = band_points(&ex.table, &bands, &oracle);
+        let [inside, ratio] = band_coverage(&points);
         let relative = |f: fn(&BandPoint) -> f64| {
             median_p90(
                 &points

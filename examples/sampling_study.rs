@@ -12,7 +12,8 @@
 //! default), `STUDY_HOMOGENEOUS` (1: homogeneous hidden features instead of the default plain ones),
 //! `STUDY_LAG_POLES` (comma-separated poles of lag-state inputs, empty for none; default the
 //! training's), `STUDY_TIME_DOMAIN` (1; 0 skips it), `STUDY_PAPER` (1: the paper's sampling alone),
-//! `STUDY_ONLY` (comma-separated case indices: those cases alone),
+//! `STUDY_ONLY` (comma-separated case indices: those cases alone), `STUDY_TRAINING_SEED`
+//! (the training's seed, default the training's 0; the family's own seed is `STUDY_SEED`),
 //! `STUDY_CACHE` (a folder for the trained models), `STUDY_MODE_START` (0: the time
 //! domain's runs from pitch alone instead of in the frequency-domain flutter mode, as the
 //! flutter route starts them).
@@ -50,6 +51,9 @@ struct Scores {
     coverage: f64,
     /// Median band half-width over median absolute error.
     width_ratio: f64,
+    /// Points outside the band and all points, in the inner 80 % of the trained range
+    /// and in its outer 20 % ([`study::range_position`] below and above 0.8).
+    outside: [[usize; 2]; 2],
     /// FD relative errors [U, f].
     fd: Vec<[f64; 2]>,
     /// FD: oracle U inside the interval; interval half-width relative to U.
@@ -71,14 +75,21 @@ fn truncated(model: &SectionModel, members: usize) -> SectionModel {
     m
 }
 
-fn band_scores(model: &SectionModel, grid: &[f64]) -> (f64, f64) {
+fn band_scores(model: &SectionModel, grid: &[f64], range: [f64; 2]) -> (f64, f64, [[usize; 2]; 2]) {
     let ex = extract(model, grid, None, None, Control::none()).expect("extraction");
     let oracle = DerivativeTable::flat_plate(grid).expect("oracle");
     let Some(b) = ex.bands else {
-        return (f64::NAN, f64::NAN);
+        return (f64::NAN, f64::NAN, [[0; 2]; 2]);
     };
-    let [coverage, ratio] = study::band_coverage(&ex.table, &b, &oracle);
-    (coverage, ratio)
+    let points = study::band_points(&ex.table, &b, &oracle);
+    let [coverage, ratio] = study::band_coverage(&points);
+    let mut outside = [[0; 2]; 2];
+    for p in points {
+        let outer = usize::from(study::range_position(p.reduced_velocity, range) >= 0.8);
+        outside[outer][0] += usize::from(!p.inside);
+        outside[outer][1] += 1;
+    }
+    (coverage, ratio, outside)
 }
 
 /// Trains the case's model, or reads it from `STUDY_CACHE` (a folder) when a previous run
@@ -107,7 +118,7 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
         "case"
     };
     let file = std::path::Path::new(&dir).join(format!(
-        "{family}-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}{}.aeroelm",
+        "{family}-{seed}-{}-{}-e{}-t{:?}-k{}-{:?}-{:?}{}{}.aeroelm",
         case.index,
         case.noise,
         options.ensemble,
@@ -119,7 +130,12 @@ fn trained(case: &StudyCase, options: &TrainingOptions, seed: u64) -> SectionMod
             .unwrap_or_else(|| DEFAULT_LAG_POLES.to_vec())
             .iter()
             .map(|p| format!("-lag{p}"))
-            .collect::<String>()
+            .collect::<String>(),
+        // The default seed's files keep their names from before the option.
+        match options.seed {
+            0 => String::new(),
+            s => format!("-s{s}"),
+        }
     ));
     if let Ok(bytes) = std::fs::read(&file) {
         return decode(&bytes).expect("cached study model").model;
@@ -169,7 +185,7 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 let ex = extract(&model, &grid, Some(h), Some(a), Control::none());
                 study::tf_error(&ex.expect("extraction").table)
             });
-            (s.coverage, s.width_ratio) = band_scores(&model, &grid);
+            (s.coverage, s.width_ratio, s.outside) = band_scores(&model, &grid, case.range());
             let ex =
                 extract(&model, &flutter_grid, None, None, Control::none()).expect("extraction");
             for st in study::structures() {
@@ -260,6 +276,17 @@ fn report(label: &str, scores: &[&Scores]) {
         100.0 * cov.iter().copied().fold(1.0, f64::min),
         study::median_p90(&col(&|s| vec![s.width_ratio]))[0]
     );
+    let outside = |outer: usize| {
+        let [out, all] = (scores.iter()).fold([0, 0], |[o, a], s| {
+            [o + s.outside[outer][0], a + s.outside[outer][1]]
+        });
+        100.0 * out as f64 / all.max(1) as f64
+    };
+    println!(
+        "outside the band: {:.1} % of the points in the inner 80 % of the trained range, {:.1} % in its outer 20 %",
+        outside(0),
+        outside(1)
+    );
     println!(
         "|U_cr| FD: {}",
         pct(study::median_p90(&col(&|s| s
@@ -309,6 +336,7 @@ fn main() {
     let time_domain = env("STUDY_TIME_DOMAIN", 1) == 1;
     let mut options = TrainingOptions::default();
     options.ensemble = env("STUDY_ENSEMBLE", options.ensemble);
+    options.seed = env("STUDY_TRAINING_SEED", options.seed);
     options.folds = env("STUDY_FOLDS", options.folds);
     options.criterion = match env("STUDY_CRITERION", "both".to_string()).as_str() {
         "forces" => Criterion::Mse,

@@ -222,6 +222,8 @@ pub fn score(model: &SectionModel, grid: &[f64]) -> Result<(DerivativeTable, [f6
 /// One (v_r, derivative) point of a table with bands, against an oracle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BandPoint {
+    /// Its reduced velocity.
+    pub reduced_velocity: f64,
     /// The oracle's value.
     pub oracle: f64,
     /// |table - oracle|.
@@ -249,6 +251,7 @@ pub fn band_points(
     for ((((_, v), (_, lo)), (_, hi)), (_, o)) in columns {
         for i in 0..v.len() {
             points.push(BandPoint {
+                reduced_velocity: table.reduced_velocity[i],
                 oracle: o[i],
                 error: (v[i] - o[i]).abs(),
                 half_width: 0.5 * (hi[i] - lo[i]),
@@ -259,11 +262,9 @@ pub fn band_points(
     points
 }
 
-/// How `bands` around `table` hold `oracle` (all on the same reduced velocities): the
-/// share of (v_r, derivative) points with the oracle inside, and the median half-width
-/// over the median absolute error of `table`.
-pub fn band_coverage(table: &DerivativeTable, bands: &Bands, oracle: &DerivativeTable) -> [f64; 2] {
-    let points = band_points(table, bands, oracle);
+/// How the bands of `points` ([`band_points`]) hold their oracle: the share of points
+/// with the oracle inside, and the median half-width over the median absolute error.
+pub fn band_coverage(points: &[BandPoint]) -> [f64; 2] {
     let inside = points.iter().filter(|p| p.inside).count();
     let median =
         |f: fn(&BandPoint) -> f64| median_p90(&points.iter().map(f).collect::<Vec<_>>())[0];
@@ -271,6 +272,14 @@ pub fn band_coverage(table: &DerivativeTable, bands: &Bands, oracle: &Derivative
         inside as f64 / points.len() as f64,
         median(|p| p.half_width) / median(|p| p.error),
     ]
+}
+
+/// Where `v_r` lies in the trained `range`: 0 at its middle, 1 at either end. The bands
+/// miss most in the outer fifth (BENCHMARKS.md, "Where the bands miss"), where the
+/// calibration has no held-out group: the range's end groups always train.
+pub fn range_position(v_r: f64, range: [f64; 2]) -> f64 {
+    let half = 0.5 * (range[1] - range[0]);
+    (v_r - 0.5 * (range[0] + range[1])).abs() / half.max(f64::MIN_POSITIVE)
 }
 
 /// The distribution summary the study reports: (median, 90th percentile) of `values`.
@@ -284,6 +293,16 @@ pub fn median_p90(values: &[f64]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_range_position_is_zero_at_the_middle_and_one_at_the_ends() {
+        let r = [2.0, 16.0];
+        assert_eq!(range_position(9.0, r), 0.0);
+        assert_eq!(range_position(2.0, r), 1.0);
+        assert_eq!(range_position(16.0, r), 1.0);
+        assert_eq!(range_position(12.5, r), 0.5);
+        assert_eq!(range_position(5.5, r), 0.5);
+    }
 
     #[test]
     fn the_family_is_seeded_and_inside_its_ranges() {

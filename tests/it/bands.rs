@@ -73,7 +73,7 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
             assert!(lo[i] <= v[i] && v[i] <= hi[i], "{name} at {v_r}");
         }
     }
-    let [coverage, _] = study::band_coverage(&ex.table, bands, &oracle);
+    let [coverage, _] = study::band_coverage(&study::band_points(&ex.table, bands, &oracle));
     assert!(coverage >= 0.85, "coverage {coverage}");
     // Flutter on the reference deck: the interval holds the model's U_cr, is at most
     // 5 % wide on a side, and holds Theodorsen's 79.08 m/s.
