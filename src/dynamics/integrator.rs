@@ -153,6 +153,11 @@ pub struct Integrator<'m> {
     pub a: [f64; 2],
     /// The acceleration one step back (the first guess's extrapolation).
     a_prev: [f64; 2],
+    /// Per motion, the amplitude it is read at throughout ([`Start::track`]).
+    track: [Option<f64>; 2],
+    /// The circular frequency a tracked motion's amplitude is measured at: the mode's,
+    /// else the structure's pitch frequency.
+    track_omega: f64,
     /// Evaluations of the model's forces so far (the cost of a run: each is one pass
     /// through the model's networks).
     pub evaluations: usize,
@@ -244,6 +249,8 @@ impl<'m> Integrator<'m> {
             v,
             a,
             a_prev: a,
+            track: start.track,
+            track_omega: if omega > 0.0 { omega } else { s.omega_a },
             evaluations,
         }
     }
@@ -305,6 +312,13 @@ impl<'m> Integrator<'m> {
         self.a = an;
         let state = |i: usize| [self.x[i], self.v[i], self.a[i]];
         self.aero.commit(state(0), state(1));
+        // A tracked motion's amplitude is its phase-plane radius at the run's frequency.
+        for (k, at) in self.track.into_iter().enumerate() {
+            let amplitude = self.x[k].hypot(self.v[k] / self.track_omega);
+            if let Some(at) = at.filter(|_| amplitude > 0.0) {
+                self.aero.gains[k] = at / amplitude;
+            }
+        }
         converged
     }
 

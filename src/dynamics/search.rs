@@ -8,7 +8,9 @@
 
 use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
 use super::structure::Modal;
-use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
+use super::time_domain::{
+    Simulation, SimulationOptions, mode_warnings, one_amplitude, simulate, tracked_amplitudes,
+};
 use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::model::SectionModel;
@@ -227,19 +229,28 @@ pub fn time_domain_search(
             ));
         }
     }
+    let tracked = tracked_amplitudes(model);
     for m in Motion::ALL {
-        let [lo, hi] = model.domain(m).amplitude;
-        // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A run starts
-        // reading it there (a superposed model's, `time_domain::reading_gain`), but its
-        // amplitude drifts off it as it grows or decays.
-        if hi <= 1.05 * lo {
-            warnings.push(format!(
-                "the {} records have one amplitude: a time-domain run that grows or decays \
-                 reads the model at others, where it is untested; prefer the frequency \
-                 domain or train on several amplitudes",
-                m.name()
-            ));
+        // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A
+        // superposed model's motion is read there throughout a run
+        // (`time_domain::tracked_amplitudes`); a coupled model's drifts off it as the run
+        // grows or decays.
+        if !one_amplitude(model.domain(m).amplitude) {
+            continue;
         }
+        let consequence = if tracked[m as usize].is_some() {
+            "the time domain reads that motion at it throughout a run, its forces scaled \
+             linearly in amplitude, as the frequency domain reads its derivatives; the model \
+             is untested at any other amplitude: where the two methods disagree, trust the \
+             frequency domain (the interval, when there is one, spans both)"
+        } else {
+            "a time-domain run that grows or decays reads the model at others, where it is \
+             untested; prefer the frequency domain or train on several amplitudes"
+        };
+        warnings.push(format!(
+            "the {} records have one amplitude: {consequence}",
+            m.name()
+        ));
     }
     let mut iterations: Vec<Iteration> = sims.iter().map(iteration).collect();
     iterations.sort_by(|p, q| p.wind_speed.total_cmp(&q.wind_speed));

@@ -184,6 +184,10 @@ pub struct Start {
     /// model reads them, its forces divided by after: 1, unless a superposed model's motion
     /// starts outside its trained amplitudes (see [`reading_gain`]).
     pub gains: [f64; 2],
+    /// Per motion, the amplitude a superposed model's motion trained on one amplitude is
+    /// read at throughout the run: its gain then follows the motion, the trained
+    /// amplitude over the motion's current one ([`tracked_amplitudes`]).
+    pub track: [Option<f64>; 2],
 }
 
 impl Start {
@@ -193,8 +197,30 @@ impl Start {
             displacement,
             velocity,
             gains: [1.0; 2],
+            track: [None; 2],
         }
     }
+}
+
+/// Whether trained amplitudes `[lo, hi]` are one amplitude (to 5 %): the network saw one
+/// motion ellipse per v_r and holds nothing on the motion's amplitude dependence.
+pub fn one_amplitude([lo, hi]: [f64; 2]) -> bool {
+    lo > 0.0 && hi <= 1.05 * lo
+}
+
+/// Per motion, the amplitude a flutter run of `model` reads it at throughout: a
+/// superposed model's motion trained on one amplitude is read there whatever the run's
+/// amplitude, its forces scaled linearly in it, as the frequency domain reads its
+/// derivatives. Read as it is, such a run left the trained amplitude as soon as it grew
+/// or decayed, and stopped 5 % above it: on the paper's sampling (one amplitude per
+/// motion) the time domain's U_cr spread over -6.3..+0.8 % across training seeds where
+/// the frequency domain's stayed within 1 % (BENCHMARKS.md). Coupled models, whose network
+/// reads both motions at once, are read as they are.
+pub fn tracked_amplitudes(model: &SectionModel) -> [Option<f64>; 2] {
+    Motion::ALL.map(|m| {
+        let range = model.domain(m).amplitude;
+        (model.reads_motions_apart() && one_amplitude(range)).then(|| 0.5 * (range[0] + range[1]))
+    })
 }
 
 /// The gain a flutter run reads a motion at whose start amplitude is `amplitude` and
@@ -236,6 +262,7 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
         let amplitudes = start_amplitudes(opts, start.displacement[1]);
         start.gains =
             Motion::ALL.map(|m| reading_gain(amplitudes[m as usize], model.domain(m).amplitude));
+        start.track = tracked_amplitudes(model);
     }
     start
 }
@@ -316,6 +343,9 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     let mut unconverged = 0;
     let mut left_domain = false;
     let mut done = 0;
+    // A tracked motion is read at its trained amplitude whatever its own: it can neither
+    // leave the trained amplitudes nor fall below them.
+    let [free_h, free_a] = start.track.map(|t| t.is_none());
     for n in 1..=steps {
         if !it.step() {
             unconverged += 1;
@@ -332,12 +362,16 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             peak_ln.push(e_prev.ln());
         }
         (e_prev2, e_prev) = (e_prev, e);
-        if (g[0] * x[0]).abs() > 1.05 * h_max || (g[1] * x[1]).abs() > 1.05 * a_max {
+        if (free_h && (g[0] * x[0]).abs() > 1.05 * h_max)
+            || (free_a && (g[1] * x[1]).abs() > 1.05 * a_max)
+        {
             left_domain = true;
             break;
         }
         if opts.early_stop && peak_t.len() >= 12 {
-            if (g[1] * x[1]).abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / a_max.max(1e-12) {
+            let small =
+                (g[1] * x[1]).abs() < 0.5 * a_min && e.sqrt() < 0.5 * a_min / a_max.max(1e-12);
+            if free_a && small {
                 break;
             }
             if peak_t.len() % 4 == 0 {

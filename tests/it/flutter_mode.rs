@@ -197,3 +197,48 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
         "{said}"
     );
 }
+
+/// The paper's sampling (one amplitude per motion), default training: each motion is read
+/// at its one trained amplitude throughout a flutter run (`time_domain::tracked_amplitudes`),
+/// so the time domain solves what the frequency domain does, the derivatives at that
+/// amplitude. Measured: U_cr 0.31 % and f_cr 0.07 % apart on the study's first structure. Read as they
+/// were, the runs left that amplitude as they grew or decayed: 3.4 % and 2.3 % apart,
+/// and over nine training seeds the time domain's U_cr spread over -6.3..+0.8 % of
+/// Theodorsen's (BENCHMARKS.md, "Two members on the paper's sampling").
+#[test]
+fn a_motion_of_one_trained_amplitude_is_read_there_throughout_a_run() {
+    use aeroelm::aero::study;
+    use aeroelm::aero::training::{TrainingOptions, train};
+    use aeroelm::dynamics::time_domain::{one_amplitude, tracked_amplitudes};
+    assert!(one_amplitude([1.0, 1.0]) && one_amplitude([1.0, 1.04]));
+    assert!(!one_amplitude([1.0, 1.2]) && !one_amplitude([0.0, 0.0]));
+    let records = study::paper_sampling().records();
+    let opts = TrainingOptions::default();
+    let m = train(
+        &study::study_section(),
+        &records,
+        &opts,
+        Control::none(),
+        Par::Seq,
+    )
+    .unwrap();
+    let mid = |r: [f64; 2]| Some(0.5 * (r[0] + r[1]));
+    assert_eq!(
+        tracked_amplitudes(&m),
+        [mid(m.heave.amplitude), mid(m.pitch.amplitude)]
+    );
+    let [first, ..] = study::structures();
+    let s = first.modal("structure").unwrap();
+    let ex = extract(&m, &flutter_grid(&m), None, None, Control::none()).unwrap();
+    let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
+    let mut search = SearchOptions::default();
+    start_in_flutter_mode(&mut search, &fd, &ex.table, &m.section, &s).unwrap();
+    let td = time_domain_search(&m, &s, &search, Control::none(), Par::Seq).unwrap();
+    let rel = |x: Option<f64>, y: Option<f64>| x.unwrap() / y.unwrap() - 1.0;
+    let (du, df) = (
+        rel(td.critical_wind_speed, fd.critical_wind_speed),
+        rel(td.flutter_frequency, fd.flutter_frequency),
+    );
+    eprintln!("one amplitude: TD against FD, U_cr {du:+.4}, f_cr {df:+.4}");
+    assert!(du.abs() < 0.01 && df.abs() < 0.005, "{du} {df}");
+}
