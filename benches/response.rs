@@ -1,7 +1,8 @@
 //! Response benchmark (issue 12's speed targets): one 2,000 s response at T_a / 100 with
 //! every step kept, and a 10-speed bifurcation diagram, on 1000-neuron models of the
 //! non-linear plate (a_s = 10 degrees, the default records), both forms: superposed (two
-//! 1000-neuron networks) and coupled (one on six inputs). Fixed cells (1000 neurons,
+//! 1000-neuron networks) and coupled (one on both motions' inputs), each network the
+//! default ensemble's two members. Fixed cells (1000 neurons,
 //! lambda 0.3, the coupled selection's choice) so that the timing does not depend on the
 //! selection. Also the model's force evaluations per step of the integration, and its
 //! growth rates at the default iteration tolerance against a 1e-12 one.

@@ -110,7 +110,9 @@ pub const CALIBRATION_FOLDS: usize = 10;
 /// percentile of the samplings' worst transfer-function error from 4.5 to 3.1 % (seed
 /// 2026; four: 3.4 %, eight: 3.3 %) and from 5.0 to 3.6 % (seed 2027), and a second
 /// member costs about a fifth of the default training at 48,000 rows (BENCHMARKS.md,
-/// "Members over the selection's cells; the default, two").
+/// "Members over the selection's cells; the default, two"). It doubles a time-domain
+/// run's cost, every member being evaluated at every step ("What the second member
+/// costs a response").
 pub const DEFAULT_ENSEMBLE: usize = 2;
 
 /// Most members of an ensemble.
