@@ -14,8 +14,9 @@ use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::response::{ResponseOptions, limit_cycles, respond};
+use aeroelm::dynamics::start::Start;
 use aeroelm::dynamics::structure::{Modal, Structure};
-use aeroelm::dynamics::time_domain::{SimulationOptions, Start, default_dt, simulate};
+use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, simulate};
 use faer::Par;
 use std::time::Instant;
 

@@ -14,8 +14,9 @@
 //! Forces are the model's self-excited forces: its output at zero motion (a static
 //! offset, e.g. a model's bias) is subtracted.
 
+use super::start::Start;
 use super::structure::Modal;
-use super::time_domain::{SimulationOptions, Start};
+use super::time_domain::SimulationOptions;
 use crate::aero::memory::{Lags, MAX_POLES, MAX_WIDTH};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;

@@ -14,5 +14,6 @@ pub mod response;
 pub mod scanlan;
 pub mod search;
 pub mod spline;
+pub mod start;
 pub mod structure;
 pub mod time_domain;

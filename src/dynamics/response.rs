@@ -8,9 +8,10 @@
 //! the motion has not died out (to under 1 % of its start).
 
 use super::integrator::Integrator;
+use super::start::Start;
 use super::structure::Modal;
 use super::time_domain::{
-    SimulationOptions, Start, default_dt, energy, mode_frequency, mode_warnings, slope,
+    SimulationOptions, default_dt, energy, mode_frequency, mode_warnings, slope,
 };
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;

@@ -7,10 +7,9 @@
 //! tolerance.
 
 use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
+use super::start::{one_amplitude, tracked_amplitudes};
 use super::structure::Modal;
-use super::time_domain::{
-    Simulation, SimulationOptions, mode_warnings, one_amplitude, simulate, tracked_amplitudes,
-};
+use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
 use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::model::SectionModel;
@@ -233,7 +232,7 @@ pub fn time_domain_search(
     for m in Motion::ALL {
         // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A
         // superposed model's motion is read there throughout a run
-        // (`time_domain::tracked_amplitudes`); a coupled model's drifts off it as the run
+        // (`start::tracked_amplitudes`); a coupled model's drifts off it as the run
         // grows or decays.
         if !one_amplitude(model.domain(m).amplitude) {
             continue;

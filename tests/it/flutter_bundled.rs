@@ -8,8 +8,9 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::FlutterResult;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::search::{SearchOptions, time_domain_search};
+use aeroelm::dynamics::start::Start;
 use aeroelm::dynamics::structure::Modal;
-use aeroelm::dynamics::time_domain::{SimulationOptions, Start};
+use aeroelm::dynamics::time_domain::SimulationOptions;
 use faer::Par;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -141,7 +142,7 @@ fn a_response_at_the_critical_speed_has_the_searchs_frequency() {
     // The search's own run: its heave periods, from its start's displacements (a response
     // starts at rest).
     let run = search.simulation;
-    let start = aeroelm::dynamics::time_domain::initial_state(m, &run).displacement;
+    let start = aeroelm::dynamics::start::initial_state(m, &run).displacement;
     let opts = ResponseOptions {
         wind_speed: u,
         duration: run.heave_periods * 2.0 * std::f64::consts::PI / s.omega_h,

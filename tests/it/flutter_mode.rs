@@ -9,9 +9,8 @@ use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};
-use aeroelm::dynamics::time_domain::{
-    SimulationOptions, Start, default_dt, describe_start, initial_state, simulate,
-};
+use aeroelm::dynamics::start::{Start, describe_start, initial_state};
+use aeroelm::dynamics::time_domain::{SimulationOptions, default_dt, simulate};
 use faer::Par;
 use std::f64::consts::PI;
 
@@ -128,7 +127,7 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
 #[test]
 fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     use aeroelm::dynamics::frequency::ModeShape;
-    use aeroelm::dynamics::time_domain::asked_pitch;
+    use aeroelm::dynamics::start::asked_pitch;
     use num_complex::Complex64;
     let m = bundled();
     let h_max = m.heave.amplitude[1];
@@ -199,7 +198,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
 }
 
 /// The paper's sampling (one amplitude per motion), default training: each motion is read
-/// at its one trained amplitude throughout a flutter run (`time_domain::tracked_amplitudes`),
+/// at its one trained amplitude throughout a flutter run (`start::tracked_amplitudes`),
 /// so the time domain solves what the frequency domain does, the derivatives at that
 /// amplitude. Measured: U_cr 0.31 % and f_cr 0.07 % apart on the study's first structure. Read as they
 /// were, the runs left that amplitude as they grew or decayed: 3.4 % and 2.3 % apart,
@@ -209,7 +208,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
 fn a_motion_of_one_trained_amplitude_is_read_there_throughout_a_run() {
     use aeroelm::aero::study;
     use aeroelm::aero::training::{TrainingOptions, train};
-    use aeroelm::dynamics::time_domain::{one_amplitude, tracked_amplitudes};
+    use aeroelm::dynamics::start::{one_amplitude, tracked_amplitudes};
     assert!(one_amplitude([1.0, 1.0]) && one_amplitude([1.0, 1.04]));
     assert!(!one_amplitude([1.0, 1.2]) && !one_amplitude([0.0, 0.0]));
     let records = study::paper_sampling().records();

@@ -12,8 +12,8 @@ use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
+use crate::dynamics::start::describe_start;
 use crate::dynamics::structure::{Modal, Structure};
-use crate::dynamics::time_domain::describe_start;
 use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
     StructureDto, TableFlutterRequest, parse_model_flutter,
