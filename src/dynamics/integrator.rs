@@ -315,8 +315,9 @@ impl<'m> Integrator<'m> {
         self.aero.commit(state(0), state(1));
         // A tracked motion's amplitude is its phase-plane radius at the run's frequency.
         for (k, at) in self.track.into_iter().enumerate() {
+            let Some(at) = at else { continue };
             let amplitude = self.x[k].hypot(self.v[k] / self.track_omega);
-            if let Some(at) = at.filter(|_| amplitude > 0.0) {
+            if amplitude > 0.0 {
                 self.aero.gains[k] = at / amplitude;
             }
         }
