@@ -2492,8 +2492,9 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/Method'
             description: |-
-              Method: default time-domain for `structure`, frequency-domain for `modal` (the only
-              one there).
+              Method: for `structure`, default time-domain, or frequency-domain when a motion's
+              records have one amplitude and no `initial_pitch` is given (the method to trust
+              there; a warning says so); frequency-domain for `modal` (the only one there).
         modal:
           oneOf:
           - type: 'null'
@@ -3287,7 +3288,7 @@ components:
           oneOf:
           - type: 'null'
           - $ref: '#/components/schemas/Method'
-            description: 'Method: default time-domain for `structure`, frequency-domain for `modal`.'
+            description: 'Method: default as on the model route.'
         modal:
           oneOf:
           - type: 'null'

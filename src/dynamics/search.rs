@@ -7,13 +7,13 @@
 //! tolerance.
 
 use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
-use super::start::{one_amplitude, tracked_amplitudes};
+use super::start::{one_amplitude_motions, tracked_amplitudes};
 use super::structure::Modal;
 use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
 use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::model::SectionModel;
-use crate::aero::records::{Motion, Section};
+use crate::aero::records::Section;
 use crate::control::Control;
 use faer::Par;
 use rayon::prelude::*;
@@ -229,14 +229,10 @@ pub fn time_domain_search(
         }
     }
     let tracked = tracked_amplitudes(model);
-    for m in Motion::ALL {
-        // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A
-        // superposed model's motion is read there throughout a run
-        // (`start::tracked_amplitudes`); a coupled model's drifts off it as the run
-        // grows or decays.
-        if !one_amplitude(model.domain(m).amplitude) {
-            continue;
-        }
+    // One amplitude (to 5 %): the network saw one motion ellipse per v_r. A superposed
+    // model's motion is read there throughout a run (`start::tracked_amplitudes`); a
+    // coupled model's drifts off it as the run grows or decays.
+    for m in one_amplitude_motions(model) {
         let consequence = if tracked[m as usize].is_some() {
             "the time domain reads that motion at it throughout a run, its forces scaled \
              linearly in amplitude, as the frequency domain reads its derivatives; the model \

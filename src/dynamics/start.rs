@@ -53,6 +53,21 @@ pub fn one_amplitude([lo, hi]: [f64; 2]) -> bool {
     lo > 0.0 && hi <= 1.05 * lo
 }
 
+/// The motions of `model` trained on one amplitude ([`one_amplitude`]), heave first. On
+/// such a model the frequency domain is the method to trust: its derivatives are read at
+/// that amplitude, where the network was trained, while a time-domain run leaves it (a
+/// coupled model) or is read there through a tracked gain that a second mode in the run
+/// can upset. Measured (sampling study, 2 x 90 samplings x structures at 5 % noise): every
+/// time-domain U_cr more than 1 % off was on such a sampling (seven of 180; up to
+/// -5.8 %), no frequency-domain one was; on the paper's sampling the time domain was
+/// 10.7 % off on one training seed of nine, the frequency domain within 0.96 % on all
+/// (BENCHMARKS.md).
+pub fn one_amplitude_motions(model: &SectionModel) -> Vec<Motion> {
+    (Motion::ALL.into_iter())
+        .filter(|&m| one_amplitude(model.domain(m).amplitude))
+        .collect()
+}
+
 /// Per motion, the amplitude a flutter run of `model` reads it at throughout: a
 /// superposed model's motion trained on one amplitude is read there whatever the run's
 /// amplitude, its forces scaled linearly in it, as the frequency domain reads its

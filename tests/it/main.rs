@@ -14,6 +14,7 @@ mod crash;
 mod describing;
 mod ensemble;
 mod flutter_bundled;
+mod flutter_default;
 mod flutter_mode;
 mod flutter_oracle;
 mod gateway;

@@ -73,8 +73,9 @@ pub struct ModelFlutterRequest {
     pub structure: Option<StructureDto>,
     /// The bridge in modal space (or give `structure`): frequency domain only.
     pub modal: Option<ModalDto>,
-    /// Method: default time-domain for `structure`, frequency-domain for `modal` (the only
-    /// one there).
+    /// Method: for `structure`, default time-domain, or frequency-domain when a motion's
+    /// records have one amplitude and no `initial_pitch` is given (the method to trust
+    /// there; a warning says so); frequency-domain for `modal` (the only one there).
     pub method: Option<Method>,
     /// Wind-speed bracket [lo, hi] (m/s); default from the structure and the model.
     pub wind_speed_range: Option<[f64; 2]>,
@@ -105,7 +106,7 @@ pub struct StoredModelFlutterRequest {
     pub structure: Option<StructureDto>,
     /// The bridge in modal space (or give `structure`).
     pub modal: Option<ModalDto>,
-    /// Method: default time-domain for `structure`, frequency-domain for `modal`.
+    /// Method: default as on the model route.
     pub method: Option<Method>,
     /// Wind-speed bracket [lo, hi] (m/s).
     pub wind_speed_range: Option<[f64; 2]>,

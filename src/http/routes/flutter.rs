@@ -4,6 +4,7 @@
 use super::analysis::svg_response;
 use super::bridge::{BridgePlan, Whole};
 use crate::aero::derivatives::{extract, flutter_grid};
+use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
@@ -12,7 +13,7 @@ use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
-use crate::dynamics::start::describe_start;
+use crate::dynamics::start::{describe_start, one_amplitude_motions};
 use crate::dynamics::structure::{Modal, Structure};
 use crate::http::dto::{
     FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
@@ -183,7 +184,12 @@ async fn run_model_flutter(
         Frame::Section(s) if diagram.is_some() => section_as_bridge(&s),
         Frame::Section(s) => {
             // The 2-DOF section without a diagram: the paper's methods.
-            let method = req.method.unwrap_or_default();
+            // An initial pitch is the time domain's: asking for one asks for it.
+            let (method, chosen) = match req.method {
+                Some(method) => (method, None),
+                None if req.initial_pitch.is_some() => (Method::TimeDomain, None),
+                None => default_method(&m.model),
+            };
             let mut opts = SearchOptions {
                 range: req.wind_speed_range,
                 tolerance: req.tolerance.unwrap_or(SearchOptions::default().tolerance),
@@ -209,7 +215,9 @@ async fn run_model_flutter(
             }
             check_options(&opts)?;
             return run_heavy(st, sub, title, move |par, ctl| {
-                section_flutter(&m, &s, opts, method, ctl, par)
+                let mut answer = section_flutter(&m, &s, opts, method, ctl, par)?;
+                answer.warnings.splice(0..0, chosen);
+                Ok(answer)
             })
             .await;
         }
@@ -236,6 +244,23 @@ async fn run_model_flutter(
         diagram,
     )?;
     run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
+}
+
+/// The method of a 2-DOF section's flutter when the request names none: the time domain
+/// (the paper's), or the frequency domain for a model with a motion trained on one
+/// amplitude ([`one_amplitude_motions`]: the method to trust there), with a warning that
+/// says why and how to ask for the other.
+fn default_method(model: &SectionModel) -> (Method, Option<String>) {
+    let motions = one_amplitude_motions(model);
+    if motions.is_empty() {
+        return (Method::TimeDomain, None);
+    }
+    let names: Vec<&str> = motions.iter().map(|m| m.name()).collect();
+    let why = format!(
+        "no method asked: the frequency domain, which reads the derivatives at the one amplitude the {} records have; on such records the time domain's U_cr was up to 11 % off where the frequency domain's stayed within 1.4 % (BENCHMARKS.md); ask \"method\": \"time-domain\" for the paper's simulation",
+        names.join(" and ")
+    );
+    (Method::FrequencyDomain, Some(why))
 }
 
 async fn table_flutter(
