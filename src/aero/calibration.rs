@@ -27,21 +27,29 @@
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the
-//! model's own magnitude at that v_r, and it grows as a_ref / a when derivatives are
-//! asked at an amplitude a below a_ref (the same force error is a larger derivative error
-//! there). Above a_ref it is not narrowed: on the non-linear plate the oracle is inside
-//! at 91-92 % of the points at 10 degrees (a_ref 6.25), where the saturation makes the
-//! force error grow with amplitude.
+//! model's own magnitude at that v_r.
+//!
+//! The same scores are taken at the lowest and at the highest trained amplitude too
+//! ([`Level`]), and a band asked at another amplitude comes from the nearest two
+//! ([`Calibration::half_width`]). With a_ref's quantile alone, grown as a_ref / a below
+//! a_ref (the same force error is a larger derivative error there) and held above it,
+//! the bands on the non-linear plate (pitch 0.5-12 degrees) were 9.7-16x the error at 1.5
+//! degrees (the oracle inside at every point) and held it at only 86.5-88.5 % at 10,
+//! where the saturation makes the force error grow with amplitude; calibrated at the
+//! ends, 3.3-4.3x with 94-96 % inside at 1.5 degrees and 90 % inside at 10
+//! (BENCHMARKS.md).
 
-use super::derivatives::{harmonic_fit, scanlan_fit};
+pub mod measure;
+
+use super::derivatives::harmonic_fit;
 use super::memory::Memory;
 use super::model::MotionDomain;
-use super::records::{Motion, RecordKind};
+use super::records::Motion;
 use crate::control::Control;
 use crate::elm::select::{Choices, FoldRows, assign_folds, fold_members, held_groups};
 use crate::elm::{Dataset, Elm, ElmError, Scratch};
 use faer::Par;
-use std::f64::consts::PI;
+use measure::{GroupMeasure, Level};
 
 /// The bands' nominal coverage.
 pub const BAND_LEVEL: f64 = 0.9;
@@ -60,21 +68,58 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
     /// Half-width of each derivative in `harmonic_fit`'s order, relative to its
-    /// component's transfer-function magnitude.
+    /// component's transfer-function magnitude, at [`Calibration::amplitude`].
     pub scale: [f64; 4],
     /// Held-out groups the quantiles came from.
     pub groups: usize,
     /// The amplitude (m or rad) the scores are taken to: the middle of the trained ones.
     pub amplitude: f64,
+    /// The same scales calibrated at the lowest and at the highest trained amplitude,
+    /// each with its amplitude (m or rad); none in a file written before they were
+    /// (version 8).
+    pub ends: Option<[(f64, [f64; 4]); 2]>,
 }
 
 impl Calibration {
     /// Half-width of each of the four derivatives `values` (in `harmonic_fit`'s order)
     /// asked at amplitude `amp`.
     pub fn half_width(&self, values: [f64; 4], amp: f64) -> [f64; 4] {
-        let grow = (self.amplitude / amp).max(1.0);
+        let scale = self.scale_at(amp);
         let m = magnitudes(values);
-        std::array::from_fn(|j| self.scale[j] * m[j] * grow)
+        std::array::from_fn(|j| scale[j] * m[j])
+    }
+
+    /// The relative half-widths at amplitude `amp`, from those calibrated at the lowest,
+    /// the middle and the highest trained amplitude: between two of them, the scale times
+    /// the amplitude (the force error a derivative error comes from) is linear in
+    /// amplitude; below the lowest that force error is held (the scale grows as 1 / amp),
+    /// above the highest the scale is. (Linear in the scale itself, tried first, let the
+    /// lowest amplitude's large relative errors widen the bands at every amplitude below
+    /// a_ref: at 5 degrees on the non-linear plate 5x the earlier width, BENCHMARKS.md.)
+    /// Without the ends (an older file), the middle's scales, grown as a_ref / amp below
+    /// a_ref and not narrowed above it.
+    fn scale_at(&self, amp: f64) -> [f64; 4] {
+        let mid = (self.amplitude, self.scale);
+        let Some([lo, hi]) = self.ends else {
+            let grow = (self.amplitude / amp).max(1.0);
+            return self.scale.map(|s| s * grow);
+        };
+        let between = |(a, p): (f64, [f64; 4]), (b, q): (f64, [f64; 4])| {
+            let t = (amp - a) / (b - a);
+            std::array::from_fn(|j| (a * p[j] + t * (b * q[j] - a * p[j])) / amp)
+        };
+        if amp == mid.0 {
+            // Exactly the middle's (the default amplitude), without a rounding.
+            self.scale
+        } else if amp <= lo.0 {
+            lo.1.map(|s| s * lo.0 / amp)
+        } else if amp < mid.0 {
+            between(lo, mid)
+        } else if amp < hi.0 {
+            between(mid, hi)
+        } else {
+            hi.1
+        }
     }
 
     /// Whether the quantile carries the conformal guarantee (see
@@ -114,7 +159,8 @@ pub struct Scored<'a> {
 pub struct CalibrationInput<'a> {
     /// Every training row.
     pub data: &'a Dataset<'a>,
-    /// What each group's records say of each scored motion ([`measure_groups`]).
+    /// What each group's records say of each scored motion at each [`Level`]
+    /// ([`measure::measure_groups`]).
     pub measures: &'a [GroupMeasure],
     /// Reduced velocity of each group id.
     pub group_reduced_velocity: &'a [f64],
@@ -195,166 +241,61 @@ pub fn calibrate(
     for &choices in input.members {
         fold_members(data, split, choices, control, par, &mut score_fold)?;
     }
-    let mut scores: Vec<[Vec<f64>; 4]> = input.scored.iter().map(|_| Default::default()).collect();
+    // Per scored motion and level (`Level::ALL`'s order), each coefficient's scores.
+    let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
+        input.scored.iter().map(|_| Default::default()).collect();
     for (m, d) in input.measures.iter().zip(&derivatives) {
         let Some(fold) = d else { continue };
         let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
+        let level = Level::ALL.iter().position(|&l| l == m.level).unwrap_or(0);
         for j in 0..4 {
             let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
-            scores[m.scored][j].push(e);
+            scores[m.scored][level][j].push(e);
         }
     }
     input
         .scored
         .iter()
         .zip(scores)
-        .map(|(s, scores)| {
-            let groups = scores[0].len();
+        .map(|(s, [middle, lowest, highest])| {
+            let groups = middle[0].len();
             if groups == 0 {
                 return Err(ElmError::Empty {
                     what: "held-out record groups for the derivative bands",
                 });
             }
-            // A quantile per coefficient: the two coefficients of a component share its
-            // magnitude but not their errors (the sampling study, 12 noise-free cases:
-            // median half-width 5.6x the median error pooled, 4.3x per coefficient, the
-            // lowest coverage 90 % either way). With too few groups for that, pooling
-            // doubles the scores behind each quantile.
-            let scale = if groups >= PER_COEFFICIENT_GROUPS {
-                scores.map(|s| conformal_quantile(s, BAND_LEVEL))
-            } else {
-                let [a, b, c, d] = scores;
-                let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
-                let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
-                [lift, lift, moment, moment]
-            };
+            let range = s.domain.amplitude;
+            let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
+                [
+                    (Level::Lowest.of(range), quantiles(lowest)),
+                    (Level::Highest.of(range), quantiles(highest)),
+                ]
+            });
             Ok(Calibration {
-                scale,
+                scale: quantiles(middle),
                 groups,
-                amplitude: mid(s.domain.amplitude),
+                amplitude: Level::Middle.of(range),
+                ends,
             })
         })
         .collect()
 }
 
-/// What one group's records say of one scored motion at the reference amplitude a_ref
-/// (see `measured`).
-pub struct GroupMeasure {
-    /// The group.
-    pub group: usize,
-    /// The motion's index in the scored motions.
-    pub scored: usize,
-    /// The (non-dimensional) amplitude it is measured at: a_ref, or the nearest record's
-    /// when all of the group's records lie on one side of it.
-    pub amplitude: f64,
-    /// The derivatives there, in `harmonic_fit`'s order.
-    pub derivatives: [f64; 4],
-    /// amplitude / a_ref: a derivative's error goes as 1 / amplitude for a force error
-    /// that is the same at every amplitude, so a score measured away from a_ref is taken
-    /// to it with this factor.
-    pub weight: f64,
-}
-
-/// Every group's measure of every scored motion, in (group, motion) order: the reference
-/// of the bands' scores and of the selection's derivative probe (`records`: each row's
-/// record; `kinds`: its kind; groups without single-motion records of a motion are left
-/// out).
-pub fn measure_groups(
-    data: &Dataset<'_>,
-    kinds: &[RecordKind],
-    records: &[usize],
-    group_reduced_velocity: &[f64],
-    scored: &[Scored<'_>],
-) -> Vec<GroupMeasure> {
-    let mut out = Vec::new();
-    for (group, &v_r) in group_reduced_velocity.iter().enumerate() {
-        let kk = 2.0 * PI / v_r;
-        for (i, s) in scored.iter().enumerate() {
-            let members: Vec<usize> = (0..data.rows())
-                .filter(|&r| data.groups()[r] == group && kinds[r].single() == Some(s.motion))
-                .collect();
-            let reference = mid(s.domain.amplitude_nondimensional);
-            if let Some((a, d)) = measured(data, records, &members, s.column, kk, reference) {
-                out.push(GroupMeasure {
-                    group,
-                    scored: i,
-                    amplitude: a,
-                    derivatives: d,
-                    weight: a / reference,
-                });
-            }
-        }
+/// The relative half-widths of one level's scores (per coefficient, in `harmonic_fit`'s
+/// order). A quantile per coefficient: the two coefficients of a component share its
+/// magnitude but not their errors (the sampling study, 12 noise-free cases: median
+/// half-width 5.6x the median error pooled, 4.3x per coefficient, the lowest coverage
+/// 90 % either way). With too few groups for that, pooling doubles the scores behind
+/// each quantile.
+fn quantiles(scores: [Vec<f64>; 4]) -> [f64; 4] {
+    if scores[0].len() >= PER_COEFFICIENT_GROUPS {
+        scores.map(|s| conformal_quantile(s, BAND_LEVEL))
+    } else {
+        let [a, b, c, d] = scores;
+        let lift = conformal_quantile([a, b].concat(), BAND_LEVEL);
+        let moment = conformal_quantile([c, d].concat(), BAND_LEVEL);
+        [lift, lift, moment, moment]
     }
-    out
-}
-
-/// A held-out group's measured derivatives of one motion at the reference amplitude
-/// `reference` (non-dimensional; `members`: its single-motion rows, features from
-/// `column`): each record's own Scanlan fit at its amplitude, interpolated linearly in
-/// amplitude between the two records around `reference` (exact for a linear section,
-/// second order in their gap for a saturated one); below or above the records'
-/// amplitudes, the nearest record's. Returns that amplitude and its derivatives.
-fn measured(
-    data: &Dataset<'_>,
-    record_of_row: &[usize],
-    members: &[usize],
-    column: usize,
-    kk: f64,
-    reference: f64,
-) -> Option<(f64, [f64; 4])> {
-    let mut records: Vec<usize> = members.iter().map(|&r| record_of_row[r]).collect();
-    records.sort_unstable();
-    records.dedup();
-    let points: Vec<(f64, [f64; 4])> = records
-        .iter()
-        .map(|&record| {
-            let rows: Vec<usize> = members
-                .iter()
-                .copied()
-                .filter(|&r| record_of_row[r] == record)
-                .collect();
-            let features: Vec<[f64; 3]> = rows
-                .iter()
-                .map(|&r| std::array::from_fn(|d| data.inputs()[(r, column + d)]))
-                .collect();
-            let target = |j| rows.iter().map(|&r| data.targets()[(r, j)]).collect();
-            let (cl, cm): (Vec<f64>, Vec<f64>) = (target(0), target(1));
-            (
-                amplitude(&features, kk),
-                scanlan_fit(&features, &cl, &cm, kk).0,
-            )
-        })
-        .collect();
-    at_reference(points, reference)
-}
-
-/// The derivatives of `points` (amplitude, derivatives) at `reference`: interpolated
-/// linearly between the two points around it, or the nearest point's outside them.
-fn at_reference(mut points: Vec<(f64, [f64; 4])>, reference: f64) -> Option<(f64, [f64; 4])> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let above = points.partition_point(|p| p.0 < reference);
-    match (above.checked_sub(1).map(|i| points[i]), points.get(above)) {
-        (Some((a, p)), Some(&(b, q))) => {
-            let t = (reference - a) / (b - a);
-            let d = std::array::from_fn(|j| p[j] + t * (q[j] - p[j]));
-            Some((reference, d))
-        }
-        (Some(below), None) => Some(below),
-        (None, above) => above.copied(),
-    }
-}
-
-/// The middle of a motion's trained amplitudes: the scores' reference amplitude.
-fn mid(range: [f64; 2]) -> f64 {
-    0.5 * (range[0] + range[1])
-}
-
-/// The amplitude of a harmonic motion from its rows' features (displacement, velocity
-/// and acceleration, non-dimensional) at reduced frequency `kk`: the mean of
-/// sqrt(x^2 + (x' / K)^2), which is the amplitude at every point of a harmonic.
-fn amplitude(features: &[[f64; 3]], kk: f64) -> f64 {
-    let sum: f64 = features.iter().map(|f| f[0].hypot(f[1] / kk)).sum();
-    sum / features.len().max(1) as f64
 }
 
 #[cfg(test)]
@@ -371,33 +312,34 @@ mod tests {
     }
 
     #[test]
-    fn measured_derivatives_are_interpolated_to_the_reference_amplitude() {
-        let points = vec![
-            (0.3, [3.0; 4]),
-            (0.1, [1.0; 4]),
-            (0.2, [2.0, 2.0, 4.0, 0.0]),
-        ];
-        // Between 0.2 and 0.3, a quarter of the way.
-        let (a, d) = at_reference(points.clone(), 0.225).unwrap();
-        assert_eq!(a, 0.225);
-        for (got, want) in d.iter().zip([2.25, 2.25, 3.75, 0.75]) {
-            assert!((got - want).abs() < 1e-12, "{d:?}");
-        }
-        // Outside the records' amplitudes: the nearest record, at its own amplitude.
-        assert_eq!(at_reference(points.clone(), 0.05), Some((0.1, [1.0; 4])));
-        assert_eq!(at_reference(points, 0.4), Some((0.3, [3.0; 4])));
-        assert_eq!(at_reference(Vec::new(), 0.2), None);
-    }
-
-    #[test]
-    fn a_harmonic_records_amplitude_is_read_at_every_point() {
-        // x = A sin(t), non-dimensional velocity K A cos(t), acceleration -K^2 A sin(t),
-        // at a handful of unevenly spaced phases (a thinned record).
-        let (a, kk) = (0.07, 0.6);
-        let rows: Vec<[f64; 3]> = [0.1, 0.9, 2.0, 4.4, 5.1]
-            .iter()
-            .map(|&t: &f64| [a * t.sin(), kk * a * t.cos(), -kk * kk * a * t.sin()])
-            .collect();
-        assert!((amplitude(&rows, kk) - a).abs() < 1e-15);
+    fn half_widths_are_linear_in_amplitude_between_the_calibrated_ones() {
+        let c = Calibration {
+            scale: [0.02; 4],
+            groups: 9,
+            amplitude: 0.05,
+            ends: Some([(0.01, [0.10; 4]), (0.09, [0.04; 4])]),
+        };
+        // Magnitudes 5 (lift) and 1 (moment): half-width = scale x magnitude.
+        let values = [3.0, 4.0, 0.6, 0.8];
+        let at = |amp| c.half_width(values, amp);
+        let close = |got: [f64; 4], scale: f64| {
+            (got.iter().zip([5.0, 5.0, 1.0, 1.0])).all(|(g, m)| (g - scale * m).abs() < 1e-12)
+        };
+        assert!(close(at(0.05), 0.02));
+        // Scale x amplitude 0.001 at 0.01 and at 0.05, 0.0036 at 0.09: linear between.
+        assert!(
+            close(at(0.03), 0.001 / 0.03),
+            "between the lowest and the middle"
+        );
+        assert!(close(at(0.07), 0.00230 / 0.07), "half-way to the highest");
+        assert!(
+            close(at(0.09), 0.04) && close(at(0.2), 0.04),
+            "held above the highest"
+        );
+        assert!(close(at(0.005), 0.2), "as 1 / amplitude below the lowest");
+        // An older file's calibration: the middle's, grown below it, held above.
+        let old = Calibration { ends: None, ..c };
+        assert!(close(old.half_width(values, 0.025), 0.04));
+        assert!(close(old.half_width(values, 0.09), 0.02));
     }
 }

@@ -219,10 +219,12 @@ fn plate_pitch_derivatives(v_r: f64, amp: f64) -> [f64; 4] {
 /// derivatives are the plate's within 0.1-1.5 %; at 2 degrees H3*, A3* within 3-6 % and
 /// H2*, A2* within 24 % and 17 %: small-amplitude records carry small forces, so the
 /// standardised least squares weighs them little. Tolerances: 3 % at 10 degrees, 10 % on
-/// the ratio. Their 90 % bands hold the plate's derivatives at all 16 points, with
-/// half-widths of 6.5-6.9 % of the component's magnitude at 10 degrees and 21-22 % at 2
-/// (calibrated on one fit pooling each held-out group's amplitudes, before cd3dcee,
-/// `nonlinear_study` gave medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
+/// the ratio. Their 90 % bands, calibrated at the lowest, middle and highest trained
+/// amplitude (2026-12-21), hold the plate's derivatives at 15 of 16 points, with
+/// half-widths of 1.3-1.6 % of the component's magnitude at 10 degrees and 0.55-0.83 % at
+/// 2 (calibrated at the middle amplitude only: 0.46-0.52 % and 1.4-1.6 %; on one fit
+/// pooling each held-out group's amplitudes, before cd3dcee, `nonlinear_study` gave
+/// medians of 38-108 % at 10 degrees). Asserted: 14 of 16 inside, at most 10 % and 30 %.
 #[test]
 fn amplitude_dependent_derivatives_follow_the_saturation() {
     use crate::common::server::{config, start};
@@ -286,6 +288,7 @@ fn amplitude_dependent_derivatives_follow_the_saturation() {
             );
         }
     }
+    eprintln!("the plate inside the bands at {inside} of 16 points");
     assert!(
         inside >= 14,
         "the plate inside the bands at {inside} of 16 points"

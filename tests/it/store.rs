@@ -159,10 +159,29 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert!(v6.model.memory.poles().is_empty() && v6.model.calibration.is_some());
     assert_eq!(record::decode(&record::encode(&v6).unwrap()).unwrap(), v6);
     let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
-    assert_eq!(format::open(&bundled).unwrap().0, 7);
+    assert_eq!(format::open(&bundled).unwrap().0, 8);
     let bundled = record::decode(&bundled).unwrap();
     assert_eq!(bundled.model.memory.poles(), &[0.45]);
-    assert!(bundled.model.calibration.is_some());
+    // Today's bands are calibrated at the ends of the trained amplitudes too (version 8).
+    // The bundled model of version 7, the same training before they were, loads
+    // without them, round-trips as version 7, and has today's networks and middle
+    // calibration exactly: the ends add to a training and change nothing else.
+    let v7 = fixture("flat-plate.v7.aeroelm");
+    assert_eq!(format::open(&v7).unwrap().0, 7);
+    let v7 = record::decode(&v7).unwrap();
+    let again = record::encode(&v7).unwrap();
+    assert_eq!(format::open(&again).unwrap().0, 7);
+    assert_eq!(record::decode(&again).unwrap(), v7);
+    assert_eq!(v7.model.form, bundled.model.form);
+    let before = v7.model.calibration.clone().expect("v7 bands");
+    let today = bundled.model.calibration.clone().expect("bands");
+    for (b, t) in [(before.heave, today.heave), (before.pitch, today.pitch)] {
+        assert!(b.ends.is_none() && t.ends.is_some());
+        assert_eq!(
+            (b.scale, b.groups, b.amplitude),
+            (t.scale, t.groups, t.amplitude)
+        );
+    }
     // The bundled model's selections minimised the forces' and the derivatives' errors
     // together, and the file keeps the derivative grids.
     let selections = bundled.model.form.networks();

@@ -4,9 +4,8 @@
 use super::arrays::{Inputs, TrainingArrays};
 use super::probe::DerivativeProbe;
 use super::{CALIBRATION_FOLDS, Choice, SELECTION_ROWS, TrainingOptions, engine, member_seed};
-use crate::aero::calibration::{
-    Calibration, CalibrationInput, GroupMeasure, Scored, calibrate, measure_groups,
-};
+use crate::aero::calibration::measure::{GroupMeasure, Level, measure_groups};
+use crate::aero::calibration::{Calibration, CalibrationInput, Scored, calibrate};
 use crate::aero::error::AeroError;
 use crate::aero::memory::Memory;
 use crate::aero::model::{MotionDomain, Networks};
@@ -132,10 +131,13 @@ pub(super) fn train_networks(
             let sel =
                 Dataset::new(xs.as_ref(), ys.as_ref(), &gs).map_err(engine(context.clone()))?;
             let (kinds, records) = (&arr.kinds, &arr.records);
-            let measures = measure_groups(&data, kinds, records, group_reduced_velocity, &scored);
-            let columns = data.inputs().ncols();
             let vr = group_reduced_velocity;
-            let probe = DerivativeProbe::new(&measures, &scored, vr, columns, memory);
+            let measures = measure_groups(&data, (kinds, records), vr, &scored, &Level::ALL);
+            let middle: Vec<&GroupMeasure> = (measures.iter())
+                .filter(|m| m.level == Level::Middle)
+                .collect();
+            let columns = data.inputs().ncols();
+            let probe = DerivativeProbe::new(&middle, &scored, vr, columns, memory);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
             let cells = (0..options.ensemble)

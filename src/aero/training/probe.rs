@@ -1,9 +1,10 @@
 //! The selection's derivative probe: each fold network's derivatives at the held-out
 //! groups' reduced velocities, at the middle of the trained amplitudes, against what the
 //! held-out records say there (the bands' measure,
-//! [`crate::aero::calibration::measure_groups`]).
+//! [`crate::aero::calibration::measure::measure_groups`]).
 
-use crate::aero::calibration::{GroupMeasure, Scored, magnitudes};
+use crate::aero::calibration::measure::GroupMeasure;
+use crate::aero::calibration::{Scored, magnitudes};
 use crate::aero::derivatives::scanlan_fit;
 use crate::aero::memory::Memory;
 use crate::elm::probe::Probe;
@@ -40,10 +41,10 @@ pub struct DerivativeProbe {
 impl DerivativeProbe {
     /// The probe of a network whose inputs have `columns` columns, each motion's with the
     /// lag states of `memory`, from its groups' `measures`
-    /// ([`crate::aero::calibration::measure_groups`] of the motions `scored`;
+    /// ([`crate::aero::calibration::measure::measure_groups`] of the motions `scored`;
     /// `group_reduced_velocity`: each group's v_r).
     pub fn new(
-        measures: &[GroupMeasure],
+        measures: &[&GroupMeasure],
         scored: &[Scored<'_>],
         group_reduced_velocity: &[f64],
         columns: usize,

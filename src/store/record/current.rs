@@ -5,9 +5,12 @@
 //! memoryless model): version 5 followed by each network's selection criterion and
 //! derivative-error grids (in the form's network order); versions 4 and 5 load as
 //! selected on the forces' MSE. Version 7: version 6 followed by the lag states' poles
-//! (written only for a model that has them).
+//! (written only for a model that has them). Version 8: version 7 followed by each
+//! motion's band calibration at its lowest and highest trained amplitudes (written only
+//! for a model that has them).
 
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
+use crate::aero::calibration::Calibration;
 use crate::aero::memory::Memory;
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::elm::hidden::Features;
@@ -17,9 +20,10 @@ use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
-/// The newest format version, which [`encode`] writes for a model with lag states (a
-/// memoryless model is written as version 6, which the previous release reads).
-pub const CURRENT_VERSION: u32 = 7;
+/// The newest format version, which [`encode`] writes for a model whose bands are
+/// calibrated at the ends of the trained amplitudes (otherwise version 7 for a model with
+/// lag states, version 6 for a memoryless one: what earlier releases read).
+pub const CURRENT_VERSION: u32 = 8;
 
 #[derive(Serialize, Deserialize)]
 enum FeaturesV5 {
@@ -78,6 +82,17 @@ struct FileV7 {
     file: FileV6,
     /// The lag states' poles (on K).
     lag_poles: Vec<f64>,
+}
+
+/// One motion's calibration at the ends of its trained amplitudes: (amplitude, scales)
+/// at the lowest, then at the highest.
+type EndsV8 = [(f64, [f64; 4]); 2];
+
+#[derive(Serialize, Deserialize)]
+struct FileV8 {
+    file: FileV7,
+    /// Heave's, then pitch's.
+    ends: [EndsV8; 2],
 }
 
 impl From<Criterion> for CriterionV6 {
@@ -223,36 +238,57 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
         file: FileV5 { file, features },
         selections,
     };
-    match sm.memory.poles() {
-        [] => format::encode(6, &file),
-        poles => format::encode(
-            CURRENT_VERSION,
+    let ends = (sm.calibration.as_ref()).and_then(|c| Some([c.heave.ends?, c.pitch.ends?]));
+    match (sm.memory.poles(), ends) {
+        ([], None) => format::encode(6, &file),
+        (poles, None) => format::encode(
+            7,
             &FileV7 {
                 file,
                 lag_poles: poles.to_vec(),
             },
         ),
+        (poles, Some(ends)) => format::encode(
+            CURRENT_VERSION,
+            &FileV8 {
+                file: FileV7 {
+                    file,
+                    lag_poles: poles.to_vec(),
+                },
+                ends,
+            },
+        ),
     }
 }
 
-/// A version-4 to 7 payload.
+/// A version-4 to 8 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let (v5, selections, poles) = match version {
+    let (v7, ends) = match version {
         4 => {
             let file = format::decode_payload::<FileV4>(payload)?;
             let features = FeaturesV5::Plain;
-            (FileV5 { file, features }, None, Vec::new())
+            ((FileV5 { file, features }, None, Vec::new()), None)
         }
-        5 => (format::decode_payload::<FileV5>(payload)?, None, Vec::new()),
+        5 => (
+            (format::decode_payload::<FileV5>(payload)?, None, Vec::new()),
+            None,
+        ),
         6 => {
             let v6: FileV6 = format::decode_payload(payload)?;
-            (v6.file, Some(v6.selections), Vec::new())
+            ((v6.file, Some(v6.selections), Vec::new()), None)
+        }
+        7 => {
+            let v7: FileV7 = format::decode_payload(payload)?;
+            ((v7.file.file, Some(v7.file.selections), v7.lag_poles), None)
         }
         _ => {
-            let v7: FileV7 = format::decode_payload(payload)?;
-            (v7.file.file, Some(v7.file.selections), v7.lag_poles)
+            let v8: FileV8 = format::decode_payload(payload)?;
+            let v7 = v8.file;
+            let parts = (v7.file.file, Some(v7.file.selections), v7.lag_poles);
+            (parts, Some(v8.ends))
         }
     };
+    let (v5, selections, poles) = v7;
     let memory = Memory::new(poles).map_err(|e| FormatError::Decode(e.to_string()))?;
     let (f, features) = (v5.file, Features::from(v5.features));
     let w = memory.width();
@@ -276,10 +312,20 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             pitch: f.pitch.into(),
             form,
             memory,
-            calibration: f.calibration.map(|c| Calibrations {
-                heave: c.heave.into(),
-                pitch: c.pitch.into(),
-            }),
+            calibration: match (f.calibration, ends) {
+                (Some(c), ends) => {
+                    let (mut heave, mut pitch): (Calibration, Calibration) =
+                        (c.heave.into(), c.pitch.into());
+                    (heave.ends, pitch.ends) = (ends.map(|e| e[0]), ends.map(|e| e[1]));
+                    Some(Calibrations { heave, pitch })
+                }
+                (None, None) => None,
+                (None, Some(_)) => {
+                    return Err(FormatError::Decode(
+                        "band calibration ends without a band calibration".into(),
+                    ));
+                }
+            },
             seed: f.seed,
             training_seconds: f.training_seconds,
         },

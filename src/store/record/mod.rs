@@ -22,6 +22,10 @@
 //!   ([`crate::aero::memory`]); versions 1-6 load as memoryless. `current` writes
 //!   version 6 for a memoryless model (replicas of the previous release read it) and 7
 //!   only for a model with lag states.
+//! - Version 8 is version 7 followed by each motion's band calibration at its lowest and
+//!   highest trained amplitudes; versions 1-7 load calibrated at the middle one only.
+//!   `current` writes it only for a model that has them (every model trained with a
+//!   selection since 2026-12-21), 6 or 7 otherwise.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -274,7 +278,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4..=7 => current::decode(version, payload),
+        4..=8 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }

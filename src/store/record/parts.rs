@@ -170,6 +170,8 @@ impl From<CalibrationV3> for Calibration {
             scale: c.scale,
             groups: c.groups,
             amplitude: c.amplitude,
+            // Versions 1-7: calibrated at the middle amplitude only.
+            ends: None,
         }
     }
 }
