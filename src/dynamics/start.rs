@@ -120,9 +120,16 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
     };
     if model.reads_motions_apart() {
         let amplitudes = start_amplitudes(opts, start.displacement[1]);
-        start.gains =
-            Motion::ALL.map(|m| reading_gain(amplitudes[m as usize], model.domain(m).amplitude));
         start.track = tracked_amplitudes(model);
+        // A tracked motion is read at its amplitude from the first step on, as after
+        // every step (`Integrator::step`), not at the nearest end of its trained range.
+        start.gains = Motion::ALL.map(|m| {
+            let (k, amplitude) = (m as usize, amplitudes[m as usize]);
+            match start.track[k] {
+                Some(at) if amplitude > 0.0 => at / amplitude,
+                _ => reading_gain(amplitude, model.domain(m).amplitude),
+            }
+        });
     }
     start
 }
@@ -136,8 +143,9 @@ fn start_amplitudes(opts: &SimulationOptions, a: f64) -> [f64; 2] {
 /// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
 /// heave, whether in a mode's shape, whether (and from what) the pitch was lowered to
 /// keep the mode's heave inside the trained heave, and where a motion starting outside
-/// its trained amplitudes is read ([`reading_gain`]), or, when it cannot be (a coupled
-/// model), that it is extrapolated. For an amplitude-dependent section the onset depends
+/// its trained amplitudes is read ([`reading_gain`]; a motion of one trained amplitude:
+/// there throughout, [`tracked_amplitudes`]), or, when it cannot be (a coupled model),
+/// that it is extrapolated. For an amplitude-dependent section the onset depends
 /// on the start. For runs set up by [`super::search::start_in_flutter_mode`]: an empty
 /// `opts.mode` is described as the frequency domain having found no flutter mode, the
 /// only case in which that function leaves it empty.
@@ -165,7 +173,12 @@ pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String 
         let amplitude = amplitudes[k];
         let outside = amplitude > 0.0 && (amplitude < lo * (1.0 - 1e-9) || amplitude > hi);
         let unit = if k == 0 { "m" } else { "rad" };
-        if start.gains[k] != 1.0 {
+        if let Some(at) = start.track[k] {
+            read.push_str(&format!(
+                "; its {} records have one amplitude, {at:.4} {unit}: the run reads that motion there throughout, its forces scaled linearly in the motion's amplitude",
+                m.name()
+            ));
+        } else if start.gains[k] != 1.0 {
             let at = amplitude * start.gains[k];
             read.push_str(&format!(
                 "; its {} amplitude {amplitude:.4} {unit} is outside the trained [{lo:.4}, {hi:.4}] {unit}: the run reads that motion at {at:.4} {unit}, the nearest trained, its forces scaled linearly in amplitude (the frequency domain reads its derivatives at the trained amplitudes too)",

@@ -232,6 +232,26 @@ fn a_motion_of_one_trained_amplitude_is_read_there_throughout_a_run() {
     let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
     let mut search = SearchOptions::default();
     start_in_flutter_mode(&mut search, &fd, &ex.table, &m.section, &s).unwrap();
+    // Read at the trained amplitude from the first step on (the mode's heave is |phi|
+    // times the pitch), and said so.
+    let start = initial_state(&m, &search.simulation);
+    let phi = search.simulation.mode.unwrap().heave_per_pitch.norm();
+    let a0 = start.displacement[1];
+    let tracked = tracked_amplitudes(&m);
+    for (k, amplitude) in [phi * a0, a0].into_iter().enumerate() {
+        let read = start.gains[k] * amplitude;
+        assert!(
+            (read / tracked[k].unwrap() - 1.0).abs() < 1e-12,
+            "{start:?}"
+        );
+    }
+    let said = describe_start(&m, &search.simulation);
+    assert!(
+        said.contains("heave records have one amplitude")
+            && said.contains("pitch records have one amplitude")
+            && !said.contains("outside the trained"),
+        "{said}"
+    );
     let td = time_domain_search(&m, &s, &search, Control::none(), Par::Seq).unwrap();
     let rel = |x: Option<f64>, y: Option<f64>| x.unwrap() / y.unwrap() - 1.0;
     let (du, df) = (
