@@ -34,10 +34,10 @@
 //! ([`Calibration::half_width`]). With a_ref's quantile alone, grown as a_ref / a below
 //! a_ref (the same force error is a larger derivative error there) and held above it,
 //! the bands on the non-linear plate (pitch 0.5-12 degrees) were 9.7-16x the error at 1.5
-//! degrees (the oracle inside at every point) and held it at only 86.5-88.5 % at 10,
-//! where the saturation makes the force error grow with amplitude; calibrated at the
-//! ends, 3.3-4.3x with 94-96 % inside at 1.5 degrees and 90 % inside at 10
-//! (BENCHMARKS.md).
+//! degrees (the oracle inside at every point) and held it at 86.5-89.6 % at 10, where
+//! the saturation makes the force error grow with amplitude; calibrated at the ends,
+//! 3.1-4.3x with 94-98 % inside at 1.5 degrees and 88.5-89.6 % inside at 10
+//! (BENCHMARKS.md, a_s 6 and 10, both forms).
 
 pub mod measure;
 

@@ -9,8 +9,8 @@ use crate::aero::records::RecordKind;
 use crate::elm::Dataset;
 use std::f64::consts::PI;
 
-/// What one group's records say of one scored motion at the reference amplitude a_ref
-/// (see `measured`).
+/// What one group's records say of one scored motion at one level's amplitude (see
+/// `record_points` and `at_reference`).
 pub struct GroupMeasure {
     /// The group.
     pub group: usize,
@@ -18,14 +18,14 @@ pub struct GroupMeasure {
     pub scored: usize,
     /// The trained amplitude it is measured at.
     pub level: Level,
-    /// The (non-dimensional) amplitude it is measured at: a_ref, or the nearest record's
-    /// when all of the group's records lie on one side of it.
+    /// The (non-dimensional) amplitude it is measured at: the level's, or the nearest
+    /// record's when all of the group's records lie on one side of it.
     pub amplitude: f64,
     /// The derivatives there, in `harmonic_fit`'s order.
     pub derivatives: [f64; 4],
-    /// amplitude / a_ref: a derivative's error goes as 1 / amplitude for a force error
-    /// that is the same at every amplitude, so a score measured away from a_ref is taken
-    /// to it with this factor.
+    /// amplitude / the level's amplitude: a derivative's error goes as 1 / amplitude for
+    /// a force error that is the same at every amplitude, so a score measured away from
+    /// the level's amplitude is taken to it with this factor.
     pub weight: f64,
 }
 
