@@ -1153,7 +1153,17 @@ components:
       - held_out_groups
       - conformal
       - relative_half_width
+      - by_amplitude
       properties:
+        by_amplitude:
+          type: array
+          items:
+            $ref: '#/components/schemas/BandWidthsAt'
+          description: |-
+            The same at each amplitude the bands are calibrated at: the lowest, the middle and
+            the highest trained ones of both motions (a band asked between two comes from
+            them); empty for a model stored before they were (its bands are scaled from the
+            middle's).
         conformal:
           type: boolean
           description: |-
@@ -1170,8 +1180,28 @@ components:
           $ref: '#/components/schemas/DerivativeWidths'
           description: |-
             Each derivative's half-width relative to its component's transfer-function
-            magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
-            With fewer than 9 held-out groups a component's two coefficients share one width.
+            magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
+            the middle of the trained amplitudes. With fewer than 9 held-out groups a
+            component's two coefficients share one width.
+    BandWidthsAt:
+      type: object
+      description: The bands' relative half-widths calibrated at one amplitude pair.
+      required:
+      - heave_amplitude
+      - pitch_amplitude
+      - relative_half_width
+      properties:
+        heave_amplitude:
+          type: number
+          format: double
+          description: Heave amplitude (m).
+        pitch_amplitude:
+          type: number
+          format: double
+          description: Pitch amplitude (rad).
+        relative_half_width:
+          $ref: '#/components/schemas/DerivativeWidths'
+          description: As [`BandSummary::relative_half_width`], at these amplitudes.
     CompareRequest:
       type: object
       description: '`POST /compare`.'

@@ -140,9 +140,33 @@ pub struct BandSummary {
     /// band is the largest held-out error).
     pub conformal: bool,
     /// Each derivative's half-width relative to its component's transfer-function
-    /// magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3).
-    /// With fewer than 9 held-out groups a component's two coefficients share one width.
+    /// magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
+    /// the middle of the trained amplitudes. With fewer than 9 held-out groups a
+    /// component's two coefficients share one width.
     pub relative_half_width: DerivativeWidths,
+    /// The same at each amplitude the bands are calibrated at: the lowest, the middle and
+    /// the highest trained ones of both motions (a band asked between two comes from
+    /// them); empty for a model stored before they were (its bands are scaled from the
+    /// middle's).
+    pub by_amplitude: Vec<BandWidthsAt>,
+}
+
+/// The bands' relative half-widths calibrated at one amplitude pair.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct BandWidthsAt {
+    /// Heave amplitude (m).
+    pub heave_amplitude: f64,
+    /// Pitch amplitude (rad).
+    pub pitch_amplitude: f64,
+    /// As [`BandSummary::relative_half_width`], at these amplitudes.
+    pub relative_half_width: DerivativeWidths,
+}
+
+fn widths(heave: [f64; 4], pitch: [f64; 4]) -> DerivativeWidths {
+    let mut w = Derivatives::default();
+    w.set_motion(Motion::Heave, heave);
+    w.set_motion(Motion::Pitch, pitch);
+    w.into()
 }
 
 /// One number per derivative.
@@ -292,11 +316,19 @@ impl ModelSummary {
                         pitch: cp.groups,
                     },
                     conformal: ch.is_conformal() && cp.is_conformal(),
-                    relative_half_width: {
-                        let mut w = Derivatives::default();
-                        w.set_motion(Motion::Heave, ch.scale);
-                        w.set_motion(Motion::Pitch, cp.scale);
-                        w.into()
+                    relative_half_width: widths(ch.scale, cp.scale),
+                    by_amplitude: match (ch.ends, cp.ends) {
+                        (Some([hl, hh]), Some([pl, ph])) => {
+                            let middle = ((ch.amplitude, ch.scale), (cp.amplitude, cp.scale));
+                            [(hl, pl), middle, (hh, ph)]
+                                .map(|((h, hs), (a, ps))| BandWidthsAt {
+                                    heave_amplitude: h,
+                                    pitch_amplitude: a,
+                                    relative_half_width: widths(hs, ps),
+                                })
+                                .into()
+                        }
+                        _ => Vec::new(),
                     },
                 }
             }),
