@@ -241,23 +241,22 @@ pub fn calibrate(
     for &choices in input.members {
         fold_members(data, split, choices, control, par, &mut score_fold)?;
     }
-    // Per scored motion and level (`Level::ALL`'s order), each coefficient's scores.
+    // Per scored motion and level (indexed by `Level as usize`), each coefficient's scores.
     let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
         input.scored.iter().map(|_| Default::default()).collect();
     for (m, d) in input.measures.iter().zip(&derivatives) {
         let Some(fold) = d else { continue };
         let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
-        let level = Level::ALL.iter().position(|&l| l == m.level).unwrap_or(0);
         for j in 0..4 {
             let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
-            scores[m.scored][level][j].push(e);
+            scores[m.scored][m.level as usize][j].push(e);
         }
     }
     input
         .scored
         .iter()
         .zip(scores)
-        .map(|(s, [middle, lowest, highest])| {
+        .map(|(s, [lowest, middle, highest])| {
             let groups = middle[0].len();
             if groups == 0 {
                 return Err(ElmError::Empty {

@@ -29,11 +29,12 @@ pub struct GroupMeasure {
     pub weight: f64,
 }
 
-/// The trained amplitudes a motion's bands are calibrated at.
+/// The trained amplitudes a motion's bands are calibrated at, in ascending order (`as
+/// usize` indexes [`Level::ALL`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Level {
     /// The lowest.
-    Lowest,
+    Lowest = 0,
     /// The middle, a_ref: where derivatives are read by default, and the selection's
     /// derivative probe's reference.
     Middle,
@@ -42,8 +43,8 @@ pub enum Level {
 }
 
 impl Level {
-    /// Every level, the middle first.
-    pub const ALL: [Level; 3] = [Level::Middle, Level::Lowest, Level::Highest];
+    /// Every level, ascending.
+    pub const ALL: [Level; 3] = [Level::Lowest, Level::Middle, Level::Highest];
 
     /// The amplitude of this level in trained amplitudes `[lo, hi]`.
     pub fn of(self, [lo, hi]: [f64; 2]) -> f64 {
