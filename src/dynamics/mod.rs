@@ -4,6 +4,7 @@
 
 pub mod bridge;
 pub mod describing;
+pub mod diagram;
 pub mod frequency;
 pub mod integrator;
 pub mod interval;

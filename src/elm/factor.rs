@@ -47,6 +47,25 @@ pub fn gram_is_safe(rows: usize, neurons: usize, lambda: f64) -> bool {
     lambda * lambda >= GRAM_SAFETY * f64::EPSILON * rows as f64 * neurons as f64
 }
 
+/// A `width x width` summary of [H | Y] taken in row blocks: the caller fills
+/// [`Accumulator::block_mut`] and hands it over with [`Accumulator::absorb`].
+pub trait Accumulator: Sized {
+    /// An accumulator for `width` columns taking blocks of up to `block_rows` rows.
+    fn new(width: usize, block_rows: usize, par: Par) -> Self;
+
+    /// Largest block the buffer takes.
+    fn block_capacity(&self) -> usize;
+
+    /// The `rows x width` block to fill before [`Accumulator::absorb`].
+    fn block_mut(&mut self, rows: usize) -> MatMut<'_, f64>;
+
+    /// Folds the first `rows` rows of the block into the summary.
+    fn absorb(&mut self, rows: usize);
+
+    /// The summary.
+    fn finish(self) -> Mat<f64>;
+}
+
 /// Streaming TSQR of [H | Y].
 pub struct QrAccumulator {
     width: usize,
@@ -55,9 +74,8 @@ pub struct QrAccumulator {
     par: Par,
 }
 
-impl QrAccumulator {
-    /// An accumulator for `width` columns taking blocks of up to `block_rows` rows.
-    pub fn new(width: usize, block_rows: usize, par: Par) -> Self {
+impl Accumulator for QrAccumulator {
+    fn new(width: usize, block_rows: usize, par: Par) -> Self {
         Self {
             width,
             buf: Mat::zeros(width + block_rows, width),
@@ -65,19 +83,17 @@ impl QrAccumulator {
         }
     }
 
-    /// Largest block the buffer takes.
-    pub fn block_capacity(&self) -> usize {
+    fn block_capacity(&self) -> usize {
         self.buf.nrows() - self.width
     }
 
-    /// The `rows x width` block to fill before [`QrAccumulator::absorb`].
-    pub fn block_mut(&mut self, rows: usize) -> MatMut<'_, f64> {
+    fn block_mut(&mut self, rows: usize) -> MatMut<'_, f64> {
         let w = self.width;
         self.buf.as_mut().subrows_mut(w, rows)
     }
 
     /// Folds the first `rows` rows of the block into R.
-    pub fn absorb(&mut self, rows: usize) {
+    fn absorb(&mut self, rows: usize) {
         let w = self.width;
         let m = w + rows;
         factor_in_place(self.buf.as_mut().subrows_mut(0, m), self.par);
@@ -85,7 +101,7 @@ impl QrAccumulator {
     }
 
     /// The `width x width` upper-triangular R.
-    pub fn finish(self) -> Mat<f64> {
+    fn finish(self) -> Mat<f64> {
         self.buf.as_ref().subrows(0, self.width).to_owned()
     }
 }
@@ -139,9 +155,8 @@ pub struct GramAccumulator {
     par: Par,
 }
 
-impl GramAccumulator {
-    /// An accumulator for `width` columns taking blocks of up to `block_rows` rows.
-    pub fn new(width: usize, block_rows: usize, par: Par) -> Self {
+impl Accumulator for GramAccumulator {
+    fn new(width: usize, block_rows: usize, par: Par) -> Self {
         Self {
             gram: Mat::zeros(width, width),
             block: Mat::zeros(block_rows, width),
@@ -149,18 +164,16 @@ impl GramAccumulator {
         }
     }
 
-    /// Largest block the buffer takes.
-    pub fn block_capacity(&self) -> usize {
+    fn block_capacity(&self) -> usize {
         self.block.nrows()
     }
 
-    /// The `rows x width` block to fill before [`GramAccumulator::absorb`].
-    pub fn block_mut(&mut self, rows: usize) -> MatMut<'_, f64> {
+    fn block_mut(&mut self, rows: usize) -> MatMut<'_, f64> {
         self.block.as_mut().subrows_mut(0, rows)
     }
 
     /// Adds the first `rows` rows of the block: G += B^T B (lower triangle only).
-    pub fn absorb(&mut self, rows: usize) {
+    fn absorb(&mut self, rows: usize) {
         let b = self.block.as_ref().subrows(0, rows);
         tri_matmul(
             self.gram.as_mut(),
@@ -176,7 +189,7 @@ impl GramAccumulator {
     }
 
     /// The `width x width` Gram matrix (lower triangle valid).
-    pub fn finish(self) -> Mat<f64> {
+    fn finish(self) -> Mat<f64> {
         self.gram
     }
 }

@@ -5,7 +5,9 @@ use super::data::Dataset;
 use super::error::ElmError;
 #[cfg(test)]
 use super::factor::GRAM_SAFETY;
-use super::factor::{GramAccumulator, QrAccumulator, Svd, block_rows, gram_is_safe, gram_solve};
+use super::factor::{
+    Accumulator, GramAccumulator, QrAccumulator, Svd, block_rows, gram_is_safe, gram_solve,
+};
 use super::hidden::{Features, HiddenLayer};
 use super::scaling::Standardizer;
 use crate::control::Control;
@@ -245,14 +247,7 @@ impl Prepared {
         ctl: Control<'_>,
         par: Par,
     ) -> Result<Mat<f64>, ElmError> {
-        let w = n + self.targets();
-        let mut acc = QrAccumulator::new(w, block_rows(w).min(rows.len().max(1)), par);
-        for chunk in rows.chunks(acc.block_capacity()) {
-            ctl.checkpoint().map_err(|_| ElmError::Cancelled)?;
-            self.fill(layer, n, chunk, acc.block_mut(chunk.len()), par);
-            acc.absorb(chunk.len());
-        }
-        Ok(acc.finish())
+        self.accumulate::<QrAccumulator>(layer, n, rows, ctl, par)
     }
 
     /// The Gram matrix of [H_n | Y] over the listed rows (lower triangle).
@@ -265,8 +260,20 @@ impl Prepared {
         ctl: Control<'_>,
         par: Par,
     ) -> Result<Mat<f64>, ElmError> {
+        self.accumulate::<GramAccumulator>(layer, n, rows, ctl, par)
+    }
+
+    /// [H_n | Y] over the listed rows streamed through an accumulator `A` in row blocks.
+    fn accumulate<A: Accumulator>(
+        &self,
+        layer: &HiddenLayer,
+        n: usize,
+        rows: &[usize],
+        ctl: Control<'_>,
+        par: Par,
+    ) -> Result<Mat<f64>, ElmError> {
         let w = n + self.targets();
-        let mut acc = GramAccumulator::new(w, block_rows(w).min(rows.len().max(1)), par);
+        let mut acc = A::new(w, block_rows(w).min(rows.len().max(1)), par);
         for chunk in rows.chunks(acc.block_capacity()) {
             ctl.checkpoint().map_err(|_| ElmError::Cancelled)?;
             self.fill(layer, n, chunk, acc.block_mut(chunk.len()), par);

@@ -9,7 +9,7 @@ use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
 use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
-use aeroelm::dynamics::response::limit_cycles;
+use aeroelm::dynamics::diagram::limit_cycles;
 use faer::Par;
 
 #[test]

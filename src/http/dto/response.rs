@@ -2,7 +2,8 @@
 
 use super::flutter::StructureDto;
 use crate::dynamics::describing::AmplitudeFlutter;
-use crate::dynamics::response::{CycleRow, LimitCycle, Response};
+use crate::dynamics::diagram::CycleRow;
+use crate::dynamics::response::{LimitCycle, Response};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 

@@ -3,7 +3,8 @@
 use super::analysis::svg_response;
 use crate::control::Control;
 use crate::dynamics::describing::{amplitude_at, flutter_by_amplitude};
-use crate::dynamics::response::{ResponseOptions, check_diagram, limit_cycles, respond};
+use crate::dynamics::diagram::{check_diagram, limit_cycles};
+use crate::dynamics::response::{ResponseOptions, respond};
 use crate::dynamics::structure::Structure;
 use crate::http::dto::{
     CycleRowDto, LimitCyclesRequest, LimitCyclesResponse, ResponseDto, ResponseRequest,
