@@ -239,6 +239,13 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
     let summary: Value = serde_json::from_str(&summary).unwrap();
     let n = summary["components"]["cl_h"]["neurons"].as_u64().unwrap();
     assert!(row.contains(&format!("{n} /")), "row {row:?} vs {summary}");
+    // The widest band at each calibrated amplitude, named by its pitch amplitude.
+    let ats = summary["bands"]["by_amplitude"].as_array().unwrap();
+    assert_eq!(ats.len(), 3, "lowest, middle and highest: {summary}");
+    for at in ats {
+        let deg = at["pitch_amplitude"].as_f64().unwrap().to_degrees();
+        assert!(row.contains(&format!("at {deg:.1} deg")), "row {row:?}");
+    }
 
     // The derivative plot: the API's SVG, loaded as an image.
     click(c, "#deriv-run").await;
