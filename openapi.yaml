@@ -1058,6 +1058,17 @@ components:
           - 'null'
           format: double
           description: U_cr (m/s), null when no flutter in range.
+        critical_wind_speed_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            U_cr's interval `[low, high]` (m/s) from the derivatives' 90 % bands at this
+            amplitude; null without bands, or when within them the section may not flutter
+            in the range.
         pitch_amplitude:
           type: number
           format: double
@@ -2256,6 +2267,19 @@ components:
           description: |-
             The describing-function estimate of the pitch amplitude (rad), a cross-check: 0
             below its onset, null where U_cr(a) does not cross this speed.
+        describing_function_pitch_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            The pitch amplitudes `[low, high]` (rad) the derivatives' 90 % bands allow in that
+            estimate (each end of the U_cr intervals of `describing_function` inverted; low 0:
+            the section may be at rest). Null without bands, or when the bands allow
+            amplitudes beyond the trained ones. Near the onset it is wide: the amplitude grows
+            as the square root of the distance from it.
         frequency:
           type:
           - number
@@ -2274,6 +2298,18 @@ components:
           - 'null'
           format: double
           description: 'Steady pitch amplitude (rad): 0 below onset, null when it did not settle.'
+        pitch_amplitude_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            `[low, high]` (rad) around `pitch_amplitude` from the derivatives' 90 % bands:
+            `pitch_amplitude` times the describing function's interval over its estimate
+            (the two move alike with the derivatives; the estimate's own bias against the
+            time domain cancels in the ratio). Null where either is.
         wind_speed:
           type: number
           format: double

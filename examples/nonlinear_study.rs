@@ -23,7 +23,9 @@ use aeroelm::aero::study::{BandPoint, band_coverage, band_points, median_p90};
 use aeroelm::aero::theodorsen::Derivatives;
 use aeroelm::aero::training::{Choice, DEFAULT_ENSEMBLE, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
-use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
+use aeroelm::dynamics::describing::{
+    amplitude_at, amplitude_interval, flutter_by_amplitude, time_domain_interval,
+};
 use aeroelm::dynamics::diagram::limit_cycles;
 use aeroelm::dynamics::response::{ResponseOptions, respond};
 use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};
@@ -245,6 +247,18 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
     .unwrap();
     println!("10-speed diagram: {:.2?}", t.elapsed());
     let df = flutter_by_amplitude(model, s, Control::none()).unwrap();
+    for p in &df {
+        println!(
+            "  describing function at {:.2} deg: U_cr {:?} in {:?}",
+            p.pitch_amplitude.to_degrees(),
+            p.critical_wind_speed,
+            p.interval
+        );
+    }
+    // The describing function's band interval against the reference's and the model's
+    // time-domain amplitudes (each count over the speeds with an interval).
+    let (mut with, mut holds_ref, mut holds_model, mut holds_td) = (0, 0, 0, 0);
+    let inside = |iv: [f64; 2], a: f64| iv[0] <= a && a <= iv[1];
     for r in rows {
         let reference = plate.respond(s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
         let peak = |x: &[f64]| {
@@ -252,17 +266,49 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
                 .iter()
                 .fold(0.0f64, |m, v| m.max(v.abs()))
         };
+        let ref_pitch = peak(&reference.pitch);
+        let iv = amplitude_interval(&df, r.wind_speed);
+        let est = amplitude_at(&df, r.wind_speed);
+        let td_iv = match (r.pitch_amplitude, est, iv) {
+            (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
+            _ => None,
+        };
+        // Below the onset the reference's "0" is a decayed residue: at rest within 0.01 deg.
+        let ref_at = if ref_pitch < 0.01f64.to_radians() {
+            0.0
+        } else {
+            ref_pitch
+        };
+        if let (Some(iv), Some(td_iv)) = (iv, td_iv) {
+            with += 1;
+            holds_ref += usize::from(inside(iv, ref_at));
+            holds_model += usize::from(r.pitch_amplitude.is_some_and(|a| inside(iv, a)));
+            holds_td += usize::from(inside(td_iv, ref_at));
+            println!(
+                "    time-domain interval [{:.3}, {:.3}] deg ({:+.1} / {:+.1} % of it), reference inside: {}",
+                td_iv[0].to_degrees(),
+                td_iv[1].to_degrees(),
+                100.0 * (td_iv[0] / r.pitch_amplitude.unwrap_or(1.0) - 1.0),
+                100.0 * (td_iv[1] / r.pitch_amplitude.unwrap_or(1.0) - 1.0),
+                inside(td_iv, ref_at)
+            );
+        }
         println!(
-            "  U {:.1}: model pitch {:?} deg (describing function {:?}) heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
+            "  U {:.1}: model pitch {:?} deg (describing function {:?} in {:?}) heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
             r.wind_speed,
             r.pitch_amplitude.map(f64::to_degrees),
             amplitude_at(&df, r.wind_speed).map(f64::to_degrees),
+            iv.map(|iv| iv.map(f64::to_degrees)),
             r.heave_amplitude,
             r.converged,
-            peak(&reference.pitch).to_degrees(),
+            ref_pitch.to_degrees(),
             peak(&reference.heave)
         );
     }
+    println!(
+        "describing-function pitch intervals: {with} of {} speeds have one; they hold the reference at {holds_ref}, the model's time domain at {holds_model}; the time domain's interval holds the reference at {holds_td}",
+        speeds.len()
+    );
     for factor in [1.03, 1.08] {
         let u = factor * onset;
         let start = [0.0, 0.5f64.to_radians()];

@@ -7,8 +7,16 @@
 //! between the grid's amplitudes). It treats the motion as one harmonic, so it is a
 //! check, not the answer. (Heave at the middle of its trained range, as first built,
 //! agreed with the onset by compensation of saturated heave derivatives: BENCHMARKS.md.)
+//!
+//! Each amplitude's U_cr carries the interval of the derivatives' 90 % bands at that
+//! amplitude ([`super::interval`]), and the estimate inverts both ends of it
+//! ([`amplitude_interval`]): the amplitudes the bands allow at a speed. Near the onset
+//! the amplitude grows as the square root of the distance from it, so a small
+//! uncertainty in U_cr is a large one in the amplitude: at 1.03 U_cr an onset known to
+//! 1 % leaves the amplitude uncertain by about +-15 %.
 
 use super::frequency::{frequency_domain, mode_ratio};
+use super::interval::intervals;
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::{extract, flutter_grid};
@@ -29,6 +37,10 @@ pub struct AmplitudeFlutter {
     pub pitch_amplitude: f64,
     /// U_cr (m/s) of the derivatives at that amplitude; none when no flutter in range.
     pub critical_wind_speed: Option<f64>,
+    /// U_cr's interval `[low, high]` (m/s) from the derivatives' 90 % bands at that
+    /// amplitude; none without bands, or when within them the section may not flutter
+    /// in the range.
+    pub interval: Option<[f64; 2]>,
 }
 
 /// U_cr at pitch amplitudes log-spaced over the trained range.
@@ -43,23 +55,36 @@ pub fn flutter_by_amplitude(
     (0..AMPLITUDES)
         .map(|k| {
             let a = lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64);
-            let mut h = h_lo;
-            let mut u_cr = None;
-            for _ in 0..MODE_PASSES {
+            // One pass: the derivatives at heave h, their flutter point and its mode's
+            // heave-to-pitch ratio.
+            let pass = |h: f64| -> Result<_, AeroError> {
                 let ex = extract(model, &grid, Some(h), Some(a), ctl)?;
                 let r = frequency_domain(&ex.table, &model.section, s, None)?;
-                u_cr = r.critical_wind_speed;
-                let Some(v_r) = r.reduced_velocity else {
-                    break;
+                let ratio = match r.reduced_velocity {
+                    Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
+                    None => None,
                 };
-                match mode_ratio(&ex.table, &model.section, s, v_r)? {
-                    Some(ratio) => h = (ratio * a).clamp(h_lo, h_hi),
-                    None => break,
-                }
+                Ok((ex, r, ratio))
+            };
+            let (mut ex, mut r, mut ratio) = pass(h_lo)?;
+            for _ in 1..MODE_PASSES {
+                let Some(q) = ratio else { break };
+                (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi))?;
             }
+            // The bands at the last pass's amplitudes, the ones its U_cr is read at.
+            let interval = match &ex.bands {
+                Some(b) => {
+                    let point = r.point();
+                    intervals(&ex.table, b, &model.section, s, None, point, &mut r)?
+                        .map(|iv| iv.critical_wind_speed)
+                }
+                None => None,
+            };
+            let u_cr = r.critical_wind_speed;
             Ok(AmplitudeFlutter {
                 pitch_amplitude: a,
                 critical_wind_speed: u_cr,
+                interval,
             })
         })
         .collect()
@@ -69,12 +94,47 @@ pub fn flutter_by_amplitude(
 /// between two grid amplitudes; zero below the smallest amplitude's U_cr; none when
 /// no crossing (beyond the grid, or U_cr falling with amplitude).
 pub fn amplitude_at(points: &[AmplitudeFlutter], u: f64) -> Option<f64> {
-    let first = points.first()?.critical_wind_speed?;
+    crossing(points, u, |p| p.critical_wind_speed)
+}
+
+/// The pitch amplitudes `[low, high]` the bands allow at `u`: `low` where the upper end
+/// of U_cr's interval crosses `u` (zero below it: the section may be at rest), `high`
+/// where the lower end does. None when either has no crossing on the grid (the bands
+/// allow amplitudes beyond the trained ones, or amplitudes without an interval).
+pub fn amplitude_interval(points: &[AmplitudeFlutter], u: f64) -> Option<[f64; 2]> {
+    let low = crossing(points, u, |p| p.interval.map(|i| i[1]))?;
+    let high = crossing(points, u, |p| p.interval.map(|i| i[0]))?;
+    Some([low, high])
+}
+
+/// The interval of a time-domain limit-cycle pitch amplitude `td` at a speed where the
+/// estimate is `est` with the bands' interval `iv` ([`amplitude_interval`]): `td` times
+/// `iv / est`. The estimate is biased against the time domain (one harmonic, heave at
+/// the mode's ratio: 10-15 % high at 5-7 degrees on the non-linear plate) but moves with
+/// the derivatives as it does: shifting U_cr(a) by the bands moves either curve along
+/// the speed axis, and two curves in proportion keep that proportion. Where the
+/// estimate is at rest (`est` 0, below its onset) there is no ratio, and the interval
+/// is the estimate's, spanned to hold `td`.
+pub fn time_domain_interval(td: f64, est: f64, iv: [f64; 2]) -> [f64; 2] {
+    if est > 0.0 {
+        iv.map(|a| td * a / est)
+    } else {
+        [iv[0].min(td), iv[1].max(td)]
+    }
+}
+
+/// Where the curve `speed(a)` over the grid crosses `u` upward (see [`amplitude_at`]).
+fn crossing(
+    points: &[AmplitudeFlutter],
+    u: f64,
+    speed: impl Fn(&AmplitudeFlutter) -> Option<f64>,
+) -> Option<f64> {
+    let first = speed(points.first()?)?;
     if u < first {
         return Some(0.0);
     }
     points.windows(2).find_map(|w| {
-        let (u0, u1) = (w[0].critical_wind_speed?, w[1].critical_wind_speed?);
+        let (u0, u1) = (speed(&w[0])?, speed(&w[1])?);
         (u0 <= u && u <= u1 && u1 > u0).then(|| {
             let t = (u - u0) / (u1 - u0);
             w[0].pitch_amplitude + t * (w[1].pitch_amplitude - w[0].pitch_amplitude)
@@ -91,6 +151,7 @@ mod tests {
         let p = |a: f64, u: Option<f64>| AmplitudeFlutter {
             pitch_amplitude: a,
             critical_wind_speed: u,
+            interval: u.map(|u| [u - 1.0, u + 1.0]),
         };
         let pts = [
             p(0.01, Some(75.0)),
@@ -102,5 +163,33 @@ mod tests {
         assert_eq!(amplitude_at(&pts, 90.0), None);
         let falling = [p(0.01, Some(80.0)), p(0.02, Some(78.0))];
         assert_eq!(amplitude_at(&falling, 81.0), None);
+        // U_cr +- 1 m/s: at 79 the upper curve (76, 78, 82) crosses at 0.025 and the
+        // lower (74, 76, 80) at 0.035; at 75.5 the upper has not started (at rest).
+        let [lo, hi] = amplitude_interval(&pts, 79.0).unwrap();
+        assert!(
+            (lo - 0.025).abs() < 1e-12 && (hi - 0.035).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        let [lo, hi] = amplitude_interval(&pts, 75.5).unwrap();
+        assert!(lo == 0.0 && (hi - 0.0175).abs() < 1e-12, "{lo} {hi}");
+        // The lower curve passes the grid's end: the bands allow larger amplitudes.
+        assert_eq!(amplitude_interval(&pts, 80.5), None);
+        // No flutter in range at the largest amplitude: crossings below it still count.
+        let open = [pts[0], pts[1], pts[2], p(0.08, None)];
+        assert_eq!(
+            amplitude_interval(&open, 79.0),
+            amplitude_interval(&pts, 79.0)
+        );
+        assert_eq!(amplitude_interval(&open, 81.5), None);
+    }
+
+    #[test]
+    fn a_time_domain_amplitude_takes_the_estimates_relative_interval() {
+        // 10 % above the estimate: the interval 10 % above the estimate's, as a ratio.
+        let [lo, hi] = time_domain_interval(0.033, 0.03, [0.025, 0.035]);
+        assert!((lo - 0.0275).abs() < 1e-15 && (hi - 0.0385).abs() < 1e-15);
+        // The estimate at rest: its interval, spanned to hold the time domain's cycle.
+        assert_eq!(time_domain_interval(0.02, 0.0, [0.0, 0.015]), [0.0, 0.02]);
+        assert_eq!(time_domain_interval(0.0, 0.0, [0.0, 0.015]), [0.0, 0.015]);
     }
 }

@@ -8,7 +8,7 @@
 use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
 use aeroelm::aero::training::{TrainingOptions, train};
 use aeroelm::control::Control;
-use aeroelm::dynamics::describing::{amplitude_at, flutter_by_amplitude};
+use aeroelm::dynamics::describing::{amplitude_at, amplitude_interval, flutter_by_amplitude};
 use aeroelm::dynamics::diagram::limit_cycles;
 use faer::Par;
 
@@ -51,5 +51,14 @@ fn the_estimate_follows_the_superposed_models_own_limit_cycles() {
             est.to_degrees()
         );
         assert!((est / td - 1.0).abs() < 0.05, "{est} vs {td}");
+        // The bands' interval on the estimate holds it, strictly: bands of non-zero
+        // width move U_cr both ways at every amplitude.
+        let [lo, hi] = amplitude_interval(&df, r.wind_speed).expect("an interval");
+        eprintln!(
+            "  interval [{:.3}, {:.3}] deg",
+            lo.to_degrees(),
+            hi.to_degrees()
+        );
+        assert!(lo < est && est < hi, "{lo} < {est} < {hi}");
     }
 }

@@ -123,6 +123,21 @@ fn responses_and_limit_cycles_of_the_bundled_model() {
     assert_eq!(rows[0]["converged"], true);
     assert!(rows[1]["pitch_amplitude"].is_null());
     assert_eq!(rows[1]["converged"], false);
+    // The linear plate's U_cr does not change with amplitude: within its bands the
+    // section is at rest at 60 m/s, and at 90 no amplitude on the grid balances.
+    assert_eq!(
+        rows[0]["describing_function_pitch_interval"],
+        json!([0.0, 0.0])
+    );
+    assert!(rows[1]["describing_function_pitch_interval"].is_null());
+    assert_eq!(rows[0]["pitch_amplitude_interval"], json!([0.0, 0.0]));
+    assert!(rows[1]["pitch_amplitude_interval"].is_null());
+    for p in view["result"]["describing_function"].as_array().unwrap() {
+        let u = p["critical_wind_speed"].as_f64().unwrap();
+        let iv = &p["critical_wind_speed_interval"];
+        let (lo, hi) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
+        assert!(lo < u && u < hi && hi - lo < 0.1 * u, "{p}");
+    }
     assert!(
         view["result"]["warnings"][0]
             .as_str()

@@ -1,7 +1,7 @@
 //! Response histories and bifurcation diagrams: requests and answers.
 
 use super::flutter::StructureDto;
-use crate::dynamics::describing::AmplitudeFlutter;
+use crate::dynamics::describing::{AmplitudeFlutter, time_domain_interval};
 use crate::dynamics::diagram::CycleRow;
 use crate::dynamics::response::{LimitCycle, Response};
 use serde::{Deserialize, Serialize};
@@ -124,6 +124,11 @@ pub struct CycleRowDto {
     pub wind_speed: f64,
     /// Steady pitch amplitude (rad): 0 below onset, null when it did not settle.
     pub pitch_amplitude: Option<f64>,
+    /// `[low, high]` (rad) around `pitch_amplitude` from the derivatives' 90 % bands:
+    /// `pitch_amplitude` times the describing function's interval over its estimate
+    /// (the two move alike with the derivatives; the estimate's own bias against the
+    /// time domain cancels in the ratio). Null where either is.
+    pub pitch_amplitude_interval: Option<[f64; 2]>,
     /// Steady heave amplitude (m), as `pitch_amplitude`.
     pub heave_amplitude: Option<f64>,
     /// Frequency (Hz).
@@ -133,18 +138,29 @@ pub struct CycleRowDto {
     /// The describing-function estimate of the pitch amplitude (rad), a cross-check: 0
     /// below its onset, null where U_cr(a) does not cross this speed.
     pub describing_function_pitch_amplitude: Option<f64>,
+    /// The pitch amplitudes `[low, high]` (rad) the derivatives' 90 % bands allow in that
+    /// estimate (each end of the U_cr intervals of `describing_function` inverted; low 0:
+    /// the section may be at rest). Null without bands, or when the bands allow
+    /// amplitudes beyond the trained ones. Near the onset it is wide: the amplitude grows
+    /// as the square root of the distance from it.
+    pub describing_function_pitch_interval: Option<[f64; 2]>,
 }
 
 impl CycleRowDto {
-    /// A row and its describing-function estimate.
-    pub fn new(r: CycleRow, describing: Option<f64>) -> Self {
+    /// A row and its describing-function estimate (amplitude, interval).
+    pub fn new(r: CycleRow, (describing, interval): (Option<f64>, Option<[f64; 2]>)) -> Self {
         Self {
             wind_speed: r.wind_speed,
             pitch_amplitude: r.pitch_amplitude,
+            pitch_amplitude_interval: match (r.pitch_amplitude, describing, interval) {
+                (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
+                _ => None,
+            },
             heave_amplitude: r.heave_amplitude,
             frequency: r.frequency,
             converged: r.converged,
             describing_function_pitch_amplitude: describing,
+            describing_function_pitch_interval: interval,
         }
     }
 }
@@ -157,6 +173,10 @@ pub struct AmplitudeFlutterDto {
     pub pitch_amplitude: f64,
     /// U_cr (m/s), null when no flutter in range.
     pub critical_wind_speed: Option<f64>,
+    /// U_cr's interval `[low, high]` (m/s) from the derivatives' 90 % bands at this
+    /// amplitude; null without bands, or when within them the section may not flutter
+    /// in the range.
+    pub critical_wind_speed_interval: Option<[f64; 2]>,
 }
 
 impl From<AmplitudeFlutter> for AmplitudeFlutterDto {
@@ -164,6 +184,7 @@ impl From<AmplitudeFlutter> for AmplitudeFlutterDto {
         Self {
             pitch_amplitude: a.pitch_amplitude,
             critical_wind_speed: a.critical_wind_speed,
+            critical_wind_speed_interval: a.interval,
         }
     }
 }

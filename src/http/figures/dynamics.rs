@@ -2,7 +2,7 @@
 
 use super::series;
 use crate::http::dto::{FlutterResponse, LimitCyclesResponse, ResponseDto};
-use crate::plot::{Figure, Look, Panel, Series};
+use crate::plot::{Band, Figure, Look, Panel, Series};
 
 /// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g
 /// diagram) or, for a search, the evaluated growth rates and frequencies; U_cr marked and
@@ -160,6 +160,19 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
         look: Look::Points,
         points,
     };
+    // The bands' interval on the describing function, over the speeds that have one.
+    let with: Vec<_> = (r.limit_cycles.iter())
+        .filter_map(|c| {
+            c.describing_function_pitch_interval
+                .map(|iv| (c.wind_speed, iv))
+        })
+        .collect();
+    let band = (with.len() >= 2).then(|| Band {
+        label: "describing function within the 90 % bands".into(),
+        x: with.iter().map(|w| w.0).collect(),
+        lower: with.iter().map(|w| w.1[0]).collect(),
+        upper: with.iter().map(|w| w.1[1]).collect(),
+    });
     let panel = |caption: &str, series: Vec<Series>, legend| Panel {
         caption: caption.into(),
         x_label: "U (m/s)".into(),
@@ -172,18 +185,21 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
         title,
         columns: 2,
         panels: vec![
-            panel(
-                "pitch amplitude (rad)",
-                vec![
-                    Series {
-                        label: "describing function (derivatives per amplitude)".into(),
-                        look: Look::Reference,
-                        points: pts(|c| c.describing_function_pitch_amplitude),
-                    },
-                    dots(pts(|c| c.pitch_amplitude)),
-                ],
-                true,
-            ),
+            Panel {
+                band,
+                ..panel(
+                    "pitch amplitude (rad)",
+                    vec![
+                        Series {
+                            label: "describing function (derivatives per amplitude)".into(),
+                            look: Look::Reference,
+                            points: pts(|c| c.describing_function_pitch_amplitude),
+                        },
+                        dots(pts(|c| c.pitch_amplitude)),
+                    ],
+                    true,
+                )
+            },
             panel(
                 "heave amplitude (m)",
                 vec![dots(pts(|c| c.heave_amplitude))],

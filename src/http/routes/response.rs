@@ -2,7 +2,7 @@
 
 use super::analysis::svg_response;
 use crate::control::Control;
-use crate::dynamics::describing::{amplitude_at, flutter_by_amplitude};
+use crate::dynamics::describing::{amplitude_at, amplitude_interval, flutter_by_amplitude};
 use crate::dynamics::diagram::{check_diagram, limit_cycles};
 use crate::dynamics::response::{ResponseOptions, respond};
 use crate::dynamics::structure::Structure;
@@ -160,7 +160,10 @@ async fn cycles(
         let df = flutter_by_amplitude(&m.model, &s, Control::none())?;
         Ok(LimitCyclesResponse {
             limit_cycles: (rows.into_iter())
-                .map(|r| CycleRowDto::new(r, amplitude_at(&df, r.wind_speed)))
+                .map(|r| {
+                    let u = r.wind_speed;
+                    CycleRowDto::new(r, (amplitude_at(&df, u), amplitude_interval(&df, u)))
+                })
                 .collect(),
             describing_function: df.into_iter().map(Into::into).collect(),
             warnings,
