@@ -258,6 +258,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
     // The describing function's band interval against the reference's and the model's
     // time-domain amplitudes (each count over the speeds with an interval).
     let (mut with, mut holds_ref, mut holds_model, mut holds_td) = (0, 0, 0, 0);
+    let (mut heave_with, mut heave_holds) = (0, 0);
     let inside = |iv: [f64; 2], a: f64| iv[0] <= a && a <= iv[1];
     for r in rows {
         let reference = plate.respond(s, r.wind_speed, [0.0, 0.01], 4000.0, 0.025, 1);
@@ -279,20 +280,6 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
         } else {
             ref_pitch
         };
-        if let (Some(iv), Some(td_iv)) = (iv, td_iv) {
-            with += 1;
-            holds_ref += usize::from(inside(iv, ref_at));
-            holds_model += usize::from(r.pitch_amplitude.is_some_and(|a| inside(iv, a)));
-            holds_td += usize::from(inside(td_iv, ref_at));
-            println!(
-                "    time-domain interval [{:.3}, {:.3}] deg ({:+.1} / {:+.1} % of it), reference inside: {}",
-                td_iv[0].to_degrees(),
-                td_iv[1].to_degrees(),
-                100.0 * (td_iv[0] / r.pitch_amplitude.unwrap_or(1.0) - 1.0),
-                100.0 * (td_iv[1] / r.pitch_amplitude.unwrap_or(1.0) - 1.0),
-                inside(td_iv, ref_at)
-            );
-        }
         println!(
             "  U {:.1}: model pitch {:?} deg (describing function {:?} in {:?}) heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
             r.wind_speed,
@@ -304,9 +291,37 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
             ref_pitch.to_degrees(),
             peak(&reference.heave)
         );
+        if let (Some(iv), Some(td_iv)) = (iv, td_iv) {
+            with += 1;
+            holds_ref += usize::from(inside(iv, ref_at));
+            holds_model += usize::from(r.pitch_amplitude.is_some_and(|a| inside(iv, a)));
+            holds_td += usize::from(inside(td_iv, ref_at));
+            let td = r.pitch_amplitude.unwrap_or(0.0);
+            println!(
+                "    time-domain interval [{:.3}, {:.3}] deg ({:+.1} / {:+.1} % of it), reference inside: {}",
+                td_iv[0].to_degrees(),
+                td_iv[1].to_degrees(),
+                100.0 * (td_iv[0] / td - 1.0),
+                100.0 * (td_iv[1] / td - 1.0),
+                inside(td_iv, ref_at)
+            );
+            // Heave at the same ratios (the flutter mode's heave goes with its pitch).
+            if let (Some(h), true) = (r.heave_amplitude, td > 0.0) {
+                let h_iv = td_iv.map(|a| h * a / td);
+                let ref_h = peak(&reference.heave);
+                heave_with += 1;
+                heave_holds += usize::from(inside(h_iv, ref_h));
+                println!(
+                    "    heave interval [{:.3}, {:.3}] m, reference {ref_h:.3} m inside: {}",
+                    h_iv[0],
+                    h_iv[1],
+                    inside(h_iv, ref_h)
+                );
+            }
+        }
     }
     println!(
-        "describing-function pitch intervals: {with} of {} speeds have one; they hold the reference at {holds_ref}, the model's time domain at {holds_model}; the time domain's interval holds the reference at {holds_td}",
+        "describing-function pitch intervals: {with} of {} speeds have one; they hold the reference at {holds_ref}, the model's time domain at {holds_model}; the time domain's interval holds the reference at {holds_td}; heave at the same ratios holds it at {heave_holds} of {heave_with}",
         speeds.len()
     );
     for factor in [1.03, 1.08] {

@@ -43,7 +43,7 @@ pub struct AmplitudeFlutter {
     pub interval: Option<[f64; 2]>,
 }
 
-/// U_cr at pitch amplitudes log-spaced over the trained range.
+/// U_cr, with its band interval, at pitch amplitudes log-spaced over the trained range.
 pub fn flutter_by_amplitude(
     model: &SectionModel,
     s: &Modal,

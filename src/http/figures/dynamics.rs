@@ -160,15 +160,14 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
         look: Look::Points,
         points,
     };
-    // The bands' interval on the describing function, over the speeds that have one.
-    let with: Vec<_> = (r.limit_cycles.iter())
-        .filter_map(|c| {
-            c.describing_function_pitch_interval
-                .map(|iv| (c.wind_speed, iv))
-        })
+    // The time domain's amplitude within the bands, over the speeds that have one (in
+    // speed order: a request may list its speeds in any).
+    let mut with: Vec<_> = (r.limit_cycles.iter())
+        .filter_map(|c| c.pitch_amplitude_interval.map(|iv| (c.wind_speed, iv)))
         .collect();
+    with.sort_by(|a, b| a.0.total_cmp(&b.0));
     let band = (with.len() >= 2).then(|| Band {
-        label: "describing function within the 90 % bands".into(),
+        label: "time domain within the 90 % bands".into(),
         x: with.iter().map(|w| w.0).collect(),
         lower: with.iter().map(|w| w.1[0]).collect(),
         upper: with.iter().map(|w| w.1[1]).collect(),
@@ -207,5 +206,50 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
             ),
         ],
         notes: r.warnings.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::http::dto::CycleRowDto;
+
+    fn row(wind_speed: f64, interval: Option<[f64; 2]>) -> CycleRowDto {
+        CycleRowDto {
+            wind_speed,
+            pitch_amplitude: Some(0.05),
+            pitch_amplitude_interval: interval,
+            heave_amplitude: Some(1.0),
+            frequency: Some(0.19),
+            converged: true,
+            describing_function_pitch_amplitude: Some(0.055),
+            describing_function_pitch_interval: None,
+        }
+    }
+
+    /// The pitch panel shades the rows' intervals in speed order, whatever the request's.
+    #[test]
+    fn the_diagram_shades_the_time_domain_intervals_in_speed_order() {
+        let r = LimitCyclesResponse {
+            limit_cycles: vec![
+                row(84.0, Some([0.06, 0.08])),
+                row(80.0, Some([0.02, 0.04])),
+                row(82.0, None),
+                row(81.0, Some([0.03, 0.05])),
+            ],
+            describing_function: Vec::new(),
+            warnings: Vec::new(),
+        };
+        let f = limit_cycles(&r, "t".into());
+        let band = f.panels[0].band.as_ref().expect("a band");
+        assert_eq!(band.x, [80.0, 81.0, 84.0]);
+        assert_eq!(band.lower, [0.02, 0.03, 0.06]);
+        assert_eq!(band.upper, [0.04, 0.05, 0.08]);
+        assert!(f.panels[1].band.is_none(), "no heave interval");
+        let one = LimitCyclesResponse {
+            limit_cycles: vec![row(80.0, Some([0.02, 0.04])), row(81.0, None)],
+            ..r
+        };
+        assert!(limit_cycles(&one, "t".into()).panels[0].band.is_none());
     }
 }
