@@ -2292,6 +2292,17 @@ components:
           - 'null'
           format: double
           description: Steady heave amplitude (m), as `pitch_amplitude`.
+        heave_amplitude_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            `[low, high]` (m) around `heave_amplitude` at the pitch interval's ratios (the
+            flutter mode's heave goes with its pitch). Null at rest, and where the pitch
+            interval is.
         pitch_amplitude:
           type:
           - number

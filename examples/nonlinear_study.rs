@@ -24,7 +24,7 @@ use aeroelm::aero::theodorsen::Derivatives;
 use aeroelm::aero::training::{Choice, DEFAULT_ENSEMBLE, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::describing::{
-    amplitude_at, amplitude_interval, flutter_by_amplitude, time_domain_interval,
+    amplitude_at, amplitude_interval, cycle_intervals, flutter_by_amplitude,
 };
 use aeroelm::dynamics::diagram::limit_cycles;
 use aeroelm::dynamics::response::{ResponseOptions, respond};
@@ -270,10 +270,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
         let ref_pitch = peak(&reference.pitch);
         let iv = amplitude_interval(&df, r.wind_speed);
         let est = amplitude_at(&df, r.wind_speed);
-        let td_iv = match (r.pitch_amplitude, est, iv) {
-            (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
-            _ => None,
-        };
+        let [td_iv, heave_iv] = cycle_intervals((r.pitch_amplitude, r.heave_amplitude), est, iv);
         // Below the onset the reference's "0" is a decayed residue: at rest within 0.01 deg.
         let ref_at = if ref_pitch < 0.01f64.to_radians() {
             0.0
@@ -306,8 +303,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
                 inside(td_iv, ref_at)
             );
             // Heave at the same ratios (the flutter mode's heave goes with its pitch).
-            if let (Some(h), true) = (r.heave_amplitude, td > 0.0) {
-                let h_iv = td_iv.map(|a| h * a / td);
+            if let Some(h_iv) = heave_iv {
                 let ref_h = peak(&reference.heave);
                 heave_with += 1;
                 heave_holds += usize::from(inside(h_iv, ref_h));

@@ -123,6 +123,26 @@ pub fn time_domain_interval(td: f64, est: f64, iv: [f64; 2]) -> [f64; 2] {
     }
 }
 
+/// The intervals `[pitch, heave]` of a diagram row's steady amplitudes (rad, m) from the
+/// estimate `est` and its interval `iv` at the row's speed: pitch by
+/// [`time_domain_interval`], heave at the same ratios (the flutter mode's heave goes with
+/// its pitch; none at rest, where there is no ratio). None where an input is.
+pub fn cycle_intervals(
+    (pitch, heave): (Option<f64>, Option<f64>),
+    est: Option<f64>,
+    iv: Option<[f64; 2]>,
+) -> [Option<[f64; 2]>; 2] {
+    let pitch_iv = match (pitch, est, iv) {
+        (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
+        _ => None,
+    };
+    let heave_iv = match (pitch, heave, pitch_iv) {
+        (Some(a), Some(h), Some(iv)) if a > 0.0 => Some(iv.map(|x| h * x / a)),
+        _ => None,
+    };
+    [pitch_iv, heave_iv]
+}
+
 /// Where the curve `speed(a)` over the grid crosses `u` upward (see [`amplitude_at`]).
 fn crossing(
     points: &[AmplitudeFlutter],
@@ -191,5 +211,17 @@ mod tests {
         // The estimate at rest: its interval, spanned to hold the time domain's cycle.
         assert_eq!(time_domain_interval(0.02, 0.0, [0.0, 0.015]), [0.0, 0.02]);
         assert_eq!(time_domain_interval(0.0, 0.0, [0.0, 0.015]), [0.0, 0.015]);
+        // Heave at the pitch interval's ratios; none at rest or without an estimate.
+        let [p, h] = cycle_intervals((Some(0.04), Some(2.0)), Some(0.04), Some([0.03, 0.05]));
+        let close = |[a, b]: [f64; 2], [c, d]: [f64; 2]| (a - c).abs() + (b - d).abs() < 1e-15;
+        assert!(close(p.unwrap(), [0.03, 0.05]), "{p:?}");
+        let [lo, hi] = h.unwrap();
+        assert!((lo - 1.5).abs() < 1e-12 && (hi - 2.5).abs() < 1e-12);
+        let rest = cycle_intervals((Some(0.0), Some(0.0)), Some(0.0), Some([0.0, 0.01]));
+        assert_eq!(rest, [Some([0.0, 0.01]), None]);
+        assert_eq!(
+            cycle_intervals((Some(0.04), Some(2.0)), None, None),
+            [None, None]
+        );
     }
 }

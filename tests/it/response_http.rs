@@ -132,6 +132,7 @@ fn responses_and_limit_cycles_of_the_bundled_model() {
     assert!(rows[1]["describing_function_pitch_interval"].is_null());
     assert_eq!(rows[0]["pitch_amplitude_interval"], json!([0.0, 0.0]));
     assert!(rows[1]["pitch_amplitude_interval"].is_null());
+    assert!(rows[0]["heave_amplitude_interval"].is_null(), "at rest");
     for p in view["result"]["describing_function"].as_array().unwrap() {
         let u = p["critical_wind_speed"].as_f64().unwrap();
         let iv = &p["critical_wind_speed_interval"];

@@ -1,7 +1,7 @@
 //! Response histories and bifurcation diagrams: requests and answers.
 
 use super::flutter::StructureDto;
-use crate::dynamics::describing::{AmplitudeFlutter, time_domain_interval};
+use crate::dynamics::describing::{AmplitudeFlutter, cycle_intervals};
 use crate::dynamics::diagram::CycleRow;
 use crate::dynamics::response::{LimitCycle, Response};
 use serde::{Deserialize, Serialize};
@@ -131,6 +131,10 @@ pub struct CycleRowDto {
     pub pitch_amplitude_interval: Option<[f64; 2]>,
     /// Steady heave amplitude (m), as `pitch_amplitude`.
     pub heave_amplitude: Option<f64>,
+    /// `[low, high]` (m) around `heave_amplitude` at the pitch interval's ratios (the
+    /// flutter mode's heave goes with its pitch). Null at rest, and where the pitch
+    /// interval is.
+    pub heave_amplitude_interval: Option<[f64; 2]>,
     /// Frequency (Hz).
     pub frequency: Option<f64>,
     /// Settled (on a limit cycle or at rest).
@@ -149,14 +153,14 @@ pub struct CycleRowDto {
 impl CycleRowDto {
     /// A row and its describing-function estimate (amplitude, interval).
     pub fn new(r: CycleRow, (describing, interval): (Option<f64>, Option<[f64; 2]>)) -> Self {
+        let [pitch_interval, heave_interval] =
+            cycle_intervals((r.pitch_amplitude, r.heave_amplitude), describing, interval);
         Self {
             wind_speed: r.wind_speed,
             pitch_amplitude: r.pitch_amplitude,
-            pitch_amplitude_interval: match (r.pitch_amplitude, describing, interval) {
-                (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
-                _ => None,
-            },
+            pitch_amplitude_interval: pitch_interval,
             heave_amplitude: r.heave_amplitude,
+            heave_amplitude_interval: heave_interval,
             frequency: r.frequency,
             converged: r.converged,
             describing_function_pitch_amplitude: describing,

@@ -220,6 +220,7 @@ mod tests {
             pitch_amplitude: Some(0.05),
             pitch_amplitude_interval: interval,
             heave_amplitude: Some(1.0),
+            heave_amplitude_interval: None,
             frequency: Some(0.19),
             converged: true,
             describing_function_pitch_amplitude: Some(0.055),
