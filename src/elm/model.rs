@@ -237,34 +237,10 @@ impl Prepared {
         }
     }
 
-    /// The R factor of [H_n | Y] over the listed rows (TSQR, blocked).
-    /// `ctl` is polled before each row block.
-    pub fn qr_factor(
-        &self,
-        layer: &HiddenLayer,
-        n: usize,
-        rows: &[usize],
-        ctl: Control<'_>,
-        par: Par,
-    ) -> Result<Mat<f64>, ElmError> {
-        self.accumulate::<QrAccumulator>(layer, n, rows, ctl, par)
-    }
-
-    /// The Gram matrix of [H_n | Y] over the listed rows (lower triangle).
-    /// `ctl` is polled before each row block.
-    pub fn gram(
-        &self,
-        layer: &HiddenLayer,
-        n: usize,
-        rows: &[usize],
-        ctl: Control<'_>,
-        par: Par,
-    ) -> Result<Mat<f64>, ElmError> {
-        self.accumulate::<GramAccumulator>(layer, n, rows, ctl, par)
-    }
-
-    /// [H_n | Y] over the listed rows streamed through an accumulator `A` in row blocks.
-    fn accumulate<A: Accumulator>(
+    /// [H_n | Y] over the listed rows streamed through an accumulator in row blocks: the
+    /// R factor with [`QrAccumulator`] (TSQR), the Gram matrix's lower triangle with
+    /// [`GramAccumulator`]. `ctl` is polled before each row block.
+    pub fn summary<A: Accumulator>(
         &self,
         layer: &HiddenLayer,
         n: usize,
@@ -323,7 +299,7 @@ pub(crate) fn fit_prepared(
     };
     let (beta, rank) = match path {
         SolvePath::Gram => {
-            let g = prep.gram(&layer, n, rows, ctl, par)?;
+            let g = prep.summary::<GramAccumulator>(&layer, n, rows, ctl, par)?;
             // Lower triangle: rows n.. of columns ..n hold Y^T H.
             let b = g.as_ref().submatrix(n, 0, t, n).transpose().to_owned();
             match gram_solve(g.as_ref().submatrix(0, 0, n, n), b.as_ref(), lambda, par) {
@@ -338,7 +314,7 @@ pub(crate) fn fit_prepared(
             }
         }
         SolvePath::Qr => {
-            let r = prep.qr_factor(&layer, n, rows, ctl, par)?;
+            let r = prep.summary::<QrAccumulator>(&layer, n, rows, ctl, par)?;
             let svd = Svd::of(r.as_ref().submatrix(0, 0, n, n), rows.len(), par)?;
             let mut beta = Mat::<f64>::zeros(n, t);
             for j in 0..t {

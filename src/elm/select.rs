@@ -22,7 +22,7 @@
 
 use super::data::Dataset;
 use super::error::ElmError;
-use super::factor::combine_r;
+use super::factor::{QrAccumulator, combine_r};
 use super::hidden::HiddenLayer;
 use super::model::{Elm, Prepared};
 use super::probe::{Criterion, Probe};
@@ -162,11 +162,13 @@ pub fn select_with(
     // contain them.
     let mut prefix: Option<Mat<f64>> = match always.is_empty() {
         true => None,
-        false => Some(prep.qr_factor(&layer, n_max, &always, control, par)?),
+        false => Some(prep.summary::<QrAccumulator>(&layer, n_max, &always, control, par)?),
     };
     let mut fold_r: Vec<Option<Mat<f64>>> = Vec::with_capacity(k_folds);
     for (k, rows) in rows_of.iter().enumerate() {
-        fold_r.push(Some(prep.qr_factor(&layer, n_max, rows, control, par)?));
+        fold_r.push(Some(
+            prep.summary::<QrAccumulator>(&layer, n_max, rows, control, par)?,
+        ));
         control.report(0.45 * (k + 1) as f64 / k_folds as f64);
     }
     // suffix[k] = R of folds k..K; kept only while needed.

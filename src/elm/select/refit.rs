@@ -15,7 +15,7 @@ use super::TargetGrid;
 use crate::control::Control;
 use crate::elm::data::Dataset;
 use crate::elm::error::ElmError;
-use crate::elm::factor::{Svd, gram_is_safe, gram_solve};
+use crate::elm::factor::{GramAccumulator, QrAccumulator, Svd, gram_is_safe, gram_solve};
 use crate::elm::hidden::{Features, HiddenLayer};
 use crate::elm::model::{Elm, Prepared, SolvePath, TargetFit};
 use faer::{MatRef, Par};
@@ -113,13 +113,13 @@ pub fn fold_members(
         .collect();
     // Safety at all rows: the difference carries the rounding of the whole sum.
     let all = match all_gram_safe(targets, rows.len()) {
-        true => Some(prep.gram(&layer, n_max, rows, control, par)?),
+        true => Some(prep.summary::<GramAccumulator>(&layer, n_max, rows, control, par)?),
         false => None,
     };
     for (k, held_k) in held.iter().enumerate() {
         let from_gram = match &all {
             Some(all) => {
-                let mut g = prep.gram(&layer, n_max, held_k, control, par)?;
+                let mut g = prep.summary::<GramAccumulator>(&layer, n_max, held_k, control, par)?;
                 for j in 0..g.ncols() {
                     for i in j..g.nrows() {
                         g[(i, j)] = all[(i, j)] - g[(i, j)];
@@ -163,7 +163,7 @@ fn fit_rows(
 ) -> Result<Elm, ElmError> {
     let n_max = widest(targets);
     if all_gram_safe(targets, rows.len()) {
-        let g = prep.gram(layer, n_max, rows, control, par)?;
+        let g = prep.summary::<GramAccumulator>(layer, n_max, rows, control, par)?;
         if let Some(elm) = gram_refit(prep, layer, g.as_ref(), n_max, targets, par) {
             return Ok(elm);
         }
@@ -181,7 +181,7 @@ fn qr_fit_rows(
     par: Par,
 ) -> Result<Elm, ElmError> {
     let n_max = widest(targets);
-    let r = prep.qr_factor(layer, n_max, rows, control, par)?;
+    let r = prep.summary::<QrAccumulator>(layer, n_max, rows, control, par)?;
     refit(prep, layer, r.as_ref(), n_max, rows.len(), targets, par)
 }
 
