@@ -1192,8 +1192,9 @@ components:
           description: |-
             Each derivative's half-width relative to its component's transfer-function
             magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
-            the middle of the trained amplitudes. With fewer than 9 held-out groups a
-            component's two coefficients share one width.
+            the middle of the trained amplitudes, over the middle 70 % of the trained reduced
+            velocities (towards their ends the bands widen, to 1.5x at the ends). With fewer
+            than 9 held-out groups a component's two coefficients share one width.
     BandWidthsAt:
       type: object
       description: The bands' relative half-widths calibrated at one amplitude pair.

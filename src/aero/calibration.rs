@@ -27,7 +27,8 @@
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the
-//! model's own magnitude at that v_r.
+//! model's own magnitude at that v_r, widened towards the ends of the trained v_r
+//! ([`edge_factor`]), where no held-out group is.
 //!
 //! The same scores are taken at the lowest and at the highest trained amplitude too
 //! ([`Level`]), and a band asked at another amplitude comes from the nearest two
@@ -63,6 +64,35 @@ pub const MIN_CALIBRATION_GROUPS: usize = 5;
 /// n). From here each derivative has its own width; below, a component's two coefficients
 /// pool their scores to keep the guarantee (down to [`MIN_CALIBRATION_GROUPS`]).
 pub const PER_COEFFICIENT_GROUPS: usize = 9;
+
+/// Where the bands start to widen towards the ends of the trained reduced velocities:
+/// at this fraction of the half-range from its middle (xi, 0 at the middle, 1 at the
+/// ends).
+pub const EDGE_START: f64 = 0.7;
+
+/// How much wider the bands are at the ends of the trained reduced velocities (linear in
+/// xi from [`EDGE_START`]; beyond the ends, where a model extrapolates, they keep growing).
+///
+/// Why: the lowest and highest v_r never leave the training rows, so every held-out group
+/// a quantile comes from is interior, while the deployed model's errors are largest in
+/// the outer fifth of its range. The sampling study's two-member models (30 noise-free
+/// samplings per seed; BENCHMARKS.md, "Where the bands miss") had 10-21 % of their points
+/// outside a uniform band at xi 0.8-1.0 and 0-2 % near the middle; its lowest sampling
+/// covered 82.6 %. Of 128 shapes measured offline on those models this one holds every
+/// sampling of both seeds at >= 85 % (lowest 87.1 and 93.4 %) for the least width (3.76
+/// and 3.52x the median error, from 3.36 and 3.37).
+pub const EDGE_GROWTH: f64 = 0.5;
+
+/// The factor on a band's half-width at `v_r` for a model trained over reduced
+/// velocities `range` (see [`EDGE_GROWTH`]).
+pub fn edge_factor(v_r: f64, [lo, hi]: [f64; 2]) -> f64 {
+    let half = 0.5 * (hi - lo);
+    if half <= 0.0 {
+        return 1.0;
+    }
+    let xi = (v_r - 0.5 * (lo + hi)).abs() / half;
+    1.0 + EDGE_GROWTH * ((xi - EDGE_START) / (1.0 - EDGE_START)).max(0.0)
+}
 
 /// A motion model's band calibration.
 #[derive(Debug, Clone, PartialEq)]
@@ -308,6 +338,20 @@ mod tests {
         assert_eq!(conformal_quantile(s, 0.9), 18.0);
         // Too few scores: the largest.
         assert_eq!(conformal_quantile(vec![3.0, 1.0, 2.0], 0.9), 3.0);
+    }
+
+    #[test]
+    fn bands_widen_linearly_over_the_outer_part_of_the_trained_range() {
+        let r = [2.0, 16.0];
+        // The middle (v_r 9) out to xi 0.7 (v_r 4.1 and 13.9): as calibrated.
+        for v in [9.0, 4.2, 13.8, 11.0] {
+            assert_eq!(edge_factor(v, r), 1.0, "v_r {v}");
+        }
+        let close = |v: f64, f: f64| (edge_factor(v, r) - f).abs() < 1e-12;
+        assert!(close(16.0, 1.5) && close(2.0, 1.5), "the ends");
+        assert!(close(14.95, 1.25), "half-way from xi 0.7 to the end");
+        assert!(close(18.1, 2.0), "extrapolated: xi 1.3 keeps growing");
+        assert_eq!(edge_factor(5.0, [5.0, 5.0]), 1.0, "one reduced velocity");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Scanlan derivatives from a section model: predict forces for harmonic motion at each
 //! reduced velocity and fit Scanlan's linear model by least squares.
 
-use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS};
+use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS, edge_factor};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
 use super::memory::{MAX_WIDTH, Memory};
 use super::model::{Calibrations, SectionModel};
@@ -156,12 +156,13 @@ pub struct Bands {
 }
 
 impl Bands {
-    /// The bands of `table`: each derivative plus and minus its half-width from the two
-    /// motions' calibrations at amplitudes `h0` (m) and `a0` (rad).
+    /// The bands of `model`'s `table`: each derivative plus and minus its half-width from
+    /// the two motions' calibrations at amplitudes `h0` (m) and `a0` (rad), widened
+    /// towards the ends of each motion's trained reduced velocities ([`edge_factor`]).
     fn around(
         table: &DerivativeTable,
-        heave: &Calibration,
-        pitch: &Calibration,
+        model: &SectionModel,
+        (heave, pitch): (&Calibration, &Calibration),
         h0: f64,
         a0: f64,
     ) -> Self {
@@ -171,7 +172,8 @@ impl Bands {
             let d = table.row(i);
             let mut w = Derivatives::default();
             for (m, c, amp) in [(Motion::Heave, heave, h0), (Motion::Pitch, pitch, a0)] {
-                w.set_motion(m, c.half_width(d.motion(m), amp));
+                let edge = edge_factor(v, model.domain(m).reduced_velocity);
+                w.set_motion(m, c.half_width(d.motion(m), amp).map(|x| edge * x));
             }
             lower.push(v, &d.offset(&w, -1.0));
             upper.push(v, &d.offset(&w, 1.0));
@@ -384,7 +386,7 @@ pub fn extract(
                     ));
                 }
             }
-            Some(Bands::around(&table, h, p, h0, a0))
+            Some(Bands::around(&table, model, (h, p), h0, a0))
         }
         None => None,
     };

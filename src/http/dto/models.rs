@@ -141,8 +141,9 @@ pub struct BandSummary {
     pub conformal: bool,
     /// Each derivative's half-width relative to its component's transfer-function
     /// magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
-    /// the middle of the trained amplitudes. With fewer than 9 held-out groups a
-    /// component's two coefficients share one width.
+    /// the middle of the trained amplitudes, over the middle 70 % of the trained reduced
+    /// velocities (towards their ends the bands widen, to 1.5x at the ends). With fewer
+    /// than 9 held-out groups a component's two coefficients share one width.
     pub relative_half_width: DerivativeWidths,
     /// The same at each amplitude the bands are calibrated at: the lowest, the middle and
     /// the highest trained ones of both motions (a band asked between two comes from
