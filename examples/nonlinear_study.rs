@@ -1,8 +1,9 @@
 //! The non-linear reference section against models trained on its records (issue 12),
 //! both forms side by side (superposed on the single-motion records, coupled on all):
 //! the linear onset of the model's time-domain search, limit cycles at 1.03 and 1.08 x
-//! the reference onset, against the section's own coupled integration; and the model's
-//! 90 % derivative bands against the section's own describing-function derivatives.
+//! the reference onset, against the section's own coupled integration (and whether the
+//! diagram's band intervals hold it); and the model's 90 % derivative bands against the
+//! section's own describing-function derivatives.
 //! `cargo run --release --example nonlinear_study` (env NL_SATURATION_DEG, default 6;
 //! NL_FORMS=superposed,coupled; NL_HEAVE_RATIO, default 0.5; NL_VR_MAX, the highest of
 //! NL_VR_COUNT (default 10) evenly spaced reduced velocities from 2, default 15.5;
