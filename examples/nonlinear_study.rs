@@ -282,7 +282,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
             "  U {:.1}: model pitch {:?} deg (describing function {:?} in {:?}) heave {:?} m (converged {}); reference {:.3} deg {:.3} m",
             r.wind_speed,
             r.pitch_amplitude.map(f64::to_degrees),
-            amplitude_at(&df, r.wind_speed).map(f64::to_degrees),
+            est.map(f64::to_degrees),
             iv.map(|iv| iv.map(f64::to_degrees)),
             r.heave_amplitude,
             r.converged,
