@@ -12,9 +12,11 @@ use crate::elm::Scratch;
 use faer::Mat;
 use std::f64::consts::PI;
 
-/// Samples per cycle and cycles of the synthetic harmonic motion.
+/// Samples of the synthetic harmonic motion: one cycle. Its inputs are periodic (the
+/// lag states in their steady state, [`Memory::harmonic_inputs`]), so more cycles repeat
+/// the same points and the same least-squares fit, to rounding; four did until
+/// 2026-12-21, four times the work of every extraction.
 const POINTS_PER_CYCLE: usize = 64;
-const CYCLES: usize = 4;
 
 /// Pitch amplitudes accepted by [`extract`] (rad): below, the motion is lost in the
 /// model's rounding; above (about 30 degrees), it is no longer small motion.
@@ -234,7 +236,7 @@ pub(crate) fn harmonic_fit(
 ) -> ([f64; 4], [f64; 2]) {
     let kk = 2.0 * PI / v_r;
     let w = kk * u / b;
-    let n = POINTS_PER_CYCLE * CYCLES;
+    let n = POINTS_PER_CYCLE;
     let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
     let mut features = Vec::with_capacity(n);
     let (mut cl, mut cm) = (Vec::with_capacity(n), Vec::with_capacity(n));

@@ -164,8 +164,10 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(bundled.model.memory.poles(), &[0.45]);
     // Today's bands are calibrated at the ends of the trained amplitudes too (version 8).
     // The bundled model of version 7, the same training before they were, loads
-    // without them, round-trips as version 7, and has today's networks and middle
-    // calibration exactly: the ends add to a training and change nothing else.
+    // without them, round-trips as version 7, and has today's networks exactly and
+    // middle calibration to rounding: the ends add to a training and change nothing
+    // else. (To rounding since 2026-12-21: the derivatives' harmonic fit reads one cycle
+    // of its periodic inputs where it read four copies of it: 2e-14 to 1.3e-13 relative.)
     let v7 = fixture("flat-plate.v7.aeroelm");
     assert_eq!(format::open(&v7).unwrap().0, 7);
     let v7 = record::decode(&v7).unwrap();
@@ -177,10 +179,15 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let today = bundled.model.calibration.clone().expect("bands");
     for (b, t) in [(before.heave, today.heave), (before.pitch, today.pitch)] {
         assert!(b.ends.is_none() && t.ends.is_some());
-        assert_eq!(
-            (b.scale, b.groups, b.amplitude),
-            (t.scale, t.groups, t.amplitude)
-        );
+        assert_eq!((b.groups, b.amplitude), (t.groups, t.amplitude));
+        for (x, y) in b.scale.iter().zip(t.scale) {
+            assert!(
+                (x / y - 1.0).abs() < 1e-12,
+                "{:?} vs {:?}",
+                b.scale,
+                t.scale
+            );
+        }
     }
     // The bundled model's selections minimised the forces' and the derivatives' errors
     // together, and the file keeps the derivative grids.
