@@ -5,13 +5,15 @@
 //! default ensemble's two members. Fixed cells (1000 neurons,
 //! lambda 0.3, the coupled selection's choice) so that the timing does not depend on the
 //! selection. Also the model's force evaluations per step of the integration, and its
-//! growth rates at the default iteration tolerance against a 1e-12 one.
+//! growth rates at the default iteration tolerance against a 1e-12 one, and the
+//! describing function that gives both answers' limit cycles their intervals.
 //! `cargo bench --bench response`.
 
 use aeroelm::aero::model::SectionModel;
 use aeroelm::aero::nonlinear_plate::NonlinearPlateRecords;
 use aeroelm::aero::training::{Choice, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
+use aeroelm::dynamics::describing::flutter_by_amplitude;
 use aeroelm::dynamics::diagram::limit_cycles;
 use aeroelm::dynamics::integrator::Integrator;
 use aeroelm::dynamics::response::{ResponseOptions, respond};
@@ -119,10 +121,15 @@ fn main() {
         )
         .unwrap();
         let diagram = t.elapsed().as_secs_f64();
+        // The describing function both answers add for their limit cycles' intervals.
+        let t = Instant::now();
+        flutter_by_amplitude(&model, &s, par, Control::none()).unwrap();
+        let describing = t.elapsed().as_secs_f64();
         println!(
             "{name}: one 2,000 s response at {u:.2} m/s (best of 3) {best:.3} s (target <= 1 s); \
              limit cycle {:?}; force evaluations per step {:.2} at 0.9 U_cr, {:.2} at 1.03 U_cr; \
-             10-speed diagram {diagram:.2} s (target <= 10 s)",
+             10-speed diagram {diagram:.2} s (target <= 10 s); describing function \
+             (the intervals) {describing:.2} s",
             cycle.map(|c| (c.pitch_amplitude.to_degrees(), c.heave_amplitude)),
             per_step[0],
             per_step[1]

@@ -247,7 +247,7 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
     )
     .unwrap();
     println!("10-speed diagram: {:.2?}", t.elapsed());
-    let df = flutter_by_amplitude(model, s, Control::none()).unwrap();
+    let df = flutter_by_amplitude(model, s, Par::rayon(0), Control::none()).unwrap();
     for p in &df {
         println!(
             "  describing function at {:.2} deg: U_cr {:?} in {:?}",

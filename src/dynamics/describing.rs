@@ -17,11 +17,14 @@
 
 use super::frequency::{frequency_domain, mode_ratio};
 use super::interval::intervals;
+use super::par_map;
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::{extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::control::Control;
+use faer::Par;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Pitch amplitudes of the estimate.
 const AMPLITUDES: usize = 8;
@@ -43,51 +46,58 @@ pub struct AmplitudeFlutter {
     pub interval: Option<[f64; 2]>,
 }
 
-/// U_cr, with its band interval, at pitch amplitudes log-spaced over the trained range.
+/// U_cr, with its band interval, at pitch amplitudes log-spaced over the trained range;
+/// the amplitudes in parallel on `par`'s threads.
 pub fn flutter_by_amplitude(
     model: &SectionModel,
     s: &Modal,
+    par: Par,
     ctl: Control<'_>,
 ) -> Result<Vec<AmplitudeFlutter>, AeroError> {
     let [lo, hi] = model.pitch.amplitude;
     let grid = flutter_grid(model);
     let [h_lo, h_hi] = model.heave.amplitude;
-    (0..AMPLITUDES)
-        .map(|k| {
-            let a = lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64);
-            // One pass: the derivatives at heave h, their flutter point and its mode's
-            // heave-to-pitch ratio.
-            let pass = |h: f64| -> Result<_, AeroError> {
-                let ex = extract(model, &grid, Some(h), Some(a), ctl)?;
-                let r = frequency_domain(&ex.table, &model.section, s, None)?;
-                let ratio = match r.reduced_velocity {
-                    Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
-                    None => None,
-                };
-                Ok((ex, r, ratio))
-            };
-            let (mut ex, mut r, mut ratio) = pass(h_lo)?;
-            for _ in 1..MODE_PASSES {
-                let Some(q) = ratio else { break };
-                (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi))?;
-            }
-            // The bands at the last pass's amplitudes, the ones its U_cr is read at.
-            let interval = match &ex.bands {
-                Some(b) => {
-                    let point = r.point();
-                    intervals(&ex.table, b, &model.section, s, None, point, &mut r)?
-                        .map(|iv| iv.critical_wind_speed)
-                }
+    // Progress per amplitude done; the extractions' own (per reduced velocity) would
+    // restart at each pass.
+    let quiet = ctl.with_progress(&|_| {});
+    let done = AtomicUsize::new(0);
+    let amplitudes: Vec<f64> = (0..AMPLITUDES)
+        .map(|k| lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64))
+        .collect();
+    let one = |&a: &f64| -> Result<AmplitudeFlutter, AeroError> {
+        // One pass: the derivatives at heave h, their flutter point and its mode's
+        // heave-to-pitch ratio.
+        let pass = |h: f64| -> Result<_, AeroError> {
+            let ex = extract(model, &grid, Some(h), Some(a), quiet)?;
+            let r = frequency_domain(&ex.table, &model.section, s, None)?;
+            let ratio = match r.reduced_velocity {
+                Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
                 None => None,
             };
-            let u_cr = r.critical_wind_speed;
-            Ok(AmplitudeFlutter {
-                pitch_amplitude: a,
-                critical_wind_speed: u_cr,
-                interval,
-            })
+            Ok((ex, r, ratio))
+        };
+        let (mut ex, mut r, mut ratio) = pass(h_lo)?;
+        for _ in 1..MODE_PASSES {
+            let Some(q) = ratio else { break };
+            (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi))?;
+        }
+        // The bands at the last pass's amplitudes, the ones its U_cr is read at.
+        let interval = match &ex.bands {
+            Some(b) => {
+                let point = r.point();
+                intervals(&ex.table, b, &model.section, s, None, point, &mut r)?
+                    .map(|iv| iv.critical_wind_speed)
+            }
+            None => None,
+        };
+        ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / AMPLITUDES as f64);
+        Ok(AmplitudeFlutter {
+            pitch_amplitude: a,
+            critical_wind_speed: r.critical_wind_speed,
+            interval,
         })
-        .collect()
+    };
+    par_map(par, &amplitudes, one).into_iter().collect()
 }
 
 /// The estimated limit-cycle pitch amplitude at `u`: where U_cr(a) crosses `u` upward

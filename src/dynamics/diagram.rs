@@ -3,13 +3,13 @@
 //! runs, so they are the one coarse grain of parallel work here (a single response's
 //! force evaluations depend on each other step by step).
 
+use super::par_map;
 use super::response::{ResponseOptions, respond};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::model::SectionModel;
 use crate::control::Control;
 use faer::Par;
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One wind speed of a bifurcation diagram.
@@ -119,16 +119,7 @@ pub fn limit_cycles(
             }
         })
     };
-    let results: Vec<_> = match par {
-        Par::Seq => speeds.iter().map(one).collect(),
-        Par::Rayon(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n.get())
-                .build()
-                .map_err(|e| AeroError::invalid("wind_speeds", format!("no threads: {e}")))?;
-            pool.install(|| speeds.par_iter().map(one).collect())
-        }
-    };
+    let results = par_map(par, speeds, one);
     let mut rows = Vec::with_capacity(speeds.len());
     let mut warnings = Vec::new();
     for r in results {

@@ -18,3 +18,28 @@ pub mod spline;
 pub mod start;
 pub mod structure;
 pub mod time_domain;
+
+use faer::Par;
+use rayon::prelude::*;
+
+/// `f` over `items` in order, on `par`'s threads (a pool of that many, built for the
+/// call): the independent runs of a diagram or of a describing function, each a
+/// second or more of work, so the pool's cost is noise. On this thread with
+/// `Par::Seq`, and when no threads can be had (the answer is the same, later).
+pub(crate) fn par_map<T: Sync, R: Send>(
+    par: Par,
+    items: &[T],
+    f: impl Fn(&T) -> R + Sync + Send,
+) -> Vec<R> {
+    let pool = match par {
+        Par::Seq => None,
+        Par::Rayon(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.get())
+            .build()
+            .ok(),
+    };
+    match pool {
+        Some(pool) => pool.install(|| items.par_iter().map(f).collect()),
+        None => items.iter().map(f).collect(),
+    }
+}

@@ -40,7 +40,7 @@ fn the_estimate_follows_the_superposed_models_own_limit_cycles() {
         Control::none(),
     )
     .unwrap();
-    let df = flutter_by_amplitude(&model, &s, Control::none()).unwrap();
+    let df = flutter_by_amplitude(&model, &s, Par::rayon(0), Control::none()).unwrap();
     for r in rows {
         let td = r.pitch_amplitude.expect("a limit cycle");
         let est = amplitude_at(&df, r.wind_speed).expect("an estimate");

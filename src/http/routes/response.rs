@@ -156,8 +156,18 @@ async fn cycles(
         ));
     }
     let work = move |par: Par, ctl: Control<'_>| {
-        let (rows, warnings) = limit_cycles(&m.model, &s, &speeds, initial, duration, par, ctl)?;
-        let df = flutter_by_amplitude(&m.model, &s, Control::none())?;
+        // Progress: the runs, then the describing function (a sixth of the time or less).
+        let (runs, rest) = (ctl.mapped(0.0, 0.85), ctl.mapped(0.85, 0.15));
+        let (rows, warnings) = limit_cycles(
+            &m.model,
+            &s,
+            &speeds,
+            initial,
+            duration,
+            par,
+            ctl.with_progress(&runs),
+        )?;
+        let df = flutter_by_amplitude(&m.model, &s, par, ctl.with_progress(&rest))?;
         Ok(LimitCyclesResponse {
             limit_cycles: (rows.into_iter())
                 .map(|r| {
