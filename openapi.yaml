@@ -2246,10 +2246,32 @@ components:
           type: number
           format: double
           description: Heave amplitude (m).
+        heave_amplitude_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            `[low, high]` (m) around `heave_amplitude`, at the pitch interval's ratios. Null
+            where that is.
         pitch_amplitude:
           type: number
           format: double
           description: Pitch amplitude (rad).
+        pitch_amplitude_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            `[low, high]` (rad) around `pitch_amplitude` from the derivatives' 90 % bands, as
+            a bifurcation diagram's rows have it (`pitch_amplitude` times the describing
+            function's interval over its estimate at this speed). Null without bands, or
+            where the bands allow amplitudes beyond the trained ones.
     LimitCycleRow:
       type: object
       description: One row of the bifurcation diagram.

@@ -153,6 +153,29 @@ pub fn cycle_intervals(
     [pitch_iv, heave_iv]
 }
 
+/// The intervals `[pitch, heave]` (rad, m) of one response's steady amplitudes
+/// `(pitch, heave)` at `u` (zeros at rest): the describing function over the trained
+/// amplitudes, then [`cycle_intervals`] at `u`. None each without bands (no describing
+/// function is run then).
+pub fn response_intervals(
+    model: &SectionModel,
+    s: &Modal,
+    u: f64,
+    amplitudes: (f64, f64),
+    par: Par,
+    ctl: Control<'_>,
+) -> Result<[Option<[f64; 2]>; 2], AeroError> {
+    if model.calibration.is_none() {
+        return Ok([None, None]);
+    }
+    let df = flutter_by_amplitude(model, s, par, ctl)?;
+    Ok(cycle_intervals(
+        (Some(amplitudes.0), Some(amplitudes.1)),
+        amplitude_at(&df, u),
+        amplitude_interval(&df, u),
+    ))
+}
+
 /// Where the curve `speed(a)` over the grid crosses `u` upward (see [`amplitude_at`]).
 fn crossing(
     points: &[AmplitudeFlutter],

@@ -181,4 +181,18 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     assert!(!w.contains("pitch mode"), "{w}");
     assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
     assert!((a / ra - 1.0).abs() <= 0.1, "pitch {a} vs {ra}");
+    // The cycle's intervals from the bands hold the model's own amplitudes, strictly
+    // (bands of non-zero width), and the section's: the coupled form's held the
+    // reference at every speed of `nonlinear_study` that had one (34 pitch, 22 heave;
+    // BENCHMARKS.md, "Limit cycles with intervals from the bands").
+    for (name, got, reference) in [("pitch", a, ra), ("heave", h, rh)] {
+        let iv = &c[format!("{name}_amplitude_interval")];
+        let [lo, hi] = [0, 1].map(|k| iv[k].as_f64().unwrap());
+        eprintln!("  {name} interval [{lo:.4}, {hi:.4}]");
+        assert!(lo < got && got < hi, "{name}: {lo} < {got} < {hi}");
+        assert!(
+            lo <= reference && reference <= hi,
+            "{name}: {lo} <= {reference} <= {hi}"
+        );
+    }
 }

@@ -44,17 +44,28 @@ pub struct ResponseRequest {
 pub struct LimitCycleDto {
     /// Heave amplitude (m).
     pub heave_amplitude: f64,
+    /// `[low, high]` (m) around `heave_amplitude`, at the pitch interval's ratios. Null
+    /// where that is.
+    pub heave_amplitude_interval: Option<[f64; 2]>,
     /// Pitch amplitude (rad).
     pub pitch_amplitude: f64,
+    /// `[low, high]` (rad) around `pitch_amplitude` from the derivatives' 90 % bands, as
+    /// a bifurcation diagram's rows have it (`pitch_amplitude` times the describing
+    /// function's interval over its estimate at this speed). Null without bands, or
+    /// where the bands allow amplitudes beyond the trained ones.
+    pub pitch_amplitude_interval: Option<[f64; 2]>,
     /// Frequency (Hz).
     pub frequency: Option<f64>,
 }
 
-impl From<LimitCycle> for LimitCycleDto {
-    fn from(c: LimitCycle) -> Self {
+impl LimitCycleDto {
+    /// A cycle and its intervals `[pitch, heave]`.
+    fn new(c: LimitCycle, [pitch, heave]: [Option<[f64; 2]>; 2]) -> Self {
         Self {
             heave_amplitude: c.heave_amplitude,
+            heave_amplitude_interval: heave,
             pitch_amplitude: c.pitch_amplitude,
+            pitch_amplitude_interval: pitch,
             frequency: c.frequency,
         }
     }
@@ -85,8 +96,10 @@ pub struct ResponseDto {
     pub warnings: Vec<String>,
 }
 
-impl From<Response> for ResponseDto {
-    fn from(r: Response) -> Self {
+impl ResponseDto {
+    /// A response and its limit cycle's intervals `[pitch, heave]`
+    /// ([`crate::dynamics::describing::response_intervals`]).
+    pub fn new(r: Response, intervals: [Option<[f64; 2]>; 2]) -> Self {
         Self {
             time: r.time,
             heave: r.heave,
@@ -95,7 +108,7 @@ impl From<Response> for ResponseDto {
             moment: r.moment,
             growth_rate: r.growth_rate,
             frequency: r.frequency,
-            limit_cycle: r.limit_cycle.map(Into::into),
+            limit_cycle: r.limit_cycle.map(|c| LimitCycleDto::new(c, intervals)),
             warnings: r.warnings,
         }
     }

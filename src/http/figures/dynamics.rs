@@ -137,10 +137,20 @@ pub fn response(r: &ResponseDto, title: String) -> Figure {
         notes: vec![
             format!("growth rate {:.3e} 1/s", r.growth_rate),
             match lc {
-                Some(c) => format!(
-                    "limit cycle: pitch {:.4} rad, heave {:.3} m",
-                    c.pitch_amplitude, c.heave_amplitude
-                ),
+                Some(c) => {
+                    let within = |iv: Option<[f64; 2]>, digits: usize| {
+                        iv.map_or(String::new(), |[lo, hi]| {
+                            format!(" in [{lo:.digits$}, {hi:.digits$}]")
+                        })
+                    };
+                    format!(
+                        "limit cycle: pitch {:.4} rad{}, heave {:.3} m{}",
+                        c.pitch_amplitude,
+                        within(c.pitch_amplitude_interval, 4),
+                        c.heave_amplitude,
+                        within(c.heave_amplitude_interval, 3)
+                    )
+                }
                 None => "no limit cycle".into(),
             },
         ],
@@ -212,7 +222,7 @@ pub fn limit_cycles(r: &LimitCyclesResponse, title: String) -> Figure {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::http::dto::CycleRowDto;
+    use crate::http::dto::{CycleRowDto, LimitCycleDto};
 
     fn row(wind_speed: f64, interval: Option<[f64; 2]>) -> CycleRowDto {
         CycleRowDto {
@@ -252,5 +262,33 @@ mod tests {
             ..r
         };
         assert!(limit_cycles(&one, "t".into()).panels[0].band.is_none());
+    }
+
+    /// The response's note gives the limit cycle's intervals where it has them.
+    #[test]
+    fn the_response_notes_its_limit_cycles_intervals() {
+        let cycle = LimitCycleDto {
+            heave_amplitude: 1.962,
+            heave_amplitude_interval: None,
+            pitch_amplitude: 0.0822,
+            pitch_amplitude_interval: Some([0.0742, 0.0911]),
+            frequency: Some(0.19),
+        };
+        let r = ResponseDto {
+            time: vec![0.0, 1.0],
+            heave: vec![0.0, 0.1],
+            pitch: vec![0.01, 0.0],
+            lift: vec![0.0; 2],
+            moment: vec![0.0; 2],
+            growth_rate: 0.0,
+            frequency: Some(0.19),
+            limit_cycle: Some(cycle),
+            warnings: Vec::new(),
+        };
+        let f = response(&r, "t".into());
+        assert_eq!(
+            f.notes[1],
+            "limit cycle: pitch 0.0822 rad in [0.0742, 0.0911], heave 1.962 m"
+        );
     }
 }

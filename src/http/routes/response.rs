@@ -2,7 +2,9 @@
 
 use super::analysis::svg_response;
 use crate::control::Control;
-use crate::dynamics::describing::{amplitude_at, amplitude_interval, flutter_by_amplitude};
+use crate::dynamics::describing::{
+    amplitude_at, amplitude_interval, flutter_by_amplitude, response_intervals,
+};
 use crate::dynamics::diagram::{check_diagram, limit_cycles};
 use crate::dynamics::response::{ResponseOptions, respond};
 use crate::dynamics::structure::Structure;
@@ -98,8 +100,20 @@ async fn response(
         every: req.every.unwrap_or(1),
     };
     opts.validate(&s)?;
-    let work =
-        move |_: Par, ctl: Control<'_>| Ok(ResponseDto::from(respond(&m.model, &s, &opts, ctl)?));
+    let work = move |par: Par, ctl: Control<'_>| {
+        // Progress: the run, then (on a limit cycle) the describing function.
+        let (run, rest) = (ctl.mapped(0.0, 0.6), ctl.mapped(0.6, 0.4));
+        let r = respond(&m.model, &s, &opts, ctl.with_progress(&run))?;
+        let intervals = match &r.limit_cycle {
+            Some(c) => {
+                let amplitudes = (c.pitch_amplitude, c.heave_amplitude);
+                let ctl = ctl.with_progress(&rest);
+                response_intervals(&m.model, &s, opts.wind_speed, amplitudes, par, ctl)?
+            }
+            None => [None, None],
+        };
+        Ok(ResponseDto::new(r, intervals))
+    };
     run_plotted(&st, &sub, Kind::Response, title, figures::response, work).await
 }
 
