@@ -20,7 +20,7 @@ use super::interval::intervals;
 use super::par_map;
 use super::structure::Modal;
 use crate::aero::AeroError;
-use crate::aero::derivatives::{extract, flutter_grid};
+use crate::aero::derivatives::{Extraction, extract_reusing, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::control::Control;
 use faer::Par;
@@ -65,10 +65,11 @@ pub fn flutter_by_amplitude(
         .map(|k| lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64))
         .collect();
     let one = |&a: &f64| -> Result<AmplitudeFlutter, AeroError> {
-        // One pass: the derivatives at heave h, their flutter point and its mode's
-        // heave-to-pitch ratio.
-        let pass = |h: f64| -> Result<_, AeroError> {
-            let ex = extract(model, &grid, Some(h), Some(a), quiet)?;
+        // One pass: the derivatives at heave h (the pitch ones, at the same a, carried
+        // over from the pass before), their flutter point and its mode's heave-to-pitch
+        // ratio.
+        let pass = |h: f64, previous: Option<&Extraction>| -> Result<_, AeroError> {
+            let ex = extract_reusing(model, &grid, (Some(h), Some(a)), previous, quiet)?;
             let r = frequency_domain(&ex.table, &model.section, s, None)?;
             let ratio = match r.reduced_velocity {
                 Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
@@ -76,10 +77,10 @@ pub fn flutter_by_amplitude(
             };
             Ok((ex, r, ratio))
         };
-        let (mut ex, mut r, mut ratio) = pass(h_lo)?;
+        let (mut ex, mut r, mut ratio) = pass(h_lo, None)?;
         for _ in 1..MODE_PASSES {
             let Some(q) = ratio else { break };
-            (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi))?;
+            (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi), Some(&ex))?;
         }
         // The bands at the last pass's amplitudes, the ones its U_cr is read at.
         let interval = match &ex.bands {

@@ -4,7 +4,7 @@
 
 use crate::common::bundled;
 
-use aeroelm::aero::derivatives::extract;
+use aeroelm::aero::derivatives::{extract, extract_reusing};
 use aeroelm::aero::flat_plate::FlatPlateRecords;
 use aeroelm::aero::metrics::{CompareOptions, compare};
 use aeroelm::aero::model::PredictionInput;
@@ -39,6 +39,17 @@ fn bundled_model_derivatives_match_theodorsen_transfer_functions() {
         let min = r2.iter().copied().fold(1.0, f64::min);
         assert!(min > 0.99, "{r2:?}");
     }
+    // A motion's derivatives depend on its own amplitude alone: carried over from an
+    // extraction at another heave amplitude, the answer is the fresh one bit for bit
+    // (the describing function's passes rely on it), and nothing is carried over at
+    // other reduced velocities.
+    let [lo, hi] = m.heave.amplitude;
+    let fresh = extract(m, &v_r, Some(lo), None, Control::none()).unwrap();
+    let carried = extract_reusing(m, &v_r, (Some(lo), None), Some(&ex), Control::none());
+    assert_eq!(carried.unwrap(), fresh);
+    let other = extract(m, &v_r[1..], Some(hi), None, Control::none()).unwrap();
+    let carried = extract_reusing(m, &v_r, (Some(lo), None), Some(&other), Control::none());
+    assert_eq!(carried.unwrap(), fresh);
 }
 
 #[test]

@@ -1,22 +1,18 @@
 //! Scanlan derivatives from a section model: predict forces for harmonic motion at each
-//! reduced velocity and fit Scanlan's linear model by least squares.
+//! reduced velocity and fit Scanlan's linear model by least squares (in `fit.rs`).
+
+mod fit;
+
+pub(crate) use fit::{harmonic_fit, scanlan_fit};
 
 use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS, edge_factor};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
-use super::memory::{MAX_WIDTH, Memory};
 use super::model::{Calibrations, SectionModel};
 use super::records::Motion;
 use super::theodorsen::Derivatives;
 use crate::control::Control;
 use crate::elm::Scratch;
-use faer::Mat;
 use std::f64::consts::PI;
-
-/// Samples of the synthetic harmonic motion: one cycle. Its inputs are periodic (the
-/// lag states in their steady state, [`Memory::harmonic_inputs`]), so more cycles repeat
-/// the same points and the same least-squares fit, to rounding; four did until
-/// 2026-12-21, four times the work of every extraction.
-const POINTS_PER_CYCLE: usize = 64;
 
 /// Pitch amplitudes accepted by [`extract`] (rad): below, the motion is lost in the
 /// model's rounding; above (about 30 degrees), it is no longer small motion.
@@ -130,6 +126,26 @@ pub struct FitQuality {
     pub moment_pitch: Vec<f64>,
 }
 
+impl FitQuality {
+    /// Appends motion `m`'s two R^2 (lift, moment).
+    fn push(&mut self, m: Motion, [lift, moment]: [f64; 2]) {
+        let (l, mo) = match m {
+            Motion::Heave => (&mut self.lift_heave, &mut self.moment_heave),
+            Motion::Pitch => (&mut self.lift_pitch, &mut self.moment_pitch),
+        };
+        l.push(lift);
+        mo.push(moment);
+    }
+
+    /// Motion `m`'s two R^2 (lift, moment) at row `i`.
+    fn motion(&self, m: Motion, i: usize) -> [f64; 2] {
+        match m {
+            Motion::Heave => [self.lift_heave[i], self.moment_heave[i]],
+            Motion::Pitch => [self.lift_pitch[i], self.moment_pitch[i]],
+        }
+    }
+}
+
 /// The extraction's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extraction {
@@ -146,6 +162,16 @@ pub struct Extraction {
     pub bands: Option<Bands>,
     /// Reduced velocities outside the trained ranges.
     pub warnings: Vec<String>,
+}
+
+impl Extraction {
+    /// The amplitude of motion `m` (m or rad).
+    fn amplitude(&self, m: Motion) -> f64 {
+        match m {
+            Motion::Heave => self.heave_amplitude,
+            Motion::Pitch => self.pitch_amplitude,
+        }
+    }
 }
 
 /// Lower and upper limits of each derivative, row by row with the table.
@@ -184,23 +210,6 @@ impl Bands {
     }
 }
 
-/// Least squares y ~ c0 + c1 r1 + c2 r2; returns (c1, c2, R^2). The constant absorbs a
-/// static offset of the model, which is not part of the self-excited force.
-fn fit2(y: &[f64], r1: &[f64], r2: &[f64]) -> (f64, f64, f64) {
-    let n = y.len();
-    let a = Mat::from_fn(n, 3, |i, j| [1.0, r1[i], r2[i]][j]);
-    let b = Mat::from_fn(n, 1, |i, _| y[i]);
-    let qr = a.qr();
-    let x = faer::linalg::solvers::SolveLstsq::solve_lstsq(&qr, &b);
-    let mean = y.iter().sum::<f64>() / n as f64;
-    let sst: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
-    let sse: f64 = (0..n)
-        .map(|i| (y[i] - x[(0, 0)] - x[(1, 0)] * r1[i] - x[(2, 0)] * r2[i]).powi(2))
-        .sum();
-    let r2v = if sst > 0.0 { 1.0 - sse / sst } else { 0.0 };
-    (x[(1, 0)], x[(2, 0)], r2v)
-}
-
 impl Derivatives {
     /// The four derivatives of motion `m` in `harmonic_fit`'s order: (H1, H4, A1, A4)
     /// for heave, (H2, H3, A2, A3) for pitch.
@@ -218,57 +227,6 @@ impl Derivatives {
             Motion::Pitch => [self.H2, self.H3, self.A2, self.A3] = d,
         }
     }
-}
-
-/// Four derivatives of motion `m` at `v_r` from `forces` (C_L, C_M of the motion's
-/// inputs: its non-dimensional state and, with `memory`, the lag states' steady state)
-/// for harmonic motion of amplitude `amp` at wind speed `u`: (velocity, displacement)
-/// coefficients of C_L, then of C_M, i.e. (H1, H4, A1, A4) for heave and (H2, H3, A2,
-/// A3) for pitch; and the two fits' R^2.
-pub(crate) fn harmonic_fit(
-    forces: &mut dyn FnMut(&[f64]) -> (f64, f64),
-    memory: &Memory,
-    m: Motion,
-    b: f64,
-    u: f64,
-    v_r: f64,
-    amp: f64,
-) -> ([f64; 4], [f64; 2]) {
-    let kk = 2.0 * PI / v_r;
-    let w = kk * u / b;
-    let n = POINTS_PER_CYCLE;
-    let dt = 2.0 * PI / (w * POINTS_PER_CYCLE as f64);
-    let mut features = Vec::with_capacity(n);
-    let (mut cl, mut cm) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let mut x = [0.0; MAX_WIDTH];
-    let x = &mut x[..memory.width()];
-    for i in 0..n {
-        let (s, c) = (w * i as f64 * dt).sin_cos();
-        let f = m.features(b, u, amp * s, amp * w * c, -amp * w * w * s);
-        memory.harmonic_inputs(&f, kk, x);
-        let (l, mo) = forces(x);
-        features.push(f);
-        cl.push(l);
-        cm.push(mo);
-    }
-    scanlan_fit(&features, &cl, &cm, kk)
-}
-
-/// Least-squares fit of Scanlan's model to forces `cl`, `cm` at non-dimensional states
-/// `features` (one motion) at K = `kk`: the four coefficients as in [`harmonic_fit`]
-/// and the two R^2. The regressors are K x (velocity feature) and K^2 x (displacement
-/// feature), with a constant that absorbs a static offset.
-pub(crate) fn scanlan_fit(
-    features: &[[f64; 3]],
-    cl: &[f64],
-    cm: &[f64],
-    kk: f64,
-) -> ([f64; 4], [f64; 2]) {
-    let r_vel: Vec<f64> = features.iter().map(|f| kk * f[1]).collect();
-    let r_disp: Vec<f64> = features.iter().map(|f| kk * kk * f[0]).collect();
-    let (l1, l2, rl) = fit2(cl, &r_vel, &r_disp);
-    let (m1, m2, rm) = fit2(cm, &r_vel, &r_disp);
-    ([l1, l2, m1, m2], [rl, rm])
 }
 
 /// A request's list of reduced velocities: not empty, each in [`REDUCED_VELOCITY_RANGE`].
@@ -313,6 +271,21 @@ pub fn extract(
     pitch_amplitude: Option<f64>,
     ctl: Control<'_>,
 ) -> Result<Extraction, AeroError> {
+    let amplitudes = (heave_amplitude, pitch_amplitude);
+    extract_reusing(model, reduced_velocities, amplitudes, None, ctl)
+}
+
+/// As [`extract`] at amplitudes `(heave, pitch)`, taking a motion's four derivatives
+/// from `previous` where it was extracted at the same reduced velocities and at the
+/// same amplitude of that motion: they depend on nothing else (each motion's are fitted
+/// to its own forces). The describing function's passes move the heave amplitude only.
+pub fn extract_reusing(
+    model: &SectionModel,
+    reduced_velocities: &[f64],
+    (heave_amplitude, pitch_amplitude): (Option<f64>, Option<f64>),
+    previous: Option<&Extraction>,
+    ctl: Control<'_>,
+) -> Result<Extraction, AeroError> {
     check_reduced_velocities(reduced_velocities)?;
     let b = model.section.width;
     let mid = |m: Motion| {
@@ -334,6 +307,7 @@ pub fn extract(
     let mut q = FitQuality::default();
     let mut warnings = Vec::new();
     let mut scratch = Scratch::default();
+    let previous = previous.filter(|e| e.table.reduced_velocity == reduced_velocities);
     for (i, &v_r) in reduced_velocities.iter().enumerate() {
         ctl.checkpoint().map_err(|_| AeroError::Cancelled)?;
         ctl.report(i as f64 / reduced_velocities.len() as f64);
@@ -352,19 +326,15 @@ pub fn extract(
         let mut out = Derivatives::default();
         for m in Motion::ALL {
             let amp = if m == Motion::Heave { h0 } else { a0 };
-            let mut forces = |f: &[f64]| model.single(m, f, &mut scratch);
-            let (d, r2) = harmonic_fit(&mut forces, &model.memory, m, b, u, v_r, amp);
+            let (d, r2) = match previous.filter(|e| e.amplitude(m) == amp) {
+                Some(e) => (e.table.row(i).motion(m), e.fit_r2.motion(m, i)),
+                None => {
+                    let mut forces = |f: &[f64]| model.single(m, f, &mut scratch);
+                    harmonic_fit(&mut forces, &model.memory, m, b, u, v_r, amp)
+                }
+            };
             out.set_motion(m, d);
-            match m {
-                Motion::Heave => {
-                    q.lift_heave.push(r2[0]);
-                    q.moment_heave.push(r2[1]);
-                }
-                Motion::Pitch => {
-                    q.lift_pitch.push(r2[0]);
-                    q.moment_pitch.push(r2[1]);
-                }
-            }
+            q.push(m, r2);
         }
         table.push(v_r, &out);
     }
