@@ -33,6 +33,10 @@ const AMPLITUDES: usize = 8;
 /// cent between the first and the second, by less than 1 % after.
 pub const MODE_PASSES: usize = 3;
 
+/// The intervals `[pitch, heave]` (rad, m) of a limit cycle's amplitudes; none each
+/// where there is none.
+pub type CycleIntervals = [Option<[f64; 2]>; 2];
+
 /// U_cr of the derivatives at one pitch amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AmplitudeFlutter {
@@ -142,7 +146,7 @@ pub fn cycle_intervals(
     (pitch, heave): (Option<f64>, Option<f64>),
     est: Option<f64>,
     iv: Option<[f64; 2]>,
-) -> [Option<[f64; 2]>; 2] {
+) -> CycleIntervals {
     let pitch_iv = match (pitch, est, iv) {
         (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
         _ => None,
@@ -154,9 +158,32 @@ pub fn cycle_intervals(
     [pitch_iv, heave_iv]
 }
 
+/// [`flutter_by_amplitude`] beside an answer that stands without it (a diagram, a
+/// response): a failure other than cancellation becomes a warning and no points (no
+/// estimate, no intervals), not the answer's error, whose field names would belong to
+/// the describing function's extractions rather than to the request.
+pub fn flutter_by_amplitude_or_warning(
+    model: &SectionModel,
+    s: &Modal,
+    par: Par,
+    ctl: Control<'_>,
+) -> Result<(Vec<AmplitudeFlutter>, Option<String>), AeroError> {
+    match flutter_by_amplitude(model, s, par, ctl) {
+        Ok(points) => Ok((points, None)),
+        Err(AeroError::Cancelled) => Err(AeroError::Cancelled),
+        Err(e) => Ok((
+            Vec::new(),
+            Some(format!(
+                "no describing function, so no limit-cycle intervals: {e}"
+            )),
+        )),
+    }
+}
+
 /// The intervals `[pitch, heave]` (rad, m) of one response's steady amplitudes
 /// `(pitch, heave)` at `u` (zeros at rest): the describing function over the trained
-/// amplitudes, then [`cycle_intervals`] at `u`. None each without bands (no describing
+/// amplitudes, then [`cycle_intervals`] at `u`; with the describing function's warning
+/// ([`flutter_by_amplitude_or_warning`]). None each without bands (no describing
 /// function is run then).
 pub fn response_intervals(
     model: &SectionModel,
@@ -165,16 +192,17 @@ pub fn response_intervals(
     amplitudes: (f64, f64),
     par: Par,
     ctl: Control<'_>,
-) -> Result<[Option<[f64; 2]>; 2], AeroError> {
+) -> Result<(CycleIntervals, Option<String>), AeroError> {
     if model.calibration.is_none() {
-        return Ok([None, None]);
+        return Ok(([None, None], None));
     }
-    let df = flutter_by_amplitude(model, s, par, ctl)?;
-    Ok(cycle_intervals(
+    let (df, warning) = flutter_by_amplitude_or_warning(model, s, par, ctl)?;
+    let intervals = cycle_intervals(
         (Some(amplitudes.0), Some(amplitudes.1)),
         amplitude_at(&df, u),
         amplitude_interval(&df, u),
-    ))
+    );
+    Ok((intervals, warning))
 }
 
 /// Where the curve `speed(a)` over the grid crosses `u` upward (see [`amplitude_at`]).

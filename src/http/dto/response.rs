@@ -1,7 +1,7 @@
 //! Response histories and bifurcation diagrams: requests and answers.
 
 use super::flutter::StructureDto;
-use crate::dynamics::describing::{AmplitudeFlutter, cycle_intervals};
+use crate::dynamics::describing::{AmplitudeFlutter, CycleIntervals, cycle_intervals};
 use crate::dynamics::diagram::CycleRow;
 use crate::dynamics::response::{LimitCycle, Response};
 use serde::{Deserialize, Serialize};
@@ -60,7 +60,7 @@ pub struct LimitCycleDto {
 
 impl LimitCycleDto {
     /// A cycle and its intervals `[pitch, heave]`.
-    fn new(c: LimitCycle, [pitch, heave]: [Option<[f64; 2]>; 2]) -> Self {
+    fn new(c: LimitCycle, [pitch, heave]: CycleIntervals) -> Self {
         Self {
             heave_amplitude: c.heave_amplitude,
             heave_amplitude_interval: heave,
@@ -99,7 +99,7 @@ pub struct ResponseDto {
 impl ResponseDto {
     /// A response and its limit cycle's intervals `[pitch, heave]`
     /// ([`crate::dynamics::describing::response_intervals`]).
-    pub fn new(r: Response, intervals: [Option<[f64; 2]>; 2]) -> Self {
+    pub fn new(r: Response, intervals: CycleIntervals) -> Self {
         Self {
             time: r.time,
             heave: r.heave,

@@ -3,7 +3,7 @@
 use super::analysis::svg_response;
 use crate::control::Control;
 use crate::dynamics::describing::{
-    amplitude_at, amplitude_interval, flutter_by_amplitude, response_intervals,
+    amplitude_at, amplitude_interval, flutter_by_amplitude_or_warning, response_intervals,
 };
 use crate::dynamics::diagram::{check_diagram, limit_cycles};
 use crate::dynamics::response::{ResponseOptions, respond};
@@ -103,15 +103,16 @@ async fn response(
     let work = move |par: Par, ctl: Control<'_>| {
         // Progress: the run, then (on a limit cycle) the describing function.
         let (run, rest) = (ctl.mapped(0.0, 0.6), ctl.mapped(0.6, 0.4));
-        let r = respond(&m.model, &s, &opts, ctl.with_progress(&run))?;
-        let intervals = match &r.limit_cycle {
+        let mut r = respond(&m.model, &s, &opts, ctl.with_progress(&run))?;
+        let (intervals, warning) = match &r.limit_cycle {
             Some(c) => {
                 let amplitudes = (c.pitch_amplitude, c.heave_amplitude);
                 let ctl = ctl.with_progress(&rest);
                 response_intervals(&m.model, &s, opts.wind_speed, amplitudes, par, ctl)?
             }
-            None => [None, None],
+            None => ([None, None], None),
         };
+        r.warnings.extend(warning);
         Ok(ResponseDto::new(r, intervals))
     };
     run_plotted(&st, &sub, Kind::Response, title, figures::response, work).await
@@ -172,7 +173,7 @@ async fn cycles(
     let work = move |par: Par, ctl: Control<'_>| {
         // Progress: the runs, then the describing function (a sixth of the time or less).
         let (runs, rest) = (ctl.mapped(0.0, 0.85), ctl.mapped(0.85, 0.15));
-        let (rows, warnings) = limit_cycles(
+        let (rows, mut warnings) = limit_cycles(
             &m.model,
             &s,
             &speeds,
@@ -181,7 +182,9 @@ async fn cycles(
             par,
             ctl.with_progress(&runs),
         )?;
-        let df = flutter_by_amplitude(&m.model, &s, par, ctl.with_progress(&rest))?;
+        let ctl = ctl.with_progress(&rest);
+        let (df, warning) = flutter_by_amplitude_or_warning(&m.model, &s, par, ctl)?;
+        warnings.extend(warning);
         Ok(LimitCyclesResponse {
             limit_cycles: (rows.into_iter())
                 .map(|r| {
