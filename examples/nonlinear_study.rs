@@ -24,9 +24,8 @@ use aeroelm::aero::study::{BandPoint, band_coverage, band_points, median_p90};
 use aeroelm::aero::theodorsen::Derivatives;
 use aeroelm::aero::training::{Choice, DEFAULT_ENSEMBLE, FormChoice, TrainingOptions, train};
 use aeroelm::control::Control;
-use aeroelm::dynamics::describing::{
-    amplitude_at, amplitude_interval, cycle_intervals, flutter_by_amplitude,
-};
+use aeroelm::dynamics::cycle_bands::cycle_intervals;
+use aeroelm::dynamics::describing::{amplitude_at, amplitude_interval, flutter_by_amplitude};
 use aeroelm::dynamics::diagram::limit_cycles;
 use aeroelm::dynamics::response::{ResponseOptions, respond};
 use aeroelm::dynamics::search::{SearchOptions, start_in_flutter_mode, time_domain_search};

@@ -33,10 +33,6 @@ const AMPLITUDES: usize = 8;
 /// cent between the first and the second, by less than 1 % after.
 pub const MODE_PASSES: usize = 3;
 
-/// The intervals `[pitch, heave]` (rad, m) of a limit cycle's amplitudes; none each
-/// where there is none.
-pub type CycleIntervals = [Option<[f64; 2]>; 2];
-
 /// U_cr of the derivatives at one pitch amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AmplitudeFlutter {
@@ -60,7 +56,6 @@ pub fn flutter_by_amplitude(
 ) -> Result<Vec<AmplitudeFlutter>, AeroError> {
     let [lo, hi] = model.pitch.amplitude;
     let grid = flutter_grid(model);
-    let [h_lo, h_hi] = model.heave.amplitude;
     // Progress per amplitude done; the extractions' own (per reduced velocity) would
     // restart at each pass.
     let quiet = ctl.with_progress(&|_| {});
@@ -68,41 +63,54 @@ pub fn flutter_by_amplitude(
     let amplitudes: Vec<f64> = (0..AMPLITUDES)
         .map(|k| lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64))
         .collect();
-    let one = |&a: &f64| -> Result<AmplitudeFlutter, AeroError> {
-        // One pass: the derivatives at heave h (the pitch ones, at the same a, carried
-        // over from the pass before), their flutter point and its mode's heave-to-pitch
-        // ratio.
-        let pass = |h: f64, previous: Option<&Extraction>| -> Result<_, AeroError> {
-            let ex = extract_reusing(model, &grid, (Some(h), Some(a)), previous, quiet)?;
-            let r = frequency_domain(&ex.table, &model.section, s, None)?;
-            let ratio = match r.reduced_velocity {
-                Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
-                None => None,
-            };
-            Ok((ex, r, ratio))
-        };
-        let (mut ex, mut r, mut ratio) = pass(h_lo, None)?;
-        for _ in 1..MODE_PASSES {
-            let Some(q) = ratio else { break };
-            (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi), Some(&ex))?;
-        }
-        // The bands at the last pass's amplitudes, the ones its U_cr is read at.
-        let interval = match &ex.bands {
-            Some(b) => {
-                let point = r.point();
-                intervals(&ex.table, b, &model.section, s, None, point, &mut r)?
-                    .map(|iv| iv.critical_wind_speed)
-            }
-            None => None,
-        };
+    let one = |&a: &f64| {
+        let point = at_amplitude(model, s, &grid, a, quiet);
         ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / AMPLITUDES as f64);
-        Ok(AmplitudeFlutter {
-            pitch_amplitude: a,
-            critical_wind_speed: r.critical_wind_speed,
-            interval,
-        })
+        point
     };
     par_map(par, &amplitudes, one).into_iter().collect()
+}
+
+/// U_cr, with its band interval, at pitch amplitude `a` on the flutter grid `grid`
+/// ([`flutter_grid`]): heave at the flutter mode's amplitude after [`MODE_PASSES`].
+pub(crate) fn at_amplitude(
+    model: &SectionModel,
+    s: &Modal,
+    grid: &[f64],
+    a: f64,
+    ctl: Control<'_>,
+) -> Result<AmplitudeFlutter, AeroError> {
+    let [h_lo, h_hi] = model.heave.amplitude;
+    // One pass: the derivatives at heave h (the pitch ones, at the same a, carried over
+    // from the pass before), their flutter point and its mode's heave-to-pitch ratio.
+    let pass = |h: f64, previous: Option<&Extraction>| -> Result<_, AeroError> {
+        let ex = extract_reusing(model, grid, (Some(h), Some(a)), previous, ctl)?;
+        let r = frequency_domain(&ex.table, &model.section, s, None)?;
+        let ratio = match r.reduced_velocity {
+            Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
+            None => None,
+        };
+        Ok((ex, r, ratio))
+    };
+    let (mut ex, mut r, mut ratio) = pass(h_lo, None)?;
+    for _ in 1..MODE_PASSES {
+        let Some(q) = ratio else { break };
+        (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi), Some(&ex))?;
+    }
+    // The bands at the last pass's amplitudes, the ones its U_cr is read at.
+    let interval = match &ex.bands {
+        Some(b) => {
+            let point = r.point();
+            intervals(&ex.table, b, &model.section, s, None, point, &mut r)?
+                .map(|iv| iv.critical_wind_speed)
+        }
+        None => None,
+    };
+    Ok(AmplitudeFlutter {
+        pitch_amplitude: a,
+        critical_wind_speed: r.critical_wind_speed,
+        interval,
+    })
 }
 
 /// The estimated limit-cycle pitch amplitude at `u`: where U_cr(a) crosses `u` upward
@@ -120,89 +128,6 @@ pub fn amplitude_interval(points: &[AmplitudeFlutter], u: f64) -> Option<[f64; 2
     let low = crossing(points, u, |p| p.interval.map(|i| i[1]))?;
     let high = crossing(points, u, |p| p.interval.map(|i| i[0]))?;
     Some([low, high])
-}
-
-/// The interval of a time-domain limit-cycle pitch amplitude `td` at a speed where the
-/// estimate is `est` with the bands' interval `iv` ([`amplitude_interval`]): `td` times
-/// `iv / est`. The estimate is biased against the time domain (one harmonic, heave at
-/// the mode's ratio: 10-15 % high at 5-7 degrees on the non-linear plate) but moves with
-/// the derivatives as it does: shifting U_cr(a) by the bands moves either curve along
-/// the speed axis, and two curves in proportion keep that proportion. Where the
-/// estimate is at rest (`est` 0, below its onset) there is no ratio, and the interval
-/// is the estimate's, spanned to hold `td`.
-pub fn time_domain_interval(td: f64, est: f64, iv: [f64; 2]) -> [f64; 2] {
-    if est > 0.0 {
-        iv.map(|a| td * a / est)
-    } else {
-        [iv[0].min(td), iv[1].max(td)]
-    }
-}
-
-/// The intervals `[pitch, heave]` of a diagram row's steady amplitudes (rad, m) from the
-/// estimate `est` and its interval `iv` at the row's speed: pitch by
-/// [`time_domain_interval`], heave at the same ratios (the flutter mode's heave goes with
-/// its pitch; none at rest, where there is no ratio). None where an input is.
-pub fn cycle_intervals(
-    (pitch, heave): (Option<f64>, Option<f64>),
-    est: Option<f64>,
-    iv: Option<[f64; 2]>,
-) -> CycleIntervals {
-    let pitch_iv = match (pitch, est, iv) {
-        (Some(td), Some(est), Some(iv)) => Some(time_domain_interval(td, est, iv)),
-        _ => None,
-    };
-    let heave_iv = match (pitch, heave, pitch_iv) {
-        (Some(a), Some(h), Some(iv)) if a > 0.0 => Some(iv.map(|x| h * x / a)),
-        _ => None,
-    };
-    [pitch_iv, heave_iv]
-}
-
-/// [`flutter_by_amplitude`] beside an answer that stands without it (a diagram, a
-/// response): a failure other than cancellation becomes a warning and no points (no
-/// estimate, no intervals), not the answer's error, whose field names would belong to
-/// the describing function's extractions rather than to the request.
-pub fn flutter_by_amplitude_or_warning(
-    model: &SectionModel,
-    s: &Modal,
-    par: Par,
-    ctl: Control<'_>,
-) -> Result<(Vec<AmplitudeFlutter>, Option<String>), AeroError> {
-    match flutter_by_amplitude(model, s, par, ctl) {
-        Ok(points) => Ok((points, None)),
-        Err(AeroError::Cancelled) => Err(AeroError::Cancelled),
-        Err(e) => Ok((
-            Vec::new(),
-            Some(format!(
-                "no describing function, so no limit-cycle intervals: {e}"
-            )),
-        )),
-    }
-}
-
-/// The intervals `[pitch, heave]` (rad, m) of one response's steady amplitudes
-/// `(pitch, heave)` at `u` (zeros at rest): the describing function over the trained
-/// amplitudes, then [`cycle_intervals`] at `u`; with the describing function's warning
-/// ([`flutter_by_amplitude_or_warning`]). None each without bands (no describing
-/// function is run then).
-pub fn response_intervals(
-    model: &SectionModel,
-    s: &Modal,
-    u: f64,
-    amplitudes: (f64, f64),
-    par: Par,
-    ctl: Control<'_>,
-) -> Result<(CycleIntervals, Option<String>), AeroError> {
-    if model.calibration.is_none() {
-        return Ok(([None, None], None));
-    }
-    let (df, warning) = flutter_by_amplitude_or_warning(model, s, par, ctl)?;
-    let intervals = cycle_intervals(
-        (Some(amplitudes.0), Some(amplitudes.1)),
-        amplitude_at(&df, u),
-        amplitude_interval(&df, u),
-    );
-    Ok((intervals, warning))
 }
 
 /// Where the curve `speed(a)` over the grid crosses `u` upward (see [`amplitude_at`]).
@@ -263,27 +188,5 @@ mod tests {
             amplitude_interval(&pts, 79.0)
         );
         assert_eq!(amplitude_interval(&open, 81.5), None);
-    }
-
-    #[test]
-    fn a_time_domain_amplitude_takes_the_estimates_relative_interval() {
-        // 10 % above the estimate: the interval 10 % above the estimate's, as a ratio.
-        let [lo, hi] = time_domain_interval(0.033, 0.03, [0.025, 0.035]);
-        assert!((lo - 0.0275).abs() < 1e-15 && (hi - 0.0385).abs() < 1e-15);
-        // The estimate at rest: its interval, spanned to hold the time domain's cycle.
-        assert_eq!(time_domain_interval(0.02, 0.0, [0.0, 0.015]), [0.0, 0.02]);
-        assert_eq!(time_domain_interval(0.0, 0.0, [0.0, 0.015]), [0.0, 0.015]);
-        // Heave at the pitch interval's ratios; none at rest or without an estimate.
-        let [p, h] = cycle_intervals((Some(0.04), Some(2.0)), Some(0.04), Some([0.03, 0.05]));
-        let close = |[a, b]: [f64; 2], [c, d]: [f64; 2]| (a - c).abs() + (b - d).abs() < 1e-15;
-        assert!(close(p.unwrap(), [0.03, 0.05]), "{p:?}");
-        let [lo, hi] = h.unwrap();
-        assert!((lo - 1.5).abs() < 1e-12 && (hi - 2.5).abs() < 1e-12);
-        let rest = cycle_intervals((Some(0.0), Some(0.0)), Some(0.0), Some([0.0, 0.01]));
-        assert_eq!(rest, [Some([0.0, 0.01]), None]);
-        assert_eq!(
-            cycle_intervals((Some(0.04), Some(2.0)), None, None),
-            [None, None]
-        );
     }
 }

@@ -3,6 +3,7 @@
 //! flutter of whole bridges in modal space.
 
 pub mod bridge;
+pub mod cycle_bands;
 pub mod describing;
 pub mod diagram;
 pub mod frequency;

@@ -1,7 +1,8 @@
 //! Response histories and bifurcation diagrams: requests and answers.
 
 use super::flutter::StructureDto;
-use crate::dynamics::describing::{AmplitudeFlutter, CycleIntervals, cycle_intervals};
+use crate::dynamics::cycle_bands::{CycleIntervals, cycle_intervals};
+use crate::dynamics::describing::AmplitudeFlutter;
 use crate::dynamics::diagram::CycleRow;
 use crate::dynamics::response::{LimitCycle, Response};
 use serde::{Deserialize, Serialize};
@@ -98,7 +99,7 @@ pub struct ResponseDto {
 
 impl ResponseDto {
     /// A response and its limit cycle's intervals `[pitch, heave]`
-    /// ([`crate::dynamics::describing::response_intervals`]).
+    /// ([`crate::dynamics::cycle_bands::response_bands`]).
     pub fn new(r: Response, intervals: CycleIntervals) -> Self {
         Self {
             time: r.time,

@@ -2,9 +2,8 @@
 
 use super::analysis::svg_response;
 use crate::control::Control;
-use crate::dynamics::describing::{
-    amplitude_at, amplitude_interval, flutter_by_amplitude_or_warning, response_intervals,
-};
+use crate::dynamics::cycle_bands::{flutter_by_amplitude_or_warning, response_bands};
+use crate::dynamics::describing::{amplitude_at, amplitude_interval};
 use crate::dynamics::diagram::{check_diagram, limit_cycles};
 use crate::dynamics::response::{ResponseOptions, respond};
 use crate::dynamics::structure::Structure;
@@ -101,17 +100,11 @@ async fn response(
     };
     opts.validate(&s)?;
     let work = move |par: Par, ctl: Control<'_>| {
-        // Progress: the run, then (on a limit cycle) the describing function.
+        // Progress: the run, then what the bands say of where it settled.
         let (run, rest) = (ctl.mapped(0.0, 0.6), ctl.mapped(0.6, 0.4));
         let mut r = respond(&m.model, &s, &opts, ctl.with_progress(&run))?;
-        let (intervals, warning) = match &r.limit_cycle {
-            Some(c) => {
-                let amplitudes = (c.pitch_amplitude, c.heave_amplitude);
-                let ctl = ctl.with_progress(&rest);
-                response_intervals(&m.model, &s, opts.wind_speed, amplitudes, par, ctl)?
-            }
-            None => ([None, None], None),
-        };
+        let ctl = ctl.with_progress(&rest);
+        let (intervals, warning) = response_bands(&m.model, &s, opts.wind_speed, &r, par, ctl)?;
         r.warnings.extend(warning);
         Ok(ResponseDto::new(r, intervals))
     };
