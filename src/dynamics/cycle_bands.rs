@@ -117,7 +117,9 @@ fn rest_warning(
     ctl: Control<'_>,
 ) -> Result<Option<String>, AeroError> {
     let a = model.pitch.amplitude[0];
-    match at_amplitude(model, s, &flutter_grid(model), a, ctl) {
+    // Its extractions' progress would restart at each pass: the caller's stays put.
+    let quiet = ctl.with_progress(&|_| {});
+    match at_amplitude(model, s, &flutter_grid(model), a, quiet) {
         Ok(AmplitudeFlutter {
             critical_wind_speed: Some(u_cr),
             interval: Some([lo, hi]),

@@ -276,9 +276,10 @@ pub fn extract(
 }
 
 /// As [`extract`] at amplitudes `(heave, pitch)`, taking a motion's four derivatives
-/// from `previous` where it was extracted at the same reduced velocities and at the
-/// same amplitude of that motion: they depend on nothing else (each motion's are fitted
-/// to its own forces). The describing function's passes move the heave amplitude only.
+/// from `previous`, an extraction of the same model, where it was extracted at the same
+/// reduced velocities and at the same amplitude of that motion: they depend on nothing
+/// else (each motion's are fitted to its own forces). The describing function's passes
+/// move the heave amplitude only.
 pub fn extract_reusing(
     model: &SectionModel,
     reduced_velocities: &[f64],
