@@ -24,9 +24,10 @@ use faer::Par;
 use rayon::prelude::*;
 
 /// `f` over `items` in order, on `par`'s threads (a pool of that many, built for the
-/// call): the independent runs of a diagram or of a describing function, each a
-/// second or more of work, so the pool's cost is noise. On this thread with
-/// `Par::Seq`, and when no threads can be had (the answer is the same, later).
+/// call): the independent runs of a flutter search's scan, a diagram or a describing
+/// function, each a tenth of a second or more of work, so the pool's cost is noise. On
+/// this thread with `Par::Seq`, and when no threads can be had (the answer is the same,
+/// later).
 pub(crate) fn par_map<T: Sync, R: Send>(
     par: Par,
     items: &[T],

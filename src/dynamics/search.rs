@@ -7,6 +7,7 @@
 //! tolerance.
 
 use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
+use super::par_map;
 use super::start::{one_amplitude_motions, tracked_amplitudes};
 use super::structure::Modal;
 use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate};
@@ -16,7 +17,6 @@ use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
 use faer::Par;
-use rayon::prelude::*;
 
 /// Options of a search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,11 +130,7 @@ pub fn time_domain_search(
         .collect();
     control.checkpoint().map_err(cancelled)?;
     let run = |u: &f64| simulate(model, s, *u, &opts.simulation);
-    let scan: Vec<Simulation> = if par.degree() > 1 {
-        speeds.par_iter().map(run).collect()
-    } else {
-        speeds.iter().map(run).collect()
-    };
+    let scan: Vec<Simulation> = par_map(par, &speeds, run);
     sims.extend(&scan);
     control.report(sims.len() as f64 / expected);
     // Homogeneous networks' caveat first: every answer here rests on time histories.
