@@ -64,8 +64,9 @@ pub fn sigmoid(x: f64) -> f64 {
 /// an output neuron's sum over 1000 hidden neurons was one chain of dependent scalar
 /// adds: a third of a flutter simulation's time (perf, 2026-12-17). Eight lanes map to
 /// two AVX2 registers. (faer's dot product dispatches at run time, which costs more than
-/// the sum at these lengths.)
-#[inline]
+/// the sum at these lengths.) Always inlined, as `HiddenLayer::activate_one`, so that
+/// it is compiled for its caller's CPU features.
+#[inline(always)]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     debug_assert_eq!(a.len(), b.len());
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));

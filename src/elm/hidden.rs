@@ -221,8 +221,10 @@ impl HiddenLayer {
     }
 
     /// Activations of all neurons for one scaled sample, written into `h`
-    /// (length = neurons). Allocation-free; the loop over neurons vectorises.
-    #[inline]
+    /// (length = neurons). Allocation-free; the loop over neurons vectorises. Always
+    /// inlined, so that it is compiled for the caller's CPU features (the AVX-512
+    /// version of [`crate::elm::Elm::predict_one`]).
+    #[inline(always)]
     pub fn activate_one(&self, x: &[f64], h: &mut [f64]) {
         let n = self.neurons();
         debug_assert!(x.len() == self.inputs && h.len() == n);

@@ -172,18 +172,38 @@ impl Elm {
     /// `x.len()` must equal [`Elm::inputs`] and `out.len()` [`Elm::targets`].
     #[inline]
     pub fn predict_one(&self, x: &[f64], scratch: &mut Scratch, out: &mut [f64]) {
-        let n = self.hidden.neurons();
-        scratch.x.resize(x.len(), 0.0);
-        scratch.h.resize(n, 0.0);
-        for (d, (&v, xs)) in x.iter().zip(scratch.x.iter_mut()).enumerate() {
-            *xs = self.input_scaling.forward(d, v);
-        }
-        self.hidden.activate_one(&scratch.x, &mut scratch.h);
-        for (j, o) in out.iter_mut().enumerate() {
-            let w = &self.beta[j * n..(j + 1) * n];
-            let z = activation::dot(&scratch.h, w);
-            *o = self.target_scaling.invert(j, z);
-        }
+        predict_one(self, x, scratch, out);
+    }
+}
+
+/// [`Elm::predict_one`], compiled twice: for the build's target (x86-64-v3, AVX2) and
+/// with AVX-512, taken at run time when the CPU has it (the `multiversion` crate:
+/// detection once, then an indirect call; it takes AVX-512 only with Ice Lake's set of
+/// it or later, where 512-bit code does not lower the clock). It is the single-sample
+/// path every time history runs through, and 512-bit vectors take its sigmoid pass
+/// from 2.0 to 1.4 ns per neuron (BENCHMARKS.md, "AVX-512"). Both versions inline
+/// [`predict_one_body`], whose operations per element and order of sums do not depend
+/// on the vector width (the sigmoid lane by lane, the dot products in their fixed
+/// eight partial sums), so they give the same bits (`model_tests.rs` checks it).
+#[multiversion::multiversion(targets("x86_64+avx512f"))]
+fn predict_one(elm: &Elm, x: &[f64], scratch: &mut Scratch, out: &mut [f64]) {
+    predict_one_body(elm, x, scratch, out);
+}
+
+/// The body of [`predict_one`], inlined into each of its versions.
+#[inline(always)]
+fn predict_one_body(elm: &Elm, x: &[f64], scratch: &mut Scratch, out: &mut [f64]) {
+    let n = elm.hidden.neurons();
+    scratch.x.resize(x.len(), 0.0);
+    scratch.h.resize(n, 0.0);
+    for (d, (&v, xs)) in x.iter().zip(scratch.x.iter_mut()).enumerate() {
+        *xs = elm.input_scaling.forward(d, v);
+    }
+    elm.hidden.activate_one(&scratch.x, &mut scratch.h);
+    for (j, o) in out.iter_mut().enumerate() {
+        let w = &elm.beta[j * n..(j + 1) * n];
+        let z = activation::dot(&scratch.h, w);
+        *o = elm.target_scaling.invert(j, z);
     }
 }
 

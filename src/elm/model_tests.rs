@@ -316,3 +316,38 @@ fn gram_and_qr_agree_where_gram_is_chosen() {
         }
     }
 }
+
+#[test]
+fn every_compiled_version_of_the_single_sample_path_gives_the_same_bits() {
+    // The dispatched path (AVX-512 where the CPU has it, see `predict_one`) against
+    // its body compiled here for the build's target: equal bits, not a tolerance,
+    // since a response is reproducible only if every CPU computes the same forces.
+    // (On a CPU without the AVX-512 set both are the same code, and this passes there
+    // by construction.) 203 neurons: a tail after the eight-lane chunks.
+    let x = harmonic_inputs(200);
+    let y = nonlinear_targets(x.as_ref());
+    let data = Dataset::new(x.as_ref(), y.as_ref(), &[]).unwrap();
+    for features in [Features::Plain, Features::Homogeneous] {
+        let p = FitParams {
+            neurons: 203,
+            regularization: 1e-3,
+            seed: 4,
+            features,
+        };
+        let elm = fit(&data, &p, Par::Seq).unwrap();
+        let (mut s1, mut s2) = (Scratch::default(), Scratch::default());
+        for i in 0..200 {
+            // Beyond the records too: saturated and clamped sigmoids.
+            let k = 1.0 + (i % 7) as f64 * 40.0;
+            let row = [k * x[(i, 0)], x[(i, 1)], -k * x[(i, 2)]];
+            let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+            elm.predict_one(&row, &mut s1, &mut a);
+            predict_one_body(&elm, &row, &mut s2, &mut b);
+            assert_eq!(
+                a.map(f64::to_bits),
+                b.map(f64::to_bits),
+                "{features:?} row {i}"
+            );
+        }
+    }
+}
