@@ -17,14 +17,13 @@
 
 use super::frequency::{frequency_domain, mode_ratio};
 use super::interval::intervals;
-use super::par_map;
+use super::par_map_counted;
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::{Extraction, extract_reusing, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::control::Control;
 use faer::Par;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Pitch amplitudes of the estimate.
 const AMPLITUDES: usize = 8;
@@ -56,19 +55,15 @@ pub fn flutter_by_amplitude(
 ) -> Result<Vec<AmplitudeFlutter>, AeroError> {
     let [lo, hi] = model.pitch.amplitude;
     let grid = flutter_grid(model);
-    // Progress per amplitude done; the extractions' own (per reduced velocity) would
-    // restart at each pass.
-    let quiet = ctl.with_progress(&|_| {});
-    let done = AtomicUsize::new(0);
     let amplitudes: Vec<f64> = (0..AMPLITUDES)
         .map(|k| lo * (hi / lo).powf(k as f64 / (AMPLITUDES - 1) as f64))
         .collect();
-    let one = |&a: &f64| {
-        let point = at_amplitude(model, s, &grid, a, quiet);
-        ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / AMPLITUDES as f64);
-        point
-    };
-    par_map(par, &amplitudes, one).into_iter().collect()
+    // Progress per amplitude done; the extractions' own (per reduced velocity) would
+    // restart at each pass.
+    let one = |&a: &f64, quiet| at_amplitude(model, s, &grid, a, quiet);
+    par_map_counted(par, &amplitudes, ctl, one)
+        .into_iter()
+        .collect()
 }
 
 /// U_cr, with its band interval, at pitch amplitude `a` on the flutter grid `grid`
@@ -81,21 +76,22 @@ pub(crate) fn at_amplitude(
     ctl: Control<'_>,
 ) -> Result<AmplitudeFlutter, AeroError> {
     let [h_lo, h_hi] = model.heave.amplitude;
-    // One pass: the derivatives at heave h (the pitch ones, at the same a, carried over
-    // from the pass before), their flutter point and its mode's heave-to-pitch ratio.
-    let pass = |h: f64, previous: Option<&Extraction>| -> Result<_, AeroError> {
+    // Pass k: the derivatives at heave h (the pitch ones, at the same a, carried over
+    // from the pass before), their flutter point and, when a pass follows, its mode's
+    // heave-to-pitch ratio.
+    let pass = |k: usize, h: f64, previous: Option<&Extraction>| -> Result<_, AeroError> {
         let ex = extract_reusing(model, grid, (Some(h), Some(a)), previous, ctl)?;
         let r = frequency_domain(&ex.table, &model.section, s, None)?;
         let ratio = match r.reduced_velocity {
-            Some(v_r) => mode_ratio(&ex.table, &model.section, s, v_r)?,
-            None => None,
+            Some(v_r) if k + 1 < MODE_PASSES => mode_ratio(&ex.table, &model.section, s, v_r)?,
+            _ => None,
         };
         Ok((ex, r, ratio))
     };
-    let (mut ex, mut r, mut ratio) = pass(h_lo, None)?;
-    for _ in 1..MODE_PASSES {
+    let (mut ex, mut r, mut ratio) = pass(0, h_lo, None)?;
+    for k in 1..MODE_PASSES {
         let Some(q) = ratio else { break };
-        (ex, r, ratio) = pass((q * a).clamp(h_lo, h_hi), Some(&ex))?;
+        (ex, r, ratio) = pass(k, (q * a).clamp(h_lo, h_hi), Some(&ex))?;
     }
     // The bands at the last pass's amplitudes, the ones its U_cr is read at.
     let interval = match &ex.bands {

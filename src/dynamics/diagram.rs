@@ -3,14 +3,13 @@
 //! runs, so they are the one coarse grain of parallel work here (a single response's
 //! force evaluations depend on each other step by step).
 
-use super::par_map;
+use super::par_map_counted;
 use super::response::{ResponseOptions, respond};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::model::SectionModel;
 use crate::control::Control;
 use faer::Par;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One wind speed of a bifurcation diagram.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,12 +74,8 @@ pub fn limit_cycles(
     ctl: Control<'_>,
 ) -> Result<(Vec<CycleRow>, Vec<String>), AeroError> {
     check_diagram(s, speeds, initial, duration)?;
-    let done = AtomicUsize::new(0);
-    let one = |&u: &f64| -> Result<(CycleRow, Option<String>), AeroError> {
-        let opts = diagram_run(u, initial, duration);
-        // Progress per finished speed (parallel runs have no common sub-progress).
-        let r = respond(model, s, &opts, ctl.with_progress(&|_| {}))?;
-        ctl.report((done.fetch_add(1, Ordering::Relaxed) + 1) as f64 / speeds.len() as f64);
+    let one = |&u: &f64, quiet| -> Result<(CycleRow, Option<String>), AeroError> {
+        let r = respond(model, s, &diagram_run(u, initial, duration), quiet)?;
         Ok(match (r.limit_cycle, r.at_rest) {
             (Some(c), _) => (
                 CycleRow {
@@ -119,7 +114,8 @@ pub fn limit_cycles(
             }
         })
     };
-    let results = par_map(par, speeds, one);
+    // Progress per finished speed.
+    let results = par_map_counted(par, speeds, ctl, one);
     let mut rows = Vec::with_capacity(speeds.len());
     let mut warnings = Vec::new();
     for r in results {
