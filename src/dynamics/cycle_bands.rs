@@ -64,7 +64,14 @@ pub fn flutter_by_amplitude_or_warning(
     par: Par,
     ctl: Control<'_>,
 ) -> Result<(Vec<AmplitudeFlutter>, Option<String>), AeroError> {
-    match flutter_by_amplitude(model, s, par, ctl) {
+    or_warning(flutter_by_amplitude(model, s, par, ctl))
+}
+
+/// See [`flutter_by_amplitude_or_warning`].
+fn or_warning(
+    df: Result<Vec<AmplitudeFlutter>, AeroError>,
+) -> Result<(Vec<AmplitudeFlutter>, Option<String>), AeroError> {
+    match df {
         Ok(points) => Ok((points, None)),
         Err(AeroError::Cancelled) => Err(AeroError::Cancelled),
         Err(e) => Ok((
@@ -159,5 +166,28 @@ mod tests {
             cycle_intervals((Some(0.04), Some(2.0)), None, None),
             [None, None]
         );
+    }
+
+    #[test]
+    fn a_failed_describing_function_is_a_warning_and_cancellation_stays_an_error() {
+        let point = AmplitudeFlutter {
+            pitch_amplitude: 0.01,
+            critical_wind_speed: Some(78.0),
+            interval: Some([77.0, 79.0]),
+        };
+        assert_eq!(or_warning(Ok(vec![point])).unwrap(), (vec![point], None));
+        let failed = AeroError::invalid("derivatives/reduced_velocities", "too few points");
+        let (points, warning) = or_warning(Err(failed)).unwrap();
+        let warning = warning.unwrap();
+        assert!(points.is_empty());
+        assert!(
+            warning.starts_with("no describing function, so no limit-cycle intervals")
+                && warning.contains("too few points"),
+            "{warning}"
+        );
+        assert!(matches!(
+            or_warning(Err(AeroError::Cancelled)),
+            Err(AeroError::Cancelled)
+        ));
     }
 }
