@@ -152,8 +152,9 @@ pub struct Integrator<'m> {
     pub v: [f64; 2],
     /// Accelerations.
     pub a: [f64; 2],
-    /// The acceleration one step back (the first guess's extrapolation).
-    a_prev: [f64; 2],
+    /// The accelerations one to four steps back, latest first (the first guess's
+    /// extrapolation).
+    a_prev: [[f64; 2]; 4],
     /// Per motion, the amplitude it is read at throughout ([`Start::track`]).
     track: [Option<f64>; 2],
     /// The circular frequency a tracked motion's amplitude is measured at: the mode's,
@@ -249,7 +250,7 @@ impl<'m> Integrator<'m> {
             x,
             v,
             a,
-            a_prev: a,
+            a_prev: [a; 4],
             track: start.track,
             track_omega: if omega > 0.0 { omega } else { s.omega_a },
             evaluations,
@@ -268,15 +269,25 @@ impl<'m> Integrator<'m> {
     /// with theta the ratio of the last two corrections, is (the usual stopping rule of
     /// Newton-type iterations in implicit integrators, e.g. Hairer & Wanner, IV.8): two
     /// evaluations per step where the previous rule took three or four, and growth rates
-    /// nearer the fixed point's (BENCHMARKS.md, "Response iteration").
+    /// nearer the fixed point's (BENCHMARKS.md, "Response iteration"). With the quartic
+    /// first guess most steps stop on the first correction, which is already below the
+    /// tolerance; Broyden's update then waits for a step that iterates.
     pub fn step(&mut self) -> bool {
         let (x, v, a, dt) = (self.x, self.v, self.a, self.dt);
         let up = [0, 1].map(|i| x[i] + dt * v[i] + dt * dt / 4.0 * a[i]);
         let vp = [0, 1].map(|i| v[i] + dt / 2.0 * a[i]);
-        // Linear extrapolation of the acceleration as the first guess. (A quadratic one
-        // saves 23-30 % of the force evaluations near U_cr but, at the default tolerance,
-        // flipped a growth rate's sign on a sampling-study model: BENCHMARKS.md, "Flutter".)
-        let mut an = [0, 1].map(|i| 2.0 * a[i] - self.a_prev[i]);
+        // The first guess: the acceleration extrapolated by the quartic through the last
+        // five steps (fourth differences zero). A linear guess is off by about (omega
+        // dt)^2 of the motion, 1e-4-1e-3 of the accelerations' scale at dt = T_a / 100,
+        // so every step of a cycling motion took a second evaluation; each order gains
+        // about a decade, and the quartic's first correction, 1e-7-1e-6, is below the
+        // default tolerance, so most steps stop after one (BENCHMARKS.md, "The step's
+        // first guess"). The stopping rule is the same for every guess, so a worse one
+        // (a coarse dt, the first steps, whose history is the start's acceleration)
+        // costs evaluations, not accuracy.
+        let p = self.a_prev;
+        let mut an =
+            [0, 1].map(|i| 5.0 * a[i] - 10.0 * p[0][i] + 10.0 * p[1][i] - 5.0 * p[2][i] + p[3][i]);
         let mut converged = false;
         // The previous iterate, its residual and its correction's size.
         let mut last: Option<([f64; 2], [f64; 2], f64)> = None;
@@ -307,7 +318,7 @@ impl<'m> Integrator<'m> {
                 break;
             }
         }
-        self.a_prev = a;
+        self.a_prev = [a, p[0], p[1], p[2]];
         self.x = [0, 1].map(|i| up[i] + dt * dt / 4.0 * an[i]);
         self.v = [0, 1].map(|i| vp[i] + dt / 2.0 * an[i]);
         self.a = an;
