@@ -180,8 +180,9 @@ impl Elm {
 /// with AVX-512, taken at run time when the CPU has it (the `multiversion` crate:
 /// detection once, then an indirect call; it takes AVX-512 only with Ice Lake's set of
 /// it or later, where 512-bit code does not lower the clock). It is the single-sample
-/// path every time history runs through, and 512-bit vectors take its sigmoid pass
-/// from 2.0 to 1.4 ns per neuron (BENCHMARKS.md, "AVX-512"). Both versions inline
+/// path every time history runs through, and 512-bit vectors take its hidden layer
+/// from 2.0 to 1.4 ns per neuron (BENCHMARKS.md, "AVX-512 for the single-sample
+/// path"). Both versions inline
 /// [`predict_one_body`], whose operations per element and order of sums do not depend
 /// on the vector width (the sigmoid lane by lane, the dot products in their fixed
 /// eight partial sums), so they give the same bits (`model_tests.rs` checks it).
