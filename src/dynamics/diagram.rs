@@ -3,6 +3,7 @@
 //! runs, so they are the one coarse grain of parallel work here (a single response's
 //! force evaluations depend on each other step by step).
 
+use super::cycle_bands::superposed_cycle_warning;
 use super::par_map_counted;
 use super::response::{ResponseOptions, respond};
 use super::structure::Modal;
@@ -63,7 +64,8 @@ pub fn check_diagram(
 
 /// The bifurcation diagram: a response per wind speed (in order) from the same start,
 /// each reduced to its steady amplitudes; the speeds run in parallel on `par`'s threads.
-/// Warnings name the speeds that did not settle.
+/// Warnings name the speeds that did not settle, and give a superposed model's caveat
+/// when any speed is on a limit cycle ([`superposed_cycle_warning`]).
 pub fn limit_cycles(
     model: &SectionModel,
     s: &Modal,
@@ -122,6 +124,12 @@ pub fn limit_cycles(
         let (row, warning) = r?;
         rows.push(row);
         warnings.extend(warning);
+    }
+    if rows
+        .iter()
+        .any(|r| r.pitch_amplitude.is_some_and(|a| a > 0.0))
+    {
+        warnings.extend(superposed_cycle_warning(model));
     }
     Ok((rows, warnings))
 }

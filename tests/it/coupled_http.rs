@@ -179,6 +179,8 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
         "{w}"
     );
     assert!(!w.contains("pitch mode"), "{w}");
+    // The superposed form's caveat is not this form's.
+    assert!(!w.contains("superposed model"), "{w}");
     assert!((h / rh - 1.0).abs() <= 0.15, "heave {h} vs {rh}");
     assert!((a / ra - 1.0).abs() <= 0.1, "pitch {a} vs {ra}");
     // The cycle's intervals from the bands hold the model's own amplitudes, strictly
