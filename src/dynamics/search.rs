@@ -199,16 +199,7 @@ pub fn time_domain_search(
             ));
         }
     }
-    let nearest = result.and_then(|u| {
-        sims.iter()
-            .filter(|r| r.frequency.is_some())
-            .min_by(|p, q| {
-                (p.wind_speed - u)
-                    .abs()
-                    .total_cmp(&(q.wind_speed - u).abs())
-            })
-    });
-    let frequency = nearest.and_then(|r| r.frequency);
+    let frequency = result.and_then(|u| flutter_frequency(&sims, u, opts.tolerance));
     let reduced_velocity = result
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
@@ -253,4 +244,53 @@ pub fn time_domain_search(
         iterations,
         warnings,
     })
+}
+
+/// The flutter frequency of a search that found `u`: of the longest run within
+/// `tolerance` of it (the final bracket's runs, equally near `u` to the search's
+/// tolerance: the longer one's end, more cycles of the critical mode, is the better
+/// measured), else of the nearest run with a frequency. Nearest alone was a coin toss
+/// between the bracket's two runs (BENCHMARKS.md, "The step's first guess": their
+/// distances 4e-7 m/s apart, their frequencies 5 %).
+fn flutter_frequency(sims: &[Simulation], u: f64, tolerance: f64) -> Option<f64> {
+    let measured = || sims.iter().filter(|r| r.frequency.is_some());
+    let distance = |r: &Simulation| (r.wind_speed - u).abs();
+    measured()
+        .filter(|r| distance(r) <= tolerance)
+        .max_by_key(|r| r.steps)
+        .or_else(|| measured().min_by(|p, q| distance(p).total_cmp(&distance(q))))
+        .and_then(|r| r.frequency)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(wind_speed: f64, frequency: Option<f64>, steps: usize) -> Simulation {
+        Simulation {
+            wind_speed,
+            growth_rate: 0.0,
+            frequency,
+            left_domain: false,
+            steps,
+            unconverged_steps: 0,
+        }
+    }
+
+    #[test]
+    fn the_frequency_is_the_best_measured_run_at_u_cr() {
+        // The bracket of seed 2027's case 1 (1 % noise): two runs 0.0203 m/s either side
+        // of U_cr; the nearer by 4e-7 m/s is the shorter and 5 % off.
+        let u = 66.093_017;
+        let sims = [
+            run(64.868, Some(0.16347), 900),
+            run(66.072_69, Some(0.16093), 3000),
+            run(66.113_34, Some(0.15283), 1200),
+            run(66.221_90, None, 800),
+        ];
+        assert_eq!(flutter_frequency(&sims, u, 0.05), Some(0.16093));
+        // Nothing within the tolerance: the nearest run with a frequency.
+        assert_eq!(flutter_frequency(&sims, 66.2, 0.05), Some(0.15283));
+        assert_eq!(flutter_frequency(&sims[3..], u, 0.05), None);
+    }
 }
