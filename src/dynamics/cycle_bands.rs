@@ -83,27 +83,13 @@ fn or_warning(
     }
 }
 
-/// The caveat of a superposed model's limit cycles: none of their figures holds the
-/// coupling the superposition drops. None for a coupled model.
-pub fn superposed_cycle_warning(model: &SectionModel) -> Option<String> {
-    model.reads_motions_apart().then(|| {
-        "superposed model: each motion's forces are learnt alone and added, so the \
-         aerodynamic coupling of heave and pitch, which shapes a limit cycle, is in \
-         neither these amplitudes nor their intervals (on the non-linear reference \
-         section such cycles were 17-21 % off, outside their intervals); for limit \
-         cycles train the coupled form on coupled records"
-            .to_string()
-    })
-}
-
 /// What the bands say of one response at `u` (`r`): on a limit cycle its intervals
 /// `[pitch, heave]` (the describing function over the trained amplitudes, then
-/// [`cycle_intervals`] at `u`), and a superposed model's caveat
-/// ([`superposed_cycle_warning`]); at rest, a warning when U_cr's interval at the
-/// smallest trained pitch amplitude (the onset's; one amplitude of the describing
-/// function) reaches down to `u`: the model is at rest there, the section it describes
-/// may not be. Nothing otherwise, and no band is read without bands. With the
-/// describing function's own warning when it fails ([`flutter_by_amplitude_or_warning`]).
+/// [`cycle_intervals`] at `u`); at rest, a warning when U_cr's interval at the smallest
+/// trained pitch amplitude (the onset's; one amplitude of the describing function)
+/// reaches down to `u`: the model is at rest there, the section it describes may not
+/// be. Nothing otherwise, and nothing is run without bands. With the describing
+/// function's own warning when it fails ([`flutter_by_amplitude_or_warning`]).
 pub fn response_bands(
     model: &SectionModel,
     s: &Modal,
@@ -111,13 +97,9 @@ pub fn response_bands(
     r: &Response,
     par: Par,
     ctl: Control<'_>,
-) -> Result<(CycleIntervals, Vec<String>), AeroError> {
-    let caveat = match r.limit_cycle {
-        Some(_) => superposed_cycle_warning(model),
-        None => None,
-    };
+) -> Result<(CycleIntervals, Option<String>), AeroError> {
     if model.calibration.is_none() {
-        return Ok(([None, None], caveat.into_iter().collect()));
+        return Ok(([None, None], None));
     }
     match (&r.limit_cycle, r.at_rest) {
         (Some(c), _) => {
@@ -127,13 +109,10 @@ pub fn response_bands(
                 amplitude_at(&df, u),
                 amplitude_interval(&df, u),
             );
-            Ok((intervals, warning.into_iter().chain(caveat).collect()))
+            Ok((intervals, warning))
         }
-        (None, true) => Ok((
-            [None, None],
-            rest_warning(model, s, u, ctl)?.into_iter().collect(),
-        )),
-        (None, false) => Ok(([None, None], Vec::new())),
+        (None, true) => Ok(([None, None], rest_warning(model, s, u, ctl)?)),
+        (None, false) => Ok(([None, None], None)),
     }
 }
 

@@ -3,9 +3,8 @@
 //! runs, so they are the one coarse grain of parallel work here (a single response's
 //! force evaluations depend on each other step by step).
 
-use super::cycle_bands::superposed_cycle_warning;
 use super::par_map_counted;
-use super::response::{ResponseOptions, respond};
+use super::response::{ResponseOptions, respond, superposed_cycle_warning};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::model::SectionModel;

@@ -260,6 +260,7 @@ pub fn respond(
                 pitch_amplitude: a2,
                 frequency: dominant_frequency(last, dt),
             });
+            warnings.extend(superposed_cycle_warning(model));
         } else if a2 > a1 {
             warnings.push("still growing at the end: no limit cycle yet (run longer)".into());
         }
@@ -274,4 +275,18 @@ pub fn respond(
     }
     out.warnings = warnings;
     Ok(out)
+}
+
+/// The caveat of a superposed model's limit cycles (on a response's, and once on a
+/// diagram's): none of their figures, nor the intervals the bands give them, holds the
+/// coupling the superposition drops. None for a coupled model.
+pub fn superposed_cycle_warning(model: &SectionModel) -> Option<String> {
+    model.reads_motions_apart().then(|| {
+        "superposed model: each motion's forces are learnt alone and added, so the \
+         aerodynamic coupling of heave and pitch, which shapes a limit cycle, is in \
+         neither these amplitudes nor their intervals (on the non-linear reference \
+         section such cycles were 17-21 % off, outside their intervals); for limit \
+         cycles train the coupled form on coupled records"
+            .to_string()
+    })
 }

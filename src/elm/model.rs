@@ -182,10 +182,10 @@ impl Elm {
 /// it or later, where 512-bit code does not lower the clock). It is the single-sample
 /// path every time history runs through, and 512-bit vectors take its hidden layer
 /// from 2.0 to 1.4 ns per neuron (BENCHMARKS.md, "AVX-512 for the single-sample
-/// path"). Both versions inline
-/// [`predict_one_body`], whose operations per element and order of sums do not depend
-/// on the vector width (the sigmoid lane by lane, the dot products in their fixed
-/// eight partial sums), so they give the same bits (`model_tests.rs` checks it).
+/// path"). Both versions inline [`predict_one_body`], whose operations per element and
+/// order of sums do not depend on the vector width (the sigmoid lane by lane, the dot
+/// products in their fixed eight partial sums), so they give the same bits
+/// (`model_tests.rs` checks it).
 #[multiversion::multiversion(targets("x86_64+avx512f"))]
 fn predict_one(elm: &Elm, x: &[f64], scratch: &mut Scratch, out: &mut [f64]) {
     predict_one_body(elm, x, scratch, out);

@@ -58,9 +58,10 @@ fn the_estimate_follows_the_superposed_models_own_limit_cycles() {
         r.limit_cycle.map(|c| c.pitch_amplitude),
         rows[0].pitch_amplitude
     );
-    let (intervals, warnings) =
+    assert!(caveat(&r.warnings), "{:?}", r.warnings);
+    let (intervals, _) =
         response_bands(&model, &s, speeds[0], &r, Par::rayon(0), Control::none()).unwrap();
-    assert!(intervals[0].is_some() && caveat(&warnings), "{warnings:?}");
+    assert!(intervals[0].is_some());
     let df = flutter_by_amplitude(&model, &s, Par::rayon(0), Control::none()).unwrap();
     for r in rows {
         let td = r.pitch_amplitude.expect("a limit cycle");

@@ -104,8 +104,8 @@ async fn response(
         let (run, rest) = (ctl.mapped(0.0, 0.6), ctl.mapped(0.6, 0.4));
         let mut r = respond(&m.model, &s, &opts, ctl.with_progress(&run))?;
         let ctl = ctl.with_progress(&rest);
-        let (intervals, warnings) = response_bands(&m.model, &s, opts.wind_speed, &r, par, ctl)?;
-        r.warnings.extend(warnings);
+        let (intervals, warning) = response_bands(&m.model, &s, opts.wind_speed, &r, par, ctl)?;
+        r.warnings.extend(warning);
         Ok(ResponseDto::new(r, intervals))
     };
     run_plotted(&st, &sub, Kind::Response, title, figures::response, work).await
