@@ -26,9 +26,12 @@
 //! as 1 / a: a group whose records lie all below or all above a_ref is scored at its
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
-//! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups) times the
-//! model's own magnitude at that v_r, widened towards the ends of the trained v_r
-//! ([`edge_factor`]), where no held-out group is.
+//! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups), capped
+//! at [`IN_SAMPLE_MARGIN`] x the deployed ensemble's own quantile on the same groups (but
+//! not below [`HELD_OUT_FLOOR`] x the held-out one: fold ensembles without a group can be
+//! far worse than the model a user gets), times the model's own magnitude at that v_r,
+//! widened towards the ends of the trained v_r ([`edge_factor`]), where no held-out group
+//! is.
 //!
 //! The same scores are taken at the lowest and at the highest trained amplitude too
 //! ([`Level`]), and a band asked at another amplitude comes from the nearest two
@@ -41,16 +44,17 @@
 //! (BENCHMARKS.md, a_s 6 and 10, both forms).
 
 pub mod measure;
+mod scores;
 
-use super::derivatives::harmonic_fit;
 use super::memory::Memory;
 use super::model::MotionDomain;
 use super::records::Motion;
 use crate::control::Control;
 use crate::elm::select::{Choices, FoldRows, assign_folds, fold_members, held_groups};
-use crate::elm::{Dataset, Elm, ElmError, Scratch};
+use crate::elm::{Dataset, Elm, ElmError};
 use faer::Par;
 use measure::{GroupMeasure, Level};
+use scores::{Reader, relative_scores};
 
 /// The bands' nominal coverage.
 pub const BAND_LEVEL: f64 = 0.9;
@@ -64,6 +68,25 @@ pub const MIN_CALIBRATION_GROUPS: usize = 5;
 /// n). From here each derivative has its own width; below, a component's two coefficients
 /// pool their scores to keep the guarantee (down to [`MIN_CALIBRATION_GROUPS`]).
 pub const PER_COEFFICIENT_GROUPS: usize = 9;
+
+/// How much wider than the deployed ensemble's own 90 % quantile of scores on its
+/// training groups (in-sample) a band may be, below the held-out quantile.
+///
+/// Why: the held-out quantile scores fold ensembles, each without a group, and where a
+/// record's absence is what makes their error they are far worse than the ensemble the
+/// model deploys. In the sampling study (60 noise-free samplings, two seeds, 480
+/// sampling x derivative pairs) the held-out quantile was 0.3-1,400x the 90 % quantile of
+/// the deployed model's errors on the evaluation grid (median 1.3-1.4x, 90th percentile
+/// 6-10x; the bands' median half-width 3.5-3.8x the median error), the in-sample one
+/// 0.0-4.9x (median 1.1x, 10th to 90th percentile 0.8-1.5x; BENCHMARKS.md, "The deployed
+/// ensemble's own scores"). Of the margins and floors tried there, 1.3 and
+/// [`HELD_OUT_FLOOR`] kept every sampling at >= 85 % coverage for the least width.
+pub const IN_SAMPLE_MARGIN: f64 = 1.3;
+
+/// The narrowest a band may be against its held-out quantile: in-sample scores are near
+/// zero where a network passes through its records and is wrong between them (seed
+/// 2027's case 14, heave; with no floor its coverage fell to 78 %).
+pub const HELD_OUT_FLOOR: f64 = 0.3;
 
 /// Where the bands start to widen towards the ends of the trained reduced velocities:
 /// at this fraction of the half-range from its middle (xi, 0 at the middle, 1 at the
@@ -211,6 +234,9 @@ pub struct CalibrationInput<'a> {
     pub rows: &'a [usize],
     /// The lag states of the network's inputs.
     pub memory: &'a Memory,
+    /// The ensemble the model deploys, trained on every row: its scores on its own
+    /// groups cap the bands ([`IN_SAMPLE_MARGIN`]).
+    pub deployed: &'a [Elm],
 }
 
 /// The calibration of each scored motion (see the module documentation), from the same
@@ -227,38 +253,19 @@ pub fn calibrate(
         });
     };
     let fold_of_row = assign_folds(data.groups(), input.folds, first.seed, input.train_only)?;
-    let b = input.width;
     // The fold ensembles' derivatives of each measure (each group is held out by one
     // fold): harmonic_fit is linear in the forces, so the members' mean of derivatives is
     // the derivatives of the ensemble's mean forces.
-    let mut derivatives: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
-    let share = 1.0 / input.members.len() as f64;
-    let mut scratch = Scratch::default();
-    let mut x = vec![0.0; data.inputs().ncols()];
+    let mut held_out: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
+    let mut reader = Reader::new(input);
     let mut score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
         let held = held_groups(data.groups(), &held_rows);
-        let held_measures = (input.measures.iter().enumerate())
-            .filter(|(_, m)| held.binary_search(&m.group).is_ok());
-        for (i, m) in held_measures {
-            let s = &input.scored[m.scored];
-            let v_r = input.group_reduced_velocity[m.group];
-            let scale = if s.motion == Motion::Heave { b } else { 1.0 };
-            let u = s.domain.mean_wind_speed;
-            // The other motion at rest (a coupled network's other columns).
-            x.fill(0.0);
-            let mut forces = |f: &[f64]| {
-                x[s.column..s.column + f.len()].copy_from_slice(f);
-                let mut out = [0.0; 2];
-                elm.predict_one(&x, &mut scratch, &mut out);
-                (out[0], out[1])
-            };
-            let amp = m.amplitude * scale;
-            let (fold, _) = harmonic_fit(&mut forces, input.memory, s.motion, b, u, v_r, amp);
-            let sum = derivatives[i].get_or_insert([0.0; 4]);
-            for j in 0..4 {
-                sum[j] += share * fold[j];
+        for (i, m) in input.measures.iter().enumerate() {
+            if held.binary_search(&m.group).is_ok() {
+                let share = 1.0 / input.members.len() as f64;
+                reader.add(&elm, m, share, held_out[i].get_or_insert([0.0; 4]));
             }
         }
         Ok(())
@@ -271,43 +278,57 @@ pub fn calibrate(
     for &choices in input.members {
         fold_members(data, split, choices, control, par, &mut score_fold)?;
     }
-    // Per scored motion and level (indexed by `Level as usize`), each coefficient's scores.
-    let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
-        input.scored.iter().map(|_| Default::default()).collect();
-    for (m, d) in input.measures.iter().zip(&derivatives) {
-        let Some(fold) = d else { continue };
-        let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
-        for j in 0..4 {
-            let e = m.weight * (fold[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
-            scores[m.scored][m.level as usize][j].push(e);
+    // The deployed ensemble on the same measures (the groups some fold held out).
+    let mut in_sample: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
+    for elm in input.deployed {
+        control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+        for (i, m) in input.measures.iter().enumerate() {
+            if held_out[i].is_some() {
+                let share = 1.0 / input.deployed.len() as f64;
+                reader.add(elm, m, share, in_sample[i].get_or_insert([0.0; 4]));
+            }
         }
     }
+    let held_out = relative_scores(input, &held_out);
+    let in_sample = relative_scores(input, &in_sample);
     input
         .scored
         .iter()
-        .zip(scores)
-        .map(|(s, [lowest, middle, highest])| {
+        .zip(held_out.into_iter().zip(in_sample))
+        .map(|(s, (out, own))| {
+            let [lowest, middle, highest] = out;
             let groups = middle[0].len();
             if groups == 0 {
                 return Err(ElmError::Empty {
                     what: "held-out record groups for the derivative bands",
                 });
             }
+            let [own_lowest, own_middle, own_highest] = own;
+            let scale = |out, own| capped(quantiles(out), quantiles(own));
             let range = s.domain.amplitude;
             let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
                 [
-                    (Level::Lowest.of(range), quantiles(lowest)),
-                    (Level::Highest.of(range), quantiles(highest)),
+                    (Level::Lowest.of(range), scale(lowest, own_lowest)),
+                    (Level::Highest.of(range), scale(highest, own_highest)),
                 ]
             });
             Ok(Calibration {
-                scale: quantiles(middle),
+                scale: scale(middle, own_middle),
                 groups,
                 amplitude: Level::Middle.of(range),
                 ends,
             })
         })
         .collect()
+}
+
+/// The band's relative half-widths from the held-out quantiles `held_out` and the
+/// deployed ensemble's own (in-sample) quantiles `own` of the same groups:
+/// [`IN_SAMPLE_MARGIN`] x `own`, between [`HELD_OUT_FLOOR`] x `held_out` and `held_out`.
+fn capped(held_out: [f64; 4], own: [f64; 4]) -> [f64; 4] {
+    std::array::from_fn(|j| {
+        (IN_SAMPLE_MARGIN * own[j]).clamp(HELD_OUT_FLOOR * held_out[j], held_out[j])
+    })
 }
 
 /// The relative half-widths of one level's scores (per coefficient, in `harmonic_fit`'s
@@ -338,6 +359,17 @@ mod tests {
         assert_eq!(conformal_quantile(s, 0.9), 18.0);
         // Too few scores: the largest.
         assert_eq!(conformal_quantile(vec![3.0, 1.0, 2.0], 0.9), 3.0);
+    }
+
+    #[test]
+    fn a_band_is_capped_by_the_deployed_ensembles_own_scores_down_to_the_floor() {
+        // Held-out quantiles 0.1; in-sample 0.05 (capped at 0.065), 0.09 (1.3 x 0.09 >
+        // 0.1: the held-out), 0.001 (the floor, 0.03), 0.2 (never above the held-out).
+        let got = capped([0.1; 4], [0.05, 0.09, 0.001, 0.2]);
+        let want = [0.065, 0.1, 0.03, 0.1];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-15, "{got:?}");
+        }
     }
 
     #[test]

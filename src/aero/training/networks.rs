@@ -153,29 +153,6 @@ pub(super) fn train_networks(
             ((stride == 1).then_some(elm), Some(selected))
         }
     };
-    let calibration = match &selection {
-        // A coupled network's bands need single-motion records of both motions.
-        Some(sel) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
-            &CalibrationInput {
-                data: &data,
-                measures: &sel.measures,
-                width: section_width,
-                group_reduced_velocity,
-                train_only: &sel.train_only,
-                folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - sel.train_only.len()),
-                members: &(sel.cells.iter().enumerate())
-                    .map(|(k, cells)| choices(cells, k, options))
-                    .collect::<Vec<_>>(),
-                scored: &scored,
-                rows: &sel.rows,
-                memory,
-            },
-            ctl,
-            par,
-        )
-        .map_err(engine(format!("{context} (band calibration)")))?,
-        _ => Vec::new(),
-    };
     // Member 0 has the training seed: the selection's own network when it saw every row.
     let mut members = Vec::with_capacity(options.ensemble);
     members.extend(first);
@@ -200,6 +177,30 @@ pub(super) fn train_networks(
         };
         members.push(member.map_err(engine(context.clone()))?);
     }
+    let calibration = match &selection {
+        // A coupled network's bands need single-motion records of both motions.
+        Some(sel) if inputs != Inputs::Both || scored.len() == 2 => calibrate(
+            &CalibrationInput {
+                data: &data,
+                measures: &sel.measures,
+                width: section_width,
+                group_reduced_velocity,
+                train_only: &sel.train_only,
+                folds: CALIBRATION_FOLDS.min(group_reduced_velocity.len() - sel.train_only.len()),
+                members: &(sel.cells.iter().enumerate())
+                    .map(|(k, cells)| choices(cells, k, options))
+                    .collect::<Vec<_>>(),
+                scored: &scored,
+                rows: &sel.rows,
+                memory,
+                deployed: &members,
+            },
+            ctl,
+            par,
+        )
+        .map_err(engine(format!("{context} (band calibration)")))?,
+        _ => Vec::new(),
+    };
     let (feature_min, feature_max) = arr.feature_bounds();
     let networks = Networks {
         members,

@@ -1,0 +1,70 @@
+//! The scores behind the bands: a network's derivatives read at each group's measure,
+//! and their errors against what the group's records say.
+
+use super::measure::GroupMeasure;
+use super::{CalibrationInput, magnitudes};
+use crate::aero::derivatives::harmonic_fit;
+use crate::aero::records::Motion;
+use crate::elm::{Elm, Scratch};
+
+/// Reads a network's derivatives at a group's measure: the harmonic fit of its forces at
+/// the measure's reduced velocity and amplitude, the other motion at rest.
+pub(super) struct Reader<'a> {
+    input: &'a CalibrationInput<'a>,
+    x: Vec<f64>,
+    scratch: Scratch,
+}
+
+impl<'a> Reader<'a> {
+    pub(super) fn new(input: &'a CalibrationInput<'a>) -> Self {
+        Self {
+            input,
+            x: vec![0.0; input.data.inputs().ncols()],
+            scratch: Scratch::default(),
+        }
+    }
+
+    /// Adds `share` x `elm`'s derivatives at `m` to `sum`.
+    pub(super) fn add(&mut self, elm: &Elm, m: &GroupMeasure, share: f64, sum: &mut [f64; 4]) {
+        let input = self.input;
+        let s = &input.scored[m.scored];
+        let (b, v_r) = (input.width, input.group_reduced_velocity[m.group]);
+        let scale = if s.motion == Motion::Heave { b } else { 1.0 };
+        // The other motion at rest (a coupled network's other columns).
+        self.x.fill(0.0);
+        let (x, scratch) = (&mut self.x, &mut self.scratch);
+        let mut forces = |f: &[f64]| {
+            x[s.column..s.column + f.len()].copy_from_slice(f);
+            let mut out = [0.0; 2];
+            elm.predict_one(x, scratch, &mut out);
+            (out[0], out[1])
+        };
+        let amp = m.amplitude * scale;
+        let u = s.domain.mean_wind_speed;
+        let (d, _) = harmonic_fit(&mut forces, input.memory, s.motion, b, u, v_r, amp);
+        for j in 0..4 {
+            sum[j] += share * d[j];
+        }
+    }
+}
+
+/// Per scored motion and level (indexed by `Level as usize`), each coefficient's scores:
+/// the error of `derivatives` (one per measure, none where not read) against what the
+/// group's records say, relative to the component's magnitude there, taken to the
+/// level's amplitude ([`GroupMeasure::weight`]).
+pub(super) fn relative_scores(
+    input: &CalibrationInput<'_>,
+    derivatives: &[Option<[f64; 4]>],
+) -> Vec<[[Vec<f64>; 4]; 3]> {
+    let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
+        input.scored.iter().map(|_| Default::default()).collect();
+    for (m, d) in input.measures.iter().zip(derivatives) {
+        let Some(read) = d else { continue };
+        let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
+        for j in 0..4 {
+            let e = m.weight * (read[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
+            scores[m.scored][m.level as usize][j].push(e);
+        }
+    }
+    scores
+}
