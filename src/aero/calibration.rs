@@ -27,9 +27,9 @@
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups), capped
-//! at [`IN_SAMPLE_MARGIN`] x the deployed ensemble's own quantile on the same groups (but
-//! not below [`HELD_OUT_FLOOR`] x the held-out one: fold ensembles without a group can be
-//! far worse than the model a user gets), times the model's own magnitude at that v_r,
+//! (from that many groups) at [`IN_SAMPLE_MARGIN`] x the deployed ensemble's own quantile
+//! on the same groups, but not below [`HELD_OUT_FLOOR`] x the held-out one (fold ensembles
+//! without a group can be far worse than the model a user gets), times the model's own magnitude at that v_r,
 //! widened towards the ends of the trained v_r ([`edge_factor`]), where no held-out group
 //! is.
 //!
@@ -70,7 +70,8 @@ pub const MIN_CALIBRATION_GROUPS: usize = 5;
 pub const PER_COEFFICIENT_GROUPS: usize = 9;
 
 /// How much wider than the deployed ensemble's own 90 % quantile of scores on its
-/// training groups (in-sample) a band may be, below the held-out quantile.
+/// training groups (in-sample) a band may be, below the held-out quantile, when there are
+/// at least [`PER_COEFFICIENT_GROUPS`] held-out groups.
 ///
 /// Why: the held-out quantile scores fold ensembles, each without a group, and where a
 /// record's absence is what makes their error they are far worse than the ensemble the
@@ -80,7 +81,11 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 /// 6-10x; the bands' median half-width 3.5-3.8x the median error), the in-sample one
 /// 0.0-4.9x (median 1.1x, 10th to 90th percentile 0.8-1.5x; BENCHMARKS.md, "The deployed
 /// ensemble's own scores"). Of the margins and floors tried there, 1.3 and
-/// [`HELD_OUT_FLOOR`] kept every sampling at >= 85 % coverage for the least width.
+/// [`HELD_OUT_FLOOR`] kept every sampling at >= 85 % coverage for the least width. With
+/// fewer groups the in-sample quantile is the largest of a handful of scores, and it was
+/// 0.2-0.8x the deployed errors' quantile in samplings of 4-7 groups: those keep the
+/// held-out quantile (and so do the non-linear plate's default records, 8 groups, whose
+/// limit-cycle intervals missed the reference at two speeds of 10 when capped).
 pub const IN_SAMPLE_MARGIN: f64 = 1.3;
 
 /// The narrowest a band may be against its held-out quantile: in-sample scores are near
@@ -304,7 +309,11 @@ pub fn calibrate(
                 });
             }
             let [own_lowest, own_middle, own_highest] = own;
-            let scale = |out, own| capped(quantiles(out), quantiles(own));
+            // With fewer groups than a quantile per coefficient needs, the held-out one.
+            let scale = |out: [Vec<f64>; 4], own| match out[0].len() {
+                n if n >= PER_COEFFICIENT_GROUPS => capped(quantiles(out), quantiles(own)),
+                _ => quantiles(out),
+            };
             let range = s.domain.amplitude;
             let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
                 [
