@@ -29,9 +29,9 @@
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups), capped
 //! (from that many groups) at [`IN_SAMPLE_MARGIN`] x the deployed ensemble's own quantile
 //! on the same groups, but not below [`HELD_OUT_FLOOR`] x the held-out one (fold ensembles
-//! without a group can be far worse than the model a user gets), times the model's own magnitude at that v_r,
-//! widened towards the ends of the trained v_r ([`edge_factor`]), where no held-out group
-//! is.
+//! without a group can be far worse than the model a user gets), times the model's own
+//! magnitude at that v_r, widened towards the ends of the trained v_r ([`edge_factor`]),
+//! where no held-out group is.
 //!
 //! The same scores are taken at the lowest and at the highest trained amplitude too
 //! ([`Level`]), and a band asked at another amplitude comes from the nearest two
@@ -80,8 +80,8 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 /// the deployed model's errors on the evaluation grid (median 1.3-1.4x, 90th percentile
 /// 6-10x; the bands' median half-width 3.5-3.8x the median error), the in-sample one
 /// 0.0-4.9x (median 1.1x, 10th to 90th percentile 0.8-1.5x; BENCHMARKS.md, "The deployed
-/// ensemble's own scores"). Of the margins and floors tried there, 1.3 and
-/// [`HELD_OUT_FLOOR`] kept every sampling at >= 85 % coverage for the least width. With
+/// ensemble's own scores"). With [`HELD_OUT_FLOOR`], 1.3 keeps every sampling at >= 85 %
+/// coverage (lowest 86.9 and 86.5 %); 1.2, a little narrower, left one at 85.1 %. With
 /// fewer groups the in-sample quantile is the largest of a handful of scores, and it was
 /// 0.2-0.8x the deployed errors' quantile in samplings of 4-7 groups: those keep the
 /// held-out quantile (and so do the non-linear plate's default records, 8 groups, whose
@@ -333,10 +333,16 @@ pub fn calibrate(
 
 /// The band's relative half-widths from the held-out quantiles `held_out` and the
 /// deployed ensemble's own (in-sample) quantiles `own` of the same groups:
-/// [`IN_SAMPLE_MARGIN`] x `own`, between [`HELD_OUT_FLOOR`] x `held_out` and `held_out`.
+/// [`IN_SAMPLE_MARGIN`] x `own`, between [`HELD_OUT_FLOOR`] x `held_out` and `held_out`
+/// (`held_out` itself where either is not a finite score: no cap from a failed read).
 fn capped(held_out: [f64; 4], own: [f64; 4]) -> [f64; 4] {
     std::array::from_fn(|j| {
-        (IN_SAMPLE_MARGIN * own[j]).clamp(HELD_OUT_FLOOR * held_out[j], held_out[j])
+        let (out, cap) = (held_out[j], IN_SAMPLE_MARGIN * own[j]);
+        if out.is_finite() && cap.is_finite() {
+            cap.clamp(HELD_OUT_FLOOR * out, out)
+        } else {
+            out
+        }
     })
 }
 
@@ -379,6 +385,14 @@ mod tests {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() < 1e-15, "{got:?}");
         }
+        // A score that is not finite caps nothing (and does not panic).
+        let odd = capped(
+            [0.1, f64::NAN, 0.1, 0.1],
+            [f64::NAN, 0.05, f64::INFINITY, 0.05],
+        );
+        assert_eq!(odd[0], 0.1);
+        assert!(odd[1].is_nan());
+        assert_eq!(odd[2], 0.1);
     }
 
     #[test]
