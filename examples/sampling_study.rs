@@ -378,7 +378,8 @@ fn main() {
             let s = per_size.last().expect("one size");
             println!(
                 "case {:2} v_r {:2} [{:.2}, {:.2}] amps {}/{} N_tp {:3} N_c {:2} rows {:6}: TF {} \
-                 bands {:.0} % x{:.1} FD U {:+.2?} % TD U {:+.2?} % TD-FD f {:+.2?} % ({:.1} s; {})",
+                 bands {:.0} % x{:.1} FD U {:+.2?} % (interval holds {:?}) TD U {:+.2?} % \
+                 TD-FD f {:+.2?} % ({:.1} s; {})",
                 c.index,
                 c.reduced_velocities.len(),
                 c.range()[0],
@@ -392,6 +393,7 @@ fn main() {
                 100.0 * s.coverage,
                 s.width_ratio,
                 s.fd.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
+                s.fd_interval.iter().map(|i| i.0).collect::<Vec<_>>(),
                 s.td.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
                 s.td_vs_fd_f.iter().map(|e| 100.0 * e).collect::<Vec<_>>(),
                 s.seconds,
