@@ -263,14 +263,14 @@ pub fn calibrate(
     // the derivatives of the ensemble's mean forces.
     let mut held_out: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
     let mut reader = Reader::new(input);
+    let fold_share = 1.0 / input.members.len() as f64;
     let mut score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
         let held = held_groups(data.groups(), &held_rows);
         for (i, m) in input.measures.iter().enumerate() {
             if held.binary_search(&m.group).is_ok() {
-                let share = 1.0 / input.members.len() as f64;
-                reader.add(&elm, m, share, held_out[i].get_or_insert([0.0; 4]));
+                reader.add(&elm, m, fold_share, held_out[i].get_or_insert([0.0; 4]));
             }
         }
         Ok(())
@@ -285,12 +285,12 @@ pub fn calibrate(
     }
     // The deployed ensemble on the same measures (the groups some fold held out).
     let mut in_sample: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
+    let deployed_share = 1.0 / input.deployed.len() as f64;
     for elm in input.deployed {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         for (i, m) in input.measures.iter().enumerate() {
             if held_out[i].is_some() {
-                let share = 1.0 / input.deployed.len() as f64;
-                reader.add(elm, m, share, in_sample[i].get_or_insert([0.0; 4]));
+                reader.add(elm, m, deployed_share, in_sample[i].get_or_insert([0.0; 4]));
             }
         }
     }
