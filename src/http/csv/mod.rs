@@ -10,110 +10,14 @@
 //! uniformly within a record (its step is the record's dt). Section and training options come as query parameters
 //! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
 
-use super::dto::{
-    AutoOr, AutoWord, HiddenFeatures, ModelForm, RecordDto, SectionDto, SelectionCriterion,
-    TrainRequest, TrainingDto,
-};
+use super::dto::{RecordDto, TrainRequest};
 use super::error::Problem;
-use serde::Deserialize;
-use utoipa::IntoParams;
 
+mod query;
 mod tables;
 
+pub use query::CsvQuery;
 pub use tables::{amplitude_tables, table};
-
-/// Query parameters of a CSV train body.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, IntoParams)]
-#[serde(deny_unknown_fields)]
-#[into_params(parameter_in = Query)]
-pub struct CsvQuery {
-    /// Chord width B (m); required with a CSV body.
-    pub width: Option<f64>,
-    /// Air density rho (kg/m^3); required with a CSV body.
-    pub air_density: Option<f64>,
-    /// Hidden neurons (1..=5000) or `auto`.
-    pub neurons: Option<String>,
-    /// Tikhonov lambda (>= 0) or `auto`.
-    pub regularization: Option<String>,
-    /// Seed of the hidden layer.
-    pub seed: Option<u64>,
-    /// Cross-validation folds.
-    pub folds: Option<usize>,
-    /// Points per cycle N_tp to keep.
-    pub points_per_cycle: Option<usize>,
-    /// Cycles N_c to keep.
-    pub cycles: Option<usize>,
-    /// Cycles to skip at the start.
-    pub skip_cycles: Option<usize>,
-    /// Networks per motion differing by seed (1..=32).
-    pub ensemble: Option<usize>,
-    /// `superposed` or `coupled` (default coupled when any record is coupled).
-    pub form: Option<ModelForm>,
-    /// `plain` (default) or `homogeneous` hidden features (see the JSON body's
-    /// `training.features`).
-    pub features: Option<HiddenFeatures>,
-    /// What the selection minimises: `both` (default), `forces` or `derivatives` (see
-    /// the JSON body's `training.selection_criterion`).
-    pub selection_criterion: Option<SelectionCriterion>,
-    /// Lag-state poles, comma-separated (see the JSON body's `training.lag_poles`);
-    /// empty for none.
-    pub lag_poles: Option<String>,
-}
-
-impl CsvQuery {
-    /// Parses a raw query string; a bad or unknown parameter is named (`/query/<name>`).
-    pub fn parse(raw: Option<&str>) -> Result<Self, Problem> {
-        let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(
-            raw.unwrap_or("").as_bytes(),
-        ));
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let name = e.path().to_string();
-            let msg = e.into_inner().to_string();
-            let name = if name == "." {
-                // An unknown parameter: serde names it in the message.
-                msg.split('`').nth(1).unwrap_or("").to_string()
-            } else {
-                name
-            };
-            Problem::invalid(format!("/query/{name}"), msg)
-        })
-    }
-
-    /// True when no parameter was given.
-    pub fn is_empty(&self) -> bool {
-        *self == Self::default()
-    }
-}
-
-fn auto_or<T: std::str::FromStr>(
-    v: &Option<String>,
-    name: &str,
-) -> Result<Option<AutoOr<T>>, Problem> {
-    match v.as_deref() {
-        None => Ok(None),
-        Some("auto") => Ok(Some(AutoOr::Word(AutoWord::Auto))),
-        Some(v) => v.parse::<T>().map(|x| Some(AutoOr::Value(x))).map_err(|_| {
-            Problem::invalid(
-                format!("/query/{name}"),
-                format!("{v:?} is neither a number nor \"auto\""),
-            )
-        }),
-    }
-}
-
-/// A comma-separated list of numbers.
-fn numbers(v: &Option<String>, name: &str) -> Result<Option<Vec<f64>>, Problem> {
-    let Some(v) = v.as_deref() else {
-        return Ok(None);
-    };
-    let list = v.split(',').map(|x| x.trim().parse::<f64>());
-    list.collect::<Result<Vec<_>, _>>().map(Some).map_err(|_| {
-        Problem::invalid(
-            format!("/query/{name}"),
-            format!("{v:?} is not a comma-separated list of numbers"),
-        )
-    })
-}
 
 fn bad(line: u64, detail: impl std::fmt::Display) -> Problem {
     Problem::invalid("", format!("CSV line {line}: {detail}"))
@@ -181,30 +85,7 @@ struct Pending {
 
 /// Parses a CSV train body with its query parameters.
 pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
-    let width = query
-        .width
-        .ok_or_else(|| Problem::invalid("/query/width", "required for CSV bodies"))?;
-    let air_density = query
-        .air_density
-        .ok_or_else(|| Problem::invalid("/query/air_density", "required for CSV bodies"))?;
-    let training = TrainingDto {
-        neurons: auto_or::<usize>(&query.neurons, "neurons")?,
-        regularization: auto_or::<f64>(&query.regularization, "regularization")?,
-        seed: query.seed,
-        folds: query.folds,
-        points_per_cycle: query.points_per_cycle,
-        cycles: query.cycles,
-        skip_cycles: query.skip_cycles,
-        ensemble: query.ensemble,
-        form: query.form,
-        features: query.features,
-        selection_criterion: query.selection_criterion,
-        lag_poles: match query.lag_poles.as_deref().map(str::trim) {
-            Some("") => Some(Vec::new()),
-            _ => numbers(&query.lag_poles, "lag_poles")?,
-        },
-        ..TrainingDto::default()
-    };
+    let (section, training) = (query.section()?, query.training()?);
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(body);
@@ -350,11 +231,7 @@ pub fn parse(body: &[u8], query: &CsvQuery) -> Result<TrainRequest, Problem> {
         records.push(rec);
     }
     Ok(TrainRequest {
-        section: SectionDto {
-            width,
-            air_density,
-            description: None,
-        },
+        section,
         records,
         training,
     })
@@ -375,6 +252,7 @@ fn uniform_step(t: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::http::dto::{AutoOr, AutoWord};
 
     fn query() -> CsvQuery {
         CsvQuery::parse(Some("width=31&air_density=1.2&neurons=auto&seed=3")).unwrap()
