@@ -21,6 +21,7 @@ mod gateway;
 mod homogeneous;
 mod hostile;
 mod http;
+mod http_bundled;
 mod http_limits;
 mod memory;
 mod modal_http;

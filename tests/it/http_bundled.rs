@@ -1,0 +1,193 @@
+//! The read and analysis routes over a real listener (127.0.0.1:0) on the bundled model:
+//! each one's answer, the metrics it leaves and the contract it serves.
+
+use crate::common::server::{config, scratch, start};
+use crate::common::structure_json;
+use serde_json::{Value, json};
+
+#[test]
+fn reads_and_analyses_on_the_bundled_model() {
+    let dir = scratch("reads");
+    let s = start(&dir, config(None, 1 << 20));
+    assert_eq!(s.call("GET", "/health/live", None, &[]).0, 200);
+    assert_eq!(s.call("GET", "/health/ready", None, &[]).0, 200);
+    let (st, list) = s.json("GET", "/models", &Value::Null);
+    assert_eq!(st, 200);
+    assert_eq!(list["models"][0]["id"], "flat-plate");
+    assert!(
+        list["models"][0]["components"]["cm_a"]["neurons"]
+            .as_u64()
+            .unwrap()
+            >= 10
+    );
+    // The bundled model is the default training: two members, the first on the chosen cell.
+    let summary = &list["models"][0];
+    assert_eq!(summary["ensemble"], 2);
+    let cm_a = &summary["components"]["cm_a"];
+    assert_eq!(cm_a["members"].as_array().unwrap().len(), 2);
+    assert_eq!(cm_a["members"][0]["neurons"], cm_a["neurons"]);
+    assert_eq!(cm_a["members"][0]["regularization"], cm_a["regularization"]);
+
+    // Prediction equals the domain's, bit for bit.
+    let heave: Vec<f64> = (0..64).map(|i| 0.5 * (i as f64 * 0.3).sin()).collect();
+    let (st, p) = s.json(
+        "POST",
+        "/models/flat-plate/predict",
+        &json!({"wind_speed": 40.0, "dt": 0.2, "heave": heave}),
+    );
+    assert_eq!(st, 200, "{p}");
+    let direct = crate::common::bundled()
+        .predict(
+            &aeroelm::aero::model::PredictionInput {
+                wind_speed: 40.0,
+                dt: 0.2,
+                heave: Some(heave),
+                pitch: None,
+            },
+            faer::Par::Seq,
+        )
+        .unwrap();
+    let lift: Vec<f64> = serde_json::from_value(p["lift"].clone()).unwrap();
+    assert_eq!(lift, direct.lift);
+    assert!(
+        p["components"]["cl_a"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v == 0.0)
+    );
+
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/derivatives",
+        &json!({"reduced_velocities": [4.0, 8.0]}),
+    );
+    assert_eq!(st, 200);
+    assert_eq!(d["H1"].as_array().unwrap().len(), 2);
+    // The 90 % bands hold each value; the CSV carries the same numbers.
+    for name in ["H1", "H2", "H3", "H4", "A1", "A2", "A3", "A4"] {
+        let b = &d["bands"][name];
+        for i in 0..2 {
+            let (lo, v, hi) = (
+                b["lower"][i].as_f64().unwrap(),
+                d[name][i].as_f64().unwrap(),
+                b["upper"][i].as_f64().unwrap(),
+            );
+            assert!(lo < v && v < hi, "{name}[{i}]: {v} not inside [{lo}, {hi}]");
+        }
+    }
+    let (st, ct, csv) = s.call(
+        "POST",
+        "/models/flat-plate/derivatives",
+        Some(r#"{"reduced_velocities": [4.0, 8.0]}"#),
+        &[("content-type", "application/json"), ("accept", "text/csv")],
+    );
+    assert_eq!((st, ct.as_str()), (200, "text/csv"));
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..9],
+        [
+            "reduced_velocity",
+            "H1",
+            "H2",
+            "H3",
+            "H4",
+            "A1",
+            "A2",
+            "A3",
+            "A4"
+        ]
+    );
+    assert_eq!(header.len(), 9 + 16, "{header:?}");
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for (j, name) in header.iter().enumerate().skip(9) {
+        let (d_name, side) = name.split_once('_').unwrap();
+        let want = d["bands"][d_name][side].as_array().unwrap()[0]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (row[j] - want).abs() <= 1e-9 * want.abs(),
+            "{name}: {} vs {want}",
+            row[j]
+        );
+    }
+    assert_eq!(lines.count(), 1);
+
+    let (st, f) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"structure": structure_json(0.01)}),
+    );
+    assert_eq!(st, 200, "{f}");
+    let u = f["critical_wind_speed"].as_f64().unwrap();
+    assert!((u - 79.078).abs() / 79.078 < 0.01, "{u}");
+    assert_eq!(f["method"], "time-domain");
+    // The runs start in the frequency-domain flutter mode at the middle pitch, unlowered.
+    let said = f["warnings"].to_string();
+    assert!(
+        said.contains("in the shape of the frequency-domain flutter mode")
+            && !said.contains("lowered"),
+        "{said}"
+    );
+    // Intervals from the bands: around the answer, and holding Theodorsen's flutter point.
+    let iv = |k: &str| -> [f64; 2] { serde_json::from_value(f[k].clone()).unwrap() };
+    let ([lo, hi], [flo, fhi]) = (
+        iv("critical_wind_speed_interval"),
+        iv("flutter_frequency_interval"),
+    );
+    let fc = f["flutter_frequency"].as_f64().unwrap();
+    assert!(
+        lo < u && u < hi && lo < 79.078 && 79.078 < hi,
+        "{u} in [{lo}, {hi}]"
+    );
+    assert!(
+        flo < fc && fc < fhi && flo < 0.1903 && 0.1903 < fhi,
+        "{fc} in [{flo}, {fhi}]"
+    );
+
+    // The table form of /flutter on the Theodorsen table from the reference route.
+    let v: Vec<f64> = (0..=150).map(|i| 2.0 + 0.1 * i as f64).collect();
+    let (_, table) = s.json(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        &json!({"reduced_velocities": v}),
+    );
+    let mut t = table.clone();
+    t.as_object_mut().unwrap().remove("warnings");
+    let (st, f) = s.json(
+        "POST",
+        "/flutter",
+        &json!({"section": {"width": 31.0, "air_density": 1.2}, "structure": structure_json(0.01), "derivatives": t}),
+    );
+    assert_eq!(st, 200, "{f}");
+    assert!((f["critical_wind_speed"].as_f64().unwrap() - 79.078).abs() < 0.08);
+    assert_eq!(f["method"], "frequency-domain");
+
+    let x: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).sin()).collect();
+    let (st, m) = s.json(
+        "POST",
+        "/compare",
+        &json!({"reference": x, "candidate": x, "dt": 0.05}),
+    );
+    assert_eq!(st, 200);
+    assert_eq!(m["rms"], 1.0);
+
+    let (st, ct, text) = s.call("GET", "/metrics", None, &[]);
+    assert_eq!(st, 200);
+    assert!(ct.starts_with("text/plain"));
+    assert!(
+        text.contains("aeroelm_requests_total{route=\"/models/{id}/predict\",status=\"200\"} 1"),
+        "{text}"
+    );
+    assert!(text.contains("aeroelm_models_loaded 1"));
+    let (st, ct, spec) = s.call("GET", "/openapi.yaml", None, &[]);
+    assert_eq!(st, 200);
+    assert!(ct.contains("yaml") && spec.starts_with("openapi: 3."));
+    let _ = std::fs::remove_dir_all(&dir);
+}
