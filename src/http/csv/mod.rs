@@ -7,8 +7,9 @@
 //! (optionally `heave_velocity,heave_acceleration,pitch_velocity,pitch_acceleration`) for
 //! `coupled` ones; a row reads the motion columns of its record's kind only (the others
 //! may be empty). One row per sample, the rows of a record contiguous; `time` advances
-//! uniformly within a record (its step is the record's dt). Section and training options come as query parameters
-//! ([`CsvQuery`]); unknown parameters are refused, as unknown JSON fields are.
+//! uniformly within a record (its step is the record's dt). Section and training options
+//! come as query parameters ([`CsvQuery`], `query.rs`); unknown parameters are refused, as
+//! unknown JSON fields are.
 
 use super::dto::{RecordDto, TrainRequest};
 use super::error::Problem;
