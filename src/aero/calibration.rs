@@ -217,13 +217,23 @@ pub fn calibrate(
     for &choices in input.members {
         fold_members(data, split, choices, control, par, &mut score_fold)?;
     }
-    // The deployed ensemble on the same measures (the groups some fold held out).
+    // The deployed ensemble on the same measures (the groups some fold held out), where
+    // a scored motion's level has the groups the cap needs: elsewhere its scores would
+    // go unused.
+    let mut groups_at = vec![[0usize; 3]; input.scored.len()];
+    for (m, d) in input.measures.iter().zip(&held_out) {
+        if d.is_some() {
+            groups_at[m.scored][m.level as usize] += 1;
+        }
+    }
+    let capped_at =
+        |m: &GroupMeasure| groups_at[m.scored][m.level as usize] >= PER_COEFFICIENT_GROUPS;
     let mut in_sample: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
     let deployed_share = 1.0 / input.deployed.len() as f64;
     for elm in input.deployed {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
         for (i, m) in input.measures.iter().enumerate() {
-            if held_out[i].is_some() {
+            if held_out[i].is_some() && capped_at(m) {
                 reader.add(elm, m, deployed_share, in_sample[i].get_or_insert([0.0; 4]));
             }
         }
