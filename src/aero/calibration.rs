@@ -27,9 +27,9 @@
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups), capped
-//! (from that many groups) at [`IN_SAMPLE_MARGIN`] x the deployed ensemble's own quantile
-//! on the same groups, but not below [`HELD_OUT_FLOOR`] x the held-out one (fold ensembles
-//! without a group can be far worse than the model a user gets), times the model's own
+//! (from that many groups) at [`DEPLOYED_MARGIN`] x the quantile of the deployed
+//! ensemble's own scores half-way between neighbouring groups (fold ensembles without a
+//! group can be far worse than the model a user gets; `between`), times the model's own
 //! magnitude at that v_r, widened towards the ends of the trained v_r ([`edge_factor`]),
 //! where no held-out group is.
 //!
@@ -43,6 +43,7 @@
 //! 3.1-4.3x with 94-98 % inside at 1.5 degrees and 88.5-89.6 % inside at 10
 //! (BENCHMARKS.md, a_s 6 and 10, both forms).
 
+mod between;
 pub mod measure;
 mod scores;
 mod width;
@@ -53,12 +54,13 @@ use super::records::Motion;
 use crate::control::Control;
 use crate::elm::select::{Choices, FoldRows, assign_folds, fold_members, held_groups};
 use crate::elm::{Dataset, Elm, ElmError};
+use between::between_points;
 use faer::Par;
 use measure::{GroupMeasure, Level};
-use scores::{Reader, relative_scores};
+use scores::{Point, Reader, relative_scores};
 pub use width::{
-    EDGE_GROWTH, EDGE_START, HELD_OUT_FLOOR, IN_SAMPLE_MARGIN, MIN_CALIBRATION_GROUPS,
-    PER_COEFFICIENT_GROUPS, edge_factor,
+    DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, MIN_CALIBRATION_GROUPS, PER_COEFFICIENT_GROUPS,
+    edge_factor,
 };
 use width::{capped, quantiles};
 
@@ -173,8 +175,8 @@ pub struct CalibrationInput<'a> {
     pub rows: &'a [usize],
     /// The lag states of the network's inputs.
     pub memory: &'a Memory,
-    /// The ensemble the model deploys, trained on every row: its scores on its own
-    /// groups cap the bands ([`IN_SAMPLE_MARGIN`]).
+    /// The ensemble the model deploys, trained on every row: its scores between its
+    /// records cap the bands ([`DEPLOYED_MARGIN`]).
     pub deployed: &'a [Elm],
 }
 
@@ -195,6 +197,9 @@ pub fn calibrate(
     // The fold ensembles' derivatives of each measure (each group is held out by one
     // fold): harmonic_fit is linear in the forces, so the members' mean of derivatives is
     // the derivatives of the ensemble's mean forces.
+    let at_groups: Vec<Point> = (input.measures.iter())
+        .map(|m| Point::at_group(m, input.group_reduced_velocity))
+        .collect();
     let mut held_out: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
     let mut reader = Reader::new(input);
     let fold_share = 1.0 / input.members.len() as f64;
@@ -204,7 +209,8 @@ pub fn calibrate(
         let held = held_groups(data.groups(), &held_rows);
         for (i, m) in input.measures.iter().enumerate() {
             if held.binary_search(&m.group).is_ok() {
-                reader.add(&elm, m, fold_share, held_out[i].get_or_insert([0.0; 4]));
+                let sum = held_out[i].get_or_insert([0.0; 4]);
+                reader.add(&elm, &at_groups[i], fold_share, sum);
             }
         }
         Ok(())
@@ -217,8 +223,8 @@ pub fn calibrate(
     for &choices in input.members {
         fold_members(data, split, choices, control, par, &mut score_fold)?;
     }
-    // The deployed ensemble on the same measures (the groups some fold held out), where
-    // a scored motion's level has the groups the cap needs: elsewhere its scores would
+    // The deployed ensemble half-way between neighbouring groups, where a scored
+    // motion's level has the held-out groups the cap needs: elsewhere its scores would
     // go unused.
     let mut groups_at = vec![[0usize; 3]; input.scored.len()];
     for (m, d) in input.measures.iter().zip(&held_out) {
@@ -226,25 +232,24 @@ pub fn calibrate(
             groups_at[m.scored][m.level as usize] += 1;
         }
     }
-    let capped_at =
-        |m: &GroupMeasure| groups_at[m.scored][m.level as usize] >= PER_COEFFICIENT_GROUPS;
-    let mut in_sample: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
+    let between = between_points(&at_groups, input.scored.len(), |scored, level| {
+        groups_at[scored][level as usize] >= PER_COEFFICIENT_GROUPS
+    });
+    let mut deployed: Vec<Option<[f64; 4]>> = vec![None; between.len()];
     let deployed_share = 1.0 / input.deployed.len() as f64;
     for elm in input.deployed {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
-        for (i, m) in input.measures.iter().enumerate() {
-            if held_out[i].is_some() && capped_at(m) {
-                reader.add(elm, m, deployed_share, in_sample[i].get_or_insert([0.0; 4]));
-            }
+        for (b, sum) in between.iter().zip(&mut deployed) {
+            reader.add(elm, b, deployed_share, sum.get_or_insert([0.0; 4]));
         }
     }
-    let held_out = relative_scores(input, &held_out);
-    let in_sample = relative_scores(input, &in_sample);
+    let held_out = relative_scores(input, &at_groups, &held_out);
+    let deployed = relative_scores(input, &between, &deployed);
     input
         .scored
         .iter()
-        .zip(held_out.into_iter().zip(in_sample))
-        .map(|(s, (out, own))| {
+        .zip(held_out.into_iter().zip(deployed))
+        .map(|(s, (out, between))| {
             let [lowest, middle, highest] = out;
             let groups = middle[0].len();
             if groups == 0 {
@@ -252,21 +257,24 @@ pub fn calibrate(
                     what: "held-out record groups for the derivative bands",
                 });
             }
-            let [own_lowest, own_middle, own_highest] = own;
+            let [between_lowest, between_middle, between_highest] = between;
             // With fewer groups than a quantile per coefficient needs, the held-out one.
-            let scale = |out: [Vec<f64>; 4], own| match out[0].len() {
-                n if n >= PER_COEFFICIENT_GROUPS => capped(quantiles(out), quantiles(own)),
-                _ => quantiles(out),
+            let scale = |out: [Vec<f64>; 4], between: [Vec<f64>; 4]| {
+                if out[0].len() >= PER_COEFFICIENT_GROUPS && !between[0].is_empty() {
+                    capped(quantiles(out), quantiles(between))
+                } else {
+                    quantiles(out)
+                }
             };
             let range = s.domain.amplitude;
             let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
                 [
-                    (Level::Lowest.of(range), scale(lowest, own_lowest)),
-                    (Level::Highest.of(range), scale(highest, own_highest)),
+                    (Level::Lowest.of(range), scale(lowest, between_lowest)),
+                    (Level::Highest.of(range), scale(highest, between_highest)),
                 ]
             });
             Ok(Calibration {
-                scale: scale(middle, own_middle),
+                scale: scale(middle, between_middle),
                 groups,
                 amplitude: Level::Middle.of(range),
                 ends,

@@ -168,6 +168,9 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     // middle calibration to rounding: the ends add to a training and change nothing
     // else. (To rounding since 2026-12-21: the derivatives' harmonic fit reads one cycle
     // of its periodic inputs where it read four copies of it: 2e-14 to 1.3e-13 relative.)
+    // Version 7's scales are the held-out quantiles; since 2026-12-22 the deployed
+    // ensemble's scores between the records may cap them, which narrows heave's H1 by
+    // 0.2 % and nothing else.
     let v7 = fixture("flat-plate.v7.aeroelm");
     assert_eq!(format::open(&v7).unwrap().0, 7);
     let v7 = record::decode(&v7).unwrap();
@@ -181,8 +184,9 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
         assert!(b.ends.is_none() && t.ends.is_some());
         assert_eq!((b.groups, b.amplitude), (t.groups, t.amplitude));
         for (x, y) in b.scale.iter().zip(t.scale) {
+            let capped = y < *x && y > 0.99 * x;
             assert!(
-                (x / y - 1.0).abs() < 1e-12,
+                (x / y - 1.0).abs() < 1e-12 || capped,
                 "{:?} vs {:?}",
                 b.scale,
                 t.scale

@@ -1,14 +1,14 @@
-//! The scores behind the bands: a network's derivatives read at each group's measure,
-//! and their errors against what the group's records say.
+//! The scores behind the bands: a network's derivatives read at each group's measure
+//! (or between two groups), and their errors against what the records say there.
 
-use super::measure::GroupMeasure;
+use super::measure::{GroupMeasure, Level};
 use super::{CalibrationInput, magnitudes};
 use crate::aero::derivatives::harmonic_fit;
 use crate::aero::records::Motion;
 use crate::elm::{Elm, Scratch};
 
-/// Reads a network's derivatives at a group's measure: the harmonic fit of its forces at
-/// the measure's reduced velocity and amplitude, the other motion at rest.
+/// Reads a network's derivatives at a measure: the harmonic fit of its forces at the
+/// measure's reduced velocity and amplitude, the other motion at rest.
 pub(super) struct Reader<'a> {
     input: &'a CalibrationInput<'a>,
     x: Vec<f64>,
@@ -25,10 +25,10 @@ impl<'a> Reader<'a> {
     }
 
     /// Adds `share` x `elm`'s derivatives at `m` to `sum`.
-    pub(super) fn add(&mut self, elm: &Elm, m: &GroupMeasure, share: f64, sum: &mut [f64; 4]) {
+    pub(super) fn add(&mut self, elm: &Elm, m: &Point, share: f64, sum: &mut [f64; 4]) {
         let input = self.input;
         let s = &input.scored[m.scored];
-        let (b, v_r) = (input.width, input.group_reduced_velocity[m.group]);
+        let (b, v_r) = (input.width, m.reduced_velocity);
         let scale = if s.motion == Motion::Heave { b } else { 1.0 };
         // The other motion at rest (a coupled network's other columns).
         self.x.fill(0.0);
@@ -48,17 +48,50 @@ impl<'a> Reader<'a> {
     }
 }
 
+/// Where a network is read and what the records say there.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Point {
+    /// The scored motion's index.
+    pub scored: usize,
+    /// The level whose scores it joins.
+    pub level: Level,
+    /// The reduced velocity it is read at.
+    pub reduced_velocity: f64,
+    /// The (non-dimensional) amplitude it is read at.
+    pub amplitude: f64,
+    /// What the records say of the derivatives there, in `harmonic_fit`'s order.
+    pub derivatives: [f64; 4],
+    /// The factor that takes its score to the level's amplitude
+    /// ([`GroupMeasure::weight`]).
+    pub weight: f64,
+}
+
+impl Point {
+    /// A group's measure, read at the group's reduced velocity.
+    pub(super) fn at_group(m: &GroupMeasure, group_reduced_velocity: &[f64]) -> Self {
+        Self {
+            scored: m.scored,
+            level: m.level,
+            reduced_velocity: group_reduced_velocity[m.group],
+            amplitude: m.amplitude,
+            derivatives: m.derivatives,
+            weight: m.weight,
+        }
+    }
+}
+
 /// Per scored motion and level (indexed by `Level as usize`), each coefficient's scores:
 /// the error of `derivatives` (one per measure, none where not read) against what the
-/// group's records say, relative to the component's magnitude there, taken to the
-/// level's amplitude ([`GroupMeasure::weight`]).
+/// records say, relative to the component's magnitude there, taken to the level's
+/// amplitude ([`Point::weight`]).
 pub(super) fn relative_scores(
     input: &CalibrationInput<'_>,
+    points: &[Point],
     derivatives: &[Option<[f64; 4]>],
 ) -> Vec<[[Vec<f64>; 4]; 3]> {
     let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
         input.scored.iter().map(|_| Default::default()).collect();
-    for (m, d) in input.measures.iter().zip(derivatives) {
+    for (m, d) in points.iter().zip(derivatives) {
         let Some(read) = d else { continue };
         let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
         for j in 0..4 {

@@ -1,6 +1,6 @@
 //! How wide a band is: the split-conformal quantile of a level's scores, the cap from the
-//! deployed ensemble's own scores, and the widening towards the ends of the trained
-//! reduced velocities, where no held-out group is.
+//! deployed ensemble's scores between its records, and the widening towards the ends of
+//! the trained reduced velocities, where no held-out group is.
 
 use super::BAND_LEVEL;
 
@@ -14,29 +14,29 @@ pub const MIN_CALIBRATION_GROUPS: usize = 5;
 /// pool their scores to keep the guarantee (down to [`MIN_CALIBRATION_GROUPS`]).
 pub const PER_COEFFICIENT_GROUPS: usize = 9;
 
-/// How much wider than the deployed ensemble's own 90 % quantile of scores on its
-/// training groups (in-sample) a band may be, below the held-out quantile, when there are
-/// at least [`PER_COEFFICIENT_GROUPS`] held-out groups.
+/// How much wider than the deployed ensemble's own 90 % quantile of scores half-way
+/// between its records a band may be, below the held-out quantile, when there are at
+/// least [`PER_COEFFICIENT_GROUPS`] held-out groups.
 ///
 /// Why: the held-out quantile scores fold ensembles, each without a group, and where a
 /// record's absence is what makes their error they are far worse than the ensemble the
 /// model deploys. In the sampling study (60 noise-free samplings, two seeds, 480
 /// sampling x derivative pairs) the held-out quantile was 0.3-1,400x the 90 % quantile of
 /// the deployed model's errors on the evaluation grid (median 1.3-1.4x, 90th percentile
-/// 6-10x; the bands' median half-width 3.5-3.8x the median error), the in-sample one
-/// 0.0-4.9x (median 1.1x, 10th to 90th percentile 0.8-1.5x; BENCHMARKS.md, "The deployed
-/// ensemble's own scores"). With [`HELD_OUT_FLOOR`], 1.3 keeps every sampling at >= 85 %
-/// coverage (lowest 86.9 and 86.5 %); 1.2, a little narrower, left one at 85.1 %. With
-/// fewer groups the in-sample quantile is the largest of a handful of scores, and it was
-/// 0.2-0.8x the deployed errors' quantile in samplings of 4-7 groups: those keep the
-/// held-out quantile (and so do the non-linear plate's default records, 8 groups, whose
-/// limit-cycle intervals missed the reference at two speeds of 10 when capped).
-pub const IN_SAMPLE_MARGIN: f64 = 1.3;
-
-/// The narrowest a band may be against its held-out quantile: in-sample scores are near
-/// zero where a network passes through its records and is wrong between them (seed
-/// 2027's case 14, heave; with no floor its coverage fell to 78 %).
-pub const HELD_OUT_FLOOR: f64 = 0.3;
+/// 6-10x). The deployed ensemble is read where a user reads it, between its records, and
+/// scored against the cubic through the four nearest groups' own fits
+/// (`between_points`). Its scores at the records themselves, the cap's first form, are
+/// zero where a network passes through them (seed 2027's case 14, heave), and needed a
+/// floor under the cap (0.3 x the held-out quantile) that kept the median width at 3.22
+/// and 3.18x; between the records such a network scores what it misses. Of 1.1-1.5
+/// (six study sets: two seeds, noise-free, 1 % and 5 %; BENCHMARKS.md, "Between the
+/// records"), 1.2 is the narrowest that moves no set's lowest sampling (noise-free 86.9
+/// and 93.3 %), with median half-widths 2.94 and 2.80x the median error (3.22 and 3.18x
+/// with the records' own scores). With fewer
+/// groups the held-out quantile stands: capped from 5 groups, seed 2027's 5 % set fell
+/// from 89.1 to 77.5 % at its lowest sampling, and the non-linear plate's default
+/// records (8 groups) keep their bands.
+pub const DEPLOYED_MARGIN: f64 = 1.2;
 
 /// Where the bands start to widen towards the ends of the trained reduced velocities:
 /// at this fraction of the half-range from its middle (xi, 0 at the middle, 1 at the
@@ -77,14 +77,14 @@ fn conformal_quantile(mut scores: Vec<f64>, level: f64) -> f64 {
 }
 
 /// The band's relative half-widths from the held-out quantiles `held_out` and the
-/// deployed ensemble's own (in-sample) quantiles `own` of the same groups:
-/// [`IN_SAMPLE_MARGIN`] x `own`, between [`HELD_OUT_FLOOR`] x `held_out` and `held_out`
-/// (`held_out` itself where either is not a finite score: no cap from a failed read).
-pub(super) fn capped(held_out: [f64; 4], own: [f64; 4]) -> [f64; 4] {
+/// deployed ensemble's quantiles `between` of its scores between the records:
+/// [`DEPLOYED_MARGIN`] x `between`, never above `held_out` (`held_out` itself where
+/// either is not a finite score: no cap from a failed read).
+pub(super) fn capped(held_out: [f64; 4], between: [f64; 4]) -> [f64; 4] {
     std::array::from_fn(|j| {
-        let (out, cap) = (held_out[j], IN_SAMPLE_MARGIN * own[j]);
+        let (out, cap) = (held_out[j], DEPLOYED_MARGIN * between[j]);
         if out.is_finite() && cap.is_finite() {
-            cap.clamp(HELD_OUT_FLOOR * out, out)
+            cap.min(out)
         } else {
             out
         }
@@ -122,11 +122,12 @@ mod tests {
     }
 
     #[test]
-    fn a_band_is_capped_by_the_deployed_ensembles_own_scores_down_to_the_floor() {
-        // Held-out quantiles 0.1; in-sample 0.05 (capped at 0.065), 0.09 (1.3 x 0.09 >
-        // 0.1: the held-out), 0.001 (the floor, 0.03), 0.2 (never above the held-out).
-        let got = capped([0.1; 4], [0.05, 0.09, 0.001, 0.2]);
-        let want = [0.065, 0.1, 0.03, 0.1];
+    fn a_band_is_capped_by_the_deployed_ensembles_scores_between_the_records() {
+        // Held-out quantiles 0.1; between the records 0.05 (capped at 0.06), 0.09 (1.2 x
+        // 0.09 > 0.1: the held-out), 0.0 (a network right everywhere between: 0), 0.2
+        // (never above the held-out).
+        let got = capped([0.1; 4], [0.05, 0.09, 0.0, 0.2]);
+        let want = [0.06, 0.1, 0.0, 0.1];
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() < 1e-15, "{got:?}");
         }
