@@ -6,10 +6,12 @@ use super::measure::Level;
 use super::scores::Point;
 
 /// The points half-way between neighbouring groups (`at_groups`: each group's measures)
-/// of each (scored motion, level) that `wanted` asks for: between groups i and i + 1 (sorted by reduced velocity) for every i
-/// with a group on either side of the pair, so that the cubic through groups i - 1 ..= i +
-/// 2 interpolates (no point lies in the outer gaps, as no held-out group does). The
-/// amplitude and weight are the pair's means.
+/// of each (scored motion, level) that `wanted` asks for: between groups i and i + 1
+/// (sorted by reduced velocity) for every i with a group on either side of the pair, so
+/// that the cubic through groups i - 1 ..= i + 2 interpolates (no point lies in the outer
+/// gaps, as no held-out group does). The amplitude and weight are the pair's means.
+/// Groups closer than the others (at least 0.5 % apart: `training_arrays`) make the cubic
+/// amplify their fits' noise: a larger score, which can only leave a band wider.
 pub(super) fn between_points(
     at_groups: &[Point],
     scored: usize,

@@ -20,22 +20,21 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 ///
 /// Why: the held-out quantile scores fold ensembles, each without a group, and where a
 /// record's absence is what makes their error they are far worse than the ensemble the
-/// model deploys. In the sampling study (60 noise-free samplings, two seeds, 480
-/// sampling x derivative pairs) the held-out quantile was 0.3-1,400x the 90 % quantile of
-/// the deployed model's errors on the evaluation grid (median 1.3-1.4x, 90th percentile
+/// model deploys. In the sampling study (60 noise-free samplings, two seeds, 480 sampling
+/// x derivative pairs) the held-out quantile was 0.3-1,400x the 90 % quantile of the
+/// deployed model's errors on the evaluation grid (median 1.3-1.4x, 90th percentile
 /// 6-10x). The deployed ensemble is read where a user reads it, between its records, and
-/// scored against the cubic through the four nearest groups' own fits
-/// (`between_points`). Its scores at the records themselves, the cap's first form, are
-/// zero where a network passes through them (seed 2027's case 14, heave), and needed a
-/// floor under the cap (0.3 x the held-out quantile) that kept the median width at 3.22
-/// and 3.18x; between the records such a network scores what it misses. Of 1.1-1.5
-/// (six study sets: two seeds, noise-free, 1 % and 5 %; BENCHMARKS.md, "Between the
-/// records"), 1.2 is the narrowest that moves no set's lowest sampling (noise-free 86.9
-/// and 93.3 %), with median half-widths 2.94 and 2.80x the median error (3.22 and 3.18x
-/// with the records' own scores). With fewer
-/// groups the held-out quantile stands: capped from 5 groups, seed 2027's 5 % set fell
-/// from 89.1 to 77.5 % at its lowest sampling, and the non-linear plate's default
-/// records (8 groups) keep their bands.
+/// scored against the cubic through the four nearest groups' own fits (`between_points`).
+/// Its scores at the records themselves, the cap's first form, are zero where a network
+/// passes through them (seed 2027's case 14, heave), and needed a floor under the cap
+/// (0.3 x the held-out quantile) that kept the median width at 3.22 and 3.18x; between
+/// the records such a network scores what it misses. Of 1.1-1.5 (six study sets: two
+/// seeds, noise-free, 1 % and 5 %; BENCHMARKS.md, "Between the records"), 1.2 is the
+/// narrowest that moves no set's lowest sampling (noise-free 86.9 and 93.3 %), with
+/// median half-widths 2.94 and 2.80x the median error (3.22 and 3.18x with the records'
+/// own scores). With fewer groups the held-out quantile stands: capped from 5 groups,
+/// seed 2027's 5 % set fell from 89.1 to 77.5 % at its lowest sampling, and the
+/// non-linear plate's default records (8 groups) keep their bands.
 pub const DEPLOYED_MARGIN: f64 = 1.2;
 
 /// Where the bands start to widen towards the ends of the trained reduced velocities:
