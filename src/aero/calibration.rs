@@ -258,12 +258,13 @@ pub fn calibrate(
                 });
             }
             let [between_lowest, between_middle, between_highest] = between;
-            // With fewer groups than a quantile per coefficient needs, the held-out one.
+            // Between-points were read only where a level has the groups a quantile per
+            // coefficient needs (`groups_at`); elsewhere the held-out quantile stands.
             let scale = |out: [Vec<f64>; 4], between: [Vec<f64>; 4]| {
-                if out[0].len() >= PER_COEFFICIENT_GROUPS && !between[0].is_empty() {
-                    capped(quantiles(out), quantiles(between))
-                } else {
+                if between[0].is_empty() {
                     quantiles(out)
+                } else {
+                    capped(quantiles(out), quantiles(between))
                 }
             };
             let range = s.domain.amplitude;
