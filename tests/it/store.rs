@@ -180,19 +180,18 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     assert_eq!(v7.model.form, bundled.model.form);
     let before = v7.model.calibration.clone().expect("v7 bands");
     let today = bundled.model.calibration.clone().expect("bands");
+    let mut narrowed = 0;
     for (b, t) in [(before.heave, today.heave), (before.pitch, today.pitch)] {
         assert!(b.ends.is_none() && t.ends.is_some());
         assert_eq!((b.groups, b.amplitude), (t.groups, t.amplitude));
         for (x, y) in b.scale.iter().zip(t.scale) {
-            let capped = y < *x && y > 0.99 * x;
-            assert!(
-                (x / y - 1.0).abs() < 1e-12 || capped,
-                "{:?} vs {:?}",
-                b.scale,
-                t.scale
-            );
+            let same = (x / y - 1.0).abs() < 1e-12;
+            let capped = !same && y < *x && y > 0.99 * x;
+            narrowed += usize::from(capped);
+            assert!(same || capped, "{:?} vs {:?}", b.scale, t.scale);
         }
     }
+    assert_eq!(narrowed, 1, "only heave's H1 is capped");
     // The bundled model's selections minimised the forces' and the derivatives' errors
     // together, and the file keeps the derivative grids.
     let selections = bundled.model.form.networks();
