@@ -1,6 +1,7 @@
 //! Where a time-domain flutter run starts, and at what amplitude it reads each motion's
 //! forces: the initial pitch (and, in a mode's shape, the heave with it), each motion's
-//! reading gain, and the motions read at their one trained amplitude throughout a run.
+//! reading gain (by default the frequency domain's amplitudes), and the motions read at
+//! their one trained amplitude throughout a run.
 
 use super::time_domain::SimulationOptions;
 use crate::aero::model::SectionModel;
@@ -100,20 +101,41 @@ pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
     }
 }
 
+/// Whether a run of `model` with `opts` reads each motion where the frequency domain
+/// reads its derivatives, the middle of its trained amplitudes: a superposed model run at
+/// the default start (no [`SimulationOptions::initial_fraction`]), that of a flutter
+/// answer not asked for an initial pitch, whose bands are the derivatives' at those
+/// amplitudes.
+/// Read as they were (the mode's heave |h / a| times the middle pitch, the pitch lowered
+/// when that heave passed `HEAVE_START_CAP` of the largest trained, either pulled to the
+/// nearest end of its range), the two methods answered at different amplitudes: on the
+/// sampling study's seed-2027 case 19 (noise-free) the time-domain f_cr was 0.09-0.31 %
+/// from the frequency domain's, which at the run's own amplitudes (pitch 0.021 rad
+/// against the middle, 0.034) agreed with it to 0.015 %; read at the middle, 0.02 %.
+pub fn reads_at_reference(model: &SectionModel, opts: &SimulationOptions) -> bool {
+    model.reads_motions_apart() && opts.initial_fraction.is_none()
+}
+
 /// The start of a flutter run: the pitch ([`SimulationOptions::initial_fraction`]) and,
-/// in a mode's shape, the heave with it (both scaled down together if that heave exceeds
-/// `HEAVE_START_CAP` of the largest trained heave); for a superposed model, each
-/// motion's [`reading_gain`] at its start amplitude. (A coupled model's network reads both
-/// motions at once, and the coupling would not survive scaling them apart: it is read as
-/// it is, gains 1.)
+/// in a mode's shape, the heave with it; for a superposed model, each motion's gain. At
+/// the reference ([`reads_at_reference`]) each motion is read at the middle of its trained
+/// amplitudes; otherwise the pitch and heave are scaled down together if that heave
+/// exceeds `HEAVE_START_CAP` of the largest trained heave, and each motion is read at its
+/// [`reading_gain`]. (A coupled model's network reads both motions at once, and the
+/// coupling would not survive scaling them apart: it is read as it is, gains 1.)
 pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
     let h_max = model.heave.amplitude[1];
     let a0 = asked_pitch(model, opts);
+    let reference = reads_at_reference(model, opts);
     let mut start = match opts.mode {
         None => Start::at([0.0, a0], [0.0; 2]),
         Some(m) => {
             let phi = m.heave_per_pitch;
-            let a0 = a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300));
+            let a0 = match reference {
+                // The heave is read at the middle of its range whatever its amplitude.
+                true => a0,
+                false => a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300)),
+            };
             // Re(phi a0 e^{i omega t}) and its derivative at t = 0.
             Start::at([phi.re * a0, a0], [-m.omega * phi.im * a0, 0.0])
         }
@@ -125,9 +147,11 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
         // every step (`Integrator::step`), not at the nearest end of its trained range.
         start.gains = Motion::ALL.map(|m| {
             let (k, amplitude) = (m as usize, amplitudes[m as usize]);
-            match start.track[k] {
+            let [lo, hi] = model.domain(m).amplitude;
+            let at = start.track[k].or(reference.then_some(0.5 * (lo + hi)));
+            match at {
                 Some(at) if amplitude > 0.0 => at / amplitude,
-                _ => reading_gain(amplitude, model.domain(m).amplitude),
+                _ => reading_gain(amplitude, [lo, hi]),
             }
         });
     }
@@ -142,10 +166,11 @@ fn start_amplitudes(opts: &SimulationOptions, a: f64) -> [f64; 2] {
 
 /// What a run of `opts` starts from, for an answer's warnings: the initial pitch and
 /// heave, whether in a mode's shape, whether (and from what) the pitch was lowered to
-/// keep the mode's heave inside the trained heave, and where a motion starting outside
-/// its trained amplitudes is read ([`reading_gain`]; a motion of one trained amplitude:
-/// there throughout, [`tracked_amplitudes`]), or, when it cannot be (a coupled model),
-/// that it is extrapolated. For an amplitude-dependent section the onset depends
+/// keep the mode's heave inside the trained heave, and where a motion is read when not
+/// as it is (at the reference, [`reads_at_reference`]; starting outside its trained
+/// amplitudes, [`reading_gain`]; a motion of one trained amplitude: there throughout,
+/// [`tracked_amplitudes`]), or, when it cannot be (a coupled model), that it is
+/// extrapolated. For an amplitude-dependent section the onset depends
 /// on the start. For runs set up by [`super::search::start_in_flutter_mode`]: an empty
 /// `opts.mode` is described as the frequency domain having found no flutter mode, the
 /// only case in which that function leaves it empty.
@@ -176,6 +201,12 @@ pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String 
         if let Some(at) = start.track[k] {
             read.push_str(&format!(
                 "; its {} records have one amplitude, {at:.4} {unit}: the run reads that motion there throughout, its forces scaled linearly in the motion's amplitude",
+                m.name()
+            ));
+        } else if start.gains[k] != 1.0 && reads_at_reference(model, opts) {
+            let at = amplitude * start.gains[k];
+            read.push_str(&format!(
+                "; its {} amplitude in the mode, {amplitude:.4} {unit}, is read at {at:.4} {unit}, the middle of the trained [{lo:.4}, {hi:.4}] {unit}, where the frequency domain reads its derivatives, its forces scaled linearly in amplitude",
                 m.name()
             ));
         } else if start.gains[k] != 1.0 {

@@ -51,15 +51,15 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     })
 }
 
-/// Measured on the one-member bundled model (one lag pole) at its time-domain U_cr (started in the
-/// mode, 79.10 m/s; flutter periods 4-30): started in the mode (|h / a| = 22.3 m/rad), each
-/// period's heave-to-pitch peak ratio stays at +1.8-2.1 % of the mode's and its pitch peak
-/// within 0.991-0.999 of the start's; from pitch alone the ratio is near the mode's as well (the
-/// heave mode has decayed by then), but the pitch has settled at 0.86-0.91 of the start: the
-/// rest went into the heave mode, and the run reads the model at an amplitude nobody asked
-/// for. The mode start's frequency is the frequency domain's within 0.09 % (0.18961 against 0.18944 Hz;
-/// the two-member bundled model of 2026-12-21: 0.18989 against 0.18980 Hz, 0.05 %; asserted: the
-/// issue's 0.3 %).
+/// Measured on the bundled model (two members, one lag pole) at its time-domain U_cr (started
+/// in the mode, 79.12 m/s; flutter periods 4-30): started in the mode (|h / a| = 22.2 m/rad),
+/// each period's heave-to-pitch peak ratio stays at +0.44-0.47 % of the mode's and its pitch
+/// peak within 1.003-1.017 of the start's; from pitch alone the ratio is near the mode's as
+/// well (the heave mode has decayed by then), but the pitch has settled at 0.83-0.90 of the
+/// start: the rest went into the heave mode, and the run reads the model at an amplitude
+/// nobody asked for. The mode start's frequency is the frequency domain's within 0.01 %
+/// (0.18978 against 0.18980 Hz; 0.18989 when the heave was read as it was, 0.05 %; asserted:
+/// the 0.3 %).
 #[test]
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     let m = bundled();
@@ -78,13 +78,18 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
         "{mode:?}"
     );
     // The start: Re(phi a0 e^{i omega t}) at t = 0, the pitch at the middle of the trained
-    // amplitudes unless its heave would pass 90 % of the largest trained heave.
+    // amplitudes; each motion read at the middle of its trained amplitudes, where the
+    // derivatives are read (the pitch there, the mode's heave through its gain).
     let start = initial_state(m, &opts.simulation);
     let (x0, v0) = (start.displacement, start.velocity);
-    assert_eq!(start.gains, [1.0; 2], "inside the trained amplitudes");
     let phi = mode.heave_per_pitch;
-    let [a_lo, a_hi] = m.pitch.amplitude;
-    let a0 = (0.5 * (a_lo + a_hi)).min(0.9 * m.heave.amplitude[1] / phi.norm());
+    let mid = |[lo, hi]: [f64; 2]| 0.5 * (lo + hi);
+    let a0 = mid(m.pitch.amplitude);
+    let h_gain = mid(m.heave.amplitude) / (phi.norm() * a0);
+    assert!(
+        (start.gains[0] / h_gain - 1.0).abs() < 1e-12 && start.gains[1] == 1.0,
+        "{start:?}"
+    );
     assert!((x0[1] - a0).abs() < 1e-12 * a0, "{x0:?}");
     assert!((x0[0] - phi.re * a0).abs() < 1e-9, "{x0:?}");
     assert!(
@@ -118,12 +123,14 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     assert!((f / f_fd - 1.0).abs() < 3e-3, "{f} against {f_fd}");
 }
 
-/// A mode whose heave at the asked pitch would leave the trained heave: the start lowers
-/// the pitch until the heave is 90 % of the largest trained, and says it was lowered
-/// (`asked_pitch` above what it started at; `describe_start`, the flutter route's
+/// At a given initial pitch, a mode whose heave there would leave the trained heave: the
+/// start lowers the pitch until the heave is 90 % of the largest trained, and says it was
+/// lowered (`asked_pitch` above what it started at; `describe_start`, the flutter route's
 /// warning), and when that is below the smallest trained pitch, that the run reads the
 /// pitch there, at the smallest trained pitch, scaled (`reading_gain`; the sampling
-/// study's one-pitch-amplitude samplings).
+/// study's one-pitch-amplitude samplings). At the default start the same mode is not
+/// lowered: the heave is read at the middle of its trained amplitudes whatever its own
+/// (`reads_at_reference`).
 #[test]
 fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     use aeroelm::dynamics::frequency::ModeShape;
@@ -131,16 +138,38 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     use num_complex::Complex64;
     let m = bundled();
     let h_max = m.heave.amplitude[1];
-    let asked = asked_pitch(m, &SimulationOptions::default());
     let [a_lo, a_hi] = m.pitch.amplitude;
-    assert_eq!(asked, 0.5 * (a_lo + a_hi));
+    let asked = 0.5 * (a_lo + a_hi);
+    assert_eq!(asked_pitch(m, &SimulationOptions::default()), asked);
     // |h / a| = 1.5 h_max / asked, heave leading by 60 degrees: lowered to 0.6 asked.
     let phi = Complex64::from_polar(1.5 * h_max / asked, 60f64.to_radians());
+    let mode = ModeShape {
+        heave_per_pitch: phi,
+        omega: 1.2,
+    };
+    let reference = SimulationOptions {
+        mode: Some(mode),
+        ..SimulationOptions::default()
+    };
+    let start = initial_state(m, &reference);
+    assert_eq!(start.displacement[1], asked, "{start:?}");
+    let h_mid = 0.5 * (m.heave.amplitude[0] + h_max);
+    assert!(
+        (start.gains[0] * 1.5 * h_max / h_mid - 1.0).abs() < 1e-12 && start.gains[1] == 1.0,
+        "{start:?}"
+    );
+    let said = describe_start(m, &reference);
+    assert!(
+        !said.contains("lowered")
+            && said.contains(&format!(
+                "is read at {h_mid:.4} m, the middle of the trained"
+            )),
+        "{said}"
+    );
+    // The same pitch asked for.
     let opts = SimulationOptions {
-        mode: Some(ModeShape {
-            heave_per_pitch: phi,
-            omega: 1.2,
-        }),
+        mode: Some(mode),
+        initial_fraction: Some(asked / a_hi),
         ..SimulationOptions::default()
     };
     let start = initial_state(m, &opts);
@@ -169,7 +198,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
             heave_per_pitch: phi * (2.0 * asked / a_lo),
             omega: 1.2,
         }),
-        ..SimulationOptions::default()
+        ..opts
     };
     let start = initial_state(m, &far);
     let a0 = start.displacement[1];
