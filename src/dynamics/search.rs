@@ -14,7 +14,7 @@ use super::time_domain::{Simulation, SimulationOptions, mode_warnings, simulate}
 use crate::aero::AeroError;
 use crate::aero::derivatives::DerivativeTable;
 use crate::aero::model::SectionModel;
-use crate::aero::records::Section;
+use crate::aero::records::{Motion, Section};
 use crate::control::Control;
 use faer::Par;
 
@@ -200,6 +200,10 @@ pub fn time_domain_search(
         }
     }
     let frequency = result.and_then(|u| flutter_frequency(&sims, u, opts.tolerance));
+    if let Some(u) = result {
+        let largest = Motion::ALL.map(|m| model.domain(m).amplitude[1]);
+        warnings.extend(offset_warning(largest, &sims, u, opts.tolerance));
+    }
     let reduced_velocity = result
         .zip(frequency)
         .map(|(u, f)| u / (f * model.section.width));
@@ -262,6 +266,63 @@ fn flutter_frequency(sims: &[Simulation], u: f64, tolerance: f64) -> Option<f64>
         .and_then(|r| r.frequency)
 }
 
+/// The static deflection, relative to the largest trained amplitude, above which a search
+/// says its runs near U_cr deflect statically. Measured (sampling study, two seeds, 360
+/// pairs of samplings x structures, noise-free and 5 %): below 10 % the two methods' U_cr
+/// differed by 0.35 % at most, by more than 0.3 % in one pair of 316; of the 44 pairs
+/// above (40 of them with 5 % noise), 17 differed by more than 0.3 %, up to 3.2 %
+/// (BENCHMARKS.md).
+const OFFSET_WARNING: f64 = 0.1;
+
+/// The runs of a search that found `u` nearest it: those within `tolerance`, else the
+/// nearest one.
+fn near(sims: &[Simulation], u: f64, tolerance: f64) -> Vec<&Simulation> {
+    let distance = |r: &Simulation| (r.wind_speed - u).abs();
+    let within: Vec<&Simulation> = sims.iter().filter(|r| distance(r) <= tolerance).collect();
+    if !within.is_empty() {
+        return within;
+    }
+    let nearest = sims
+        .iter()
+        .min_by(|p, q| distance(p).total_cmp(&distance(q)));
+    nearest.into_iter().collect()
+}
+
+/// A warning when the runs near U_cr deflect a motion statically by more than
+/// [`OFFSET_WARNING`] of its largest trained amplitude: a mean force of the model under
+/// oscillation, which the frequency domain's derivatives (first harmonics) leave out, and
+/// which shifts the motion off the states the model was trained on (records oscillate
+/// about rest). `largest_trained`: each motion's largest trained amplitude (m, rad).
+fn offset_warning(
+    largest_trained: [f64; 2],
+    sims: &[Simulation],
+    u: f64,
+    tolerance: f64,
+) -> Option<String> {
+    let runs = near(sims, u, tolerance);
+    let largest = |k: usize| runs.iter().map(|r| r.offset[k].abs()).fold(0.0, f64::max);
+    let parts: Vec<String> = (Motion::ALL.into_iter())
+        .filter(|&m| largest(m as usize) > OFFSET_WARNING)
+        .map(|m| {
+            let (k, unit) = (m as usize, ["m", "rad"][m as usize]);
+            let d = largest(k);
+            let amplitude = largest_trained[k];
+            format!(
+                "{} by {:.3} {unit} ({:.0} % of the largest trained, {amplitude:.3} {unit})",
+                m.name(),
+                d * amplitude,
+                100.0 * d
+            )
+        })
+        .collect();
+    (!parts.is_empty()).then(|| {
+        format!(
+            "near U_cr the runs deflect statically, {}: the model's mean force under oscillation, which the frequency domain's derivatives leave out, moves the motion off the states it was trained on (records oscillate about rest); where the two methods disagree, this is a cause",
+            parts.join(", ")
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -274,6 +335,7 @@ mod tests {
             left_domain: false,
             steps,
             unconverged_steps: 0,
+            offset: [0.0; 2],
         }
     }
 
@@ -292,5 +354,34 @@ mod tests {
         // Nothing within the tolerance: the nearest run with a frequency.
         assert_eq!(flutter_frequency(&sims, 66.2, 0.05), Some(0.15283));
         assert_eq!(flutter_frequency(&sims[3..], u, 0.05), None);
+    }
+
+    /// The warning reads the runs within the tolerance of U_cr (else the nearest), names
+    /// each motion deflected by more than 10 % of its largest trained amplitude, in its
+    /// unit, and nothing else.
+    #[test]
+    fn a_static_deflection_near_u_cr_is_said() {
+        let at = |u: f64, offset: [f64; 2]| Simulation {
+            offset,
+            ..run(u, None, 1000)
+        };
+        let largest = [0.8, 0.05];
+        let sims = [
+            at(60.0, [0.5, 0.5]),
+            at(66.0, [0.12, -0.02]),
+            at(66.04, [-0.05, 0.0]),
+        ];
+        let w = offset_warning(largest, &sims, 66.02, 0.05).expect("a warning");
+        assert!(
+            w.contains("heave by 0.096 m (12 % of the largest trained, 0.800 m)"),
+            "{w}"
+        );
+        assert!(!w.contains("pitch"), "{w}");
+        assert_eq!(
+            offset_warning(largest, &sims[1..], 66.03, 0.005),
+            None,
+            "nearest: 66.04"
+        );
+        assert_eq!(offset_warning(largest, &sims[2..], 66.02, 0.05), None);
     }
 }
