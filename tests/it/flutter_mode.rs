@@ -290,3 +290,35 @@ fn a_motion_of_one_trained_amplitude_is_read_there_throughout_a_run() {
     eprintln!("one amplitude: TD against FD, U_cr {du:+.4}, f_cr {df:+.4}");
     assert!(du.abs() < 0.01 && df.abs() < 0.005, "{du} {df}");
 }
+
+/// The sampling study's seed-2026 case 27 (noise-free; 29 reduced velocities, two
+/// amplitudes of each motion, 34 samples of one cycle per record: 1,972 rows), on its
+/// third structure, the pair furthest apart before: the runs read the model where the
+/// frequency domain reads its derivatives (`start::reads_at_reference`), and a static
+/// heave deflection (the model's mean force under oscillation, about a tenth of the
+/// trained heave) no longer counts as leaving the trained amplitudes (`time_domain`'s
+/// swing). Measured: TD against FD U_cr +0.01 %, f_cr -0.01 % (before: -0.35 % and
+/// +0.62 %, the 0.3 % missed). Asserted: 0.1 % on U_cr, the 0.3 % on f_cr.
+#[test]
+fn a_thin_samplings_time_domain_answers_what_its_frequency_domain_does() {
+    use aeroelm::aero::study;
+    use aeroelm::aero::training::{TrainingOptions, train};
+    let case = study::family(30, 2026).swap_remove(27).with_noise(0.0);
+    assert_eq!(case.rows(), [1972, 1972], "the study's case 27");
+    let section = study::study_section();
+    let opts = TrainingOptions::default();
+    let m = train(&section, &case.records(), &opts, Control::none(), Par::Seq).unwrap();
+    let s = study::structures()[2].modal("structure").unwrap();
+    let ex = extract(&m, &flutter_grid(&m), None, None, Control::none()).unwrap();
+    let fd = frequency_domain(&ex.table, &m.section, &s, None).unwrap();
+    let mut search = SearchOptions::default();
+    start_in_flutter_mode(&mut search, &fd, &ex.table, &m.section, &s).unwrap();
+    let td = time_domain_search(&m, &s, &search, Control::none(), Par::rayon(2)).unwrap();
+    let rel = |x: Option<f64>, y: Option<f64>| x.unwrap() / y.unwrap() - 1.0;
+    let (du, df) = (
+        rel(td.critical_wind_speed, fd.critical_wind_speed),
+        rel(td.flutter_frequency, fd.flutter_frequency),
+    );
+    eprintln!("thin sampling: TD against FD, U_cr {du:+.5}, f_cr {df:+.5}");
+    assert!(du.abs() < 1e-3 && df.abs() < 3e-3, "U_cr {du}, f_cr {df}");
+}
