@@ -58,8 +58,8 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// well (the heave mode has decayed by then), but the pitch has settled at 0.83-0.90 of the
 /// start: the rest went into the heave mode, and the run reads the model at an amplitude
 /// nobody asked for. The mode start's frequency is the frequency domain's within 0.01 %
-/// (0.18978 against 0.18980 Hz; 0.18989 when the heave was read as it was, 0.05 %; asserted:
-/// the 0.3 %).
+/// (0.18978 against 0.18980 Hz; 0.18987 at 79.10 m/s when the heave was read as it was,
+/// 0.04 %, the ratio then +0.13-0.17 %; asserted: the 0.3 %).
 #[test]
 fn a_run_started_in_the_flutter_mode_holds_that_mode() {
     let m = bundled();
