@@ -1,7 +1,7 @@
 //! The sampling study: a seeded family of flat-plate record sets sampled the ways users
 //! sample theirs, the oracle's structures, and the scores a model is judged by. Defaults
 //! (selection rule, ensemble size, band rule) are chosen from it, never from one data set
-//! (`examples/sampling_study.rs` runs it; a few cases run in `cargo test`).
+//! (`examples/sampling_study/` runs it; a few cases run in `cargo test`).
 
 use super::AeroError;
 use super::derivatives::{Bands, DerivativeTable, extract};

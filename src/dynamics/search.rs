@@ -274,6 +274,10 @@ fn flutter_frequency(sims: &[Simulation], u: f64, tolerance: f64) -> Option<f64>
 /// (BENCHMARKS.md).
 const OFFSET_WARNING: f64 = 0.1;
 
+/// How a search's warning of a static deflection near U_cr begins (the sampling study
+/// counts them).
+pub const DEFLECTION_WARNING: &str = "near U_cr the runs deflect statically";
+
 /// The runs of a search that found `u` nearest it: those within `tolerance`, else the
 /// nearest one.
 fn near(sims: &[Simulation], u: f64, tolerance: f64) -> Vec<&Simulation> {
@@ -317,7 +321,7 @@ fn offset_warning(
         .collect();
     (!parts.is_empty()).then(|| {
         format!(
-            "near U_cr the runs deflect statically, {}: the model's mean force under oscillation, which the frequency domain's derivatives leave out, moves the motion off the states it was trained on (records oscillate about rest); where the two methods disagree, this is a cause",
+            "{DEFLECTION_WARNING}, {}: the model's mean force under oscillation, which the frequency domain's derivatives leave out, moves the motion off the states it was trained on (records oscillate about rest); where the two methods disagree, this is a cause",
             parts.join(", ")
         )
     })

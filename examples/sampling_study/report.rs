@@ -1,0 +1,139 @@
+//! The study's per-(case, ensemble size) scores and their summary over cases.
+
+use aeroelm::aero::study;
+
+/// One (case, ensemble size)'s scores; flutter entries per structure.
+#[derive(Default, Clone)]
+pub struct Scores {
+    /// TF error [median, max].
+    pub tf: [f64; 2],
+    /// TF error [median, max] with the derivatives at the smallest and at the largest
+    /// trained amplitudes (the default is the middle): how amplitude-dependent the fit is.
+    pub tf_at_extremes: [[f64; 2]; 2],
+    /// Fraction of (v_r, derivative) points whose oracle is inside the band.
+    pub coverage: f64,
+    /// Median band half-width over median absolute error.
+    pub width_ratio: f64,
+    /// Points outside the band and all points, in the inner 80 % of the trained range
+    /// and in its outer 20 % ([`study::range_position`] below and above 0.8).
+    pub outside: [[usize; 2]; 2],
+    /// FD relative errors [U, f].
+    pub fd: Vec<[f64; 2]>,
+    /// FD: oracle U inside the interval; interval half-width relative to U.
+    pub fd_interval: Vec<(bool, f64)>,
+    /// TD relative errors [U, f] and TD f vs FD f of the same model.
+    pub td: Vec<[f64; 2]>,
+    pub td_vs_fd_f: Vec<f64>,
+    pub td_interval: Vec<(bool, f64)>,
+    /// Per structure: whether the TD answer warned of a static deflection near U_cr
+    /// ([`aeroelm::dynamics::search::DEFLECTION_WARNING`]).
+    pub td_deflected: Vec<bool>,
+    pub seconds: f64,
+    /// The selection's (N_n, lambda) per component.
+    pub choice: String,
+}
+
+pub fn pct(v: [f64; 2]) -> String {
+    format!("{:.2} % / {:.2} %", 100.0 * v[0], 100.0 * v[1])
+}
+
+pub fn report(label: &str, scores: &[&Scores]) {
+    let col = |f: &dyn Fn(&Scores) -> Vec<f64>| -> Vec<f64> {
+        scores.iter().flat_map(|s| f(s)).map(f64::abs).collect()
+    };
+    let share = |f: &dyn Fn(&Scores) -> Vec<(bool, f64)>| {
+        let v: Vec<(bool, f64)> = scores.iter().flat_map(|s| f(s)).collect();
+        let hits = v.iter().filter(|x| x.0).count() as f64 / v.len().max(1) as f64;
+        let w: Vec<f64> = v.iter().map(|x| x.1).filter(|w| w.is_finite()).collect();
+        let open = v.iter().filter(|x| !x.1.is_finite()).count();
+        format!(
+            "contains oracle {:.0} %, half-width {} ({open} open)",
+            100.0 * hits,
+            if w.is_empty() {
+                "-".into()
+            } else {
+                pct(study::median_p90(&w))
+            }
+        )
+    };
+    println!("== {label} (median / 90th percentile over cases) ==");
+    println!(
+        "per-case median TF error: {}",
+        pct(study::median_p90(&col(&|s| vec![s.tf[0]])))
+    );
+    println!(
+        "per-case max TF error:    {}",
+        pct(study::median_p90(&col(&|s| vec![s.tf[1]])))
+    );
+    for (end, name) in ["smallest", "largest"].into_iter().enumerate() {
+        println!(
+            "at the {name} trained amplitudes, median TF error {}, max {}",
+            pct(study::median_p90(&col(&|s| vec![s.tf_at_extremes[end][0]]))),
+            pct(study::median_p90(&col(&|s| vec![s.tf_at_extremes[end][1]])))
+        );
+    }
+    let cov = col(&|s| vec![s.coverage]);
+    println!(
+        "band coverage: mean {:.1} %, lowest {:.1} %; half-width / error: median {:.2}",
+        100.0 * cov.iter().sum::<f64>() / cov.len() as f64,
+        100.0 * cov.iter().copied().fold(1.0, f64::min),
+        study::median_p90(&col(&|s| vec![s.width_ratio]))[0]
+    );
+    let outside = |outer: usize| {
+        let [out, all] = (scores.iter()).fold([0, 0], |[o, a], s| {
+            [o + s.outside[outer][0], a + s.outside[outer][1]]
+        });
+        100.0 * out as f64 / all.max(1) as f64
+    };
+    println!(
+        "outside the band: {:.1} % of the points in the inner 80 % of the trained range, {:.1} % in its outer 20 %",
+        outside(0),
+        outside(1)
+    );
+    println!(
+        "|U_cr| FD: {}",
+        pct(study::median_p90(&col(&|s| s
+            .fd
+            .iter()
+            .map(|e| e[0])
+            .collect())))
+    );
+    println!(
+        "|f_cr| FD: {}",
+        pct(study::median_p90(&col(&|s| s
+            .fd
+            .iter()
+            .map(|e| e[1])
+            .collect())))
+    );
+    println!("U_cr interval FD: {}", share(&|s| s.fd_interval.clone()));
+    if scores.iter().any(|s| !s.td.is_empty()) {
+        println!(
+            "|U_cr| TD: {}",
+            pct(study::median_p90(&col(&|s| s
+                .td
+                .iter()
+                .map(|e| e[0])
+                .collect())))
+        );
+        println!(
+            "|f_cr| TD: {}",
+            pct(study::median_p90(&col(&|s| s
+                .td
+                .iter()
+                .map(|e| e[1])
+                .collect())))
+        );
+        println!(
+            "|f TD - f FD|: {}",
+            pct(study::median_p90(&col(&|s| s.td_vs_fd_f.clone())))
+        );
+        println!("U_cr interval TD: {}", share(&|s| s.td_interval.clone()));
+        let deflected: Vec<bool> = scores.iter().flat_map(|s| s.td_deflected.clone()).collect();
+        println!(
+            "TD static deflection warned: {} of {} pairs",
+            deflected.iter().filter(|d| **d).count(),
+            deflected.len()
+        );
+    }
+}
