@@ -257,12 +257,9 @@ pub fn time_domain_search(
 /// between the bracket's two runs (BENCHMARKS.md, "The step's first guess": their
 /// distances 4e-7 m/s apart, their frequencies 5 %).
 fn flutter_frequency(sims: &[Simulation], u: f64, tolerance: f64) -> Option<f64> {
-    let measured = || sims.iter().filter(|r| r.frequency.is_some());
-    let distance = |r: &Simulation| (r.wind_speed - u).abs();
-    measured()
-        .filter(|r| distance(r) <= tolerance)
+    let measured = sims.iter().filter(|r| r.frequency.is_some());
+    (near(measured, u, tolerance).into_iter())
         .max_by_key(|r| r.steps)
-        .or_else(|| measured().min_by(|p, q| distance(p).total_cmp(&distance(q))))
         .and_then(|r| r.frequency)
 }
 
@@ -278,17 +275,22 @@ const OFFSET_WARNING: f64 = 0.1;
 /// counts them).
 pub const DEFLECTION_WARNING: &str = "near U_cr the runs deflect statically";
 
-/// The runs of a search that found `u` nearest it: those within `tolerance`, else the
-/// nearest one.
-fn near(sims: &[Simulation], u: f64, tolerance: f64) -> Vec<&Simulation> {
+/// The runs of `sims` nearest a search's `u`: those within `tolerance`, else the nearest
+/// one (the first of equals).
+fn near<'a>(
+    sims: impl IntoIterator<Item = &'a Simulation>,
+    u: f64,
+    tolerance: f64,
+) -> Vec<&'a Simulation> {
+    let sims: Vec<&Simulation> = sims.into_iter().collect();
     let distance = |r: &Simulation| (r.wind_speed - u).abs();
-    let within: Vec<&Simulation> = sims.iter().filter(|r| distance(r) <= tolerance).collect();
+    let within: Vec<&Simulation> = (sims.iter().copied())
+        .filter(|r| distance(r) <= tolerance)
+        .collect();
     if !within.is_empty() {
         return within;
     }
-    let nearest = sims
-        .iter()
-        .min_by(|p, q| distance(p).total_cmp(&distance(q)));
+    let nearest = (sims.into_iter()).min_by(|p, q| distance(p).total_cmp(&distance(q)));
     nearest.into_iter().collect()
 }
 
