@@ -90,40 +90,17 @@ pub fn report(label: &str, scores: &[&Scores]) {
         outside(0),
         outside(1)
     );
-    println!(
-        "|U_cr| FD: {}",
-        pct(study::median_p90(&col(&|s| s
-            .fd
-            .iter()
-            .map(|e| e[0])
-            .collect())))
-    );
-    println!(
-        "|f_cr| FD: {}",
-        pct(study::median_p90(&col(&|s| s
-            .fd
-            .iter()
-            .map(|e| e[1])
-            .collect())))
-    );
+    // One method's |U_cr| and |f_cr| errors over the structures of every case.
+    let flutter = |method: &str, errors: &dyn Fn(&Scores) -> &Vec<[f64; 2]>| {
+        for (k, what) in ["U_cr", "f_cr"].into_iter().enumerate() {
+            let e = col(&|s| errors(s).iter().map(|e| e[k]).collect());
+            println!("|{what}| {method}: {}", pct(study::median_p90(&e)));
+        }
+    };
+    flutter("FD", &|s| &s.fd);
     println!("U_cr interval FD: {}", share(&|s| s.fd_interval.clone()));
     if scores.iter().any(|s| !s.td.is_empty()) {
-        println!(
-            "|U_cr| TD: {}",
-            pct(study::median_p90(&col(&|s| s
-                .td
-                .iter()
-                .map(|e| e[0])
-                .collect())))
-        );
-        println!(
-            "|f_cr| TD: {}",
-            pct(study::median_p90(&col(&|s| s
-                .td
-                .iter()
-                .map(|e| e[1])
-                .collect())))
-        );
+        flutter("TD", &|s| &s.td);
         println!(
             "|f TD - f FD|: {}",
             pct(study::median_p90(&col(&|s| s.td_vs_fd_f.clone())))
