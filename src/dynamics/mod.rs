@@ -19,6 +19,7 @@ pub mod spline;
 pub mod start;
 pub mod structure;
 pub mod time_domain;
+pub mod trained;
 
 use crate::control::Control;
 use faer::Par;

@@ -2,8 +2,8 @@
 //! they settle on: the post-flutter behaviour a linear derivative model cannot give.
 //!
 //! The integration is the flutter search's ([`Integrator`]); the run is never stopped
-//! early except when the motion leaves the trained amplitudes (then it stops with a
-//! warning: no silent extrapolation). A limit cycle is declared when the peak pitch
+//! early except when the motion leaves the trained amplitudes, by the search's rule
+//! ([`super::trained`]; then it stops with a warning: no silent extrapolation). A limit cycle is declared when the peak pitch
 //! amplitudes of the last two windows (each a fifth of the run) differ by under 1 % and
 //! the motion has not died out (to under 1 % of its start).
 
@@ -13,6 +13,7 @@ use super::structure::Modal;
 use super::time_domain::{
     SimulationOptions, default_dt, energy, mode_frequency, mode_warnings, slope,
 };
+use super::trained::TrainedCheck;
 use crate::aero::AeroError;
 use crate::aero::calculus::dominant_frequency;
 use crate::aero::error::positive_at_most;
@@ -168,6 +169,7 @@ pub fn respond(
     let start = Start::at(opts.initial, [0.0; 2]);
     let mut it = Integrator::new(model, s, opts.wind_speed, dt, &start, &sim);
     let scale = [h_max.max(1e-12), a_max.max(1e-12)];
+    let mut trained = TrainedCheck::new([h_max, a_max]);
     // Every step's displacements (for the windows), the kept samples for the answer.
     let (mut hs, mut als) = (Vec::with_capacity(steps + 1), Vec::with_capacity(steps + 1));
     let mut out = Response {
@@ -214,7 +216,7 @@ pub fn respond(
             out.lift.push(l);
             out.moment.push(m);
         }
-        if it.x[0].abs() > 1.05 * h_max || it.x[1].abs() > 1.05 * a_max {
+        if trained.left(it.x, it.v, [true; 2]) {
             out.left_domain = true;
             warnings.push(format!(
                 "stopped at t = {:.1} s: the motion left the trained amplitudes (heave {h_max:.3} m, pitch {a_max:.4} rad); the model is not extrapolated",

@@ -6,16 +6,17 @@
 //! structural energy E = (h/h_s)^2 + (h'/(w_h h_s))^2 + (a/a_s)^2 + (a'/(w_a a_s))^2 after
 //! the transient, halved (E ~ amplitude^2). A run stops early when the motion leaves the
 //! trained amplitudes (above: unstable; below half the smallest: stable), or when the
-//! slope's sign is certain (|sigma| > 8 standard errors over at least 12 maxima). The
-//! amplitude a run leaves the trained ones by is its swing, half the distance between its
-//! last maximum and minimum (`Swing`), not its displacement: a model's mean force under
-//! oscillation deflects the section statically, and that offset is not growth.
+//! slope's sign is certain (|sigma| > 8 standard errors over at least 12 maxima). A run
+//! leaves the trained amplitudes by its swing, not its displacement ([`super::trained`]):
+//! a model's mean force under oscillation deflects the section statically, and that
+//! offset is not growth.
 
 use super::frequency::ModeShape;
 use super::integrator::Integrator;
 use super::pencil;
 use super::start::initial_state;
 use super::structure::Modal;
+use super::trained::TrainedCheck;
 use crate::aero::model::SectionModel;
 use crate::aero::records::Motion;
 use std::f64::consts::PI;
@@ -170,39 +171,6 @@ pub(crate) fn mode_frequency(s: &Modal, dt: f64, heave: &[f64], pitch: &[f64]) -
     )
 }
 
-/// The largest displacement of a run, relative to the largest trained amplitude, before
-/// it stops as leaving the trained states whatever its swing: a runaway within half a
-/// cycle, or a static deflection larger than the trained amplitudes.
-const RUNAWAY: f64 = 2.0;
-
-/// One motion's swing: half the distance between its last maximum and minimum, taken at
-/// the first step after its velocity changes sign (at most a step past the peak: within
-/// 1 - cos(2 pi dt / T) of it, 2e-3 at 100 steps per period). A model's mean force under oscillation shifts the whole
-/// motion: measured on a thin sampling (the sampling study's seed-2026 case 27, 34
-/// samples of one cycle per record), a static heave of 12 % of the trained amplitude
-/// took runs out of a 5 %-wide trained heave by their displacement while their swing stayed
-/// inside, and put the time-domain U_cr 0.35 % below the frequency domain's.
-#[derive(Debug, Clone, Copy, Default)]
-struct Swing {
-    max: Option<f64>,
-    min: Option<f64>,
-    velocity: f64,
-}
-
-impl Swing {
-    /// Takes the motion's next step (displacement, velocity): its swing, once it has had a
-    /// maximum and a minimum.
-    fn push(&mut self, x: f64, v: f64) -> Option<f64> {
-        if self.velocity > 0.0 && v <= 0.0 {
-            self.max = Some(x);
-        } else if self.velocity < 0.0 && v >= 0.0 {
-            self.min = Some(x);
-        }
-        self.velocity = v;
-        Some(0.5 * (self.max? - self.min?))
-    }
-}
-
 /// Simulates the section at wind speed `u` from an initial displacement
 /// ([`SimulationOptions::initial_fraction`], [`SimulationOptions::mode`]).
 pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOptions) -> Simulation {
@@ -223,7 +191,7 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
     let mut unconverged = 0;
     let mut left_domain = false;
     let mut done = 0;
-    let mut swings = [Swing::default(); 2];
+    let mut trained = TrainedCheck::new([h_max, a_max]);
     // A tracked motion is read at its trained amplitude whatever its own: it can neither
     // leave the trained amplitudes nor fall below them.
     let [free_h, free_a] = start.track.map(|t| t.is_none());
@@ -243,16 +211,12 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
             peak_ln.push(e_prev.ln());
         }
         (e_prev2, e_prev) = (e_prev, e);
-        // Each motion as the model reads it (gains applied) against its largest trained
-        // amplitude, with 5 % slack.
-        let outside = |k: usize, free: bool, largest: f64, swing: &mut Swing| {
-            let (x, v) = (g[k] * x[k], g[k] * v[k]);
-            let s = swing.push(x, v);
-            free && (s.is_some_and(|s| s > 1.05 * largest) || x.abs() > RUNAWAY * largest)
-        };
-        let [sh, sa] = &mut swings;
-        // Not short-circuited: both swings follow every step.
-        if outside(0, free_h, h_max, sh) | outside(1, free_a, a_max, sa) {
+        // Each motion as the model reads it (gains applied).
+        if trained.left(
+            [g[0] * x[0], g[1] * x[1]],
+            [g[0] * v[0], g[1] * v[1]],
+            [free_h, free_a],
+        ) {
             left_domain = true;
             break;
         }
@@ -291,31 +255,5 @@ pub fn simulate(model: &SectionModel, s: &Modal, u: f64, opts: &SimulationOption
         steps: done,
         unconverged_steps: unconverged,
         offset,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The swing of a sampled x = d + A cos(w t) is A whatever the offset d, to the
-    /// sampling of its peaks (1 - cos(2 pi / 100) = 2e-3 at 100 steps per period; the
-    /// samples here fall 0.91 of a step past each peak, 1.6e-3), and is known only once
-    /// the motion has had a maximum and a minimum.
-    #[test]
-    fn the_swing_is_the_amplitude_about_a_static_offset() {
-        let (d, amp, w, dt) = (0.3, 0.8, 2.0 * PI, 0.01);
-        let mut swing = Swing::default();
-        let mut last = None;
-        for n in 0..250 {
-            let t = n as f64 * dt + 0.0191;
-            let s = swing.push(d + amp * (w * t).cos(), -amp * w * (w * t).sin());
-            if n < 50 {
-                assert_eq!(s, None, "no minimum yet at step {n}");
-            }
-            last = s;
-        }
-        let s = last.expect("a swing after two periods");
-        assert!((s / amp - 1.0).abs() < 2e-3, "{s} against {amp}");
     }
 }
