@@ -9,8 +9,10 @@ pub mod harmonics;
 pub mod modal;
 pub mod models;
 pub mod records;
+pub mod reference;
 pub mod response;
 pub mod selection;
+pub mod store;
 
 pub use analysis::*;
 pub use flutter::*;
@@ -18,5 +20,7 @@ pub use harmonics::*;
 pub use modal::*;
 pub use models::*;
 pub use records::*;
+pub use reference::*;
 pub use response::*;
 pub use selection::*;
+pub use store::*;
