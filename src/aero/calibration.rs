@@ -243,8 +243,8 @@ pub fn calibrate(
             reader.add(elm, b, deployed_share, sum.get_or_insert([0.0; 4]));
         }
     }
-    let held_out = relative_scores(input, &at_groups, &held_out);
-    let deployed = relative_scores(input, &between, &deployed);
+    let held_out = relative_scores(input.scored.len(), &at_groups, &held_out);
+    let deployed = relative_scores(input.scored.len(), &between, &deployed);
     input
         .scored
         .iter()

@@ -80,17 +80,17 @@ impl Point {
     }
 }
 
-/// Per scored motion and level (indexed by `Level as usize`), each coefficient's scores:
+/// Per scored motion (`motions` of them, [`Point::scored`] indexing them) and level
+/// (indexed by `Level as usize`), each coefficient's scores:
 /// the error of `derivatives` (one per measure, none where not read) against what the
 /// records say, relative to the component's magnitude there, taken to the level's
 /// amplitude ([`Point::weight`]).
 pub(super) fn relative_scores(
-    input: &CalibrationInput<'_>,
+    motions: usize,
     points: &[Point],
     derivatives: &[Option<[f64; 4]>],
 ) -> Vec<[[Vec<f64>; 4]; 3]> {
-    let mut scores: Vec<[[Vec<f64>; 4]; 3]> =
-        input.scored.iter().map(|_| Default::default()).collect();
+    let mut scores: Vec<[[Vec<f64>; 4]; 3]> = (0..motions).map(|_| Default::default()).collect();
     for (m, d) in points.iter().zip(derivatives) {
         let Some(read) = d else { continue };
         let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
