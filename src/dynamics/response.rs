@@ -3,9 +3,10 @@
 //!
 //! The integration is the flutter search's ([`Integrator`]); the run is never stopped
 //! early except when the motion leaves the trained amplitudes, by the search's rule
-//! ([`super::trained`]; then it stops with a warning: no silent extrapolation). A limit cycle is declared when the peak pitch
-//! amplitudes of the last two windows (each a fifth of the run) differ by under 1 % and
-//! the motion has not died out (to under 1 % of its start).
+//! ([`super::trained`]; then it stops with a warning: no silent extrapolation). A limit
+//! cycle is declared when the peak pitch amplitudes of the last two windows (each a fifth
+//! of the run) differ by under 1 % and the motion has not died out (to under 1 % of its
+//! start).
 
 use super::integrator::Integrator;
 use super::start::Start;
