@@ -1891,6 +1891,19 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/Diagram'
             description: The V-f / V-g diagram, when asked for.
+        divergence_wind_speed:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            U_div (m/s): the static divergence speed, where the wind's stiffness cancels the
+            structure's (no oscillation: the flutter search does not see it); null when the
+            derivatives make none. From the slopes a static rotation changes (K^2 A3, K^2 H3,
+            K^2 P3; a static translation changes no force) read at the table's largest reduced
+            velocity as quasi-static: the static limit can lie lower (on Theodorsen's plate a
+            reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
+            come before flutter.
         flutter_frequency:
           type:
           - number
@@ -2494,7 +2507,7 @@ components:
       additionalProperties: false
     ModeCurveDto:
       type: object
-      description: One mode's curves; null where the mode is lost (overdamped).
+      description: One mode's curves; null where the mode is lost (overdamped, or diverging statically).
       required:
       - frequency
       - damping_ratio

@@ -272,6 +272,10 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
     assert_eq!(text(c, "#fl-ucr").await, format!("{u:.2}"));
     let f = api["flutter_frequency"].as_f64().unwrap();
     assert_eq!(text(c, "#fl-f").await, format!("{f:.4}"));
+    let d = api["divergence_wind_speed"]
+        .as_f64()
+        .expect("a plate diverges");
+    assert_eq!(text(c, "#fl-div").await, format!("{d:.2}"));
     if let Some(iv) = api["critical_wind_speed_interval"].as_array() {
         let (a, b) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
         assert_eq!(text(c, "#fl-ucr-iv").await, format!("[{a:.2}, {b:.2}]"));

@@ -12,6 +12,7 @@ mod coupled;
 mod coupled_http;
 mod crash;
 mod describing;
+mod divergence;
 mod ensemble;
 mod flutter_bundled;
 mod flutter_default;

@@ -13,7 +13,10 @@
 //! the previous wind speed, so modes keep their identity (and the request's order)
 //! through frequency crossings. A mode's damping ratio crossing zero is flutter.
 
+mod divergence;
 mod pk;
+
+pub use divergence::{Divergence, divergence_warning, section_divergence};
 
 use super::frequency::Iteration;
 use super::modal::{ModalStructure, SpanIntegrals};
@@ -63,7 +66,7 @@ impl Aeroelastic {
 }
 
 /// Frequency (Hz) and damping ratio of every mode against wind speed; `None` where a
-/// mode is lost (overdamped).
+/// mode is lost (overdamped, or diverging statically).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModeCurve {
     /// f (Hz) per wind speed.
@@ -178,7 +181,7 @@ impl Aeroelastic {
                     (Some(_), None) if !lost_reported[i] => {
                         lost_reported[i] = true;
                         warnings.push(format!(
-                            "mode {i} is lost (overdamped, no oscillating solution) above {u:.2} m/s"
+                            "mode {i} is lost (no oscillating solution: overdamped, or diverging statically) above {u:.2} m/s"
                         ));
                     }
                     _ => {}

@@ -25,7 +25,8 @@ impl Tracked {
     }
 }
 
-/// Every mode at one wind speed; `None`: lost (overdamped, no oscillating solution).
+/// Every mode at one wind speed; `None`: lost (no oscillating solution: overdamped, or
+/// diverging statically).
 pub(super) type State = Vec<Option<Tracked>>;
 
 /// The modal assurance criterion of two modal vectors, weighted by the generalised

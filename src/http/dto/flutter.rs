@@ -3,6 +3,7 @@
 use super::modal::{DerivativeTableInput, Diagram, DiagramRequest, ModalDto};
 use super::records::SectionDto;
 use crate::dynamics::frequency::{FlutterResult, Iteration};
+use crate::dynamics::multimode::{Divergence, divergence_warning};
 use crate::dynamics::structure::Structure;
 use crate::http::error::Problem;
 use crate::http::extract::parse_value;
@@ -267,6 +268,14 @@ pub struct FlutterResponse {
     /// `[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub flutter_frequency_interval: Option<[f64; 2]>,
+    /// U_div (m/s): the static divergence speed, where the wind's stiffness cancels the
+    /// structure's (no oscillation: the flutter search does not see it); null when the
+    /// derivatives make none. From the slopes a static rotation changes (K^2 A3, K^2 H3,
+    /// K^2 P3; a static translation changes no force) read at the table's largest reduced
+    /// velocity as quasi-static: the static limit can lie lower (on Theodorsen's plate a
+    /// reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
+    /// come before flutter.
+    pub divergence_wind_speed: Option<f64>,
     /// The mode that goes unstable (multimode answers; index in the request's modes).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_mode: Option<usize>,
@@ -289,9 +298,18 @@ impl FlutterResponse {
             method,
             critical_wind_speed_interval: None,
             flutter_frequency_interval: None,
+            divergence_wind_speed: None,
             critical_mode: None,
             diagram: None,
             seconds,
         }
+    }
+
+    /// Sets the divergence speed, with a warning when it may come before flutter
+    /// ([`divergence_warning`]).
+    pub fn set_divergence(&mut self, d: Option<Divergence>) {
+        self.divergence_wind_speed = d.map(|d| d.wind_speed);
+        let warning = d.and_then(|d| divergence_warning(&d, self.critical_wind_speed));
+        self.warnings.extend(warning);
     }
 }

@@ -130,7 +130,7 @@ pub struct DiagramRequest {
     pub wind_speeds: Vec<f64>,
 }
 
-/// One mode's curves; null where the mode is lost (overdamped).
+/// One mode's curves; null where the mode is lost (overdamped, or diverging statically).
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModeCurveDto {
     /// Frequency (Hz) per wind speed.

@@ -205,7 +205,7 @@ impl BridgePlan {
             None => None,
         };
         warnings.extend(result.warnings);
-        Ok(FlutterResponse {
+        let mut answer = FlutterResponse {
             critical_wind_speed: result.critical_wind_speed,
             flutter_frequency: result.flutter_frequency,
             reduced_velocity: match (result.critical_wind_speed, result.flutter_frequency) {
@@ -218,9 +218,12 @@ impl BridgePlan {
             // Bands reach only the 2-DOF section's eight derivatives so far.
             critical_wind_speed_interval: None,
             flutter_frequency_interval: None,
+            divergence_wind_speed: None,
             critical_mode: result.critical_mode,
             diagram,
             seconds: t.elapsed().as_secs_f64(),
-        })
+        };
+        answer.set_divergence(bridge.system.divergence());
+        Ok(answer)
     }
 }

@@ -10,6 +10,7 @@ use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::interval::intervals;
 use crate::dynamics::modal::{ModalInput, ModalStructure};
+use crate::dynamics::multimode::section_divergence;
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
@@ -280,15 +281,16 @@ async fn table_flutter(
             let table = table.two_dof();
             let range = req.wind_speed_range;
             let t = Instant::now();
-            let result = st
-                .analysis(move |_| Ok(frequency_domain(&table, &section, &s, range)?))
+            let (result, divergence) = st
+                .analysis(move |_| {
+                    let result = frequency_domain(&table, &section, &s, range)?;
+                    Ok((result, section_divergence(&table, &section, &s)?))
+                })
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
-            return answer(
-                &sub.headers,
-                FlutterResponse::new(result, Method::FrequencyDomain, seconds),
-                title,
-            );
+            let mut r = FlutterResponse::new(result, Method::FrequencyDomain, seconds);
+            r.set_divergence(divergence);
+            return answer(&sub.headers, r, title);
         }
     };
     let plan = BridgePlan::new(
@@ -341,8 +343,18 @@ fn section_flutter(
             ex.heave_amplitude, ex.pitch_amplitude
         ),
     });
+    let divergence = section_divergence(&ex.table, &m.model.section, s)?;
+    if method == Method::TimeDomain && fd_point.is_none() && result.critical_wind_speed.is_some() {
+        if let Some(d) = divergence {
+            result.warnings.push(format!(
+                "the frequency domain of the same model finds no flutter but divergence at {:.2} m/s: the time domain's instability may be that divergence (a static drift, not an oscillation), and its frequency then no flutter frequency",
+                d.wind_speed
+            ));
+        }
+    }
     let mut answer = FlutterResponse::new(result, method, t.elapsed().as_secs_f64());
     answer.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
     answer.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
+    answer.set_divergence(divergence);
     Ok(answer)
 }

@@ -1,0 +1,126 @@
+//! Static divergence through the API: Theodorsen's plate on a low torsional frequency
+//! (f_a 0.1 Hz below f_h 0.278 Hz) has no flutter but diverges at its static limit,
+//! 32.81 m/s (C_M = (pi / 2) a about mid-chord); every flutter answer says so, from a
+//! table, in modal form and from a stored model, and a structure that flutters first
+//! gets the number without the warning.
+
+use crate::common::server::{config, scratch, start};
+use serde_json::{Value, json};
+
+/// The structure: the reference case with its two frequencies swapped.
+fn low_torsion() -> Value {
+    json!({"mass": 22740.0, "inertia": 2.47e6, "heave_frequency": 0.278,
+        "pitch_frequency": 0.1, "damping_ratio": 0.01})
+}
+
+/// U_div read at the table's largest v_r on the plate: the static limit times
+/// sqrt((pi / 2) / (K^2 A3)), K^2 A3 from Theodorsen's closed form.
+fn plate_reading(v_r: f64) -> f64 {
+    let limit = (4.0 * 2.47e6 * (0.2 * std::f64::consts::PI).powi(2)
+        / (std::f64::consts::PI * 1.2 * 31.0f64.powi(2)))
+    .sqrt();
+    let k = 2.0 * std::f64::consts::PI / v_r;
+    let a3 = aeroelm::aero::theodorsen::flat_plate_derivatives(v_r).A3;
+    limit * (std::f64::consts::PI / 2.0 / (k * k * a3)).sqrt()
+}
+
+fn divergence(r: &Value) -> f64 {
+    r["divergence_wind_speed"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{r}"))
+}
+
+#[test]
+fn a_table_without_flutter_answers_its_divergence() {
+    let dir = scratch("divergence-table");
+    let s = start(&dir, config(None, 8 << 20));
+    let v_r: Vec<f64> = (1..=60).map(f64::from).collect();
+    let (st, mut table) = s.json(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        &json!({"reduced_velocities": v_r}),
+    );
+    assert_eq!(st, 200, "{table}");
+    table.as_object_mut().unwrap().remove("warnings");
+    let section = json!({"width": 31.0, "air_density": 1.2});
+    let body = json!({"section": section, "derivatives": table, "structure": low_torsion()});
+    let (st, r) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{r}");
+    assert_eq!(r["critical_wind_speed"], Value::Null, "{r}");
+    // The eigenproblem on the table's own A3 at v_r 60 (a spline through the closed
+    // form's values, exact at its nodes): to rounding.
+    let want = plate_reading(60.0);
+    assert!(
+        (divergence(&r) - want).abs() < 1e-6,
+        "{} against {want}",
+        divergence(&r)
+    );
+    assert!(
+        r["warnings"]
+            .to_string()
+            .contains("static divergence at 34.42 m/s"),
+        "{r}"
+    );
+    // The same structure in modal form (the p-k solver loses the torsion mode there).
+    let modal = json!({"nodes": [0.0, 1.0], "modes": [
+        {"frequency": 0.278, "damping_ratio": 0.01, "generalized_mass": 22740.0,
+            "vertical": [1.0, 1.0]},
+        {"frequency": 0.1, "damping_ratio": 0.01, "generalized_mass": 2.47e6,
+            "torsion": [1.0, 1.0]}]});
+    let body = json!({"section": section, "derivatives": table, "modal": modal});
+    let (st, m) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{m}");
+    assert_eq!(m["critical_wind_speed"], Value::Null, "{m}");
+    assert!((divergence(&m) - want).abs() < 1e-6, "{m}");
+    assert!(
+        m["warnings"].to_string().contains("static divergence"),
+        "{m}"
+    );
+    // The reference case flutters at 79.08 m/s, long before it would diverge (91.2 m/s
+    // at the limit): the number, no warning.
+    let body = json!({"section": section, "derivatives": table,
+        "structure": crate::common::structure_json(0.01)});
+    let (st, r) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{r}");
+    assert!(divergence(&r) > 91.0, "{r}");
+    assert!(!r["warnings"].to_string().contains("divergence"), "{r}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_model_answers_divergence_in_either_method() {
+    let dir = scratch("divergence-model");
+    let s = start(&dir, config(None, 8 << 20));
+    let mut found = Vec::new();
+    for method in ["frequency-domain", "time-domain"] {
+        let (st, r) = s.json(
+            "POST",
+            "/models/flat-plate/flutter",
+            &json!({"structure": low_torsion(), "method": method}),
+        );
+        assert_eq!(st, 200, "{r}");
+        assert!(
+            r["warnings"].to_string().contains("static divergence"),
+            "{r}"
+        );
+        found.push((divergence(&r), r));
+    }
+    // Read at the top of the bundled model's trained range, v_r 17.1, from its own
+    // derivatives: its K^2 A3 within 1 % of Theodorsen's there (the transfer functions'
+    // errors at the range's end, README), so U_div within 0.5 %.
+    let want = plate_reading(17.1);
+    let (u, fd) = &found[0];
+    assert!((u / want - 1.0).abs() < 5e-3, "{u} against {want}");
+    assert_eq!(fd["critical_wind_speed"], Value::Null, "{fd}");
+    // The time domain's runs grow (a static drift): its answer says what that may be.
+    let (u_td, td) = &found[1];
+    assert_eq!(u_td, u, "one model, one table");
+    assert!(td["critical_wind_speed"].as_f64().is_some(), "{td}");
+    assert!(
+        td["warnings"]
+            .to_string()
+            .contains("may be that divergence"),
+        "{td}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
