@@ -61,6 +61,15 @@ fn a_table_without_flutter_answers_its_divergence() {
             .contains("static divergence at 34.42 m/s"),
         "{r}"
     );
+    // Its plot marks the divergence where there is no U_cr to mark.
+    let (st, ct, svg) = s.call(
+        "POST",
+        "/flutter",
+        Some(&body.to_string()),
+        &[("content-type", "application/json"), ("accept", "image/svg+xml")],
+    );
+    assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{svg}");
+    assert!(svg.contains("static divergence 34.42 m/s"), "{svg}");
     // The same structure in modal form (the p-k solver loses the torsion mode there).
     let modal = json!({"nodes": [0.0, 1.0], "modes": [
         {"frequency": 0.278, "damping_ratio": 0.01, "generalized_mass": 22740.0,

@@ -6,11 +6,12 @@ use crate::plot::{Band, Figure, Look, Panel, Series};
 
 /// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g
 /// diagram) or, for a search, the evaluated growth rates and frequencies; U_cr marked and
-/// its interval shaded.
+/// its interval shaded (without flutter, the static divergence marked).
 pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
-    let marker = r
+    let marker = (r
         .critical_wind_speed
-        .map(|u| (u, format!("U_cr = {u:.2} m/s")));
+        .map(|u| (u, format!("U_cr = {u:.2} m/s"))))
+    .or_else(|| (r.divergence_wind_speed).map(|u| (u, format!("static divergence {u:.2} m/s"))));
     let span = r
         .critical_wind_speed_interval
         .map(|i| (i, format!("90 % interval [{:.2}, {:.2}]", i[0], i[1])));
