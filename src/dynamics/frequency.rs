@@ -230,6 +230,13 @@ pub fn check_range(range: [f64; 2]) -> Result<[f64; 2], AeroError> {
     Ok(range)
 }
 
+/// The warning of a search whose range starts above its critical speed.
+pub fn unstable_at_lower_bound(lo: f64) -> String {
+    format!(
+        "unstable already at the lower bound {lo:.2} m/s: flutter at or below it (lower the range)"
+    )
+}
+
 /// Points of the scan over v_r.
 const SCAN: usize = 600;
 
@@ -252,6 +259,9 @@ pub fn frequency_domain(
     let speed = |v: f64, x: C| v * x.re * omega_a / (2.0 * PI) * section.width;
     let mut iterations = Vec::new();
     let mut best: Option<(f64, f64, f64)> = None;
+    // A branch unstable where its wind speed passes the range's lower end: flutter at or
+    // below it, which a crossing inside the range would not tell.
+    let mut unstable_at_lo = false;
     let mut prev: Option<(f64, Vec<C>)> = None;
     for k in 0..=SCAN {
         let v = v0 + (v1 - v0) * k as f64 / SCAN as f64;
@@ -276,6 +286,11 @@ pub fn frequency_domain(
                 else {
                     continue;
                 };
+                let (up, uc) = (speed(*vp, *zp), speed(v, *zc));
+                if u_lo > 0.0 && (up - u_lo) * (uc - u_lo) <= 0.0 && up != uc {
+                    let t = (u_lo - up) / (uc - up);
+                    unstable_at_lo |= zp.im + t * (zc.im - zp.im) < 0.0;
+                }
                 if zp.im > 0.0 && zc.im <= 0.0 {
                     let (v_cr, x_cr) = refine(&curves, section, structure, *vp, v, *zp);
                     let u = speed(v_cr, x_cr);
@@ -288,7 +303,10 @@ pub fn frequency_domain(
         prev = Some((v, roots));
     }
     let mut warnings = Vec::new();
-    if best.is_none() {
+    if unstable_at_lo {
+        warnings.push(unstable_at_lower_bound(u_lo));
+        best = None;
+    } else if best.is_none() {
         warnings.push(format!(
             "no flutter for reduced velocities {v0}..{v1} of the table{}",
             range.map_or(String::new(), |r| format!(

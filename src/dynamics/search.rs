@@ -6,7 +6,9 @@
 //! at least tolerance/2 inside the bracket so that the bracket itself shrinks to the
 //! tolerance.
 
-use super::frequency::{FlutterResult, Iteration, check_range, least_damped_mode};
+use super::frequency::{
+    FlutterResult, Iteration, check_range, least_damped_mode, unstable_at_lower_bound,
+};
 use super::par_map;
 use super::start::{one_amplitude_motions, tracked_amplitudes};
 use super::structure::Modal;
@@ -144,9 +146,7 @@ pub fn time_domain_search(
             None
         }
         Some(0) => {
-            warnings.push(format!(
-                "unstable already at the lower bound {lo:.2} m/s: flutter at or below it (lower the range)"
-            ));
+            warnings.push(unstable_at_lower_bound(lo));
             None
         }
         Some(i) => {

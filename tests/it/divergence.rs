@@ -66,7 +66,10 @@ fn a_table_without_flutter_answers_its_divergence() {
         "POST",
         "/flutter",
         Some(&body.to_string()),
-        &[("content-type", "application/json"), ("accept", "image/svg+xml")],
+        &[
+            ("content-type", "application/json"),
+            ("accept", "image/svg+xml"),
+        ],
     );
     assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{svg}");
     assert!(svg.contains("static divergence 34.42 m/s"), "{svg}");

@@ -114,6 +114,28 @@ fn a_table_that_stops_below_the_flutter_point_reports_no_flutter() {
     assert!(r.iterations.iter().all(|i| i.stable));
 }
 
+/// A range that starts above U_cr (79.08 m/s) is unstable from its lower end: no U_cr in
+/// it, and a warning that says flutter comes at or below it (not "no flutter"); a range
+/// that starts just below U_cr finds it. (Where the unstable branch's v_r at the lower
+/// end lies beyond the table's v_r 21, as from 150 m/s, the table cannot say.)
+#[test]
+fn a_range_that_starts_above_the_flutter_point_says_it_is_unstable_there() {
+    let s = structure(0.01).modal("structure").unwrap();
+    for lo in [79.2, 85.0, 95.0] {
+        let r = frequency_domain(&theodorsen_table(), &section(), &s, Some([lo, 300.0])).unwrap();
+        assert_eq!(r.critical_wind_speed, None, "from {lo}");
+        assert!(
+            r.warnings[0].contains("unstable already at the lower bound"),
+            "{:?}",
+            r.warnings
+        );
+    }
+    let r = frequency_domain(&theodorsen_table(), &section(), &s, Some([78.9, 300.0])).unwrap();
+    let u = r.critical_wind_speed.unwrap();
+    assert!((u - 79.078).abs() < 0.08, "{u}");
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+}
+
 /// The flutter mode's heave-to-pitch ratio at U_cr against the non-linear reference
 /// section's own limit cycle just above its onset (a_s 6 degrees, 78.5 m/s: 0.616 m at
 /// 1.661 degrees, 21.25 m/rad; at that amplitude the saturation is within 1 % of linear):

@@ -125,7 +125,7 @@ pub fn divergence_warning(d: &Divergence, critical: Option<f64>) -> Option<Strin
             format!("above the critical speed {u:.2} m/s but within the reading's reach of it")
         }
         Some(u) => format!("below the critical speed {u:.2} m/s"),
-        None => "where no flutter was found".to_string(),
+        None => "where the search found no flutter speed".to_string(),
     };
     Some(format!(
         "static divergence at {:.2} m/s, {at}: the wind's stiffness cancels the structure's (no oscillation: a flutter search does not see it). Read from the stiffness derivatives at v_r {:.1}, the table's largest, as quasi-static; the static limit (v_r -> infinity) can lie lower: on Theodorsen's plate a reading there is {:.1} % above it. Confirm with the static moment coefficient's slope",
