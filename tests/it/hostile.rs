@@ -56,6 +56,9 @@ fn cases() -> Vec<Case> {
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["neurons"] = json!(0)), J, 422, "/training/neurons"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["neurons"] = json!(10_000_000)), J, 422, "/training/neurons"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"]["regularization"] = json!(-0.1)), J, 422, "/training/regularization"),
+        // One fixed, the other selected: the fixed value is a one-value grid, named as given.
+        ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"neurons": 0})), J, 422, "/training/neurons:"),
+        ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"regularization": -1.0})), J, 422, "/training/regularization:"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"folds": 1})), J, 422, "/training/folds"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"ensemble": 0})), J, 422, "/training/ensemble"),
         ("POST", p("/models/deck/train"), train_body(|b| b["training"] = json!({"ensemble": 33})), J, 422, "/training/ensemble"),
