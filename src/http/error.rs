@@ -54,14 +54,14 @@ impl Problem {
         }
     }
 
-    /// 422 naming one field.
+    /// 422 naming one field (the pointer "" is the whole body: the detail alone).
     pub fn invalid(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
         let (pointer, detail) = (pointer.into(), detail.into());
-        let mut p = Self::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "invalid-value",
-            format!("{pointer}: {detail}"),
-        );
+        let summary = match pointer.as_str() {
+            "" => detail.clone(),
+            at => format!("{at}: {detail}"),
+        };
+        let mut p = Self::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid-value", summary);
         p.errors.push(FieldError { pointer, detail });
         p
     }
