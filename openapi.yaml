@@ -1156,6 +1156,7 @@ components:
             type: number
             format: double
           description: Upper limits.
+      additionalProperties: false
     BandSummary:
       type: object
       description: How the derivative bands were calibrated (see `POST /models/{id}/derivatives`).
@@ -1563,12 +1564,34 @@ components:
           items:
             type: number
             format: double
+        bands:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/TableBands'
+            description: |-
+              Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
+              {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): a 2-DOF
+              section's flutter then answers `critical_wind_speed_interval` and
+              `flutter_frequency_interval` from them. A bridge or a diagram has no interval; there
+              they are ignored, with a warning.
+        fit_r2:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/FitR2'
+            description: Accepted so that a `/derivatives` answer can be sent as it is; not read.
         reduced_velocity:
           type: array
           items:
             type: number
             format: double
           description: v_r = U / (f B), strictly increasing, at least 4 rows.
+        warnings:
+          type:
+          - array
+          - 'null'
+          items:
+            type: string
+          description: Accepted so that a `/derivatives` answer can be sent as it is; not read.
       additionalProperties: false
     DerivativeWidths:
       type: object
@@ -1768,6 +1791,7 @@ components:
             type: number
             format: double
           description: C_Ma fit (A2, A3).
+      additionalProperties: false
     FlatPlateDerivativesRequest:
       type: object
       description: '`POST /reference/flat-plate/derivatives`.'
@@ -3487,6 +3511,43 @@ components:
           format: double
           description: Pitch natural frequency f_a (Hz).
           exclusiveMinimum: 0
+      additionalProperties: false
+    TableBands:
+      type: object
+      description: Given bands of the eight 2-DOF derivatives; a missing one has no width.
+      properties:
+        A1:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        A2:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        A3:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        A4:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H1:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H2:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H3:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H4:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
       additionalProperties: false
     TableFlutterRequest:
       type: object

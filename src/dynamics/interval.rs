@@ -105,7 +105,7 @@ pub fn intervals(
     let Some((u0, f0)) = fd_point else {
         result
             .warnings
-            .push("no interval: the model's derivatives show no flutter in the range".into());
+            .push("no interval: the derivatives show no flutter in the range".into());
         return Ok(None);
     };
     match offsets(table, bands, section, s, range, (u0, f0))? {

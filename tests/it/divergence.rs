@@ -35,13 +35,12 @@ fn a_table_without_flutter_answers_its_divergence() {
     let dir = scratch("divergence-table");
     let s = start(&dir, config(None, 8 << 20));
     let v_r: Vec<f64> = (1..=60).map(f64::from).collect();
-    let (st, mut table) = s.json(
+    let (st, table) = s.json(
         "POST",
         "/reference/flat-plate/derivatives",
         &json!({"reduced_velocities": v_r}),
     );
     assert_eq!(st, 200, "{table}");
-    table.as_object_mut().unwrap().remove("warnings");
     let section = json!({"width": 31.0, "air_density": 1.2});
     let body = json!({"section": section, "derivatives": table, "structure": low_torsion()});
     let (st, r) = s.json("POST", "/flutter", &body);

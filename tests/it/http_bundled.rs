@@ -158,16 +158,89 @@ fn reads_and_analyses_on_the_bundled_model() {
         "/reference/flat-plate/derivatives",
         &json!({"reduced_velocities": v}),
     );
-    let mut t = table.clone();
-    t.as_object_mut().unwrap().remove("warnings");
+    // The answer as it is (its `warnings` are accepted and not read).
     let (st, f) = s.json(
         "POST",
         "/flutter",
-        &json!({"section": {"width": 31.0, "air_density": 1.2}, "structure": structure_json(0.01), "derivatives": t}),
+        &json!({"section": {"width": 31.0, "air_density": 1.2}, "structure": structure_json(0.01), "derivatives": table}),
     );
     assert_eq!(st, 200, "{f}");
     assert!((f["critical_wind_speed"].as_f64().unwrap() - 79.078).abs() < 0.08);
     assert_eq!(f["method"], "frequency-domain");
+    assert!(
+        f.get("critical_wind_speed_interval").is_none(),
+        "no bands, no interval"
+    );
+
+    // A model's /derivatives answer sent as it is (bands, fit_r2, warnings): the model's
+    // own frequency-domain U_cr and intervals, when read on the grid that flutter reads
+    // (61 points over the trained range: the same table, the same bands, the same code).
+    let (_, _, summary) = s.call("GET", "/models/flat-plate", None, &[]);
+    let summary: Value = serde_json::from_str(&summary).unwrap();
+    let [lo, hi] = [0, 1].map(|k| summary["domain"]["reduced_velocity"][k].as_f64().unwrap());
+    let grid: Vec<f64> = (0..=60)
+        .map(|i| lo + (hi - lo) * f64::from(i) / 60.0)
+        .collect();
+    let (st, d) = s.json(
+        "POST",
+        "/models/flat-plate/derivatives",
+        &json!({"reduced_velocities": grid}),
+    );
+    assert_eq!(st, 200, "{d}");
+    assert!(d["bands"].is_object() && d["fit_r2"].is_object(), "{d}");
+    let section = json!({"width": 31.0, "air_density": 1.2});
+    let body = json!({"section": section, "structure": structure_json(0.01), "derivatives": d});
+    let (st, from_table) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{from_table}");
+    let (st, own) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"structure": structure_json(0.01), "method": "frequency-domain"}),
+    );
+    assert_eq!(st, 200, "{own}");
+    for key in [
+        "critical_wind_speed",
+        "critical_wind_speed_interval",
+        "flutter_frequency_interval",
+    ] {
+        assert_eq!(
+            from_table[key], own[key],
+            "{key}: {from_table} against {own}"
+        );
+    }
+    // Bands that do not bound their table are refused by name.
+    let mut bad = d.clone();
+    bad["bands"]["A2"]["lower"][3] = json!(d["A2"][3].as_f64().unwrap() + 1.0);
+    let (st, p) = s.json(
+        "POST",
+        "/flutter",
+        &json!({"section": section, "structure": structure_json(0.01), "derivatives": bad}),
+    );
+    assert_eq!(st, 422, "{p}");
+    assert_eq!(
+        p["errors"][0]["pointer"], "/derivatives/bands/A2/lower/3",
+        "{p}"
+    );
+    bad["bands"]["A2"]["lower"] = json!([1.0, 2.0]);
+    let (st, p) = s.json(
+        "POST",
+        "/flutter",
+        &json!({"section": section, "structure": structure_json(0.01), "derivatives": bad}),
+    );
+    assert_eq!(st, 422, "{p}");
+    assert_eq!(
+        p["errors"][0]["pointer"], "/derivatives/bands/A2/lower",
+        "{p}"
+    );
+    // A diagram has no interval: the bands are not read, and the answer says so.
+    let body = json!({"section": section, "structure": structure_json(0.01), "derivatives": d,
+        "diagram": {"wind_speeds": [40, 80]}});
+    let (st, r) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{r}");
+    assert!(
+        r["warnings"].to_string().contains("bands give no interval"),
+        "{r}"
+    );
 
     let x: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).sin()).collect();
     let (st, m) = s.json(

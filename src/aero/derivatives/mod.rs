@@ -2,6 +2,9 @@
 //! reduced velocity and fit Scanlan's linear model by least squares (in `fit.rs`).
 
 mod fit;
+mod given;
+
+pub use given::Limits;
 
 pub(crate) use fit::{harmonic_fit, scanlan_fit};
 

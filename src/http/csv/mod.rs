@@ -300,7 +300,8 @@ mod tests {
         let short = body(&["r1,heave,40,0,0,0"]);
         let p = parse(&short, &query()).unwrap_err();
         assert!(
-            p.detail.starts_with("CSV line 2: has 6 fields, the header 7"),
+            p.detail
+                .starts_with("CSV line 2: has 6 fields, the header 7"),
             "{}",
             p.detail
         );

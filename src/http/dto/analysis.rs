@@ -212,7 +212,8 @@ impl From<DerivativeTable> for DerivativeTableDto {
 }
 
 /// R^2 of each least-squares fit, per reduced velocity.
-#[derive(Debug, Clone, Serialize, ToSchema)]
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct FitR2 {
     /// C_Lh fit (H1, H4).
     pub lift_heave: Vec<f64>,
@@ -236,7 +237,8 @@ impl From<FitQuality> for FitR2 {
 }
 
 /// One derivative's band: lower and upper limits, row by row with the table.
-#[derive(Debug, Clone, Serialize, ToSchema)]
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Band {
     /// Lower limits.
     pub lower: Vec<f64>,

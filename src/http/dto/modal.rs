@@ -1,7 +1,9 @@
 //! Whole bridges in modal space on the wire: modes with shapes, span sections with their
 //! own tables or models, and V-f / V-g diagrams.
 
+use super::analysis::{Band, FitR2};
 use super::records::SectionDto;
+use crate::aero::derivatives::Limits;
 use crate::dynamics::modal::{ModalInput, ModeInput};
 use crate::dynamics::multimode::ModeCurve;
 use crate::dynamics::scanlan::ScanlanTable;
@@ -34,6 +36,37 @@ pub struct DerivativeTableInput {
     pub P4: Option<Vec<f64>>,
     pub P5: Option<Vec<f64>>,
     pub P6: Option<Vec<f64>>,
+    /// Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
+    /// {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): a 2-DOF
+    /// section's flutter then answers `critical_wind_speed_interval` and
+    /// `flutter_frequency_interval` from them. A bridge or a diagram has no interval; there
+    /// they are ignored, with a warning.
+    pub bands: Option<TableBands>,
+    /// Accepted so that a `/derivatives` answer can be sent as it is; not read.
+    pub fit_r2: Option<FitR2>,
+    /// Accepted so that a `/derivatives` answer can be sent as it is; not read.
+    pub warnings: Option<Vec<String>>,
+}
+
+/// Given bands of the eight 2-DOF derivatives; a missing one has no width.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case, missing_docs)]
+pub struct TableBands {
+    pub H1: Option<Band>,
+    pub H2: Option<Band>,
+    pub H3: Option<Band>,
+    pub H4: Option<Band>,
+    pub A1: Option<Band>,
+    pub A2: Option<Band>,
+    pub A3: Option<Band>,
+    pub A4: Option<Band>,
+}
+
+impl From<TableBands> for [Option<Limits>; 8] {
+    fn from(b: TableBands) -> Self {
+        [b.H1, b.H2, b.H3, b.H4, b.A1, b.A2, b.A3, b.A4].map(|b| b.map(|b| (b.lower, b.upper)))
+    }
 }
 
 impl From<DerivativeTableInput> for ScanlanTable {

@@ -41,7 +41,12 @@ pub struct BridgePlan {
     range: Option<[f64; 2]>,
     tolerance: f64,
     diagram: Option<Vec<f64>>,
+    /// What the answer should say of the request (bands that give no interval here).
+    notes: Vec<String>,
 }
+
+/// The note on bands a bridge or a diagram does not read.
+pub const BANDS_NOT_READ: &str = "the table's bands give no interval here: intervals come from a 2-DOF structure without a diagram";
 
 /// What acts where no `sections` are given: the request's table or the path's model.
 pub enum Whole {
@@ -87,6 +92,7 @@ impl BridgePlan {
             Whole::Table(_, s) => s.clone(),
             Whole::Model(m) => m.model.section.clone(),
         };
+        let mut notes = Vec::new();
         let strips = match sections {
             None => vec![PendingStrip {
                 span: None,
@@ -124,7 +130,12 @@ impl BridgePlan {
                             (Source::Model(m), section)
                         }
                         (None, Some(t)) => (
-                            Source::Table(Box::new(t.into())),
+                            Source::Table(Box::new({
+                                if t.bands.is_some() && notes.is_empty() {
+                                    notes.push(BANDS_NOT_READ.to_string());
+                                }
+                                t.into()
+                            })),
                             s.section.map_or(default_section.clone(), Section::from),
                         ),
                         _ => {
@@ -151,14 +162,22 @@ impl BridgePlan {
             range,
             tolerance,
             diagram,
+            notes,
         })
+    }
+
+    /// Adds `note` to the answer's warnings (once).
+    pub fn note(&mut self, note: &str) {
+        if !self.notes.iter().any(|n| n == note) {
+            self.notes.push(note.to_string());
+        }
     }
 
     /// Extracts the models' derivatives, assembles the bridge, finds U_cr and, when asked,
     /// the diagram.
     pub fn run(self, ctl: Control<'_>) -> Result<FlutterResponse, Problem> {
         let t = Instant::now();
-        let mut warnings = Vec::new();
+        let mut warnings = self.notes;
         let mut specs = Vec::with_capacity(self.strips.len());
         let mut extracted: HashMap<String, ScanlanTable> = HashMap::new();
         for s in self.strips {

@@ -2,8 +2,8 @@
 //! derivative table; of a 2-DOF section (`structure`) or a whole bridge (`modal`).
 
 use super::analysis::svg_response;
-use super::bridge::{BridgePlan, Whole};
-use crate::aero::derivatives::{extract, flutter_grid};
+use super::bridge::{BANDS_NOT_READ, BridgePlan, Whole};
+use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
@@ -267,8 +267,13 @@ fn default_method(model: &SectionModel) -> (Method, Option<String>) {
 async fn table_flutter(
     st: &Arc<AppState>,
     sub: &Submission,
-    req: TableFlutterRequest,
+    mut req: TableFlutterRequest,
 ) -> Result<Response, Problem> {
+    let limits = req
+        .derivatives
+        .bands
+        .take()
+        .map(<[Option<Limits>; 8]>::from);
     let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
     let section = Section::from(req.section);
     let title = "derivative table: flutter".to_string();
@@ -279,21 +284,31 @@ async fn table_flutter(
         Frame::Section(s) => {
             // The 2-DOF determinant (the lateral terms have nothing to act on).
             let table = table.two_dof();
+            let bands =
+                (limits.map(|l| Bands::given(&table, l, "derivatives/bands"))).transpose()?;
             let range = req.wind_speed_range;
             let t = Instant::now();
-            let (result, divergence) = st
+            let (result, iv, divergence) = st
                 .analysis(move |_| {
-                    let result = frequency_domain(&table, &section, &s, range)?;
-                    Ok((result, section_divergence(&table, &section, &s)?))
+                    let mut result = frequency_domain(&table, &section, &s, range)?;
+                    let point = result.point();
+                    let iv = match &bands {
+                        Some(b) => intervals(&table, b, &section, &s, range, point, &mut result)?,
+                        None => None,
+                    };
+                    let divergence = section_divergence(&table, &section, &s)?;
+                    Ok((result, iv, divergence))
                 })
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
             let mut r = FlutterResponse::new(result, Method::FrequencyDomain, seconds);
+            r.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
+            r.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
             r.set_divergence(divergence);
             return answer(&sub.headers, r, title);
         }
     };
-    let plan = BridgePlan::new(
+    let mut plan = BridgePlan::new(
         st,
         structure,
         sections,
@@ -302,6 +317,9 @@ async fn table_flutter(
         None,
         diagram,
     )?;
+    if limits.is_some() {
+        plan.note(BANDS_NOT_READ);
+    }
     run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
 }
 
