@@ -16,7 +16,7 @@
 mod divergence;
 mod pk;
 
-pub use divergence::{Divergence, divergence_warning, section_divergence};
+pub use divergence::{Divergence, divergence_warning, plate_excess, section_divergence};
 
 use super::frequency::Iteration;
 use super::modal::{ModalStructure, SpanIntegrals};
