@@ -3196,6 +3196,13 @@ components:
             type: number
             format: double
           description: a (rad).
+        static_deflection:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/StaticDeflection'
+            description: |-
+              The mean displacements the run settled on without oscillating (a static
+              divergence, or a mean force): then there is no limit cycle. Absent otherwise.
         time:
           type: array
           items:
@@ -3399,6 +3406,21 @@ components:
           format: double
           description: End (m), > from.
       additionalProperties: false
+    StaticDeflection:
+      type: object
+      description: Displacements of a static equilibrium.
+      required:
+      - heave
+      - pitch
+      properties:
+        heave:
+          type: number
+          format: double
+          description: h (m).
+        pitch:
+          type: number
+          format: double
+          description: a (rad).
     Status:
       type: string
       description: A job's status as the API shows it.

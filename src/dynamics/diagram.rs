@@ -99,10 +99,12 @@ pub fn limit_cycles(
                 None,
             ),
             (None, false) => {
-                let why = if r.left_domain {
-                    "left the trained amplitudes"
-                } else {
-                    "did not settle"
+                let why = match (r.left_domain, r.static_deflection) {
+                    (true, _) => "left the trained amplitudes".to_string(),
+                    (false, Some([_, a])) => format!(
+                        "settled on a static deflection (pitch {a:.4} rad) without oscillating, not a cycle,"
+                    ),
+                    (false, None) => "did not settle".to_string(),
                 };
                 let row = CycleRow {
                     wind_speed: u,

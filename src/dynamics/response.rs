@@ -82,6 +82,10 @@ pub struct Response {
     /// The motion died out: the last fifth's peak pitch under 1 % of the start's (or of
     /// a hundredth of the largest trained amplitude, from a heave start).
     pub at_rest: bool,
+    /// The motion settled off rest without oscillating: the last fifth's mean [h (m), a
+    /// (rad)] where its pitch swings by under [`STATIC_SWING`] of its peak (a static
+    /// divergence, or a mean force, held by the model's non-linearity): no limit cycle.
+    pub static_deflection: Option<[f64; 2]>,
     /// Explanations.
     pub warnings: Vec<String>,
 }
@@ -144,6 +148,21 @@ fn peak(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
+/// Half the range of a window.
+fn swing(x: &[f64]) -> f64 {
+    let (lo, hi) = (x.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(*v), hi.max(*v))
+    });
+    0.5 * (hi - lo)
+}
+
+/// A settled motion whose pitch swings by less than this share of its peak is a static
+/// deflection, not a limit cycle: a cycle's swing is of the order of its peak (all of it
+/// about rest), and one about an offset 99 times its swing is no oscillation a user asks
+/// for; a static state's residual swing decays towards zero (8e-4 of the peak after 120 s
+/// on the bundled model diverging at 36 m/s, f_a 0.1 Hz).
+pub const STATIC_SWING: f64 = 0.01;
+
 /// The section's response at one wind speed under the model's forces.
 pub fn respond(
     model: &SectionModel,
@@ -184,6 +203,7 @@ pub fn respond(
         limit_cycle: None,
         left_domain: false,
         at_rest: false,
+        static_deflection: None,
         warnings: Vec::new(),
     };
     let (mut peak_t, mut peak_ln) = (Vec::new(), Vec::new());
@@ -257,7 +277,21 @@ pub fn respond(
             &als[als.len() - w..],
         );
         let (a1, a2) = (peak(prev), peak(last));
-        if (a2 / a1 - 1.0).abs() < 0.01 {
+        if swing(last) < STATIC_SWING * a2 {
+            let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+            let [h, a] = [mean(&hs[hs.len() - w..]), mean(last)];
+            out.static_deflection = Some([h, a]);
+            let beyond = if a.abs() > a_max || h.abs() > h_max {
+                format!(
+                    ", beyond the trained amplitudes (heave {h_max:.3} m, pitch {a_max:.4} rad): there the model is extrapolated"
+                )
+            } else {
+                String::new()
+            };
+            warnings.push(format!(
+                "settled on a static deflection, heave {h:.3} m and pitch {a:.4} rad, without oscillating: a static divergence (see the flutter answer's divergence_wind_speed) or a mean force, not a limit cycle{beyond}"
+            ));
+        } else if (a2 / a1 - 1.0).abs() < 0.01 {
             out.limit_cycle = Some(LimitCycle {
                 heave_amplitude: peak(&hs[hs.len() - w..]),
                 pitch_amplitude: a2,

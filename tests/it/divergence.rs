@@ -2,7 +2,8 @@
 //! (f_a 0.1 Hz below f_h 0.278 Hz) has no flutter but diverges at its static limit,
 //! 32.81 m/s (C_M = (pi / 2) a about mid-chord); every flutter answer says so, from a
 //! table, in modal form and from a stored model, and a structure that flutters first
-//! gets the number without the warning.
+//! gets the number without the warning; a response past it settles on a static
+//! deflection, which is no limit cycle.
 
 use crate::common::server::{config, scratch, start};
 use serde_json::{Value, json};
@@ -132,6 +133,40 @@ fn a_model_answers_divergence_in_either_method() {
             .to_string()
             .contains("may be that divergence"),
         "{td}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Past divergence (the bundled model's time domain: 34.45 m/s) a response from a small
+/// pitch drifts to a static deflection and stays there: an equilibrium, not a limit
+/// cycle, and beyond the trained pitch (0.052 rad) the answer says it is extrapolated.
+#[test]
+fn a_response_past_divergence_settles_on_a_static_deflection() {
+    let dir = scratch("divergence-response");
+    let s = start(&dir, config(None, 8 << 20));
+    let body = json!({"structure": low_torsion(), "wind_speed": 36.0, "duration": 120.0,
+        "initial": {"heave": 0.0, "pitch": 0.02}});
+    let (st, r) = s.json("POST", "/models/flat-plate/response", &body);
+    assert_eq!(st, 200, "{r}");
+    assert_eq!(r["limit_cycle"], Value::Null, "{r}");
+    let pitch = r["static_deflection"]["pitch"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{r}"));
+    let last = r["pitch"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .as_f64()
+        .unwrap();
+    assert!(
+        pitch > 0.052 && (pitch - last).abs() < 1e-3,
+        "{pitch} against {last}"
+    );
+    let warnings = r["warnings"].to_string();
+    assert!(
+        warnings.contains("static deflection") && warnings.contains("extrapolated"),
+        "{r}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

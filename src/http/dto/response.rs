@@ -93,8 +93,21 @@ pub struct ResponseDto {
     /// The limit cycle the run settled on (the last two fifths' pitch peaks within 1 %),
     /// or null.
     pub limit_cycle: Option<LimitCycleDto>,
+    /// The mean displacements the run settled on without oscillating (a static
+    /// divergence, or a mean force): then there is no limit cycle. Absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_deflection: Option<StaticDeflection>,
     /// Explanations (left the trained amplitudes, still growing, ...).
     pub warnings: Vec<String>,
+}
+
+/// Displacements of a static equilibrium.
+#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+pub struct StaticDeflection {
+    /// h (m).
+    pub heave: f64,
+    /// a (rad).
+    pub pitch: f64,
 }
 
 impl ResponseDto {
@@ -110,6 +123,8 @@ impl ResponseDto {
             growth_rate: r.growth_rate,
             frequency: r.frequency,
             limit_cycle: r.limit_cycle.map(|c| LimitCycleDto::new(c, intervals)),
+            static_deflection: (r.static_deflection)
+                .map(|[heave, pitch]| StaticDeflection { heave, pitch }),
             warnings: r.warnings,
         }
     }

@@ -152,7 +152,13 @@ pub fn response(r: &ResponseDto, title: String) -> Figure {
                         within(c.heave_amplitude_interval, 3)
                     )
                 }
-                None => "no limit cycle".into(),
+                None => match r.static_deflection {
+                    Some(d) => format!(
+                        "static deflection: pitch {:.4} rad, heave {:.3} m",
+                        d.pitch, d.heave
+                    ),
+                    None => "no limit cycle".into(),
+                },
             },
         ],
     }
@@ -284,6 +290,7 @@ mod tests {
             growth_rate: 0.0,
             frequency: Some(0.19),
             limit_cycle: Some(cycle),
+            static_deflection: None,
             warnings: Vec::new(),
         };
         let f = response(&r, "t".into());
