@@ -209,29 +209,21 @@ fn reads_and_analyses_on_the_bundled_model() {
         );
     }
     // Bands that do not bound their table are refused by name.
+    let refused = |bad: &Value, pointer: &str| {
+        let body =
+            json!({"section": section, "structure": structure_json(0.01), "derivatives": bad});
+        let (st, p) = s.json("POST", "/flutter", &body);
+        assert_eq!(
+            (st, p["errors"][0]["pointer"].as_str()),
+            (422, Some(pointer)),
+            "{p}"
+        );
+    };
     let mut bad = d.clone();
     bad["bands"]["A2"]["lower"][3] = json!(d["A2"][3].as_f64().unwrap() + 1.0);
-    let (st, p) = s.json(
-        "POST",
-        "/flutter",
-        &json!({"section": section, "structure": structure_json(0.01), "derivatives": bad}),
-    );
-    assert_eq!(st, 422, "{p}");
-    assert_eq!(
-        p["errors"][0]["pointer"], "/derivatives/bands/A2/lower/3",
-        "{p}"
-    );
+    refused(&bad, "/derivatives/bands/A2/lower/3");
     bad["bands"]["A2"]["lower"] = json!([1.0, 2.0]);
-    let (st, p) = s.json(
-        "POST",
-        "/flutter",
-        &json!({"section": section, "structure": structure_json(0.01), "derivatives": bad}),
-    );
-    assert_eq!(st, 422, "{p}");
-    assert_eq!(
-        p["errors"][0]["pointer"], "/derivatives/bands/A2/lower",
-        "{p}"
-    );
+    refused(&bad, "/derivatives/bands/A2/lower");
     // A diagram has no interval: the bands are not read, and the answer says so.
     let body = json!({"section": section, "structure": structure_json(0.01), "derivatives": d,
         "diagram": {"wind_speeds": [40, 80]}});
