@@ -168,26 +168,13 @@ pub fn train(
             format!("must be an integer in 1..={MAX_ENSEMBLE}"),
         ));
     }
-    // A fixed value becomes a one-value grid of the selection: checked here, so that the
-    // error names the field the request gave.
+    // A fixed value becomes a one-value grid of the selection: checked here, under the
+    // field the request gave, not as the grid's.
     if let Choice::Fixed(n) = options.neurons {
-        if n == 0 || n > crate::elm::model::MAX_NEURONS {
-            return Err(AeroError::invalid(
-                "training/neurons",
-                format!(
-                    "{n} is out of range: an integer in 1..={}",
-                    crate::elm::model::MAX_NEURONS
-                ),
-            ));
-        }
+        crate::elm::model::check_neurons("neurons", n).map_err(engine("training".into()))?;
     }
     if let Choice::Fixed(l) = options.regularization {
-        if !(l.is_finite() && l >= 0.0) {
-            return Err(AeroError::invalid(
-                "training/regularization",
-                format!("{l} is out of range: a finite number >= 0"),
-            ));
-        }
+        crate::elm::model::check_lambda("regularization", l).map_err(engine("training".into()))?;
     }
     if inputs.is_empty() {
         return Err(AeroError::invalid("records", "must not be empty"));
