@@ -3,6 +3,7 @@
 use super::modal::{DerivativeTableInput, Diagram, DiagramRequest, ModalDto};
 use super::records::SectionDto;
 use crate::dynamics::frequency::{FlutterResult, Iteration};
+use crate::dynamics::interval::Intervals;
 use crate::dynamics::multimode::{Divergence, divergence_warning};
 use crate::dynamics::structure::Structure;
 use crate::http::error::Problem;
@@ -303,6 +304,12 @@ impl FlutterResponse {
             diagram: None,
             seconds,
         }
+    }
+
+    /// Sets both intervals (none: absent).
+    pub fn set_intervals(&mut self, iv: Option<Intervals>) {
+        self.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
+        self.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
     }
 
     /// Sets the divergence speed, with a warning when it may come before flutter

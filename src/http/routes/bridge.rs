@@ -41,12 +41,10 @@ pub struct BridgePlan {
     range: Option<[f64; 2]>,
     tolerance: f64,
     diagram: Option<Vec<f64>>,
-    /// What the answer should say of the request (bands that give no interval here).
-    notes: Vec<String>,
+    /// The request gave bands, which a bridge or a diagram does not read: the answer
+    /// says so.
+    bands_given: bool,
 }
-
-/// The note on bands a bridge or a diagram does not read.
-pub const BANDS_NOT_READ: &str = "the table's bands give no interval here: intervals come from a 2-DOF structure without a diagram";
 
 /// What acts where no `sections` are given: the request's table or the path's model.
 pub enum Whole {
@@ -92,7 +90,7 @@ impl BridgePlan {
             Whole::Table(_, s) => s.clone(),
             Whole::Model(m) => m.model.section.clone(),
         };
-        let mut notes = Vec::new();
+        let mut bands_given = false;
         let strips = match sections {
             None => vec![PendingStrip {
                 span: None,
@@ -129,15 +127,13 @@ impl BridgePlan {
                             let section = m.model.section.clone();
                             (Source::Model(m), section)
                         }
-                        (None, Some(t)) => (
-                            Source::Table(Box::new({
-                                if t.bands.is_some() && notes.is_empty() {
-                                    notes.push(BANDS_NOT_READ.to_string());
-                                }
-                                t.into()
-                            })),
-                            s.section.map_or(default_section.clone(), Section::from),
-                        ),
+                        (None, Some(t)) => {
+                            bands_given |= t.bands.is_some();
+                            (
+                                Source::Table(Box::new(t.into())),
+                                s.section.map_or(default_section.clone(), Section::from),
+                            )
+                        }
                         _ => {
                             return Err(Problem::invalid(
                                 format!("/{at}/model"),
@@ -162,22 +158,24 @@ impl BridgePlan {
             range,
             tolerance,
             diagram,
-            notes,
+            bands_given,
         })
     }
 
-    /// Adds `note` to the answer's warnings (once).
-    pub fn note(&mut self, note: &str) {
-        if !self.notes.iter().any(|n| n == note) {
-            self.notes.push(note.to_string());
-        }
+    /// Records that the request's top-level table had bands (which this plan does not
+    /// read).
+    pub fn bands_given(&mut self) {
+        self.bands_given = true;
     }
 
     /// Extracts the models' derivatives, assembles the bridge, finds U_cr and, when asked,
     /// the diagram.
     pub fn run(self, ctl: Control<'_>) -> Result<FlutterResponse, Problem> {
         let t = Instant::now();
-        let mut warnings = self.notes;
+        let mut warnings = Vec::new();
+        if self.bands_given {
+            warnings.push("the table's bands give no interval here: intervals come from a 2-DOF structure without a diagram".to_string());
+        }
         let mut specs = Vec::with_capacity(self.strips.len());
         let mut extracted: HashMap<String, ScanlanTable> = HashMap::new();
         for s in self.strips {

@@ -2,7 +2,7 @@
 //! derivative table; of a 2-DOF section (`structure`) or a whole bridge (`modal`).
 
 use super::analysis::svg_response;
-use super::bridge::{BANDS_NOT_READ, BridgePlan, Whole};
+use super::bridge::{BridgePlan, Whole};
 use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
@@ -302,8 +302,7 @@ async fn table_flutter(
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
             let mut r = FlutterResponse::new(result, Method::FrequencyDomain, seconds);
-            r.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
-            r.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
+            r.set_intervals(iv);
             r.set_divergence(divergence);
             return answer(&sub.headers, r, title);
         }
@@ -318,7 +317,7 @@ async fn table_flutter(
         diagram,
     )?;
     if limits.is_some() {
-        plan.note(BANDS_NOT_READ);
+        plan.bands_given();
     }
     run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
 }
@@ -371,8 +370,7 @@ fn section_flutter(
         }
     }
     let mut answer = FlutterResponse::new(result, method, t.elapsed().as_secs_f64());
-    answer.critical_wind_speed_interval = iv.map(|i| i.critical_wind_speed);
-    answer.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
+    answer.set_intervals(iv);
     answer.set_divergence(divergence);
     Ok(answer)
 }
