@@ -1102,7 +1102,7 @@ components:
       description: The derivatives at one amplitude pair.
     Amplitudes:
       type: object
-      description: One amplitude pair; a missing one is the middle of the trained range.
+      description: One amplitude pair; a missing one is the model's reference amplitude of that motion.
       properties:
         heave:
           type:
@@ -1172,10 +1172,10 @@ components:
           items:
             $ref: '#/components/schemas/BandWidthsAt'
           description: |-
-            The same at each amplitude the bands are calibrated at: the lowest, the middle and
+            The same at each amplitude the bands are calibrated at: the lowest, the reference and
             the highest trained ones of both motions (a band asked between two comes from
             them); empty for a model stored before they were (its bands are scaled from the
-            middle's).
+            reference's).
         conformal:
           type: boolean
           description: |-
@@ -1193,7 +1193,7 @@ components:
           description: |-
             Each derivative's half-width relative to its component's transfer-function
             magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
-            the middle of the trained amplitudes, over the middle 70 % of the trained reduced
+            the reference amplitudes, over the middle 70 % of the trained reduced
             velocities (towards their ends the bands widen, to 1.5x at the ends). With fewer
             than 9 held-out groups a component's two coefficients share one width.
     BandWidthsAt:
@@ -1651,13 +1651,13 @@ components:
           - number
           - 'null'
           format: double
-          description: 'Heave amplitude (m), in [1e-6 B, B]; default: middle of the trained range.'
+          description: 'Heave amplitude (m), in [1e-6 B, B]; default: the model''s reference amplitude (the trained one nearest the middle of the range).'
         pitch_amplitude:
           type:
           - number
           - 'null'
           format: double
-          description: 'Pitch amplitude (rad), in [1e-6, 0.5]; default: middle of the trained range.'
+          description: 'Pitch amplitude (rad), in [1e-6, 0.5]; default: the model''s reference amplitude.'
         reduced_velocities:
           type: array
           items:
@@ -2617,12 +2617,12 @@ components:
           format: double
           description: |-
             Time domain: the initial pitch displacement (rad) of every run, at most the
-            largest trained pitch amplitude; default the middle of the trained pitch
-            amplitudes. Each run starts in the shape of the frequency-domain flutter mode of
+            largest trained pitch amplitude; default the reference pitch amplitude (the
+            trained one nearest the middle of the trained pitch amplitudes). Each run starts in the shape of the frequency-domain flutter mode of
             the model's derivatives (heave in its ratio and phase to the pitch), or from
             pitch alone when the frequency domain finds no flutter. By default a superposed
             model's runs read each motion where the frequency domain reads its derivatives,
-            the middle of its trained amplitudes, their forces scaled linearly, so both
+            its reference amplitude, their forces scaled linearly, so both
             methods answer at the same amplitudes; given, each motion is read at its own
             amplitude (the pitch lowered if the mode's heave would exceed 90 % of the
             largest trained heave; a motion outside its trained amplitudes at the nearest).
@@ -3631,8 +3631,8 @@ components:
               format: double
           description: |-
             The held-out groups' derivative error, mean over folds, `[neuron][lambda]`: the
-            squared error of the component's two derivatives at the middle of the trained
-            amplitudes, relative to its magnitude, averaged over the fold's groups (the
+            squared error of the component's two derivatives at the reference amplitude
+            (the trained one nearest the middle), relative to its magnitude, averaged over the fold's groups (the
             `derivatives` criterion). Absent when no group could be scored, and for models
             trained before it was measured.
         mean_mse:
@@ -3798,6 +3798,8 @@ components:
       - reduced_velocity
       - heave_amplitude
       - pitch_amplitude
+      - heave_reference_amplitude
+      - pitch_reference_amplitude
       properties:
         heave_amplitude:
           type: array
@@ -3807,12 +3809,23 @@ components:
           description: |-
             Heave amplitudes (m), [lo, hi]: each record's largest sqrt(h^2 + (h' / omega)^2)
             at its frequency, which is a harmonic record's amplitude however it is sampled.
+        heave_reference_amplitude:
+          type: number
+          format: double
+          description: |-
+            The heave amplitude (m) derivatives and flutter answers are read at by default,
+            and the bands calibrated at: the record amplitude nearest the middle of
+            `heave_amplitude` (the larger of two as near).
         pitch_amplitude:
           type: array
           items:
             type: number
             format: double
           description: Pitch amplitudes (rad), [lo, hi], read like the heave's.
+        pitch_reference_amplitude:
+          type: number
+          format: double
+          description: The same of pitch (rad).
         reduced_velocity:
           type: array
           items:

@@ -64,7 +64,7 @@ fn export(model: &SectionModel, st: &Structure, dir: &std::path::Path) {
         "pitch_frequency": st.pitch_frequency, "damping_ratio": st.damping_ratio,
         "heave_amplitude_max": model.heave.amplitude[1],
         "pitch_amplitude_max": model.pitch.amplitude[1],
-        // The Rust runs' start (pitch alone, the middle of the trained pitch amplitudes),
+        // The Rust runs' start (pitch alone, the reference pitch amplitude),
         // so that both simulate the same motion.
         "initial_pitch": initial_state(model, &SimulationOptions::default()).displacement[1],
     });

@@ -205,12 +205,12 @@ fn measure(model: &SectionModel, plate: &NonlinearPlate, s: &Modal, onset: f64) 
         );
     }
     // The frequency-domain onset from the derivatives at the smallest trained amplitudes
-    // of both motions, and with heave at the middle of its range (as the describing
+    // of both motions, and with heave at its reference amplitude (as the describing
     // function takes it).
     let grid = flutter_grid(model);
     for (name, h) in [
         ("smallest", Some(model.heave.amplitude[0])),
-        ("middle", None),
+        ("reference", None),
     ] {
         let a = Some(model.pitch.amplitude[0]);
         let ex = extract(model, &grid, h, a, Control::none()).unwrap();

@@ -8,7 +8,7 @@ pub struct Scores {
     /// TF error [median, max].
     pub tf: [f64; 2],
     /// TF error [median, max] with the derivatives at the smallest and at the largest
-    /// trained amplitudes (the default is the middle): how amplitude-dependent the fit is.
+    /// trained amplitudes (the default is the reference amplitude): how amplitude-dependent the fit is.
     pub tf_at_extremes: [[f64; 2]; 2],
     /// Fraction of (v_r, derivative) points whose oracle is inside the band.
     pub coverage: f64,

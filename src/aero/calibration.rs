@@ -3,8 +3,8 @@
 //! For each fold of the grouped cross-validation, the ensemble the model deploys (each
 //! member's cell and seed) is fitted without the fold's groups, and its derivatives (the
 //! members' mean) at each held-out group's
-//! reduced velocity and at the reference amplitude a_ref, the middle of the trained
-//! ones, are compared with what the group's records say there: each record's own
+//! reduced velocity and at the reference amplitude a_ref, the trained one nearest the
+//! middle of the trained ones ([`MotionDomain::reference_amplitude`]), are compared with what the group's records say there: each record's own
 //! least-squares fit of Scanlan's model, interpolated linearly in amplitude between the
 //! two records around a_ref (exact for a linear section, second order in their gap for a
 //! saturated one). The comparison measures what a user gets between records (bias of the
@@ -14,8 +14,9 @@
 //! as error (bands 33-88x the error on the non-linear plate, 6-9x now; BENCHMARKS).
 //! Scoring every record at its own amplitude instead, tried too, made the linear study's
 //! bands 5 % narrower but let six of 30 samplings fall below 85 % coverage (one here): a
-//! network can be right at the amplitudes it learnt and wrong between them, at a_ref,
-//! where derivatives are read by default.
+//! network can be right at the amplitudes it learnt and wrong between them, at the
+//! middle of the trained amplitudes, where a_ref and the default reading were until
+//! 2026-12-24 (now a trained amplitude, where the models are better still).
 //!
 //! Scores are relative to the magnitude of the component's transfer function,
 //! |c_v + i c_d| for its velocity and displacement coefficients (H1 and H4 for C_Lh, ...):
@@ -75,7 +76,8 @@ pub struct Calibration {
     pub scale: [f64; 4],
     /// Held-out groups the quantiles came from.
     pub groups: usize,
-    /// The amplitude (m or rad) the scores are taken to: the middle of the trained ones.
+    /// The amplitude (m or rad) the scores are taken to: the reference amplitude (in a
+    /// file from before 2026-12-24 the middle of the trained ones).
     pub amplitude: f64,
     /// The same scales calibrated at the lowest and at the highest trained amplitude,
     /// each with its amplitude (m or rad); none in a file written before they were
@@ -93,16 +95,16 @@ impl Calibration {
     }
 
     /// The relative half-widths at amplitude `amp`, from those calibrated at the lowest,
-    /// the middle and the highest trained amplitude: between two of them, the scale times
+    /// the reference and the highest trained amplitude: between two of them, the scale times
     /// the amplitude (the force error a derivative error comes from) is linear in
     /// amplitude; below the lowest that force error is held (the scale grows as 1 / amp),
     /// above the highest the scale is. (Linear in the scale itself, tried first, let the
     /// lowest amplitude's large relative errors widen the bands at every amplitude below
     /// a_ref: at 5 degrees on the non-linear plate 5x the earlier width, BENCHMARKS.md.)
-    /// Without the ends (an older file), the middle's scales, grown as a_ref / amp below
+    /// Without the ends (an older file), the reference's scales, grown as a_ref / amp below
     /// a_ref and not narrowed above it.
     fn scale_at(&self, amp: f64) -> [f64; 4] {
-        let mid = (self.amplitude, self.scale);
+        let reference = (self.amplitude, self.scale);
         let Some([lo, hi]) = self.ends else {
             let grow = (self.amplitude / amp).max(1.0);
             return self.scale.map(|s| s * grow);
@@ -111,15 +113,15 @@ impl Calibration {
             let t = (amp - a) / (b - a);
             std::array::from_fn(|j| (a * p[j] + t * (b * q[j] - a * p[j])) / amp)
         };
-        if amp == mid.0 {
-            // Exactly the middle's (the default amplitude), without a rounding.
+        if amp == reference.0 {
+            // Exactly the reference's (the default amplitude), without a rounding.
             self.scale
         } else if amp <= lo.0 {
             lo.1.map(|s| s * lo.0 / amp)
-        } else if amp < mid.0 {
-            between(lo, mid)
+        } else if amp < reference.0 {
+            between(lo, reference)
         } else if amp < hi.0 {
-            between(mid, hi)
+            between(reference, hi)
         } else {
             hi.1
         }
@@ -250,14 +252,14 @@ pub fn calibrate(
         .iter()
         .zip(held_out.into_iter().zip(deployed))
         .map(|(s, (out, between))| {
-            let [lowest, middle, highest] = out;
-            let groups = middle[0].len();
+            let [lowest, reference, highest] = out;
+            let groups = reference[0].len();
             if groups == 0 {
                 return Err(ElmError::Empty {
                     what: "held-out record groups for the derivative bands",
                 });
             }
-            let [between_lowest, between_middle, between_highest] = between;
+            let [between_lowest, between_reference, between_highest] = between;
             // Between-points were read only where a level has the groups a quantile per
             // coefficient needs (`groups_at`); elsewhere the held-out quantile stands.
             let scale = |out: [Vec<f64>; 4], between: [Vec<f64>; 4]| {
@@ -267,17 +269,16 @@ pub fn calibrate(
                     capped(quantiles(out), quantiles(between))
                 }
             };
-            let range = s.domain.amplitude;
             let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
                 [
-                    (Level::Lowest.of(range), scale(lowest, between_lowest)),
-                    (Level::Highest.of(range), scale(highest, between_highest)),
+                    (Level::Lowest.of(s.domain), scale(lowest, between_lowest)),
+                    (Level::Highest.of(s.domain), scale(highest, between_highest)),
                 ]
             });
             Ok(Calibration {
-                scale: scale(middle, between_middle),
+                scale: scale(reference, between_reference),
                 groups,
-                amplitude: Level::Middle.of(range),
+                amplitude: Level::Reference.of(s.domain),
                 ends,
             })
         })

@@ -9,7 +9,7 @@
 //! describe the model, whichever method solves it. Its interval also spans the frequency-
 //! domain point of the same model's derivatives: where the two methods disagree, the
 //! model is read at amplitudes where its forces are not those the bands were calibrated
-//! at (the middle of the trained amplitudes), and that disagreement is model error too.
+//! at (the reference amplitudes), and that disagreement is model error too.
 //! (The time domain's point +- the offsets alone held the oracle in 62 % of the sampling
 //! study's cases; BENCHMARKS.md, "Sampling study".)
 

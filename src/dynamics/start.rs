@@ -14,9 +14,9 @@ const HEAVE_START_CAP: f64 = 0.9;
 /// The initial pitch a run is asked to start at ([`SimulationOptions::initial_fraction`];
 /// [`initial_state`] lowers it if the mode's heave would leave the trained heave).
 pub fn asked_pitch(model: &SectionModel, opts: &SimulationOptions) -> f64 {
-    let [a_lo, a_hi] = model.pitch.amplitude;
+    let a_hi = model.pitch.amplitude[1];
     opts.initial_fraction
-        .map_or(0.5 * (a_lo + a_hi), |f| f * a_hi)
+        .map_or(model.pitch.reference_amplitude, |f| f * a_hi)
 }
 
 /// Where a run starts, and at what amplitude it reads each motion's forces.
@@ -79,8 +79,8 @@ pub fn one_amplitude_motions(model: &SectionModel) -> Vec<Motion> {
 /// reads both motions at once, are read as they are.
 pub fn tracked_amplitudes(model: &SectionModel) -> [Option<f64>; 2] {
     Motion::ALL.map(|m| {
-        let range = model.domain(m).amplitude;
-        (model.reads_motions_apart() && one_amplitude(range)).then(|| 0.5 * (range[0] + range[1]))
+        let d = model.domain(m);
+        (model.reads_motions_apart() && one_amplitude(d.amplitude)).then_some(d.reference_amplitude)
     })
 }
 
@@ -102,7 +102,7 @@ pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
 }
 
 /// Whether a run of `model` with `opts` reads each motion where the frequency domain
-/// reads its derivatives, the middle of its trained amplitudes: a superposed model run at
+/// reads its derivatives, its reference amplitude: a superposed model run at
 /// the default start (no [`SimulationOptions::initial_fraction`]), that of a flutter
 /// answer not asked for an initial pitch, whose bands are the derivatives' at those
 /// amplitudes.
@@ -111,15 +111,16 @@ pub fn reading_gain(amplitude: f64, [lo, hi]: [f64; 2]) -> f64 {
 /// nearest end of its range), the two methods answered at different amplitudes: on the
 /// sampling study's seed-2027 case 19 (noise-free) the time-domain f_cr was 0.09-0.31 %
 /// from the frequency domain's, which at the run's own amplitudes (pitch 0.021 rad
-/// against the middle, 0.034) agreed with it to 0.015 %; read at the middle, 0.02 %.
+/// against the middle, 0.034) agreed with it to 0.015 %; read at the middle (the reference
+/// amplitude then), 0.02 %.
 pub fn reads_at_reference(model: &SectionModel, opts: &SimulationOptions) -> bool {
     model.reads_motions_apart() && opts.initial_fraction.is_none()
 }
 
 /// The start of a flutter run: the pitch ([`SimulationOptions::initial_fraction`]) and,
 /// in a mode's shape, the heave with it; for a superposed model, each motion's gain. At
-/// the reference ([`reads_at_reference`]) each motion is read at the middle of its trained
-/// amplitudes; otherwise the pitch and heave are scaled down together if that heave
+/// the reference ([`reads_at_reference`]) each motion is read at its reference amplitude
+/// ([`crate::aero::model::MotionDomain::reference_amplitude`]); otherwise the pitch and heave are scaled down together if that heave
 /// exceeds `HEAVE_START_CAP` of the largest trained heave, and each motion is read at its
 /// [`reading_gain`]. (A coupled model's network reads both motions at once, and the
 /// coupling would not survive scaling them apart: it is read as it is, gains 1.)
@@ -132,7 +133,7 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
         Some(m) => {
             let phi = m.heave_per_pitch;
             let a0 = match reference {
-                // The heave is read at the middle of its range whatever its amplitude.
+                // The heave is read at its reference amplitude whatever its amplitude.
                 true => a0,
                 false => a0.min(HEAVE_START_CAP * h_max / phi.norm().max(1e-300)),
             };
@@ -147,11 +148,11 @@ pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
         // every step (`Integrator::step`), not at the nearest end of its trained range.
         start.gains = Motion::ALL.map(|m| {
             let (k, amplitude) = (m as usize, amplitudes[m as usize]);
-            let [lo, hi] = model.domain(m).amplitude;
-            let at = start.track[k].or(reference.then_some(0.5 * (lo + hi)));
+            let d = model.domain(m);
+            let at = start.track[k].or(reference.then_some(d.reference_amplitude));
             match at {
                 Some(at) if amplitude > 0.0 => at / amplitude,
-                _ => reading_gain(amplitude, [lo, hi]),
+                _ => reading_gain(amplitude, d.amplitude),
             }
         });
     }
@@ -206,7 +207,7 @@ pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String 
         } else if start.gains[k] != 1.0 && reads_at_reference(model, opts) {
             let at = amplitude * start.gains[k];
             read.push_str(&format!(
-                "; its {} amplitude in the mode, {amplitude:.4} {unit}, is read at {at:.4} {unit}, the middle of the trained [{lo:.4}, {hi:.4}] {unit}, where the frequency domain reads its derivatives, its forces scaled linearly in amplitude",
+                "; its {} amplitude in the mode, {amplitude:.4} {unit}, is read at {at:.4} {unit}, its reference amplitude (the trained one nearest the middle of [{lo:.4}, {hi:.4}] {unit}), where the frequency domain reads its derivatives, its forces scaled linearly in amplitude",
                 m.name()
             ));
         } else if start.gains[k] != 1.0 {

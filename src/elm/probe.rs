@@ -4,7 +4,7 @@
 //!
 //! Why: the validation MSE of the forces weighs every row alike, so the large-amplitude
 //! records and the stiffness part of the force decide it, while a user reads the
-//! derivatives (damping terms included) at the middle of the trained amplitudes. The
+//! derivatives (damping terms included) at a reference amplitude of the trained ones. The
 //! engine knows nothing of derivatives: it reads each fold network at the probe's inputs
 //! for every (neurons, lambda) cell and hands the predictions back.
 

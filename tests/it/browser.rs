@@ -241,7 +241,7 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
     assert!(row.contains(&format!("{n} /")), "row {row:?} vs {summary}");
     // The widest band at each calibrated amplitude, named by its pitch amplitude.
     let ats = summary["bands"]["by_amplitude"].as_array().unwrap();
-    assert_eq!(ats.len(), 3, "lowest, middle and highest: {summary}");
+    assert_eq!(ats.len(), 3, "lowest, reference and highest: {summary}");
     for at in ats {
         let deg = at["pitch_amplitude"].as_f64().unwrap().to_degrees();
         assert!(row.contains(&format!("at {deg:.1} deg")), "row {row:?}");

@@ -35,15 +35,17 @@ fn a_coupled_model_over_http_and_its_limit_cycle() {
     assert!(coupled["targets"][1]["derivative_error"][0].is_array());
     assert_eq!(m["components"]["cl_h"], m["components"]["cl_a"]);
     assert!(m["bands"]["held_out_groups"]["pitch"].as_u64().unwrap() >= 5);
-    // Calibrated at the lowest, middle and highest trained pitch (and heave), the middle
-    // the summary's own widths.
+    // Calibrated at the lowest, reference and highest trained pitch (and heave), the
+    // reference's the summary's own widths.
     let at = m["bands"]["by_amplitude"].as_array().unwrap();
     let [lo, hi] = [0, 1].map(|k| m["domain"]["pitch_amplitude"][k].as_f64().unwrap());
     let pitch: Vec<f64> = at
         .iter()
         .map(|b| b["pitch_amplitude"].as_f64().unwrap())
         .collect();
-    assert_eq!(pitch, [lo, 0.5 * (lo + hi), hi], "{at:?}");
+    let reference = m["domain"]["pitch_reference_amplitude"].as_f64().unwrap();
+    assert!(lo < reference && reference < hi, "{m}");
+    assert_eq!(pitch, [lo, reference, hi], "{at:?}");
     assert_eq!(
         at[1]["relative_half_width"],
         m["bands"]["relative_half_width"]

@@ -77,15 +77,14 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
         (mode.omega / (2.0 * PI) / f_fd - 1.0).abs() < 1e-3,
         "{mode:?}"
     );
-    // The start: Re(phi a0 e^{i omega t}) at t = 0, the pitch at the middle of the trained
-    // amplitudes; each motion read at the middle of its trained amplitudes, where the
-    // derivatives are read (the pitch there, the mode's heave through its gain).
+    // The start: Re(phi a0 e^{i omega t}) at t = 0, the pitch at its reference amplitude;
+    // each motion read at its reference amplitude, where the derivatives are read (the
+    // pitch there, the mode's heave through its gain).
     let start = initial_state(m, &opts.simulation);
     let (x0, v0) = (start.displacement, start.velocity);
     let phi = mode.heave_per_pitch;
-    let mid = |[lo, hi]: [f64; 2]| 0.5 * (lo + hi);
-    let a0 = mid(m.pitch.amplitude);
-    let h_gain = mid(m.heave.amplitude) / (phi.norm() * a0);
+    let a0 = m.pitch.reference_amplitude;
+    let h_gain = m.heave.reference_amplitude / (phi.norm() * a0);
     assert!(
         (start.gains[0] / h_gain - 1.0).abs() < 1e-12 && start.gains[1] == 1.0,
         "{start:?}"
@@ -129,7 +128,7 @@ fn a_run_started_in_the_flutter_mode_holds_that_mode() {
 /// warning), and when that is below the smallest trained pitch, that the run reads the
 /// pitch there, at the smallest trained pitch, scaled (`reading_gain`; the sampling
 /// study's one-pitch-amplitude samplings). At the default start the same mode is not
-/// lowered: the heave is read at the middle of its trained amplitudes whatever its own
+/// lowered: the heave is read at its reference amplitude whatever its own
 /// (`reads_at_reference`).
 #[test]
 fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
@@ -139,7 +138,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     let m = bundled();
     let h_max = m.heave.amplitude[1];
     let [a_lo, a_hi] = m.pitch.amplitude;
-    let asked = 0.5 * (a_lo + a_hi);
+    let asked = m.pitch.reference_amplitude;
     assert_eq!(asked_pitch(m, &SimulationOptions::default()), asked);
     // |h / a| = 1.5 h_max / asked, heave leading by 60 degrees: lowered to 0.6 asked.
     let phi = Complex64::from_polar(1.5 * h_max / asked, 60f64.to_radians());
@@ -153,7 +152,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     };
     let start = initial_state(m, &reference);
     assert_eq!(start.displacement[1], asked, "{start:?}");
-    let h_mid = 0.5 * (m.heave.amplitude[0] + h_max);
+    let h_mid = m.heave.reference_amplitude;
     assert!(
         (start.gains[0] * 1.5 * h_max / h_mid - 1.0).abs() < 1e-12 && start.gains[1] == 1.0,
         "{start:?}"
@@ -162,7 +161,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     assert!(
         !said.contains("lowered")
             && said.contains(&format!(
-                "is read at {h_mid:.4} m, the middle of the trained"
+                "is read at {h_mid:.4} m, its reference amplitude (the trained one nearest the middle"
             )),
         "{said}"
     );
@@ -250,10 +249,9 @@ fn a_motion_of_one_trained_amplitude_is_read_there_throughout_a_run() {
         Par::Seq,
     )
     .unwrap();
-    let mid = |r: [f64; 2]| Some(0.5 * (r[0] + r[1]));
     assert_eq!(
         tracked_amplitudes(&m),
-        [mid(m.heave.amplitude), mid(m.pitch.amplitude)]
+        [m.heave.reference_amplitude, m.pitch.reference_amplitude].map(Some)
     );
     let [first, ..] = study::structures();
     let s = first.modal("structure").unwrap();

@@ -128,7 +128,7 @@ fn reads_and_analyses_on_the_bundled_model() {
     let u = f["critical_wind_speed"].as_f64().unwrap();
     assert!((u - 79.078).abs() / 79.078 < 0.01, "{u}");
     assert_eq!(f["method"], "time-domain");
-    // The runs start in the frequency-domain flutter mode at the middle pitch, unlowered.
+    // The runs start in the frequency-domain flutter mode at the reference pitch, unlowered.
     let said = f["warnings"].to_string();
     assert!(
         said.contains("in the shape of the frequency-domain flutter mode")

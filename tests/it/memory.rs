@@ -22,7 +22,7 @@ fn lag_poles_are_validated_stored_and_reported() {
     let dir = scratch("lag-poles");
     let s = start(&dir, config(None, 64 << 20));
     let spec = json!({"reduced_velocities": [3.0, 5.0, 7.0, 9.0, 11.0, 13.0],
-                      "heave_amplitudes": [0.31, 0.93], "pitch_amplitudes": [0.02, 0.05],
+                      "heave_amplitudes": [0.31, 0.62, 0.93], "pitch_amplitudes": [0.02, 0.035, 0.05],
                       "cycles": 2});
     let (st, mut body) = s.json("POST", "/reference/flat-plate/records", &spec);
     assert_eq!(st, 200, "{body}");
@@ -63,7 +63,8 @@ fn lag_poles_are_validated_stored_and_reported() {
     let (st, forces) = s.json("POST", "/models/lagged/predict", &motion);
     assert_eq!(st, 200, "{forces}");
     drop(s);
-    // On disk: version 7; the memoryless model version 6.
+    // On disk: version 7; the memoryless model version 6 (evenly spaced amplitudes: the
+    // reference amplitudes are the middle ones, which older versions assume).
     let file = std::fs::read(dir.join("lagged.aeroelm")).unwrap();
     assert_eq!(format::open(&file).unwrap().0, 7);
     let file = std::fs::read(dir.join("plain.aeroelm")).unwrap();

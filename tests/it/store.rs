@@ -279,6 +279,32 @@ fn hidden_features_round_trip_and_mixed_ones_are_refused() {
     assert_eq!(back.model.form.features(), Some(Features::Homogeneous));
 }
 
+/// A reference amplitude off the middle of the trained ones (the record amplitude nearest
+/// it, set at training) is kept in version 9, with or without bands, and
+/// is where derivatives are read by default; at the middle a model keeps its older
+/// version (the bundled model: evenly spaced amplitudes, version 8).
+#[test]
+fn a_reference_amplitude_off_the_middle_is_kept_in_version_9() {
+    use aeroelm::aero::derivatives::extract;
+    use aeroelm::control::Control;
+    use aeroelm::store::{format, record};
+    let mut m = stored("deck", 1);
+    assert_eq!(format::open(&record::encode(&m).unwrap()).unwrap().0, 8);
+    let [lo, hi] = m.model.pitch.amplitude;
+    assert_eq!(m.model.pitch.reference_amplitude, 0.5 * (lo + hi));
+    m.model.pitch.reference_amplitude = hi;
+    let bytes = record::encode(&m).unwrap();
+    assert_eq!(format::open(&bytes).unwrap().0, 9);
+    assert_eq!(record::decode(&bytes).unwrap(), m);
+    let ex = extract(&m.model, &[8.0], None, None, Control::none()).unwrap();
+    assert_eq!(ex.pitch_amplitude, hi);
+    assert_eq!(ex.heave_amplitude, m.model.heave.reference_amplitude);
+    m.model.calibration = None;
+    let bytes = record::encode(&m).unwrap();
+    assert_eq!(format::open(&bytes).unwrap().0, 9);
+    assert_eq!(record::decode(&bytes).unwrap(), m);
+}
+
 /// The committed bundled model is what `aeroelm build-default-models` makes today, byte
 /// for byte: a change to training, calibration or the file format that forgets to
 /// regenerate it fails here (its bands once went stale that way for a day).

@@ -79,15 +79,15 @@ mod tests {
             weight: 1.0,
         };
         let measures: Vec<Point> = (v_r.iter())
-            .flat_map(|&v| [measure(v, Level::Middle), measure(v, Level::Lowest)])
+            .flat_map(|&v| [measure(v, Level::Reference), measure(v, Level::Lowest)])
             .collect();
-        let points = between_points(&measures, 1, |_, l| l == Level::Middle);
+        let points = between_points(&measures, 1, |_, l| l == Level::Reference);
         // The outer gaps (2-4 and 10-12) have no point: no held-out group lies there.
         let at: Vec<f64> = points.iter().map(|p| p.reduced_velocity).collect();
         assert_eq!(at, [5.0, 7.0, 9.0]);
         for p in &points {
             let v = p.reduced_velocity;
-            assert_eq!(p.level, Level::Middle);
+            assert_eq!(p.level, Level::Reference);
             assert!((p.amplitude - (0.01 + 0.001 * v)).abs() < 1e-15);
             let want = [v, -v, 1.0, 2.0 * v];
             assert!((p.derivatives.iter().zip(want)).all(|(d, w)| (d - w).abs() < 1e-12));

@@ -5,6 +5,7 @@
 
 use super::super::derivatives::scanlan_fit;
 use super::Scored;
+use crate::aero::model::MotionDomain;
 use crate::aero::records::RecordKind;
 use crate::elm::Dataset;
 use std::f64::consts::PI;
@@ -35,29 +36,38 @@ pub struct GroupMeasure {
 pub enum Level {
     /// The lowest.
     Lowest = 0,
-    /// The middle, a_ref: where derivatives are read by default, and the selection's
-    /// derivative probe's reference.
-    Middle,
+    /// The reference amplitude a_ref ([`MotionDomain::reference_amplitude`]): where
+    /// derivatives are read by default, and the selection's derivative probe's reference.
+    Reference,
     /// The highest.
     Highest,
 }
 
 impl Level {
     /// Every level, ascending.
-    pub const ALL: [Level; 3] = [Level::Lowest, Level::Middle, Level::Highest];
+    pub const ALL: [Level; 3] = [Level::Lowest, Level::Reference, Level::Highest];
 
-    /// The amplitude of this level in trained amplitudes `[lo, hi]`.
-    pub fn of(self, [lo, hi]: [f64; 2]) -> f64 {
+    /// The amplitude (m or rad) of this level in `domain`.
+    pub fn of(self, domain: &MotionDomain) -> f64 {
         match self {
-            Level::Lowest => lo,
-            Level::Middle => 0.5 * (lo + hi),
-            Level::Highest => hi,
+            Level::Lowest => domain.amplitude[0],
+            Level::Reference => domain.reference_amplitude,
+            Level::Highest => domain.amplitude[1],
+        }
+    }
+
+    /// The same non-dimensional (h/B or a).
+    pub fn of_nondimensional(self, domain: &MotionDomain) -> f64 {
+        match self {
+            Level::Lowest => domain.amplitude_nondimensional[0],
+            Level::Reference => domain.reference_amplitude_nondimensional(),
+            Level::Highest => domain.amplitude_nondimensional[1],
         }
     }
 }
 
 /// Every group's measure of every scored motion at each of `levels`, in (group, motion,
-/// level) order: the reference of the bands' scores and (at [`Level::Middle`]) of the
+/// level) order: the reference of the bands' scores and (at [`Level::Reference`]) of the
 /// selection's derivative probe (`records`: each row's record; `kinds`: its kind; groups
 /// without single-motion records of a motion are left out).
 pub fn measure_groups(
@@ -76,7 +86,7 @@ pub fn measure_groups(
                 .collect();
             let points = record_points(data, records, &members, s.column, kk);
             for &level in levels {
-                let reference = level.of(s.domain.amplitude_nondimensional);
+                let reference = level.of_nondimensional(s.domain);
                 if let Some((a, d)) = at_reference(points.clone(), reference) {
                     out.push(GroupMeasure {
                         group,

@@ -264,8 +264,8 @@ pub fn flutter_grid(model: &SectionModel) -> Vec<f64> {
         .collect()
 }
 
-/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to the middle
-/// of each motion's trained range. `ctl` is polled (and told the progress) between
+/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to each
+/// motion's reference amplitude ([`crate::aero::model::MotionDomain::reference_amplitude`]). `ctl` is polled (and told the progress) between
 /// reduced velocities.
 pub fn extract(
     model: &SectionModel,
@@ -292,20 +292,16 @@ pub fn extract_reusing(
 ) -> Result<Extraction, AeroError> {
     check_reduced_velocities(reduced_velocities)?;
     let b = model.section.width;
-    let mid = |m: Motion| {
-        let a = model.domain(m).amplitude;
-        0.5 * (a[0] + a[1])
-    };
     // Sanity bounds (the trained range only warns): below 1e-6 the motion is lost in the
     // model's rounding and the fit's normal equations underflow (found by schemathesis:
     // 5e-324 gave NaN); above, h/B > 1 or 30 degrees of pitch is no longer small motion.
     let h0 = match heave_amplitude {
         Some(a) => within("heave_amplitude", a, [1e-6 * b, b])?,
-        None => mid(Motion::Heave),
+        None => model.heave.reference_amplitude,
     };
     let a0 = match pitch_amplitude {
         Some(a) => within("pitch_amplitude", a, PITCH_AMPLITUDE_RANGE)?,
-        None => mid(Motion::Pitch),
+        None => model.pitch.reference_amplitude,
     };
     let mut table = DerivativeTable::default();
     let mut q = FitQuality::default();

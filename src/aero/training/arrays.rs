@@ -3,7 +3,7 @@
 
 use crate::aero::error::AeroError;
 use crate::aero::memory::{Memory, history_inputs};
-use crate::aero::model::MotionDomain;
+use crate::aero::model::{MotionDomain, reference_amplitude};
 use crate::aero::records::{Motion, Record, RecordKind, Sampling, Section};
 use faer::Mat;
 use std::f64::consts::PI;
@@ -154,11 +154,9 @@ pub fn motion_domain(
     sampling: &Sampling,
 ) -> Result<MotionDomain, AeroError> {
     let b = section.width;
-    let (mut vr, mut amp) = (
-        [f64::INFINITY, f64::NEG_INFINITY],
-        [f64::INFINITY, f64::NEG_INFINITY],
-    );
-    let (mut u_sum, mut count) = (0.0, 0usize);
+    let mut vr = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut amplitudes = Vec::new();
+    let mut u_sum = 0.0;
     for (index, r) in records.iter().enumerate() {
         if !r.kind.moves(motion) {
             continue;
@@ -171,11 +169,10 @@ pub fn motion_domain(
         }
         let v = r.wind_speed / (r.frequency * b);
         vr = [vr[0].min(v), vr[1].max(v)];
-        amp = [amp[0].min(a), amp[1].max(a)];
+        amplitudes.push(a);
         u_sum += r.wind_speed;
-        count += 1;
     }
-    if count == 0 {
+    if amplitudes.is_empty() {
         return Err(AeroError::invalid(
             "records",
             format!(
@@ -184,12 +181,18 @@ pub fn motion_domain(
             ),
         ));
     }
+    let amp = amplitudes
+        .iter()
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], &a| {
+            [l.min(a), h.max(a)]
+        });
     let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
     Ok(MotionDomain {
         reduced_velocity: vr,
         amplitude: amp,
         amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
-        mean_wind_speed: u_sum / count as f64,
+        reference_amplitude: reference_amplitude(&amplitudes),
+        mean_wind_speed: u_sum / amplitudes.len() as f64,
     })
 }
 

@@ -69,7 +69,7 @@ pub struct TrainingOptions {
     /// plain).
     pub features: Features,
     /// What the selection minimises: the held-out forces' MSE, the held-out groups'
-    /// derivatives at the middle of the trained amplitudes (`DerivativeProbe`), or both
+    /// derivatives at the reference amplitudes (`DerivativeProbe`), or both
     /// (the default: in the sampling study both beat either alone, BENCHMARKS.md).
     pub criterion: Criterion,
     /// Poles (on K) of the lag states each motion's inputs carry ([`Memory`]), empty for

@@ -133,11 +133,11 @@ pub(super) fn train_networks(
             let (kinds, records) = (&arr.kinds, &arr.records);
             let vr = group_reduced_velocity;
             let measures = measure_groups(&data, (kinds, records), vr, &scored, &Level::ALL);
-            let middle: Vec<&GroupMeasure> = (measures.iter())
-                .filter(|m| m.level == Level::Middle)
+            let reference: Vec<&GroupMeasure> = (measures.iter())
+                .filter(|m| m.level == Level::Reference)
                 .collect();
             let columns = data.inputs().ncols();
-            let probe = DerivativeProbe::new(&middle, &scored, vr, columns, memory);
+            let probe = DerivativeProbe::new(&reference, &scored, vr, columns, memory);
             let (elm, report) = elm::select_with(&sel, &p, Some(&probe), ctl, par)
                 .map_err(engine(context.clone()))?;
             let cells = (0..options.ensemble)

@@ -1,5 +1,6 @@
 //! The selection's derivative probe: each fold network's derivatives at the held-out
-//! groups' reduced velocities, at the middle of the trained amplitudes, against what the
+//! groups' reduced velocities, at the reference amplitude a_ref
+//! ([`crate::aero::model::MotionDomain::reference_amplitude`]), against what the
 //! held-out records say there (the bands' measure,
 //! [`crate::aero::calibration::measure::measure_groups`]).
 

@@ -100,9 +100,9 @@ pub struct DerivativesRequest {
     /// Reduced velocities v_r = U / (f B).
     #[schema(schema_with = bounds::reduced_velocities)]
     pub reduced_velocities: Vec<f64>,
-    /// Heave amplitude (m), in [1e-6 B, B]; default: middle of the trained range.
+    /// Heave amplitude (m), in [1e-6 B, B]; default: the model's reference amplitude (the trained one nearest the middle of the range).
     pub heave_amplitude: Option<f64>,
-    /// Pitch amplitude (rad), in [1e-6, 0.5]; default: middle of the trained range.
+    /// Pitch amplitude (rad), in [1e-6, 0.5]; default: the model's reference amplitude.
     pub pitch_amplitude: Option<f64>,
     /// A reference to answer beside the model's table (and draw in the SVG plot).
     pub reference: Option<Reference>,
@@ -112,7 +112,7 @@ pub struct DerivativesRequest {
     pub amplitudes: Option<Vec<AmplitudeDto>>,
 }
 
-/// One amplitude pair; a missing one is the middle of the trained range.
+/// One amplitude pair; a missing one is the model's reference amplitude of that motion.
 #[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(as = Amplitudes)]

@@ -87,12 +87,12 @@ pub struct ModelFlutterRequest {
     /// A V-f / V-g diagram at these wind speeds (frequency domain).
     pub diagram: Option<DiagramRequest>,
     /// Time domain: the initial pitch displacement (rad) of every run, at most the
-    /// largest trained pitch amplitude; default the middle of the trained pitch
-    /// amplitudes. Each run starts in the shape of the frequency-domain flutter mode of
+    /// largest trained pitch amplitude; default the reference pitch amplitude (the
+    /// trained one nearest the middle of the trained pitch amplitudes). Each run starts in the shape of the frequency-domain flutter mode of
     /// the model's derivatives (heave in its ratio and phase to the pitch), or from
     /// pitch alone when the frequency domain finds no flutter. By default a superposed
     /// model's runs read each motion where the frequency domain reads its derivatives,
-    /// the middle of its trained amplitudes, their forces scaled linearly, so both
+    /// its reference amplitude, their forces scaled linearly, so both
     /// methods answer at the same amplitudes; given, each motion is read at its own
     /// amplitude (the pitch lowered if the mode's heave would exceed 90 % of the
     /// largest trained heave; a motion outside its trained amplitudes at the nearest).

@@ -127,6 +127,12 @@ pub struct TrainingDomain {
     pub heave_amplitude: [f64; 2],
     /// Pitch amplitudes (rad), [lo, hi], read like the heave's.
     pub pitch_amplitude: [f64; 2],
+    /// The heave amplitude (m) derivatives and flutter answers are read at by default,
+    /// and the bands calibrated at: the record amplitude nearest the middle of
+    /// `heave_amplitude` (the larger of two as near).
+    pub heave_reference_amplitude: f64,
+    /// The same of pitch (rad).
+    pub pitch_reference_amplitude: f64,
 }
 
 /// How the derivative bands were calibrated (see `POST /models/{id}/derivatives`).
@@ -141,14 +147,14 @@ pub struct BandSummary {
     pub conformal: bool,
     /// Each derivative's half-width relative to its component's transfer-function
     /// magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
-    /// the middle of the trained amplitudes, over the middle 70 % of the trained reduced
+    /// the reference amplitudes, over the middle 70 % of the trained reduced
     /// velocities (towards their ends the bands widen, to 1.5x at the ends). With fewer
     /// than 9 held-out groups a component's two coefficients share one width.
     pub relative_half_width: DerivativeWidths,
-    /// The same at each amplitude the bands are calibrated at: the lowest, the middle and
+    /// The same at each amplitude the bands are calibrated at: the lowest, the reference and
     /// the highest trained ones of both motions (a band asked between two comes from
     /// them); empty for a model stored before they were (its bands are scaled from the
-    /// middle's).
+    /// reference's).
     pub by_amplitude: Vec<BandWidthsAt>,
 }
 
@@ -304,6 +310,8 @@ impl ModelSummary {
                 ],
                 heave_amplitude: h.amplitude,
                 pitch_amplitude: p.amplitude,
+                heave_reference_amplitude: h.reference_amplitude,
+                pitch_reference_amplitude: p.reference_amplitude,
             },
             training_seconds: sm.training_seconds,
             seed: sm.seed,
@@ -320,8 +328,8 @@ impl ModelSummary {
                     relative_half_width: widths(ch.scale, cp.scale),
                     by_amplitude: match (ch.ends, cp.ends) {
                         (Some([hl, hh]), Some([pl, ph])) => {
-                            let middle = ((ch.amplitude, ch.scale), (cp.amplitude, cp.scale));
-                            [(hl, pl), middle, (hh, ph)]
+                            let reference = ((ch.amplitude, ch.scale), (cp.amplitude, cp.scale));
+                            [(hl, pl), reference, (hh, ph)]
                                 .map(|((h, hs), (a, ps))| BandWidthsAt {
                                     heave_amplitude: h,
                                     pitch_amplitude: a,

@@ -1,4 +1,4 @@
-//! Versions 4-7. Version 4: the training facts and each motion's domain at the top,
+//! Versions 4-9. Version 4: the training facts and each motion's domain at the top,
 //! the networks under the form tag (an ensemble per motion, or one on both motions), the
 //! bands' calibration of both motions. Version 5: version 4 followed by the networks'
 //! hidden features, which every network of a model shares. Version 6 (written for a
@@ -7,59 +7,31 @@
 //! selected on the forces' MSE. Version 7: version 6 followed by the lag states' poles
 //! (written only for a model that has them). Version 8: version 7 followed by each
 //! motion's band calibration at its lowest and highest trained amplitudes (written only
-//! for a model that has them).
+//! for a model that has them). Version 9: version 7 followed by version 8's ends if any
+//! and each motion's reference amplitude (written only for a model whose reference is
+//! not the middle of its trained amplitudes, which older versions take it to be).
 
-use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members};
+use super::tags::{CriterionV6, FeaturesV5};
+use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members, middle};
 use crate::aero::calibration::Calibration;
 use crate::aero::memory::Memory;
 use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
 use crate::elm::hidden::Features;
-use crate::elm::probe::Criterion;
 use crate::elm::select::SelectionReport;
 use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
-/// The newest format version, which [`encode`] writes for a model whose bands are
-/// calibrated at the ends of the trained amplitudes (otherwise version 7 for a model with
-/// lag states, version 6 for a memoryless one: what earlier releases read).
-pub const CURRENT_VERSION: u32 = 8;
-
-#[derive(Serialize, Deserialize)]
-enum FeaturesV5 {
-    Plain,
-    Homogeneous,
-}
-
-impl From<Features> for FeaturesV5 {
-    fn from(f: Features) -> Self {
-        match f {
-            Features::Plain => FeaturesV5::Plain,
-            Features::Homogeneous => FeaturesV5::Homogeneous,
-        }
-    }
-}
-
-impl From<FeaturesV5> for Features {
-    fn from(f: FeaturesV5) -> Self {
-        match f {
-            FeaturesV5::Plain => Features::Plain,
-            FeaturesV5::Homogeneous => Features::Homogeneous,
-        }
-    }
-}
+/// The newest format version, which [`encode`] writes for a model whose reference
+/// amplitudes are not the middle of its trained ones (otherwise version 8 for a model
+/// whose bands are calibrated at the ends of the trained amplitudes, 7 for a model with
+/// lag states, 6 for a memoryless one: what earlier releases read).
+pub const CURRENT_VERSION: u32 = 9;
 
 #[derive(Serialize, Deserialize)]
 struct FileV5 {
     file: FileV4,
     features: FeaturesV5,
-}
-
-#[derive(Serialize, Deserialize, Clone, Copy)]
-enum CriterionV6 {
-    Mse,
-    Probe,
-    Sum,
 }
 
 /// What version 6 adds to a network's selection.
@@ -95,24 +67,13 @@ struct FileV8 {
     ends: [EndsV8; 2],
 }
 
-impl From<Criterion> for CriterionV6 {
-    fn from(c: Criterion) -> Self {
-        match c {
-            Criterion::Mse => CriterionV6::Mse,
-            Criterion::Probe => CriterionV6::Probe,
-            Criterion::Sum => CriterionV6::Sum,
-        }
-    }
-}
-
-impl From<CriterionV6> for Criterion {
-    fn from(c: CriterionV6) -> Self {
-        match c {
-            CriterionV6::Mse => Criterion::Mse,
-            CriterionV6::Probe => Criterion::Probe,
-            CriterionV6::Sum => Criterion::Sum,
-        }
-    }
+#[derive(Serialize, Deserialize)]
+struct FileV9 {
+    file: FileV7,
+    /// As version 8's, absent for a model without them.
+    ends: Option<[EndsV8; 2]>,
+    /// Heave's (m), then pitch's (rad) reference amplitude.
+    reference: [f64; 2],
 }
 
 /// Puts a version-6 file's selection parts back into the decoded networks.
@@ -150,6 +111,10 @@ struct MotionDomainV4 {
     amplitude: [f64; 2],
     amplitude_nondimensional: [f64; 2],
     mean_wind_speed: f64,
+    /// Not in the file: the middle of `amplitude` until a version-9 file's reference
+    /// replaces it.
+    #[serde(skip, default)]
+    reference: Option<f64>,
 }
 
 /// An ensemble and its training facts.
@@ -239,30 +204,29 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
         selections,
     };
     let ends = (sm.calibration.as_ref()).and_then(|c| Some([c.heave.ends?, c.pitch.ends?]));
-    match (sm.memory.poles(), ends) {
-        ([], None) => format::encode(6, &file),
-        (poles, None) => format::encode(
-            7,
-            &FileV7 {
-                file,
-                lag_poles: poles.to_vec(),
-            },
-        ),
-        (poles, Some(ends)) => format::encode(
-            CURRENT_VERSION,
-            &FileV8 {
-                file: FileV7 {
-                    file,
-                    lag_poles: poles.to_vec(),
-                },
-                ends,
-            },
-        ),
+    let reference = [&sm.heave, &sm.pitch].map(|d| d.reference_amplitude);
+    let file = FileV7 {
+        file,
+        lag_poles: sm.memory.poles().to_vec(),
+    };
+    if reference != [&sm.heave, &sm.pitch].map(|d| middle(d.amplitude)) {
+        let file = FileV9 {
+            file,
+            ends,
+            reference,
+        };
+        return format::encode(CURRENT_VERSION, &file);
+    }
+    match (file.lag_poles.is_empty(), ends) {
+        (true, None) => format::encode(6, &file.file),
+        (false, None) => format::encode(7, &file),
+        (_, Some(ends)) => format::encode(8, &FileV8 { file, ends }),
     }
 }
 
-/// A version-4 to 8 payload.
+/// A version-4 to 9 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
+    let mut reference = None;
     let (v7, ends) = match version {
         4 => {
             let file = format::decode_payload::<FileV4>(payload)?;
@@ -281,16 +245,26 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             let v7: FileV7 = format::decode_payload(payload)?;
             ((v7.file.file, Some(v7.file.selections), v7.lag_poles), None)
         }
-        _ => {
+        8 => {
             let v8: FileV8 = format::decode_payload(payload)?;
             let v7 = v8.file;
             let parts = (v7.file.file, Some(v7.file.selections), v7.lag_poles);
             (parts, Some(v8.ends))
         }
+        _ => {
+            let v9: FileV9 = format::decode_payload(payload)?;
+            reference = Some(v9.reference);
+            let v7 = v9.file;
+            let parts = (v7.file.file, Some(v7.file.selections), v7.lag_poles);
+            (parts, v9.ends)
+        }
     };
     let (v5, selections, poles) = v7;
     let memory = Memory::new(poles).map_err(|e| FormatError::Decode(e.to_string()))?;
-    let (f, features) = (v5.file, Features::from(v5.features));
+    let (mut f, features) = (v5.file, Features::from(v5.features));
+    if let Some([h, p]) = reference {
+        (f.heave.reference, f.pitch.reference) = (Some(h), Some(p));
+    }
     let w = memory.width();
     let mut form = match f.form {
         FormV4::Superposed { heave, pitch } => Form::Superposed {
@@ -370,6 +344,7 @@ impl From<&MotionDomain> for MotionDomainV4 {
             amplitude: d.amplitude,
             amplitude_nondimensional: d.amplitude_nondimensional,
             mean_wind_speed: d.mean_wind_speed,
+            reference: Some(d.reference_amplitude),
         }
     }
 }
@@ -380,6 +355,7 @@ impl From<MotionDomainV4> for MotionDomain {
             reduced_velocity: d.reduced_velocity,
             amplitude: d.amplitude,
             amplitude_nondimensional: d.amplitude_nondimensional,
+            reference_amplitude: d.reference.unwrap_or_else(|| middle(d.amplitude)),
             mean_wind_speed: d.mean_wind_speed,
         }
     }

@@ -26,6 +26,10 @@
 //!   highest trained amplitudes; versions 1-7 load calibrated at the middle one only.
 //!   `current` writes it only for a model that has them (every model trained with a
 //!   selection since 2026-12-21), 6 or 7 otherwise.
+//! - Version 9 is version 7 followed by the optional ends of version 8 and each motion's
+//!   reference amplitude ([`MotionDomain::reference_amplitude`]); versions 1-8 load with
+//!   the middle of the trained amplitudes as the reference, where their bands were
+//!   calibrated. `current` writes it only for a model whose reference is not the middle.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -41,6 +45,7 @@ use serde::{Deserialize, Serialize};
 
 mod current;
 mod parts;
+mod tags;
 
 pub use current::{CURRENT_VERSION, encode};
 
@@ -278,7 +283,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4..=8 => current::decode(version, payload),
+        4..=9 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }
@@ -294,6 +299,12 @@ fn members(m: Vec<ElmV1>, features: Features) -> Result<Vec<Elm>, FormatError> {
     m.into_iter().map(|e| e.into_elm(features)).collect()
 }
 
+/// The reference amplitude of a file from before version 9: the middle of the trained
+/// amplitudes `[lo, hi]`, where its bands were calibrated and its derivatives read.
+fn middle([lo, hi]: [f64; 2]) -> f64 {
+    0.5 * (lo + hi)
+}
+
 /// Splits a version-1 domain into the domain and the network's feature bounds.
 fn old_motion(
     members: Vec<Elm>,
@@ -307,6 +318,7 @@ fn old_motion(
             reduced_velocity: d.reduced_velocity,
             amplitude: d.amplitude,
             amplitude_nondimensional: d.amplitude_nondimensional,
+            reference_amplitude: middle(d.amplitude),
             mean_wind_speed: d.mean_wind_speed,
         },
         networks: Networks {
