@@ -29,7 +29,13 @@ const PALETTE: [RGBColor; 10] = [
 ];
 /// Width of the legend strip beside the grid.
 const STRIP: u32 = 190;
-const MARK: RGBColor = RGBColor(0, 0, 0);
+/// The colours of a panel's vertical markers: the first, then every further one.
+const MARKS: [RGBColor; 2] = [RGBColor(0, 0, 0), RGBColor(140, 140, 140)];
+
+/// The colour of a panel's `i`-th marker.
+fn mark(i: usize) -> RGBColor {
+    MARKS[i.min(MARKS.len() - 1)]
+}
 
 /// Drawing failed (plotters reports its backend's errors as text).
 #[derive(Debug, thiserror::Error)]
@@ -90,8 +96,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// A band under the curves.
     pub band: Option<Band>,
-    /// A vertical line (e.g. U_cr), with its label.
-    pub marker: Option<(f64, String)>,
+    /// Vertical lines (e.g. U_cr, then the static divergence), each with its label: the
+    /// first black, the others grey.
+    pub markers: Vec<(f64, String)>,
     /// A shaded vertical span (e.g. U_cr's interval), with its label.
     pub span: Option<([f64; 2], String)>,
     /// Lines of text in the panel's top left corner (metric values).
@@ -137,7 +144,7 @@ fn ranges(p: &Panel) -> (Range<f64>, Range<f64>) {
         .iter()
         .flat_map(|b| b.lower.iter().chain(&b.upper).copied());
     let marks = p
-        .marker
+        .markers
         .iter()
         .map(|m| m.0)
         .chain(p.span.iter().flat_map(|s| s.0));
@@ -226,8 +233,8 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, p: &Panel) -> Result<()
         let polygon = Polygon::new(outline, BAND_FILL.filled());
         chart.draw_series(std::iter::once(polygon)).map_err(err)?;
     }
-    if let Some((u, _)) = &p.marker {
-        let line = LineSeries::new([(*u, yr.start), (*u, yr.end)], MARK.stroke_width(1));
+    for (i, (u, _)) in p.markers.iter().enumerate() {
+        let line = LineSeries::new([(*u, yr.start), (*u, yr.end)], mark(i).stroke_width(1));
         chart.draw_series(line).map_err(err)?;
     }
     for s in &p.series {
@@ -256,10 +263,8 @@ fn entries(p: &Panel) -> impl Iterator<Item = (&str, Key)> {
         .band
         .iter()
         .map(|b| (b.label.as_str(), Key::Fill(BAND_FILL.filled())));
-    let marker = p
-        .marker
-        .iter()
-        .map(|m| (m.1.as_str(), Key::Line(MARK.stroke_width(1))));
+    let marker = (p.markers.iter().enumerate())
+        .map(|(i, m)| (m.1.as_str(), Key::Line(mark(i).stroke_width(1))));
     let series = p.series.iter().map(|s| (s.label.as_str(), key(s.look)));
     span.chain(band).chain(marker).chain(series)
 }

@@ -96,6 +96,29 @@ fn a_table_without_flutter_answers_its_divergence() {
     assert_eq!(st, 200, "{r}");
     assert!(divergence(&r) > 91.0, "{r}");
     assert!(!r["warnings"].to_string().contains("divergence"), "{r}");
+    // Its V-f / V-g figure marks U_cr and, when the diagram reaches it, the divergence
+    // too (beyond the plotted speeds the answer alone gives it).
+    let u_div = divergence(&r);
+    for (speeds, both) in [
+        (vec![60.0, 70.0, 80.0, 85.0], false),
+        (vec![60.0, 80.0, 100.0], true),
+    ] {
+        let mut body = body.clone();
+        body["diagram"] = json!({"wind_speeds": speeds});
+        let (st, ct, svg) = s.call(
+            "POST",
+            "/flutter",
+            Some(&body.to_string()),
+            &[
+                ("content-type", "application/json"),
+                ("accept", "image/svg+xml"),
+            ],
+        );
+        assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{svg}");
+        assert!(svg.contains("U_cr = 79.08 m/s"), "{svg}");
+        let marked = svg.contains(&format!("static divergence {u_div:.2} m/s"));
+        assert_eq!(marked, both, "{speeds:?}: {svg}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

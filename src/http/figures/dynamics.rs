@@ -6,12 +6,20 @@ use crate::plot::{Band, Figure, Look, Panel, Series};
 
 /// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g
 /// diagram) or, for a search, the evaluated growth rates and frequencies; U_cr marked and
-/// its interval shaded (without flutter, the static divergence marked).
+/// its interval shaded, and the static divergence marked when there is no U_cr or it lies
+/// among the plotted wind speeds (beyond them it would squeeze the curves into a corner;
+/// the answer gives it either way).
 pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
-    let marker = (r
-        .critical_wind_speed
-        .map(|u| (u, format!("U_cr = {u:.2} m/s"))))
-    .or_else(|| (r.divergence_wind_speed).map(|u| (u, format!("static divergence {u:.2} m/s"))));
+    let plotted = match &r.diagram {
+        Some(d) => d.wind_speeds.clone(),
+        None => r.iterations.iter().map(|i| i.wind_speed).collect(),
+    };
+    let within = |u: f64| plotted.iter().any(|&w| w >= u) && plotted.iter().any(|&w| w <= u);
+    let critical = (r.critical_wind_speed).map(|u| (u, format!("U_cr = {u:.2} m/s")));
+    let divergence = (r.divergence_wind_speed)
+        .filter(|&u| critical.is_none() || within(u))
+        .map(|u| (u, format!("static divergence {u:.2} m/s")));
+    let markers: Vec<(f64, String)> = critical.into_iter().chain(divergence).collect();
     let span = r
         .critical_wind_speed_interval
         .map(|i| (i, format!("90 % interval [{:.2}, {:.2}]", i[0], i[1])));
@@ -20,7 +28,7 @@ pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
         x_label: "U (m/s)".into(),
         y_label: y_label.into(),
         series,
-        marker: marker.clone(),
+        markers: markers.clone(),
         span: span.clone(),
         legend,
         ..Panel::default()
