@@ -2,21 +2,22 @@
 //!
 //! For each fold of the grouped cross-validation, the ensemble the model deploys (each
 //! member's cell and seed) is fitted without the fold's groups, and its derivatives (the
-//! members' mean) at each held-out group's
-//! reduced velocity and at the reference amplitude a_ref, the trained one nearest the
-//! middle of the trained ones ([`MotionDomain::reference_amplitude`]), are compared with what the group's records say there: each record's own
-//! least-squares fit of Scanlan's model, interpolated linearly in amplitude between the
-//! two records around a_ref (exact for a linear section, second order in their gap for a
-//! saturated one). The comparison measures what a user gets between records (bias of the
-//! regularisation and variance of the seed together; the seed spread alone misses the
-//! bias). Like is compared with like: one fit pooling all of a group's amplitudes, the
-//! first form of this score, counted a saturated section's genuine amplitude dependence
-//! as error (bands 33-88x the error on the non-linear plate, 6-9x now; BENCHMARKS).
-//! Scoring every record at its own amplitude instead, tried too, made the linear study's
-//! bands 5 % narrower but let six of 30 samplings fall below 85 % coverage (one here): a
-//! network can be right at the amplitudes it learnt and wrong between them, at the
-//! middle of the trained amplitudes, where a_ref and the default reading were until
-//! 2026-12-24 (now a trained amplitude, where the models are better still).
+//! members' mean) at each held-out group's reduced velocity and at the reference
+//! amplitude a_ref, the trained one nearest the middle of the trained ones
+//! ([`MotionDomain::reference_amplitude`]), are compared with what the group's records
+//! say there: each record's own least-squares fit of Scanlan's model, interpolated
+//! linearly in amplitude between the two records around a_ref (exact for a linear
+//! section, second order in their gap for a saturated one). The comparison measures what
+//! a user gets between records (bias of the regularisation and variance of the seed
+//! together; the seed spread alone misses the bias). Like is compared with like: one fit
+//! pooling all of a group's amplitudes, the first form of this score, counted a saturated
+//! section's genuine amplitude dependence as error (bands 33-88x the error on the
+//! non-linear plate, 6-9x now; BENCHMARKS). Scoring every record at its own amplitude
+//! instead, tried too, made the linear study's bands 5 % narrower but let six of 30
+//! samplings fall below 85 % coverage (one here): a network can be right at the
+//! amplitudes it learnt and wrong between them, at the middle of the trained amplitudes,
+//! where a_ref and the default reading were until 2026-12-24 (now a trained amplitude,
+//! where the models are better still).
 //!
 //! Scores are relative to the magnitude of the component's transfer function,
 //! |c_v + i c_d| for its velocity and displacement coefficients (H1 and H4 for C_Lh, ...):

@@ -120,10 +120,11 @@ pub fn reads_at_reference(model: &SectionModel, opts: &SimulationOptions) -> boo
 /// The start of a flutter run: the pitch ([`SimulationOptions::initial_fraction`]) and,
 /// in a mode's shape, the heave with it; for a superposed model, each motion's gain. At
 /// the reference ([`reads_at_reference`]) each motion is read at its reference amplitude
-/// ([`crate::aero::model::MotionDomain::reference_amplitude`]); otherwise the pitch and heave are scaled down together if that heave
-/// exceeds `HEAVE_START_CAP` of the largest trained heave, and each motion is read at its
-/// [`reading_gain`]. (A coupled model's network reads both motions at once, and the
-/// coupling would not survive scaling them apart: it is read as it is, gains 1.)
+/// ([`crate::aero::model::MotionDomain::reference_amplitude`]); otherwise the pitch and
+/// heave are scaled down together if that heave exceeds `HEAVE_START_CAP` of the largest
+/// trained heave, and each motion is read at its [`reading_gain`]. (A coupled model's
+/// network reads both motions at once, and the coupling would not survive scaling them
+/// apart: it is read as it is, gains 1.)
 pub fn initial_state(model: &SectionModel, opts: &SimulationOptions) -> Start {
     let h_max = model.heave.amplitude[1];
     let a0 = asked_pitch(model, opts);

@@ -264,9 +264,9 @@ pub fn flutter_grid(model: &SectionModel) -> Vec<f64> {
         .collect()
 }
 
-/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to each
-/// motion's reference amplitude ([`crate::aero::model::MotionDomain::reference_amplitude`]). `ctl` is polled (and told the progress) between
-/// reduced velocities.
+/// Extracts H1..H4, A1..A4 at each reduced velocity. Amplitudes default to each motion's
+/// reference amplitude ([`crate::aero::model::MotionDomain::reference_amplitude`]). `ctl`
+/// is polled (and told the progress) between reduced velocities.
 pub fn extract(
     model: &SectionModel,
     reduced_velocities: &[f64],
