@@ -62,16 +62,7 @@ fn a_table_without_flutter_answers_its_divergence() {
         "{r}"
     );
     // Its plot marks the divergence where there is no U_cr to mark.
-    let (st, ct, svg) = s.call(
-        "POST",
-        "/flutter",
-        Some(&body.to_string()),
-        &[
-            ("content-type", "application/json"),
-            ("accept", "image/svg+xml"),
-        ],
-    );
-    assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{svg}");
+    let svg = s.svg("POST", "/flutter", &body);
     assert!(svg.contains("static divergence 34.42 m/s"), "{svg}");
     // The same structure in modal form (the p-k solver loses the torsion mode there).
     let modal = json!({"nodes": [0.0, 1.0], "modes": [
@@ -105,16 +96,7 @@ fn a_table_without_flutter_answers_its_divergence() {
     ] {
         let mut body = body.clone();
         body["diagram"] = json!({"wind_speeds": speeds});
-        let (st, ct, svg) = s.call(
-            "POST",
-            "/flutter",
-            Some(&body.to_string()),
-            &[
-                ("content-type", "application/json"),
-                ("accept", "image/svg+xml"),
-            ],
-        );
-        assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{svg}");
+        let svg = s.svg("POST", "/flutter", &body);
         assert!(svg.contains("U_cr = 79.08 m/s"), "{svg}");
         let marked = svg.contains(&format!("static divergence {u_div:.2} m/s"));
         assert_eq!(marked, both, "{speeds:?}: {svg}");

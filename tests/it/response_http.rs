@@ -66,16 +66,7 @@ fn responses_and_limit_cycles_of_the_bundled_model() {
     );
 
     // The plot: four panels against time.
-    let (st, ct, svg) = s.call(
-        "POST",
-        "/models/flat-plate/response",
-        Some(&body.to_string()),
-        &[
-            ("content-type", "application/json"),
-            ("accept", "image/svg+xml"),
-        ],
-    );
-    assert_eq!((st, ct.as_str()), (200, "image/svg+xml"));
+    let svg = s.svg("POST", "/models/flat-plate/response", &body);
     let doc = roxmltree::Document::parse(&svg).expect("valid XML");
     let texts: Vec<&str> = doc
         .descendants()

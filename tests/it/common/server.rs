@@ -210,4 +210,20 @@ impl Client {
         );
         (s, serde_json::from_str(&text).unwrap_or(Value::Null))
     }
+
+    /// A JSON request asking for a figure: its SVG, after checking that the answer is
+    /// one (200, `image/svg+xml`).
+    pub fn svg(&self, method: &str, path: &str, body: &Value) -> String {
+        let (st, ct, svg) = self.call(
+            method,
+            path,
+            Some(&body.to_string()),
+            &[
+                ("content-type", "application/json"),
+                ("accept", "image/svg+xml"),
+            ],
+        );
+        assert_eq!((st, ct.as_str()), (200, "image/svg+xml"), "{path}: {svg}");
+        svg
+    }
 }
