@@ -111,10 +111,6 @@ struct MotionDomainV4 {
     amplitude: [f64; 2],
     amplitude_nondimensional: [f64; 2],
     mean_wind_speed: f64,
-    /// Not in the file: the middle of `amplitude` until a version-9 file's reference
-    /// replaces it.
-    #[serde(skip, default)]
-    reference: Option<f64>,
 }
 
 /// An ensemble and its training facts.
@@ -261,9 +257,10 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
     };
     let (v5, selections, poles) = v7;
     let memory = Memory::new(poles).map_err(|e| FormatError::Decode(e.to_string()))?;
-    let (mut f, features) = (v5.file, Features::from(v5.features));
+    let (f, features) = (v5.file, Features::from(v5.features));
+    let (mut heave, mut pitch): (MotionDomain, MotionDomain) = (f.heave.into(), f.pitch.into());
     if let Some([h, p]) = reference {
-        (f.heave.reference, f.pitch.reference) = (Some(h), Some(p));
+        (heave.reference_amplitude, pitch.reference_amplitude) = (h, p);
     }
     let w = memory.width();
     let mut form = match f.form {
@@ -282,8 +279,8 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
         created_at: f.created_at,
         model: SectionModel {
             section: f.section.into(),
-            heave: f.heave.into(),
-            pitch: f.pitch.into(),
+            heave,
+            pitch,
             form,
             memory,
             calibration: match (f.calibration, ends) {
@@ -344,7 +341,6 @@ impl From<&MotionDomain> for MotionDomainV4 {
             amplitude: d.amplitude,
             amplitude_nondimensional: d.amplitude_nondimensional,
             mean_wind_speed: d.mean_wind_speed,
-            reference: Some(d.reference_amplitude),
         }
     }
 }
@@ -355,7 +351,8 @@ impl From<MotionDomainV4> for MotionDomain {
             reduced_velocity: d.reduced_velocity,
             amplitude: d.amplitude,
             amplitude_nondimensional: d.amplitude_nondimensional,
-            reference_amplitude: d.reference.unwrap_or_else(|| middle(d.amplitude)),
+            // Versions 4-8 read at the middle; `decode` sets a version-9 file's own.
+            reference_amplitude: middle(d.amplitude),
             mean_wind_speed: d.mean_wind_speed,
         }
     }
