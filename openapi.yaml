@@ -1653,7 +1653,8 @@ components:
           format: double
           description: |-
             Heave amplitude (m), in [1e-6 B, B]; default: the model's reference amplitude (the
-            trained one nearest the middle of the range).
+            trained one nearest the middle of the range among those recorded at the most
+            reduced velocities).
         pitch_amplitude:
           type:
           - number
@@ -2618,18 +2619,17 @@ components:
           - 'null'
           format: double
           description: |-
-            Time domain: the initial pitch displacement (rad) of every run, at most the
-            largest trained pitch amplitude; default the reference pitch amplitude (the
-            trained one nearest the middle of the trained pitch amplitudes). Each run starts
-            in the shape of the frequency-domain flutter mode of the model's derivatives
-            (heave in its ratio and phase to the pitch), or from pitch alone when the
-            frequency domain finds no flutter. By default a superposed model's runs read each
-            motion where the frequency domain reads its derivatives, its reference amplitude,
-            their forces scaled linearly, so both methods answer at the same amplitudes;
-            given, each motion is read at its own amplitude (the pitch lowered if the mode's
-            heave would exceed 90 % of the largest trained heave; a motion outside its trained
-            amplitudes at the nearest). For an amplitude-dependent (non-linear) section the
-            onset found depends on it: a small one gives the linear onset (see also
+            Time domain: the initial pitch displacement (rad) of every run, at most the largest
+            trained pitch amplitude; default the reference pitch amplitude (listed in the
+            model's `domain`). Each run starts in the shape of the frequency-domain flutter mode
+            of the model's derivatives (heave in its ratio and phase to the pitch), or from
+            pitch alone when the frequency domain finds no flutter. By default a superposed
+            model's runs read each motion where the frequency domain reads its derivatives, its
+            reference amplitude, their forces scaled linearly, so both methods answer at the
+            same amplitudes; given, each motion is read at its own amplitude (the pitch lowered
+            if the mode's heave would exceed 90 % of the largest trained heave; a motion outside
+            its trained amplitudes at the nearest). For an amplitude-dependent (non-linear)
+            section the onset found depends on it: a small one gives the linear onset (see also
             `/models/{id}/limit-cycles`).
         method:
           oneOf:
@@ -3634,8 +3634,8 @@ components:
               format: double
           description: |-
             The held-out groups' derivative error, mean over folds, `[neuron][lambda]`: the
-            squared error of the component's two derivatives at the reference amplitude (the
-            trained one nearest the middle), relative to its magnitude, averaged over the
+            squared error of the component's two derivatives at the reference amplitude
+            (listed in the model's `domain`), relative to its magnitude, averaged over the
             fold's groups (the `derivatives` criterion). Absent when no group could be scored,
             and for models trained before it was measured.
         mean_mse:
@@ -3818,7 +3818,8 @@ components:
           description: |-
             The heave amplitude (m) derivatives and flutter answers are read at by default,
             and the bands calibrated at: the record amplitude nearest the middle of
-            `heave_amplitude` (the larger of two as near).
+            `heave_amplitude` (the larger of two as near) among those recorded at the most
+            reduced velocities (at least half as many as the best-covered amplitude).
         pitch_amplitude:
           type: array
           items:

@@ -3,7 +3,7 @@
 //! For each fold of the grouped cross-validation, the ensemble the model deploys (each
 //! member's cell and seed) is fitted without the fold's groups, and its derivatives (the
 //! members' mean) at each held-out group's reduced velocity and at the reference
-//! amplitude a_ref, the trained one nearest the middle of the trained ones
+//! amplitude a_ref, a trained one near the middle of the trained ones
 //! ([`MotionDomain::reference_amplitude`]), are compared with what the group's records
 //! say there: each record's own least-squares fit of Scanlan's model, interpolated
 //! linearly in amplitude between the two records around a_ref (exact for a linear

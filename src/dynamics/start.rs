@@ -208,7 +208,7 @@ pub fn describe_start(model: &SectionModel, opts: &SimulationOptions) -> String 
         } else if start.gains[k] != 1.0 && reads_at_reference(model, opts) {
             let at = amplitude * start.gains[k];
             read.push_str(&format!(
-                "; its {} amplitude in the mode, {amplitude:.4} {unit}, is read at {at:.4} {unit}, its reference amplitude (the trained one nearest the middle of [{lo:.4}, {hi:.4}] {unit}), where the frequency domain reads its derivatives, its forces scaled linearly in amplitude",
+                "; its {} amplitude in the mode, {amplitude:.4} {unit}, is read at {at:.4} {unit}, its reference amplitude (the trained one nearest the middle of [{lo:.4}, {hi:.4}] {unit} among those recorded at the most reduced velocities), where the frequency domain reads its derivatives, its forces scaled linearly in amplitude",
                 m.name()
             ));
         } else if start.gains[k] != 1.0 {

@@ -29,7 +29,8 @@ pub struct SimulationOptions {
     /// Simulated duration in heave periods (upper bound; runs usually stop earlier).
     pub heave_periods: f64,
     /// Initial pitch displacement as a fraction of the largest trained pitch amplitude;
-    /// default (`None`) the reference amplitude (the trained one nearest the middle), where
+    /// default (`None`) the reference amplitude (the trained one nearest the middle among
+    /// those recorded at the most reduced velocities), where
     /// the derivatives and their bands are read. (With a start from pitch alone the middle
     /// of the trained amplitudes, the reference until 2026-12-24, was no better than
     /// half the largest in the sampling study; in the flutter mode's shape it is: the

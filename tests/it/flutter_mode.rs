@@ -161,7 +161,7 @@ fn a_start_whose_heave_would_leave_the_trained_heave_is_lowered() {
     assert!(
         !said.contains("lowered")
             && said.contains(&format!(
-                "is read at {h_mid:.4} m, its reference amplitude (the trained one nearest the middle"
+                "is read at {h_mid:.4} m, its reference amplitude (the trained one nearest the middle of"
             )),
         "{said}"
     );

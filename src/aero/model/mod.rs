@@ -10,8 +10,10 @@ use crate::elm::hidden::Features;
 use crate::elm::{Elm, Scratch, SelectionReport};
 
 mod predict;
+mod reference;
 
 pub use predict::{Components, Prediction, PredictionInput};
+pub use reference::{RecordLevel, reference_amplitude};
 
 /// Where a motion was trained (the records that move in it): what it may be asked
 /// without extrapolating.
@@ -25,7 +27,8 @@ pub struct MotionDomain {
     /// Non-dimensional amplitudes (h/B or a), [lo, hi].
     pub amplitude_nondimensional: [f64; 2],
     /// The reference amplitude a_ref (m or rad): the record amplitude nearest the middle of
-    /// `amplitude` ([`reference_amplitude`]). Derivatives and flutter answers are read
+    /// `amplitude` among those recorded at the most reduced velocities
+    /// ([`reference_amplitude`]). Derivatives and flutter answers are read
     /// there by default, and the bands and the selection's derivative probe are
     /// calibrated there.
     pub reference_amplitude: f64,
@@ -40,40 +43,6 @@ impl MotionDomain {
             0.0 => self.reference_amplitude,
             hi => self.reference_amplitude * self.amplitude_nondimensional[1] / hi,
         }
-    }
-}
-
-/// The reference amplitude of records of `amplitudes` (not empty): the one nearest the
-/// middle of their range, the larger of two as near (its records carry the same force
-/// error over a larger motion; with two amplitudes both are as near). The middle itself,
-/// where the default read until 2026-12-24, often lies between records, in a gap: a
-/// network can be right at the amplitudes it learnt and wrong between them. In the
-/// sampling study (both seeds, noise-free, retrained) the 90th percentile of the
-/// per-sampling largest transfer-function error fell from 3.07 and 3.57 % to 0.80 and
-/// 1.49 %, the largest U_cr error from 1.21 and 1.03 % to 0.42 and 0.36 % (BENCHMARKS.md,
-/// "Reading at a trained amplitude").
-pub fn reference_amplitude(amplitudes: &[f64]) -> f64 {
-    let (lo, hi) = amplitudes
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
-            (l.min(a), h.max(a))
-        });
-    let middle = 0.5 * (lo + hi);
-    let tie = 1e-9 * hi.abs();
-    let nearest = amplitudes.iter().copied().fold(lo, |best, a| {
-        let (d, db) = ((a - middle).abs(), (best - middle).abs());
-        if d < db - tie || (d <= db + tie && a > best) {
-            a
-        } else {
-            best
-        }
-    });
-    // A record on the middle to rounding (evenly spaced amplitudes) is read at the middle
-    // itself: the same amplitude, to the bit, as before the reference was a record's.
-    if (nearest - middle).abs() <= tie {
-        middle
-    } else {
-        nearest
     }
 }
 
@@ -291,22 +260,5 @@ impl SectionModel {
              (train with plain features for arbitrary motion)"
                 .to_string()
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::reference_amplitude;
-
-    #[test]
-    fn the_reference_is_the_record_amplitude_nearest_the_middle_the_larger_of_two() {
-        // Middle 2.03: 3.0 is nearer than 0.98.
-        assert_eq!(reference_amplitude(&[3.07, 0.98, 3.0]), 3.0);
-        // Two amplitudes (and repeats of them) are always as near: the larger.
-        assert_eq!(reference_amplitude(&[0.53, 2.07, 0.53]), 2.07);
-        // An amplitude on the middle to rounding is the middle; one amplitude is itself.
-        let mid = 0.5 * (0.31 + 0.93);
-        assert_eq!(reference_amplitude(&[0.31, mid * (1.0 + 1e-15), 0.93]), mid);
-        assert_eq!(reference_amplitude(&[0.4]), 0.4);
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::aero::error::AeroError;
 use crate::aero::memory::{Memory, history_inputs};
-use crate::aero::model::{MotionDomain, reference_amplitude};
+use crate::aero::model::{MotionDomain, RecordLevel, reference_amplitude};
 use crate::aero::records::{Motion, Record, RecordKind, Sampling, Section};
 use faer::Mat;
 use std::f64::consts::PI;
@@ -156,6 +156,7 @@ pub fn motion_domain(
     let b = section.width;
     let mut vr = [f64::INFINITY, f64::NEG_INFINITY];
     let mut amplitudes = Vec::new();
+    let mut levels = Vec::new();
     let mut u_sum = 0.0;
     for (index, r) in records.iter().enumerate() {
         if !r.kind.moves(motion) {
@@ -170,6 +171,10 @@ pub fn motion_domain(
         let v = r.wind_speed / (r.frequency * b);
         vr = [vr[0].min(v), vr[1].max(v)];
         amplitudes.push(a);
+        levels.push(RecordLevel {
+            amplitude: a,
+            reduced_velocity: v,
+        });
         u_sum += r.wind_speed;
     }
     if amplitudes.is_empty() {
@@ -191,7 +196,7 @@ pub fn motion_domain(
         reduced_velocity: vr,
         amplitude: amp,
         amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
-        reference_amplitude: reference_amplitude(&amplitudes),
+        reference_amplitude: reference_amplitude(&levels),
         mean_wind_speed: u_sum / amplitudes.len() as f64,
     })
 }
@@ -235,5 +240,38 @@ mod tests {
         for a in d.amplitude.into_iter().chain(d.amplitude_nondimensional) {
             assert!((a / amp - 1.0).abs() < 1e-12, "{a} vs {amp}");
         }
+    }
+
+    /// A spot check at a larger amplitude, at one of the campaign's reduced velocities,
+    /// is trained but not where the model is read (`reference_amplitude`).
+    #[test]
+    fn the_reference_amplitude_is_one_recorded_at_most_reduced_velocities() {
+        let section = study_section();
+        let record = |i: usize, v: f64, degrees: f64| {
+            let input = Harmonic {
+                motion: Motion::Pitch,
+                width: section.width,
+                wind_speed: 40.0,
+                reduced_velocity: v,
+                amplitude: degrees.to_radians(),
+                points_per_cycle: 20,
+                cycles: 1,
+                phase: 0.0,
+            }
+            .record();
+            input.validate(i, &section).unwrap()
+        };
+        let mut records: Vec<Record> = (0..5)
+            .map(|i| record(i, 4.0 + 2.0 * i as f64, 1.0))
+            .collect();
+        records.push(record(5, 8.0, 3.0));
+        let d = motion_domain(&section, &records, Motion::Pitch, &Sampling::default()).unwrap();
+        let near = |a: f64, degrees: f64| (a / degrees.to_radians() - 1.0).abs() < 1e-12;
+        assert!(near(d.amplitude[1], 3.0), "the spot check is trained");
+        assert!(
+            near(d.reference_amplitude, 1.0),
+            "{}",
+            d.reference_amplitude
+        );
     }
 }

@@ -101,7 +101,8 @@ pub struct DerivativesRequest {
     #[schema(schema_with = bounds::reduced_velocities)]
     pub reduced_velocities: Vec<f64>,
     /// Heave amplitude (m), in [1e-6 B, B]; default: the model's reference amplitude (the
-    /// trained one nearest the middle of the range).
+    /// trained one nearest the middle of the range among those recorded at the most
+    /// reduced velocities).
     pub heave_amplitude: Option<f64>,
     /// Pitch amplitude (rad), in [1e-6, 0.5]; default: the model's reference amplitude.
     pub pitch_amplitude: Option<f64>,

@@ -86,18 +86,17 @@ pub struct ModelFlutterRequest {
     pub tolerance: Option<f64>,
     /// A V-f / V-g diagram at these wind speeds (frequency domain).
     pub diagram: Option<DiagramRequest>,
-    /// Time domain: the initial pitch displacement (rad) of every run, at most the
-    /// largest trained pitch amplitude; default the reference pitch amplitude (the
-    /// trained one nearest the middle of the trained pitch amplitudes). Each run starts
-    /// in the shape of the frequency-domain flutter mode of the model's derivatives
-    /// (heave in its ratio and phase to the pitch), or from pitch alone when the
-    /// frequency domain finds no flutter. By default a superposed model's runs read each
-    /// motion where the frequency domain reads its derivatives, its reference amplitude,
-    /// their forces scaled linearly, so both methods answer at the same amplitudes;
-    /// given, each motion is read at its own amplitude (the pitch lowered if the mode's
-    /// heave would exceed 90 % of the largest trained heave; a motion outside its trained
-    /// amplitudes at the nearest). For an amplitude-dependent (non-linear) section the
-    /// onset found depends on it: a small one gives the linear onset (see also
+    /// Time domain: the initial pitch displacement (rad) of every run, at most the largest
+    /// trained pitch amplitude; default the reference pitch amplitude (listed in the
+    /// model's `domain`). Each run starts in the shape of the frequency-domain flutter mode
+    /// of the model's derivatives (heave in its ratio and phase to the pitch), or from
+    /// pitch alone when the frequency domain finds no flutter. By default a superposed
+    /// model's runs read each motion where the frequency domain reads its derivatives, its
+    /// reference amplitude, their forces scaled linearly, so both methods answer at the
+    /// same amplitudes; given, each motion is read at its own amplitude (the pitch lowered
+    /// if the mode's heave would exceed 90 % of the largest trained heave; a motion outside
+    /// its trained amplitudes at the nearest). For an amplitude-dependent (non-linear)
+    /// section the onset found depends on it: a small one gives the linear onset (see also
     /// `/models/{id}/limit-cycles`).
     pub initial_pitch: Option<f64>,
 }

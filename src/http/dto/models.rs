@@ -129,7 +129,8 @@ pub struct TrainingDomain {
     pub pitch_amplitude: [f64; 2],
     /// The heave amplitude (m) derivatives and flutter answers are read at by default,
     /// and the bands calibrated at: the record amplitude nearest the middle of
-    /// `heave_amplitude` (the larger of two as near).
+    /// `heave_amplitude` (the larger of two as near) among those recorded at the most
+    /// reduced velocities (at least half as many as the best-covered amplitude).
     pub heave_reference_amplitude: f64,
     /// The same of pitch (rad).
     pub pitch_reference_amplitude: f64,

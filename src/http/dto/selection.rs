@@ -11,8 +11,8 @@ use utoipa::ToSchema;
 pub enum SelectionCriterion {
     /// The validation MSE of the held-out groups' forces.
     Forces,
-    /// The error of the held-out groups' derivatives at the reference amplitude (the
-    /// trained one nearest the middle; relative to each component's magnitude, squared,
+    /// The error of the held-out groups' derivatives at the reference amplitude (listed
+    /// in the model's `domain`; relative to each component's magnitude, squared,
     /// averaged).
     Derivatives,
     /// Both, each relative to its best cell, added (the default: more accurate
@@ -56,8 +56,8 @@ pub struct TargetGridDto {
     /// Mean validation MSE of the chosen cell.
     pub validation_mse: f64,
     /// The held-out groups' derivative error, mean over folds, `[neuron][lambda]`: the
-    /// squared error of the component's two derivatives at the reference amplitude (the
-    /// trained one nearest the middle), relative to its magnitude, averaged over the
+    /// squared error of the component's two derivatives at the reference amplitude
+    /// (listed in the model's `domain`), relative to its magnitude, averaged over the
     /// fold's groups (the `derivatives` criterion). Absent when no group could be scored,
     /// and for models trained before it was measured.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -356,7 +356,7 @@ fn section_flutter(
     result.warnings.push(match method {
         Method::TimeDomain => describe_start(&m.model, &opts.simulation),
         Method::FrequencyDomain => format!(
-            "derivatives at heave {:.4} m and pitch {:.4} rad (the reference amplitudes: the trained ones nearest the middle of each range); for an amplitude-dependent section see /derivatives with amplitudes",
+            "derivatives at heave {:.4} m and pitch {:.4} rad (the reference amplitudes: the trained ones nearest the middle of each range among those recorded at the most reduced velocities); for an amplitude-dependent section see /derivatives with amplitudes",
             ex.heave_amplitude, ex.pitch_amplitude
         ),
     });
