@@ -1931,6 +1931,18 @@ components:
             velocity as quasi-static: the static limit can lie lower (on Theodorsen's plate a
             reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
             come before flutter.
+        divergence_wind_speed_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by
+            `critical_wind_speed_interval`'s rule (section answers with bands). It bounds the
+            model's quasi-static reading; the static limit can lie below it (see
+            `divergence_wind_speed`).
         flutter_frequency:
           type:
           - number

@@ -1,9 +1,10 @@
 //! The sampling study of issue 11: trains a model on each case of the seeded family
 //! (`aeroelm::aero::study`) and reports, for ensembles of the first 1, 2, 4, ... members,
 //! the transfer-function errors against Theodorsen, the derivative bands' coverage and
-//! width, and the flutter errors and interval coverage on the three study structures
-//! (frequency domain for every size; time domain for the full ensemble). Figures go to
-//! BENCHMARKS.md.
+//! width, the flutter errors and interval coverage on the three study structures
+//! (frequency domain for every size; time domain for the full ensemble), and the static
+//! divergence speed's error and interval coverage against Theodorsen's reading at the
+//! same reduced velocity. Figures go to BENCHMARKS.md.
 //!
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
@@ -23,7 +24,8 @@ use aeroelm::aero::study::{self, StudyCase};
 use aeroelm::aero::training::{DEFAULT_LAG_POLES, TrainingOptions, train};
 use aeroelm::control::Control;
 use aeroelm::dynamics::frequency::frequency_domain;
-use aeroelm::dynamics::interval::intervals;
+use aeroelm::dynamics::interval::{divergence_with_interval, intervals};
+use aeroelm::dynamics::multimode::section_divergence;
 use aeroelm::dynamics::search::{
     DEFLECTION_WARNING, SearchOptions, start_in_flutter_mode, time_domain_search,
 };
@@ -183,6 +185,26 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                     })
                 };
                 s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
+                // U_div against the oracle's reading at the same (the grid's largest) v_r.
+                let od = section_divergence(&oracle_table, &section, &modal).expect("oracle");
+                let (d, iv) = divergence_with_interval(
+                    &ex.table,
+                    ex.bands.as_ref(),
+                    &section,
+                    &modal,
+                    &mut Vec::new(),
+                )
+                .expect("divergence");
+                if let Some(od) = od.map(|d| d.wind_speed) {
+                    s.divergence.push(rel(d.map(|d| d.wind_speed), od));
+                    if ex.bands.is_some() {
+                        s.divergence_interval.push(
+                            iv.map_or((false, f64::INFINITY), |[lo, hi]| {
+                                (lo <= od && od <= hi, 0.5 * (hi - lo) / od)
+                            }),
+                        );
+                    }
+                }
                 s.fd_interval.push(judge(&mut m));
                 if time_domain && size == options.ensemble {
                     let mut search = SearchOptions::default();

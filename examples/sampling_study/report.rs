@@ -21,6 +21,10 @@ pub struct Scores {
     pub fd: Vec<[f64; 2]>,
     /// FD: oracle U inside the interval; interval half-width relative to U.
     pub fd_interval: Vec<(bool, f64)>,
+    /// U_div relative error against the oracle's reading at the same reduced velocity.
+    pub divergence: Vec<f64>,
+    /// U_div: oracle reading inside the interval; interval half-width relative to it.
+    pub divergence_interval: Vec<(bool, f64)>,
     /// TD relative errors [U, f] and TD f vs FD f of the same model.
     pub td: Vec<[f64; 2]>,
     pub td_vs_fd_f: Vec<f64>,
@@ -99,6 +103,11 @@ pub fn report(label: &str, scores: &[&Scores]) {
     };
     flutter("FD", &|s| &s.fd);
     println!("U_cr interval FD: {}", share(&|s| s.fd_interval.clone()));
+    println!(
+        "|U_div|: {}; its interval: {}",
+        pct(study::median_p90(&col(&|s| s.divergence.clone()))),
+        share(&|s| s.divergence_interval.clone())
+    );
     if scores.iter().any(|s| !s.td.is_empty()) {
         flutter("TD", &|s| &s.td);
         println!(

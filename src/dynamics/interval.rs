@@ -1,4 +1,4 @@
-//! Intervals on U_cr and f_cr from the derivative bands.
+//! Intervals on U_cr and f_cr, and on U_div, from the derivative bands.
 //!
 //! Each of the eight derivatives is moved to its band's lower and then upper limit (the
 //! others at their values) and the frequency-domain flutter point recomputed; the
@@ -14,6 +14,7 @@
 //! study's cases; BENCHMARKS.md, "Sampling study".)
 
 use super::frequency::{FlutterResult, frequency_domain};
+use super::multimode::{Divergence, section_divergence};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::derivatives::{Bands, DerivativeTable};
@@ -45,20 +46,19 @@ fn with(d: &Derivatives, j: usize, from: &Derivatives) -> Derivatives {
     out
 }
 
-/// Offsets (below, above) of U_cr and f_cr from the bands, for `table`'s own flutter
-/// point `(u0, f0)`; `None` when a band limit leaves no flutter in the range (the
-/// interval would be open).
-fn offsets(
+/// Offsets (below, above) of the quantities `solve` reads off a derivative table, from
+/// the bands, around `table`'s own `x0`: each derivative moved to each limit in turn, the
+/// root sum of squares of the moves each way; `None` when a band limit leaves `solve`
+/// without an answer (the interval would be open).
+fn band_offsets<const N: usize>(
     table: &DerivativeTable,
     bands: &Bands,
-    section: &Section,
-    s: &Modal,
-    range: Option<[f64; 2]>,
-    (u0, f0): (f64, f64),
-) -> Result<Option<[[f64; 2]; 2]>, AeroError> {
-    let mut sq = [[0.0f64; 2]; 2];
+    x0: [f64; N],
+    solve: impl Fn(&DerivativeTable) -> Result<Option<[f64; N]>, AeroError>,
+) -> Result<Option<[[f64; 2]; N]>, AeroError> {
+    let mut sq = [[0.0f64; 2]; N];
     for j in 0..8 {
-        let mut worst = [[0.0f64; 2]; 2];
+        let mut worst = [[0.0f64; 2]; N];
         for bound in [&bands.lower, &bands.upper] {
             let mut moved = DerivativeTable::default();
             for i in 0..table.len() {
@@ -67,22 +67,74 @@ fn offsets(
                     &with(&table.row(i), j, &bound.row(i)),
                 );
             }
-            let r = frequency_domain(&moved, section, s, range)?;
-            let Some((u, f)) = r.point() else {
+            let Some(x) = solve(&moved)? else {
                 return Ok(None);
             };
-            for (q, d) in [u - u0, f - f0].into_iter().enumerate() {
+            for q in 0..N {
+                let d = x[q] - x0[q];
                 worst[q][0] = worst[q][0].max(-d);
                 worst[q][1] = worst[q][1].max(d);
             }
         }
-        for q in 0..2 {
+        for q in 0..N {
             for side in 0..2 {
                 sq[q][side] += worst[q][side] * worst[q][side];
             }
         }
     }
     Ok(Some(sq.map(|q| q.map(f64::sqrt))))
+}
+
+/// Offsets (below, above) of U_cr and f_cr from the bands, for `table`'s own flutter
+/// point `(u0, f0)`; `None` when a band limit leaves no flutter in the range.
+fn offsets(
+    table: &DerivativeTable,
+    bands: &Bands,
+    section: &Section,
+    s: &Modal,
+    range: Option<[f64; 2]>,
+    (u0, f0): (f64, f64),
+) -> Result<Option<[[f64; 2]; 2]>, AeroError> {
+    band_offsets(table, bands, [u0, f0], |moved| {
+        let r = frequency_domain(moved, section, s, range)?;
+        Ok(r.point().map(|(u, f)| [u, f]))
+    })
+}
+
+/// The static divergence speed of a section's `table` ([`section_divergence`]) and,
+/// with `bands`, its interval `[low, high]`, the same rule as U_cr's (each derivative
+/// moved to its band's limits; at the table's largest reduced velocity, where U_div is
+/// read, only the stiffness derivatives move it). The interval describes the model's
+/// reading; how far a quasi-static reading lies from the static limit is the divergence
+/// warning's to say. A warning is added to `warnings` when a band limit leaves no
+/// divergence (the interval would be open).
+pub fn divergence_with_interval(
+    table: &DerivativeTable,
+    bands: Option<&Bands>,
+    section: &Section,
+    s: &Modal,
+    warnings: &mut Vec<String>,
+) -> Result<(Option<Divergence>, Option<[f64; 2]>), AeroError> {
+    let Some(d) = section_divergence(table, section, s)? else {
+        return Ok((None, None));
+    };
+    let Some(bands) = bands else {
+        return Ok((Some(d), None));
+    };
+    let u = d.wind_speed;
+    let solve = |moved: &DerivativeTable| {
+        Ok(section_divergence(moved, section, s)?.map(|m| [m.wind_speed]))
+    };
+    match band_offsets(table, bands, [u], solve)? {
+        Some([[below, above]]) => Ok((Some(d), Some([u - below, u + above]))),
+        None => {
+            warnings.push(
+                "no divergence interval: within the derivatives' 90 % bands the section may not diverge"
+                    .into(),
+            );
+            Ok((Some(d), None))
+        }
+    }
 }
 
 /// The intervals of a flutter point `result` (either method) of a model whose
@@ -194,6 +246,39 @@ mod tests {
                 other.warnings
             );
         }
+    }
+
+    /// U_div goes as 1 / sqrt(K^2 A3) at the table's largest reduced velocity (the
+    /// torsion row of the static problem; H3 enters only its heave row, which no
+    /// eigenvalue sees), so bands of +-4 % on every derivative give [U / sqrt(1.04),
+    /// U / sqrt(0.96)]; a limit that turns the moment slope over leaves no divergence.
+    #[test]
+    fn the_divergence_interval_follows_the_moment_slopes_band() {
+        let (t, section, s) = case();
+        let mut warnings = Vec::new();
+        let none = divergence_with_interval(&t, None, &section, &s, &mut warnings).unwrap();
+        let u = none.0.expect("the plate diverges").wind_speed;
+        assert_eq!(none.1, None);
+        let bands = Bands {
+            lower: scaled(&t, 0.96),
+            upper: scaled(&t, 1.04),
+        };
+        let (d, iv) =
+            divergence_with_interval(&t, Some(&bands), &section, &s, &mut warnings).unwrap();
+        assert_eq!(d.map(|d| d.wind_speed), Some(u));
+        let [lo, hi] = iv.expect("an interval");
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+        assert!(close(lo, u / 1.04f64.sqrt()), "{lo} against {u}");
+        assert!(close(hi, u / 0.96f64.sqrt()), "{hi} against {u}");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let turned = Bands {
+            lower: scaled(&t, -0.5),
+            upper: scaled(&t, 1.04),
+        };
+        let (d, iv) =
+            divergence_with_interval(&t, Some(&turned), &section, &s, &mut warnings).unwrap();
+        assert!(d.is_some() && iv.is_none());
+        assert!(warnings[0].contains("may not diverge"), "{warnings:?}");
     }
 
     #[test]

@@ -130,8 +130,19 @@ fn a_model_answers_divergence_in_either_method() {
     assert!((u / want - 1.0).abs() < 5e-3, "{u} against {want}");
     assert_eq!(fd["critical_wind_speed"], Value::Null, "{fd}");
     // The time domain's runs grow (a static drift): its answer says what that may be.
+    // Its interval from the bands holds the model's reading and Theodorsen's.
+    let interval = |r: &Value| -> [f64; 2] {
+        serde_json::from_value(r["divergence_wind_speed_interval"].clone()).expect("[lo, hi]")
+    };
+    let [lo, hi] = interval(fd);
+    assert!(
+        lo < *u && *u < hi && lo < want && want < hi,
+        "{u}, {want} in [{lo}, {hi}]"
+    );
+    assert!(hi - lo < 0.05 * u, "[{lo}, {hi}]");
     let (u_td, td) = &found[1];
     assert_eq!(u_td, u, "one model, one table");
+    assert_eq!(interval(td), [lo, hi]);
     assert!(td["critical_wind_speed"].as_f64().is_some(), "{td}");
     assert!(
         td["warnings"]

@@ -277,6 +277,12 @@ pub struct FlutterResponse {
     /// reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
     /// come before flutter.
     pub divergence_wind_speed: Option<f64>,
+    /// U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by
+    /// `critical_wind_speed_interval`'s rule (section answers with bands). It bounds the
+    /// model's quasi-static reading; the static limit can lie below it (see
+    /// `divergence_wind_speed`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub divergence_wind_speed_interval: Option<[f64; 2]>,
     /// The mode that goes unstable (multimode answers; index in the request's modes).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_mode: Option<usize>,
@@ -300,6 +306,7 @@ impl FlutterResponse {
             critical_wind_speed_interval: None,
             flutter_frequency_interval: None,
             divergence_wind_speed: None,
+            divergence_wind_speed_interval: None,
             critical_mode: None,
             diagram: None,
             seconds,
@@ -312,10 +319,11 @@ impl FlutterResponse {
         self.flutter_frequency_interval = iv.map(|i| i.flutter_frequency);
     }
 
-    /// Sets the divergence speed, with a warning when it may come before flutter
-    /// ([`divergence_warning`]).
-    pub fn set_divergence(&mut self, d: Option<Divergence>) {
+    /// Sets the divergence speed and its interval (none: absent), with a warning when it
+    /// may come before flutter ([`divergence_warning`]).
+    pub fn set_divergence(&mut self, d: Option<Divergence>, interval: Option<[f64; 2]>) {
         self.divergence_wind_speed = d.map(|d| d.wind_speed);
+        self.divergence_wind_speed_interval = interval;
         let warning = d.and_then(|d| divergence_warning(&d, self.critical_wind_speed));
         self.warnings.extend(warning);
     }

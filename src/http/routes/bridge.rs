@@ -236,11 +236,12 @@ impl BridgePlan {
             critical_wind_speed_interval: None,
             flutter_frequency_interval: None,
             divergence_wind_speed: None,
+            divergence_wind_speed_interval: None,
             critical_mode: result.critical_mode,
             diagram,
             seconds: t.elapsed().as_secs_f64(),
         };
-        answer.set_divergence(bridge.system.divergence());
+        answer.set_divergence(bridge.system.divergence(), None);
         Ok(answer)
     }
 }

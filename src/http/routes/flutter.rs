@@ -8,9 +8,8 @@ use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
-use crate::dynamics::interval::intervals;
+use crate::dynamics::interval::{divergence_with_interval, intervals};
 use crate::dynamics::modal::{ModalInput, ModalStructure};
-use crate::dynamics::multimode::section_divergence;
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
@@ -296,14 +295,20 @@ async fn table_flutter(
                         Some(b) => intervals(&table, b, &section, &s, range, point, &mut result)?,
                         None => None,
                     };
-                    let divergence = section_divergence(&table, &section, &s)?;
+                    let divergence = divergence_with_interval(
+                        &table,
+                        bands.as_ref(),
+                        &section,
+                        &s,
+                        &mut result.warnings,
+                    )?;
                     Ok((result, iv, divergence))
                 })
                 .await?;
             let seconds = t.elapsed().as_secs_f64();
             let mut r = FlutterResponse::new(result, Method::FrequencyDomain, seconds);
             r.set_intervals(iv);
-            r.set_divergence(divergence);
+            r.set_divergence(divergence.0, divergence.1);
             return answer(&sub.headers, r, title);
         }
     };
@@ -360,7 +365,13 @@ fn section_flutter(
             ex.heave_amplitude, ex.pitch_amplitude
         ),
     });
-    let divergence = section_divergence(&ex.table, &m.model.section, s)?;
+    let (divergence, divergence_interval) = divergence_with_interval(
+        &ex.table,
+        ex.bands.as_ref(),
+        &m.model.section,
+        s,
+        &mut result.warnings,
+    )?;
     if method == Method::TimeDomain && fd_point.is_none() && result.critical_wind_speed.is_some() {
         if let Some(d) = divergence {
             result.warnings.push(format!(
@@ -371,6 +382,6 @@ fn section_flutter(
     }
     let mut answer = FlutterResponse::new(result, method, t.elapsed().as_secs_f64());
     answer.set_intervals(iv);
-    answer.set_divergence(divergence);
+    answer.set_divergence(divergence, divergence_interval);
     Ok(answer)
 }
