@@ -276,9 +276,19 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
         .as_f64()
         .expect("a plate diverges");
     assert_eq!(text(c, "#fl-div").await, format!("{d:.2}"));
-    if let Some(iv) = api["critical_wind_speed_interval"].as_array() {
-        let (a, b) = (iv[0].as_f64().unwrap(), iv[1].as_f64().unwrap());
-        assert_eq!(text(c, "#fl-ucr-iv").await, format!("[{a:.2}, {b:.2}]"));
+    for (field, id) in [
+        ("critical_wind_speed_interval", "#fl-ucr-iv"),
+        ("divergence_wind_speed_interval", "#fl-div-iv"),
+    ] {
+        let shown = match api[field].as_array() {
+            Some(iv) => format!(
+                "[{:.2}, {:.2}]",
+                iv[0].as_f64().unwrap(),
+                iv[1].as_f64().unwrap()
+            ),
+            None => "none".to_string(),
+        };
+        assert_eq!(text(c, id).await, shown, "{field}");
     }
     // A response history: the growth rate shown is the API's.
     click(c, "#re-run").await;
