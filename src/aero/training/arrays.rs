@@ -155,7 +155,6 @@ pub fn motion_domain(
 ) -> Result<MotionDomain, AeroError> {
     let b = section.width;
     let mut vr = [f64::INFINITY, f64::NEG_INFINITY];
-    let mut amplitudes = Vec::new();
     let mut levels = Vec::new();
     let mut u_sum = 0.0;
     for (index, r) in records.iter().enumerate() {
@@ -170,14 +169,13 @@ pub fn motion_domain(
         }
         let v = r.wind_speed / (r.frequency * b);
         vr = [vr[0].min(v), vr[1].max(v)];
-        amplitudes.push(a);
         levels.push(RecordLevel {
             amplitude: a,
             reduced_velocity: v,
         });
         u_sum += r.wind_speed;
     }
-    if amplitudes.is_empty() {
+    if levels.is_empty() {
         return Err(AeroError::invalid(
             "records",
             format!(
@@ -186,18 +184,16 @@ pub fn motion_domain(
             ),
         ));
     }
-    let amp = amplitudes
-        .iter()
-        .fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], &a| {
-            [l.min(a), h.max(a)]
-        });
+    let amp = (levels.iter()).fold([f64::INFINITY, f64::NEG_INFINITY], |[l, h], r| {
+        [l.min(r.amplitude), h.max(r.amplitude)]
+    });
     let nd = |a: f64| if motion == Motion::Heave { a / b } else { a };
     Ok(MotionDomain {
         reduced_velocity: vr,
         amplitude: amp,
         amplitude_nondimensional: [nd(amp[0]), nd(amp[1])],
         reference_amplitude: reference_amplitude(&levels),
-        mean_wind_speed: u_sum / amplitudes.len() as f64,
+        mean_wind_speed: u_sum / levels.len() as f64,
     })
 }
 

@@ -287,7 +287,7 @@ async fn table_flutter(
                 (limits.map(|l| Bands::given(&table, l, "derivatives/bands"))).transpose()?;
             let range = req.wind_speed_range;
             let t = Instant::now();
-            let (result, iv, divergence) = st
+            let (result, iv, (divergence, divergence_interval)) = st
                 .analysis(move |_| {
                     let mut result = frequency_domain(&table, &section, &s, range)?;
                     let point = result.point();
@@ -308,7 +308,7 @@ async fn table_flutter(
             let seconds = t.elapsed().as_secs_f64();
             let mut r = FlutterResponse::new(result, Method::FrequencyDomain, seconds);
             r.set_intervals(iv);
-            r.set_divergence(divergence.0, divergence.1);
+            r.set_divergence(divergence, divergence_interval);
             return answer(&sub.headers, r, title);
         }
     };
