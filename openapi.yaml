@@ -1570,10 +1570,12 @@ components:
           - $ref: '#/components/schemas/TableBands'
             description: |-
               Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
-              {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): a 2-DOF
-              section's flutter then answers `critical_wind_speed_interval` and
-              `flutter_frequency_interval` from them. A bridge or a diagram has no interval; there
-              they are ignored, with a warning.
+              {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the flutter
+              answer (a 2-DOF section, a diagram or a bridge) then has
+              `critical_wind_speed_interval`, `flutter_frequency_interval` and
+              `divergence_wind_speed_interval` from them. On a bridge each table's errors move
+              on its own, a stored model's on every section that reads it; the lateral
+              derivatives carry no band.
         fit_r2:
           oneOf:
           - type: 'null'
@@ -1909,10 +1911,13 @@ components:
             type: number
             format: double
           description: |-
-            `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
-            flutter of a 2-DOF section; absent when the model has no bands or an interval
-            would be open: see `warnings`). A time-domain interval also spans the
-            frequency-domain point of the same model's derivatives.
+            `[low, high]` of U_cr (m/s) from the derivatives' 90 % bands (a model's, or a
+            table's given `bands`; a section or a bridge: absent when no derivatives have
+            bands or an interval would be open: see `warnings`). Each banded derivative moved
+            to each limit, the flutter point recomputed, the moves' root sum of squares per
+            side; on a bridge a model's (or a table's) derivative moves on every section that
+            reads it. A time-domain interval also spans the frequency-domain point of the same
+            model's derivatives.
         diagram:
           oneOf:
           - type: 'null'
@@ -1940,7 +1945,7 @@ components:
             format: double
           description: |-
             U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by
-            `critical_wind_speed_interval`'s rule (section answers with bands). It bounds the
+            `critical_wind_speed_interval`'s rule (any answer with bands). It bounds the
             model's quasi-static reading; the static limit can lie below it (see
             `divergence_wind_speed`).
         flutter_frequency:

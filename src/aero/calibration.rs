@@ -62,7 +62,7 @@ use measure::{GroupMeasure, Level};
 use scores::{Point, Reader, relative_scores};
 pub use width::{
     DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, MIN_CALIBRATION_GROUPS, PER_COEFFICIENT_GROUPS,
-    edge_factor,
+    edge_factor, range_position,
 };
 use width::{capped, quantiles};
 

@@ -274,13 +274,7 @@ pub fn band_coverage(points: &[BandPoint]) -> [f64; 2] {
     ]
 }
 
-/// Where `v_r` lies in the trained `range`: 0 at its middle, 1 at either end. The bands
-/// miss most in the outer fifth (BENCHMARKS.md, "Where the bands miss"), where the
-/// calibration has no held-out group: the range's end groups always train.
-pub fn range_position(v_r: f64, range: [f64; 2]) -> f64 {
-    let half = 0.5 * (range[1] - range[0]);
-    (v_r - 0.5 * (range[0] + range[1])).abs() / half.max(f64::MIN_POSITIVE)
-}
+pub use crate::aero::calibration::range_position;
 
 /// The distribution summary the study reports: (median, 90th percentile) of `values`.
 pub fn median_p90(values: &[f64]) -> [f64; 2] {

@@ -13,13 +13,49 @@
 //! (The time domain's point +- the offsets alone held the oracle in 62 % of the sampling
 //! study's cases; BENCHMARKS.md, "Sampling study".)
 
+mod multimode;
+
+pub use multimode::{BandedBridge, BridgeIntervals, StripBands, bridge_intervals};
+
 use super::frequency::{FlutterResult, frequency_domain};
 use super::multimode::{Divergence, section_divergence};
 use super::structure::Modal;
 use crate::aero::AeroError;
+use crate::aero::calibration::range_position;
 use crate::aero::derivatives::{Bands, DerivativeTable};
 use crate::aero::records::Section;
 use crate::aero::theodorsen::Derivatives;
+
+/// Where a flutter point's intervals hold less often: beyond this position in the
+/// trained reduced velocities ([`range_position`], 0 the middle, 1 an end).
+///
+/// Why: the bands miss most towards the ends of the range, where no held-out group is
+/// scored. Over three seeds' noise-free samplings (BENCHMARKS.md, "Intervals on a
+/// bridge") the U_cr intervals held the oracle at 290 of 298 flutter points inside 0.9
+/// of the range (97 %), and at 52 of 62 beyond it (84 %; 16 of 22 beyond 0.95).
+pub const EDGE_POSITION: f64 = 0.9;
+
+/// A warning for a flutter point at reduced velocity `v_r` read off a model (`whose`,
+/// e.g. `the model's`), when it lies past [`EDGE_POSITION`] in either motion's trained
+/// reduced velocities `ranges` (`SectionModel::reduced_velocity_ranges`; the one it is
+/// further out in is named).
+pub fn edge_warning(v_r: f64, ranges: [[f64; 2]; 2], whose: &str) -> Option<String> {
+    let range = (ranges.into_iter())
+        .max_by(|a, b| range_position(v_r, *a).total_cmp(&range_position(v_r, *b)))?;
+    let xi = range_position(v_r, range);
+    if xi <= EDGE_POSITION {
+        return None;
+    }
+    let [lo, hi] = range;
+    let place = if xi > 1.0 {
+        "beyond"
+    } else {
+        "near the end of"
+    };
+    Some(format!(
+        "the flutter reduced velocity {v_r:.2} lies {place} {whose} trained range [{lo:.2}, {hi:.2}], where the intervals hold less often (the sampling study: 84 % of such answers held the oracle, 97 % nearer the middle); records past it calibrate the answer"
+    ))
+}
 
 /// Intervals `[low, high]` around a flutter point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,30 +82,19 @@ fn with(d: &Derivatives, j: usize, from: &Derivatives) -> Derivatives {
     out
 }
 
-/// Offsets (below, above) of the quantities `solve` reads off a derivative table, from
-/// the bands, around `table`'s own `x0`: each derivative moved to each limit in turn, the
-/// root sum of squares of the moves each way; `None` when a band limit leaves `solve`
-/// without an answer (the interval would be open).
-fn band_offsets<const N: usize>(
-    table: &DerivativeTable,
-    bands: &Bands,
+/// Offsets (below, above) of `N` quantities from `x0`, from pairs of moved answers (one
+/// derivative at its lower and at its upper limit): per pair the largest move each way,
+/// the root sum of squares over the pairs; `None` when a move leaves no answer (the
+/// interval would be open).
+pub(crate) fn rss_offsets<const N: usize>(
     x0: [f64; N],
-    solve: impl Fn(&DerivativeTable) -> Result<Option<[f64; N]>, AeroError>,
-) -> Result<Option<[[f64; 2]; N]>, AeroError> {
+    moved: impl IntoIterator<Item = [Option<[f64; N]>; 2]>,
+) -> Option<[[f64; 2]; N]> {
     let mut sq = [[0.0f64; 2]; N];
-    for j in 0..8 {
+    for pair in moved {
         let mut worst = [[0.0f64; 2]; N];
-        for bound in [&bands.lower, &bands.upper] {
-            let mut moved = DerivativeTable::default();
-            for i in 0..table.len() {
-                moved.push(
-                    table.reduced_velocity[i],
-                    &with(&table.row(i), j, &bound.row(i)),
-                );
-            }
-            let Some(x) = solve(&moved)? else {
-                return Ok(None);
-            };
+        for x in pair {
+            let x = x?;
             for q in 0..N {
                 let d = x[q] - x0[q];
                 worst[q][0] = worst[q][0].max(-d);
@@ -82,7 +107,34 @@ fn band_offsets<const N: usize>(
             }
         }
     }
-    Ok(Some(sq.map(|q| q.map(f64::sqrt))))
+    Some(sq.map(|q| q.map(f64::sqrt)))
+}
+
+/// Offsets (below, above) of the quantities `solve` reads off a derivative table, from
+/// the bands, around `table`'s own `x0` ([`rss_offsets`] of each derivative moved to
+/// each limit in turn).
+fn band_offsets<const N: usize>(
+    table: &DerivativeTable,
+    bands: &Bands,
+    x0: [f64; N],
+    solve: impl Fn(&DerivativeTable) -> Result<Option<[f64; N]>, AeroError>,
+) -> Result<Option<[[f64; 2]; N]>, AeroError> {
+    let mut pairs = Vec::with_capacity(8);
+    for j in 0..8 {
+        let mut pair = [None; 2];
+        for (slot, bound) in pair.iter_mut().zip([&bands.lower, &bands.upper]) {
+            let mut moved = DerivativeTable::default();
+            for i in 0..table.len() {
+                moved.push(
+                    table.reduced_velocity[i],
+                    &with(&table.row(i), j, &bound.row(i)),
+                );
+            }
+            *slot = solve(&moved)?;
+        }
+        pairs.push(pair);
+    }
+    Ok(rss_offsets(x0, pairs))
 }
 
 /// Offsets (below, above) of U_cr and f_cr from the bands, for `table`'s own flutter
@@ -189,7 +241,7 @@ mod tests {
     use super::*;
     use crate::aero::study;
 
-    fn case() -> (DerivativeTable, Section, Modal) {
+    pub(super) fn case() -> (DerivativeTable, Section, Modal) {
         let v: Vec<f64> = (0..=120).map(|i| 2.0 + 0.12 * f64::from(i)).collect();
         let reference = study::structures()[0].modal("s").unwrap();
         (
@@ -200,7 +252,7 @@ mod tests {
     }
 
     /// The table with every derivative moved by `rel` of its own size.
-    fn scaled(t: &DerivativeTable, rel: f64) -> DerivativeTable {
+    pub(super) fn scaled(t: &DerivativeTable, rel: f64) -> DerivativeTable {
         let mut out = DerivativeTable::default();
         for i in 0..t.len() {
             let d = t.row(i);
@@ -208,6 +260,23 @@ mod tests {
             out.push(t.reduced_velocity[i], &w);
         }
         out
+    }
+
+    #[test]
+    fn a_flutter_point_near_an_end_of_either_trained_range_is_named() {
+        let ranges = [[2.0, 16.0], [3.0, 15.0]];
+        assert_eq!(edge_warning(9.0, ranges, "the model's"), None);
+        // 14.5 is at 0.86 of the heave range, 0.92 of the pitch range.
+        let w = edge_warning(14.5, ranges, "the model's").unwrap();
+        assert!(
+            w.contains("near the end of the model's trained range [3.00, 15.00]"),
+            "{w}"
+        );
+        let w = edge_warning(1.5, ranges, "model \"m\"'s").unwrap();
+        assert!(
+            w.contains("beyond model \"m\"'s trained range [3.00, 15.00]"),
+            "{w}"
+        );
     }
 
     /// A point of another method (here the frequency-domain point moved by 8 %, as a time

@@ -175,18 +175,7 @@ fn reads_and_analyses_on_the_bundled_model() {
     // A model's /derivatives answer sent as it is (bands, fit_r2, warnings): the model's
     // own frequency-domain U_cr and intervals, when read on the grid that flutter reads
     // (61 points over the trained range: the same table, the same bands, the same code).
-    let (_, _, summary) = s.call("GET", "/models/flat-plate", None, &[]);
-    let summary: Value = serde_json::from_str(&summary).unwrap();
-    let [lo, hi] = [0, 1].map(|k| summary["domain"]["reduced_velocity"][k].as_f64().unwrap());
-    let grid: Vec<f64> = (0..=60)
-        .map(|i| lo + (hi - lo) * f64::from(i) / 60.0)
-        .collect();
-    let (st, d) = s.json(
-        "POST",
-        "/models/flat-plate/derivatives",
-        &json!({"reduced_velocities": grid}),
-    );
-    assert_eq!(st, 200, "{d}");
+    let d = s.flutter_table("flat-plate");
     assert!(d["bands"].is_object() && d["fit_r2"].is_object(), "{d}");
     let section = json!({"width": 31.0, "air_density": 1.2});
     let body = json!({"section": section, "structure": structure_json(0.01), "derivatives": d});
@@ -224,15 +213,22 @@ fn reads_and_analyses_on_the_bundled_model() {
     refused(&bad, "/derivatives/bands/A2/lower/3");
     bad["bands"]["A2"]["lower"] = json!([1.0, 2.0]);
     refused(&bad, "/derivatives/bands/A2/lower");
-    // A diagram has no interval: the bands are not read, and the answer says so.
+    // With a diagram the multimode solver (p-k on the section's two modes) answers, with
+    // intervals by the same moves: the section's to the search's tolerance (0.005 m/s,
+    // the frequency to 1e-5 of it).
     let body = json!({"section": section, "structure": structure_json(0.01), "derivatives": d,
         "diagram": {"wind_speeds": [40, 80]}});
     let (st, r) = s.json("POST", "/flutter", &body);
     assert_eq!(st, 200, "{r}");
-    assert!(
-        r["warnings"].to_string().contains("bands give no interval"),
-        "{r}"
-    );
+    for (key, within) in [
+        ("critical_wind_speed_interval", 0.01),
+        ("flutter_frequency_interval", 2e-5),
+    ] {
+        for k in 0..2 {
+            let (a, b) = (r[key][k].as_f64().unwrap(), own[key][k].as_f64().unwrap());
+            assert!((a - b).abs() < within, "{key}: {r} against {own}");
+        }
+    }
 
     let x: Vec<f64> = (0..200).map(|i| (i as f64 * 0.1).sin()).collect();
     let (st, m) = s.json(

@@ -122,6 +122,116 @@ fn a_stored_model_in_modal_space_agrees_with_its_two_dof_answer() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The interval of a bridge answer's `key`, as `[low, high]`.
+fn interval(r: &Value, key: &str) -> [f64; 2] {
+    [0, 1].map(|k| r[key][k].as_f64().unwrap_or_else(|| panic!("{key}: {r}")))
+}
+
+/// The bundled model on the Great Belt bridge (12 modes): intervals from its bands that
+/// hold Theodorsen's answer on the same bridge (the plate's table, the model's air
+/// density), as its 2-DOF intervals hold the section's. The girder's two halves from
+/// the same model share its errors: the same intervals; a half from a table without
+/// bands is named as adding no width.
+#[test]
+fn a_bridge_on_a_model_has_intervals_that_hold_theodorsens_answer() {
+    let dir = scratch("modal-bands");
+    let s = start(&dir, config(None, 8 << 20));
+    let modal = body("2a")["modal"].clone();
+    let (st, r) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"modal": modal}),
+    );
+    assert_eq!(st, 200, "{r}");
+    let plate = json!({"section": {"width": 31.0, "air_density": 1.2},
+        "derivatives": body("11a")["derivatives"], "modal": modal});
+    let (st, oracle) = s.json("POST", "/flutter", &plate);
+    assert_eq!(st, 200, "{oracle}");
+    assert_eq!(
+        (&r["critical_mode"], &oracle["critical_mode"]),
+        (&json!(8), &json!(8))
+    );
+    for (key, point) in [
+        ("critical_wind_speed_interval", "critical_wind_speed"),
+        ("flutter_frequency_interval", "flutter_frequency"),
+    ] {
+        let [lo, hi] = interval(&r, key);
+        let (x, want) = (r[point].as_f64().unwrap(), oracle[point].as_f64().unwrap());
+        assert!(lo < x && x < hi, "{key}: {r}");
+        assert!(
+            lo <= want && want <= hi,
+            "{key}: Theodorsen's {want} outside {r}"
+        );
+        // A band's width, not a blank cheque: within 1 % of the point.
+        assert!(hi - lo < 0.02 * x, "{key}: {r}");
+    }
+    let [dlo, dhi] = interval(&r, "divergence_wind_speed_interval");
+    let d = r["divergence_wind_speed"].as_f64().unwrap();
+    assert!(dlo < d && d < dhi, "{r}");
+    // The model's /derivatives answer on the grid its flutter reads (61 points over the
+    // trained range), sent back as a table with its bands: the same intervals, to the bit.
+    let table = s.flutter_table("flat-plate");
+    let (st, from_table) = s.json(
+        "POST",
+        "/flutter",
+        &json!({"section": {"width": 31.0, "air_density": 1.2}, "derivatives": table,
+            "modal": modal}),
+    );
+    assert_eq!(st, 200, "{from_table}");
+    for key in [
+        "critical_wind_speed_interval",
+        "flutter_frequency_interval",
+        "divergence_wind_speed_interval",
+    ] {
+        assert_eq!(from_table[key], r[key], "{key}: {from_table} against {r}");
+    }
+    let halves = |second: Value| {
+        let mut m = modal.clone();
+        m["sections"] = json!([{"from": -1348.0, "to": 0.0, "model": "flat-plate"}, second]);
+        m
+    };
+    let (st, shared) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"modal": halves(json!({"from": 0.0, "to": 1348.0, "model": "flat-plate"}))}),
+    );
+    assert_eq!(st, 200, "{shared}");
+    for key in [
+        "critical_wind_speed_interval",
+        "flutter_frequency_interval",
+        "divergence_wind_speed_interval",
+    ] {
+        let (a, b) = (interval(&shared, key), interval(&r, key));
+        for k in 0..2 {
+            assert!(
+                (a[k] / b[k] - 1.0).abs() < 1e-4,
+                "{key}: {shared} against {r}"
+            );
+        }
+    }
+    let (st, mixed) = s.json(
+        "POST",
+        "/models/flat-plate/flutter",
+        &json!({"modal": halves(json!({"from": 0.0, "to": 1348.0,
+            "derivatives": body("11a")["derivatives"],
+            "section": {"width": 31.0, "air_density": 1.2}}))}),
+    );
+    assert_eq!(st, 200, "{mixed}");
+    assert!(
+        mixed["warnings"]
+            .to_string()
+            .contains("modal/sections/1 carry no bands"),
+        "{mixed}"
+    );
+    let [lo, hi] = interval(&mixed, "critical_wind_speed_interval");
+    let [wlo, whi] = interval(&r, "critical_wind_speed_interval");
+    assert!(
+        hi - lo < whi - wlo,
+        "half the girder banded, a narrower interval: {mixed}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn modal_requests_that_cannot_be_answered_name_the_field() {
     let dir = scratch("modal-bad");
@@ -187,6 +297,16 @@ fn modal_requests_that_cannot_be_answered_name_the_field() {
             }),
             422,
             "/modal/sections/0",
+        ),
+        (
+            "/flutter",
+            edit(&|v| {
+                let mut t = b["derivatives"].clone();
+                t["bands"] = json!({"A2": {"lower": [1.0], "upper": [2.0]}});
+                v["modal"]["sections"] = json!([{"from": 0.0, "to": 1.0, "derivatives": t}])
+            }),
+            422,
+            "/modal/sections/0/derivatives/bands/A2/lower",
         ),
         (
             "/flutter",

@@ -55,14 +55,22 @@ pub const EDGE_START: f64 = 0.7;
 /// and 3.52x the median error, from 3.36 and 3.37).
 pub const EDGE_GROWTH: f64 = 0.5;
 
+/// Where `v_r` lies in the trained `range`: 0 at its middle, 1 at either end (xi; above
+/// 1 outside). The bands miss most in the outer fifth (BENCHMARKS.md, "Where the bands
+/// miss"), where the calibration has no held-out group: the range's end groups always
+/// train.
+pub fn range_position(v_r: f64, range: [f64; 2]) -> f64 {
+    let half = 0.5 * (range[1] - range[0]);
+    (v_r - 0.5 * (range[0] + range[1])).abs() / half.max(f64::MIN_POSITIVE)
+}
+
 /// The factor on a band's half-width at `v_r` for a model trained over reduced
 /// velocities `range` (see [`EDGE_GROWTH`]).
-pub fn edge_factor(v_r: f64, [lo, hi]: [f64; 2]) -> f64 {
-    let half = 0.5 * (hi - lo);
-    if half <= 0.0 {
+pub fn edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
+    if range[1] <= range[0] {
         return 1.0;
     }
-    let xi = (v_r - 0.5 * (lo + hi)).abs() / half;
+    let xi = range_position(v_r, range);
     1.0 + EDGE_GROWTH * ((xi - EDGE_START) / (1.0 - EDGE_START)).max(0.0)
 }
 

@@ -173,6 +173,11 @@ impl SectionModel {
         }
     }
 
+    /// Each motion's trained reduced velocities `[heave, pitch]`.
+    pub fn reduced_velocity_ranges(&self) -> [[f64; 2]; 2] {
+        [self.heave.reduced_velocity, self.pitch.reduced_velocity]
+    }
+
     /// Members per ensemble.
     pub fn ensemble(&self) -> usize {
         self.form.networks()[0].1.members.len()

@@ -260,10 +260,13 @@ pub struct FlutterResponse {
     pub warnings: Vec<String>,
     /// Method used.
     pub method: Method,
-    /// `[low, high]` of U_cr (m/s) from the model's 90 % derivative bands (model
-    /// flutter of a 2-DOF section; absent when the model has no bands or an interval
-    /// would be open: see `warnings`). A time-domain interval also spans the
-    /// frequency-domain point of the same model's derivatives.
+    /// `[low, high]` of U_cr (m/s) from the derivatives' 90 % bands (a model's, or a
+    /// table's given `bands`; a section or a bridge: absent when no derivatives have
+    /// bands or an interval would be open: see `warnings`). Each banded derivative moved
+    /// to each limit, the flutter point recomputed, the moves' root sum of squares per
+    /// side; on a bridge a model's (or a table's) derivative moves on every section that
+    /// reads it. A time-domain interval also spans the frequency-domain point of the same
+    /// model's derivatives.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_wind_speed_interval: Option<[f64; 2]>,
     /// `[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.
@@ -278,7 +281,7 @@ pub struct FlutterResponse {
     /// come before flutter.
     pub divergence_wind_speed: Option<f64>,
     /// U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by
-    /// `critical_wind_speed_interval`'s rule (section answers with bands). It bounds the
+    /// `critical_wind_speed_interval`'s rule (any answer with bands). It bounds the
     /// model's quasi-static reading; the static limit can lie below it (see
     /// `divergence_wind_speed`).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -37,10 +37,12 @@ pub struct DerivativeTableInput {
     pub P5: Option<Vec<f64>>,
     pub P6: Option<Vec<f64>>,
     /// Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
-    /// {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): a 2-DOF
-    /// section's flutter then answers `critical_wind_speed_interval` and
-    /// `flutter_frequency_interval` from them. A bridge or a diagram has no interval; there
-    /// they are ignored, with a warning.
+    /// {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the flutter
+    /// answer (a 2-DOF section, a diagram or a bridge) then has
+    /// `critical_wind_speed_interval`, `flutter_frequency_interval` and
+    /// `divergence_wind_speed_interval` from them. On a bridge each table's errors move
+    /// on its own, a stored model's on every section that reads it; the lateral
+    /// derivatives carry no band.
     pub bands: Option<TableBands>,
     /// Accepted so that a `/derivatives` answer can be sent as it is; not read.
     pub fit_r2: Option<FitR2>,

@@ -1,11 +1,12 @@
 //! Multimode requests: which tables act where (the request's, stored models', the
 //! sections'), resolved before the work, and the work itself on a worker.
 
-use crate::aero::derivatives::{extract, flutter_grid};
+use crate::aero::derivatives::{Bands, extract, flutter_grid};
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::frequency::check_range;
+use crate::dynamics::interval::{BandedBridge, StripBands, bridge_intervals, edge_warning};
 use crate::dynamics::modal::ModalInput;
 use crate::dynamics::multimode::check_diagram;
 use crate::dynamics::scanlan::ScanlanTable;
@@ -13,15 +14,24 @@ use crate::http::dto::{Diagram, FlutterResponse, Method, SpanSectionDto};
 use crate::http::error::Problem;
 use crate::http::state::AppState;
 use crate::store::{StoredModel, valid_id};
+use faer::Par;
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// A request's table and the bands it came with.
+pub struct GivenTable {
+    /// The derivatives.
+    pub table: ScanlanTable,
+    /// Their bands (H1..A4), checked against the table.
+    pub bands: Option<Bands>,
+}
+
 /// Where a strip's derivatives come from.
 enum Source {
     /// A table of the request.
-    Table(Box<ScanlanTable>),
-    /// A stored model: its extracted derivatives (made on the worker).
+    Table(Box<GivenTable>),
+    /// A stored model: its extracted derivatives and bands (made on the worker).
     Model(Arc<StoredModel>),
 }
 
@@ -41,15 +51,12 @@ pub struct BridgePlan {
     range: Option<[f64; 2]>,
     tolerance: f64,
     diagram: Option<Vec<f64>>,
-    /// The request gave bands, which a bridge or a diagram does not read: the answer
-    /// says so.
-    bands_given: bool,
 }
 
 /// What acts where no `sections` are given: the request's table or the path's model.
 pub enum Whole {
     /// A table with its section.
-    Table(Box<ScanlanTable>, Section),
+    Table(Box<GivenTable>, Section),
     /// A stored model.
     Model(Arc<StoredModel>),
 }
@@ -90,7 +97,6 @@ impl BridgePlan {
             Whole::Table(_, s) => s.clone(),
             Whole::Model(m) => m.model.section.clone(),
         };
-        let mut bands_given = false;
         let strips = match sections {
             None => vec![PendingStrip {
                 span: None,
@@ -127,10 +133,15 @@ impl BridgePlan {
                             let section = m.model.section.clone();
                             (Source::Model(m), section)
                         }
-                        (None, Some(t)) => {
-                            bands_given |= t.bands.is_some();
+                        (None, Some(mut t)) => {
+                            let limits = t.bands.take();
+                            let table = ScanlanTable::from(t);
+                            let path = format!("{at}/derivatives/bands");
+                            let bands = (limits
+                                .map(|l| Bands::given(&table.two_dof(), l.into(), &path)))
+                            .transpose()?;
                             (
-                                Source::Table(Box::new(t.into())),
+                                Source::Table(Box::new(GivenTable { table, bands })),
                                 s.section.map_or(default_section.clone(), Section::from),
                             )
                         }
@@ -158,46 +169,47 @@ impl BridgePlan {
             range,
             tolerance,
             diagram,
-            bands_given,
         })
     }
 
-    /// Records that the request's top-level table had bands (which this plan does not
-    /// read).
-    pub fn bands_given(&mut self) {
-        self.bands_given = true;
-    }
-
     /// Extracts the models' derivatives, assembles the bridge, finds U_cr and, when asked,
-    /// the diagram.
-    pub fn run(self, ctl: Control<'_>) -> Result<FlutterResponse, Problem> {
+    /// the diagram, and the intervals from the strips' bands (the moves on `par`).
+    pub fn run(self, par: Par, ctl: Control<'_>) -> Result<FlutterResponse, Problem> {
         let t = Instant::now();
         let mut warnings = Vec::new();
-        if self.bands_given {
-            warnings.push("the table's bands give no interval here: intervals come from a 2-DOF structure without a diagram".to_string());
-        }
         let mut specs = Vec::with_capacity(self.strips.len());
-        let mut extracted: HashMap<String, ScanlanTable> = HashMap::new();
+        let mut bands = Vec::with_capacity(self.strips.len());
+        // A model's strips share one source (its errors); each table is its own.
+        let mut extracted: HashMap<String, (ScanlanTable, Option<Bands>, usize)> = HashMap::new();
+        // The models read, in order, for the warnings on where the flutter point sits.
+        let mut models: Vec<Arc<StoredModel>> = Vec::new();
+        let mut sources = 0;
         for s in self.strips {
-            let table = match s.source {
-                Source::Table(t) => *t,
+            let (table, b, source) = match s.source {
+                Source::Table(t) => {
+                    sources += 1;
+                    (t.table, t.bands, sources - 1)
+                }
                 Source::Model(m) => match extracted.get(&m.id) {
                     // A model on several sections is extracted once.
-                    Some(t) => ScanlanTable::clone(t),
+                    Some(x) => x.clone(),
                     None => {
                         let [lo, hi] = m.model.pitch.reduced_velocity;
                         let grid = flutter_grid(&m.model);
                         let ex = extract(&m.model, &grid, None, None, Control::none())?;
                         warnings.push(format!(
-                            "the derivatives of model {:?} (H1..A4; the lateral terms are zero) are held at their end values outside v_r {lo:.2}..{hi:.2}",
+                            "the derivatives of model {:?} (H1..A4; the lateral terms are zero) and their bands are held at their end values outside v_r {lo:.2}..{hi:.2}",
                             m.id
                         ));
-                        let t = ScanlanTable::from(&ex.table);
-                        extracted.insert(m.id.clone(), t.clone());
-                        t
+                        sources += 1;
+                        models.push(Arc::clone(&m));
+                        let x = (ScanlanTable::from(&ex.table), ex.bands, sources - 1);
+                        extracted.insert(m.id.clone(), x.clone());
+                        x
                     }
                 },
             };
+            bands.push(b.map(|bands| StripBands { source, bands }));
             specs.push(StripSpec {
                 span: s.span,
                 table,
@@ -211,17 +223,59 @@ impl BridgePlan {
         let width = specs[0].section.width;
         let one_width = specs.iter().all(|s| s.section.width == width);
         warnings.extend(bridge.warnings.iter().cloned());
-        let result = bridge
-            .system
-            .flutter(self.range, bridge.reach, self.tolerance, ctl)?;
+        // Progress: with bands the moves are most of the work.
+        let banded = bands.iter().any(Option::is_some);
+        let share = if banded { 0.1 } else { 0.5 };
+        let (first, second, rest) = (
+            ctl.mapped(0.0, share),
+            ctl.mapped(share, share),
+            ctl.mapped(2.0 * share, 1.0 - 2.0 * share),
+        );
+        let result = bridge.system.flutter(
+            self.range,
+            bridge.reach,
+            self.tolerance,
+            ctl.with_progress(&first),
+        )?;
         let diagram = match self.diagram {
             Some(speeds) => {
-                let curves = bridge.system.diagram(&speeds, ctl)?;
+                let curves = bridge.system.diagram(&speeds, ctl.with_progress(&second))?;
                 Some(Diagram::new(speeds, curves))
             }
             None => None,
         };
+        let divergence = bridge.system.divergence();
+        let banded_bridge = BandedBridge {
+            structure: &self.structure,
+            specs: &specs,
+            bands: &bands,
+            range: self.range,
+            tolerance: self.tolerance,
+        };
+        let mut interval_warnings = Vec::new();
+        let iv = bridge_intervals(
+            &banded_bridge,
+            (&result, divergence.as_ref()),
+            par,
+            ctl.with_progress(&rest),
+            &mut interval_warnings,
+        )?;
         warnings.extend(result.warnings);
+        warnings.extend(interval_warnings);
+        if let (Some(_), Some(u), Some(f)) = (
+            iv.flutter,
+            result.critical_wind_speed,
+            result.flutter_frequency,
+        ) {
+            for m in models.iter().filter(|m| m.model.calibration.is_some()) {
+                let v_r = u / (f * m.model.section.width);
+                warnings.extend(edge_warning(
+                    v_r,
+                    m.model.reduced_velocity_ranges(),
+                    &format!("model {:?}'s", m.id),
+                ));
+            }
+        }
         let mut answer = FlutterResponse {
             critical_wind_speed: result.critical_wind_speed,
             flutter_frequency: result.flutter_frequency,
@@ -232,7 +286,6 @@ impl BridgePlan {
             iterations: result.iterations.into_iter().map(Into::into).collect(),
             warnings,
             method: Method::FrequencyDomain,
-            // Bands reach only the 2-DOF section's eight derivatives so far.
             critical_wind_speed_interval: None,
             flutter_frequency_interval: None,
             divergence_wind_speed: None,
@@ -241,7 +294,8 @@ impl BridgePlan {
             diagram,
             seconds: t.elapsed().as_secs_f64(),
         };
-        answer.set_divergence(bridge.system.divergence(), None);
+        answer.set_intervals(iv.flutter);
+        answer.set_divergence(divergence, iv.divergence);
         Ok(answer)
     }
 }

@@ -2,13 +2,13 @@
 //! derivative table; of a 2-DOF section (`structure`) or a whole bridge (`modal`).
 
 use super::analysis::svg_response;
-use super::bridge::{BridgePlan, Whole};
+use super::bridge::{BridgePlan, GivenTable, Whole};
 use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
-use crate::dynamics::interval::{divergence_with_interval, intervals};
+use crate::dynamics::interval::{divergence_with_interval, edge_warning, intervals};
 use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
@@ -243,7 +243,7 @@ async fn run_model_flutter(
         req.tolerance,
         diagram,
     )?;
-    run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, sub, title, move |par, ctl| plan.run(par, ctl)).await
 }
 
 /// The method of a 2-DOF section's flutter when the request names none: the time domain
@@ -312,19 +312,18 @@ async fn table_flutter(
             return answer(&sub.headers, r, title);
         }
     };
-    let mut plan = BridgePlan::new(
+    let bands =
+        (limits.map(|l| Bands::given(&table.two_dof(), l, "derivatives/bands"))).transpose()?;
+    let plan = BridgePlan::new(
         st,
         structure,
         sections,
-        Whole::Table(Box::new(table), section),
+        Whole::Table(Box::new(GivenTable { table, bands }), section),
         req.wind_speed_range,
         None,
         diagram,
     )?;
-    if limits.is_some() {
-        plan.bands_given();
-    }
-    run_heavy(st, sub, title, move |_, ctl| plan.run(ctl)).await
+    run_heavy(st, sub, title, move |par, ctl| plan.run(par, ctl)).await
 }
 
 fn section_flutter(
@@ -357,6 +356,14 @@ fn section_flutter(
         }
         None => None,
     };
+    if let (Some(_), Some((u, f))) = (iv, result.point()) {
+        let v_r = u / (f * m.model.section.width);
+        result.warnings.extend(edge_warning(
+            v_r,
+            m.model.reduced_velocity_ranges(),
+            "the model's",
+        ));
+    }
     // Which amplitudes the answer is at: for an amplitude-dependent section it matters.
     result.warnings.push(match method {
         Method::TimeDomain => describe_start(&m.model, &opts.simulation),

@@ -211,6 +211,25 @@ impl Client {
         (s, serde_json::from_str(&text).unwrap_or(Value::Null))
     }
 
+    /// Model `id`'s `/derivatives` answer (bands, fit_r2, warnings) on the grid its
+    /// flutter answers read (61 points over the trained range): sent back as a table, it
+    /// gives the model's own frequency-domain answers and intervals.
+    pub fn flutter_table(&self, id: &str) -> Value {
+        let (st, summary) = self.json("GET", &format!("/models/{id}"), &Value::Null);
+        assert_eq!(st, 200, "{summary}");
+        let [lo, hi] = [0, 1].map(|k| summary["domain"]["reduced_velocity"][k].as_f64().unwrap());
+        let grid: Vec<f64> = (0..=60)
+            .map(|i| lo + (hi - lo) * f64::from(i) / 60.0)
+            .collect();
+        let (st, d) = self.json(
+            "POST",
+            &format!("/models/{id}/derivatives"),
+            &serde_json::json!({"reduced_velocities": grid}),
+        );
+        assert_eq!(st, 200, "{d}");
+        d
+    }
+
     /// A JSON request asking for a figure: its SVG, after checking that the answer is
     /// one (200, `image/svg+xml`).
     pub fn svg(&self, method: &str, path: &str, body: &Value) -> String {
