@@ -4,7 +4,8 @@
 //! width, the flutter errors and interval coverage on the three study structures
 //! (frequency domain for every size; time domain for the full ensemble), and the static
 //! divergence speed's error and interval coverage against Theodorsen's reading at the
-//! same reduced velocity. Figures go to BENCHMARKS.md.
+//! same reduced velocity; and the same for the Great Belt full bridge (12 modes, the
+//! model on the whole girder; frequency domain). Figures go to BENCHMARKS.md.
 //!
 //! `cargo run --release --example sampling_study` with, optionally, `STUDY_CASES` (30),
 //! `STUDY_SEED` (2026), `STUDY_NOISE` (`0,0.01,0.05`), `STUDY_ENSEMBLE` (the default),
@@ -37,6 +38,7 @@ use faer::Par;
 use rayon::prelude::*;
 use report::{Scores, pct, report};
 
+mod bridge;
 mod report;
 
 fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
@@ -140,6 +142,9 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
         (0..=80).map(|i| lo + (hi - lo) * i as f64 / 80.0).collect()
     };
     let oracle_table = DerivativeTable::flat_plate(&flutter_grid).expect("oracle");
+    let great_belt = bridge::great_belt();
+    let bridge_oracle = bridge::bridge_flutter(&great_belt, &oracle_table, None, &section)
+        .expect("the plate flutters on the bridge");
     let mut sizes: Vec<usize> = (0..6)
         .map(|p| 1 << p)
         .filter(|&k| k < options.ensemble)
@@ -167,6 +172,21 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
             (s.coverage, s.width_ratio, s.outside) = band_scores(&model, &grid, case.range());
             let ex =
                 extract(&model, &flutter_grid, None, None, Control::none()).expect("extraction");
+            let (uo, fo) = (bridge_oracle.wind_speed, bridge_oracle.frequency);
+            let gb = bridge::bridge_flutter(&great_belt, &ex.table, ex.bands.as_ref(), &section);
+            let position =
+                |u: f64, f: f64| study::range_position(u / (f * section.width), case.range());
+            s.bridge_position
+                .extend(gb.as_ref().map(|p| position(p.wind_speed, p.frequency)));
+            s.bridge.push(gb.as_ref().map_or([f64::NAN; 2], |p| {
+                [p.wind_speed / uo - 1.0, p.frequency / fo - 1.0]
+            }));
+            if ex.bands.is_some() {
+                s.bridge_interval.push(match gb.and_then(|p| p.interval) {
+                    Some([lo, hi]) => (lo <= uo && uo <= hi, 0.5 * (hi - lo) / uo),
+                    None => (false, f64::INFINITY),
+                });
+            }
             for st in study::structures() {
                 let modal = st.modal("structure").expect("structure");
                 let o = frequency_domain(&oracle_table, &section, &modal, None).expect("oracle");
@@ -185,6 +205,7 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                     })
                 };
                 s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
+                s.fd_position.extend(m.point().map(|(u, f)| position(u, f)));
                 // U_div against the oracle's reading at the same (the grid's largest) v_r.
                 let od = section_divergence(&oracle_table, &section, &modal).expect("oracle");
                 let (d, iv) = divergence_with_interval(
@@ -281,7 +302,7 @@ fn main() {
             println!(
                 "case {:2} v_r {:2} [{:.2}, {:.2}] amps {}/{} N_tp {:3} N_c {:2} rows {:6}: TF {} \
                  bands {:.0} % x{:.1} FD U {:+.2?} % (interval holds {:?}) TD U {:+.2?} % \
-                 TD-FD f {:+.2?} % ({:.1} s; {})",
+                 TD-FD f {:+.2?} % bridge U {:+.2?} % (holds {:?}) positions FD {:.2?} bridge {:.2?} ({:.1} s; {})",
                 c.index,
                 c.reduced_velocities.len(),
                 c.range()[0],
@@ -298,6 +319,10 @@ fn main() {
                 s.fd_interval.iter().map(|i| i.0).collect::<Vec<_>>(),
                 s.td.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
                 s.td_vs_fd_f.iter().map(|e| 100.0 * e).collect::<Vec<_>>(),
+                s.bridge.iter().map(|e| 100.0 * e[0]).collect::<Vec<_>>(),
+                s.bridge_interval.iter().map(|i| i.0).collect::<Vec<_>>(),
+                s.fd_position,
+                s.bridge_position,
                 s.seconds,
                 s.choice
             );

@@ -25,6 +25,15 @@ pub struct Scores {
     pub divergence: Vec<f64>,
     /// U_div: oracle reading inside the interval; interval half-width relative to it.
     pub divergence_interval: Vec<(bool, f64)>,
+    /// Where each structure's FD flutter point sits in the trained range
+    /// ([`study::range_position`] of its v_r: 0 the middle, 1 an end).
+    pub fd_position: Vec<f64>,
+    /// The same for the bridge.
+    pub bridge_position: Vec<f64>,
+    /// The Great Belt bridge: relative errors [U, f] (one entry).
+    pub bridge: Vec<[f64; 2]>,
+    /// The bridge: oracle U inside the interval; interval half-width relative to U.
+    pub bridge_interval: Vec<(bool, f64)>,
     /// TD relative errors [U, f] and TD f vs FD f of the same model.
     pub td: Vec<[f64; 2]>,
     pub td_vs_fd_f: Vec<f64>,
@@ -107,6 +116,11 @@ pub fn report(label: &str, scores: &[&Scores]) {
         "|U_div|: {}; its interval: {}",
         pct(study::median_p90(&col(&|s| s.divergence.clone()))),
         share(&|s| s.divergence_interval.clone())
+    );
+    flutter("bridge", &|s| &s.bridge);
+    println!(
+        "U_cr interval bridge: {}",
+        share(&|s| s.bridge_interval.clone())
     );
     if scores.iter().any(|s| !s.td.is_empty()) {
         flutter("TD", &|s| &s.td);
