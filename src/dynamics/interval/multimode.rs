@@ -339,6 +339,45 @@ mod tests {
         }
     }
 
+    /// A band that lets another mode go first is named: H1's upper limit at minus H1
+    /// turns the heave mode's aerodynamic damping negative, so heave (mode 0) crosses
+    /// before the torsion mode (1) that flutters on the table itself.
+    #[test]
+    fn a_band_that_lets_another_mode_flutter_first_is_named() {
+        let (modal, specs, mut bands) = bridge(false);
+        bands.upper.H1 = bands.lower.H1.iter().map(|h| -h / 0.98).collect();
+        let bands = [Some(StripBands { source: 0, bands })];
+        let b = BandedBridge {
+            structure: &modal,
+            specs: &specs,
+            bands: &bands,
+            range: None,
+            tolerance: TOLERANCE,
+        };
+        let system = assemble(&modal, &specs).unwrap();
+        let result = (system.system)
+            .flutter(None, system.reach, TOLERANCE, Control::none())
+            .unwrap();
+        assert_eq!(result.critical_mode, Some(1));
+        let mut warnings = Vec::new();
+        let iv = bridge_intervals(
+            &b,
+            (&result, None),
+            Par::Seq,
+            Control::none(),
+            &mut warnings,
+        )
+        .unwrap();
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("mode 0 can flutter first instead of mode 1")),
+            "{warnings:?}"
+        );
+        let [lo, _] = iv.flutter.unwrap().critical_wind_speed;
+        assert!(lo < 0.5 * result.critical_wind_speed.unwrap(), "{lo}");
+    }
+
     /// A strip without bands adds no width and is named; without any bands there is no
     /// interval.
     #[test]
