@@ -32,6 +32,8 @@ pub struct Point {
     pub frequency: f64,
     /// U_cr's interval (with bands; `None` also when it would be open).
     pub interval: Option<[f64; 2]>,
+    /// Within the bands another mode can flutter first (the answer warns).
+    pub other_mode: bool,
 }
 
 /// The flutter point of `structure` with `table` (and `bands`) on the whole girder;
@@ -59,11 +61,13 @@ pub fn bridge_flutter(
         range: None,
         tolerance: TOLERANCE,
     };
-    let iv = bridge_intervals(&b, (&r, None), Par::Seq, Control::none(), &mut Vec::new())
+    let mut warnings = Vec::new();
+    let iv = bridge_intervals(&b, (&r, None), Par::Seq, Control::none(), &mut warnings)
         .expect("intervals");
     Some(Point {
         wind_speed,
         frequency,
         interval: iv.flutter.map(|iv| iv.critical_wind_speed),
+        other_mode: warnings.iter().any(|w| w.contains("can flutter first")),
     })
 }

@@ -182,6 +182,8 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 [p.wind_speed / uo - 1.0, p.frequency / fo - 1.0]
             }));
             if ex.bands.is_some() {
+                s.bridge_other_mode
+                    .extend(gb.as_ref().map(|p| p.other_mode));
                 s.bridge_interval.push(match gb.and_then(|p| p.interval) {
                     Some([lo, hi]) => (lo <= uo && uo <= hi, 0.5 * (hi - lo) / uo),
                     None => (false, f64::INFINITY),

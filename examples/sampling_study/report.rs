@@ -34,6 +34,8 @@ pub struct Scores {
     pub bridge: Vec<[f64; 2]>,
     /// The bridge: oracle U inside the interval; interval half-width relative to U.
     pub bridge_interval: Vec<(bool, f64)>,
+    /// The bridge: within the bands another mode can flutter first.
+    pub bridge_other_mode: Vec<bool>,
     /// TD relative errors [U, f] and TD f vs FD f of the same model.
     pub td: Vec<[f64; 2]>,
     pub td_vs_fd_f: Vec<f64>,
@@ -121,6 +123,15 @@ pub fn report(label: &str, scores: &[&Scores]) {
     println!(
         "U_cr interval bridge: {}",
         share(&|s| s.bridge_interval.clone())
+    );
+    let other: Vec<bool> = scores
+        .iter()
+        .flat_map(|s| s.bridge_other_mode.clone())
+        .collect();
+    println!(
+        "bridge: another mode can flutter first within the bands in {} of {} samplings",
+        other.iter().filter(|o| **o).count(),
+        other.len()
     );
     if scores.iter().any(|s| !s.td.is_empty()) {
         flutter("TD", &|s| &s.td);
