@@ -220,7 +220,7 @@ fn a_bridge_on_a_model_has_intervals_that_hold_theodorsens_answer() {
     assert!(
         mixed["warnings"]
             .to_string()
-            .contains("modal/sections/1 carry no bands"),
+            .contains("no bands on modal/sections/1:"),
         "{mixed}"
     );
     let [lo, hi] = interval(&mixed, "critical_wind_speed_interval");

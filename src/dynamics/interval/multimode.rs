@@ -82,7 +82,7 @@ pub fn bridge_intervals(
         .collect();
     if !unbanded.is_empty() {
         warnings.push(format!(
-            "{} carry no bands: their derivatives add no width to the intervals",
+            "no bands on {}: their derivatives add no width to the intervals",
             unbanded.join(", ")
         ));
     }
@@ -387,7 +387,7 @@ mod tests {
         assert!(
             warnings
                 .iter()
-                .any(|w| w.starts_with("half/1 carry no bands")),
+                .any(|w| w.starts_with("no bands on half/1:")),
             "{warnings:?}"
         );
         let [lo, hi] = one.flutter.unwrap().critical_wind_speed;

@@ -197,8 +197,13 @@ impl BridgePlan {
                         let [lo, hi] = m.model.pitch.reduced_velocity;
                         let grid = flutter_grid(&m.model);
                         let ex = extract(&m.model, &grid, None, None, Control::none())?;
+                        let and_bands = if ex.bands.is_some() {
+                            " and their bands"
+                        } else {
+                            ""
+                        };
                         warnings.push(format!(
-                            "the derivatives of model {:?} (H1..A4; the lateral terms are zero) and their bands are held at their end values outside v_r {lo:.2}..{hi:.2}",
+                            "the derivatives of model {:?} (H1..A4; the lateral terms are zero){and_bands} are held at their end values outside v_r {lo:.2}..{hi:.2}",
                             m.id
                         ));
                         sources += 1;
@@ -223,14 +228,18 @@ impl BridgePlan {
         let width = specs[0].section.width;
         let one_width = specs.iter().all(|s| s.section.width == width);
         warnings.extend(bridge.warnings.iter().cloned());
-        // Progress: with bands the moves are most of the work.
+        // Progress in shares of the work: the search, the diagram (about as long), the
+        // intervals' moves (16 searches per banded source, on the job's threads).
         let banded = bands.iter().any(Option::is_some);
-        let share = if banded { 0.1 } else { 0.5 };
-        let (first, second, rest) = (
-            ctl.mapped(0.0, share),
-            ctl.mapped(share, share),
-            ctl.mapped(2.0 * share, 1.0 - 2.0 * share),
-        );
+        let weights = [
+            1.0,
+            f64::from(u8::from(self.diagram.is_some())),
+            if banded { 8.0 } else { 0.0 },
+        ];
+        let total: f64 = weights.iter().sum();
+        let part =
+            |k: usize| ctl.mapped(weights[..k].iter().sum::<f64>() / total, weights[k] / total);
+        let (first, second, rest) = (part(0), part(1), part(2));
         let result = bridge.system.flutter(
             self.range,
             bridge.reach,
