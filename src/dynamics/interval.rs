@@ -35,6 +35,33 @@ use crate::aero::theodorsen::Derivatives;
 /// of the range (97 %), and at 52 of 62 beyond it (84 %; 16 of 22 beyond 0.95).
 pub const EDGE_POSITION: f64 = 0.9;
 
+/// How much wider an interval is when the point it describes lies past
+/// [`EDGE_POSITION`] in a model's trained reduced velocities: its offsets times this.
+///
+/// Why: there the bands under-cover the model's errors (no held-out group is scored near
+/// the ends), and every miss of the sampling study was within 1.5x: the intervals that
+/// missed the oracle past 0.9 needed 1.02-1.43x their offsets on seeds 2026 and 2027
+/// (the bridge's U_cr, 10 of 62 points, all low) and U_div's, always read at the top of
+/// the range, 1.00-1.32x (27 of 180 missed); seed 2028, held out, needed at most 1.17
+/// and 1.27x (BENCHMARKS.md, "Intervals on a bridge").
+pub const EDGE_INTERVAL_FACTOR: f64 = 1.5;
+
+/// The factor on the offsets of an interval read at reduced velocity `v_r` from
+/// `bands`: [`EDGE_INTERVAL_FACTOR`] past [`EDGE_POSITION`] of either trained range, 1
+/// elsewhere and for bands given with a table.
+pub fn edge_scale(bands: &Bands, v_r: f64) -> f64 {
+    match bands.trained {
+        Some(ranges)
+            if ranges
+                .iter()
+                .any(|r| range_position(v_r, *r) > EDGE_POSITION) =>
+        {
+            EDGE_INTERVAL_FACTOR
+        }
+        _ => 1.0,
+    }
+}
+
 /// A warning for a flutter point at reduced velocity `v_r` read off a model (`whose`,
 /// e.g. `the model's`), when it lies past [`EDGE_POSITION`] in either motion's trained
 /// reduced velocities `ranges` (`SectionModel::reduced_velocity_ranges`; the one it is
@@ -53,7 +80,7 @@ pub fn edge_warning(v_r: f64, ranges: [[f64; 2]; 2], whose: &str) -> Option<Stri
         "near the end of"
     };
     Some(format!(
-        "the flutter reduced velocity {v_r:.2} lies {place} {whose} trained range [{lo:.2}, {hi:.2}], where the intervals hold less often (the sampling study: 84 % of such answers held the oracle, 97 % nearer the middle); records past it calibrate the answer"
+        "the flutter reduced velocity {v_r:.2} lies {place} {whose} trained range [{lo:.2}, {hi:.2}], where the bands under-cover the model's errors: the intervals are widened {EDGE_INTERVAL_FACTOR}x (in the sampling study such intervals held the oracle 84 % of the time unwidened, 97 % nearer the middle); records past it calibrate the answer"
     ))
 }
 
@@ -178,7 +205,10 @@ pub fn divergence_with_interval(
         Ok(section_divergence(moved, section, s)?.map(|m| [m.wind_speed]))
     };
     match band_offsets(table, bands, [u], solve)? {
-        Some([[below, above]]) => Ok((Some(d), Some([u - below, u + above]))),
+        Some([[below, above]]) => {
+            let k = edge_scale(bands, d.reduced_velocity);
+            Ok((Some(d), Some([u - k * below, u + k * above])))
+        }
         None => {
             warnings.push(
                 "no divergence interval: within the derivatives' 90 % bands the section may not diverge"
@@ -214,6 +244,14 @@ pub fn intervals(
     };
     match offsets(table, bands, section, s, range, (u0, f0))? {
         Some([du, df]) => {
+            let v_r = u / (f * section.width);
+            let k = edge_scale(bands, v_r);
+            if let (true, Some(ranges)) = (k > 1.0, bands.trained) {
+                result
+                    .warnings
+                    .extend(edge_warning(v_r, ranges, "the model's"));
+            }
+            let (du, df) = (du.map(|x| k * x), df.map(|x| k * x));
             let span = |x: f64, x0: f64, d: [f64; 2]| [x.min(x0) - d[0], x.max(x0) + d[1]];
             let outside = |x: f64, x0: f64, d: [f64; 2]| x0 < x - d[0] || x0 > x + d[1];
             if outside(u, u0, du) || outside(f, f0, df) {
@@ -237,148 +275,4 @@ pub fn intervals(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::aero::study;
-
-    pub(super) fn case() -> (DerivativeTable, Section, Modal) {
-        let v: Vec<f64> = (0..=120).map(|i| 2.0 + 0.12 * f64::from(i)).collect();
-        let reference = study::structures()[0].modal("s").unwrap();
-        (
-            DerivativeTable::flat_plate(&v).unwrap(),
-            study::study_section(),
-            reference,
-        )
-    }
-
-    /// The table with every derivative moved by `rel` of its own size.
-    pub(super) fn scaled(t: &DerivativeTable, rel: f64) -> DerivativeTable {
-        let mut out = DerivativeTable::default();
-        for i in 0..t.len() {
-            let d = t.row(i);
-            let w = d.offset(&d, rel - 1.0);
-            out.push(t.reduced_velocity[i], &w);
-        }
-        out
-    }
-
-    #[test]
-    fn a_flutter_point_near_an_end_of_either_trained_range_is_named() {
-        let ranges = [[2.0, 16.0], [3.0, 15.0]];
-        assert_eq!(edge_warning(9.0, ranges, "the model's"), None);
-        // 14.5 is at 0.86 of the heave range, 0.92 of the pitch range.
-        let w = edge_warning(14.5, ranges, "the model's").unwrap();
-        assert!(
-            w.contains("near the end of the model's trained range [3.00, 15.00]"),
-            "{w}"
-        );
-        let w = edge_warning(1.5, ranges, "model \"m\"'s").unwrap();
-        assert!(
-            w.contains("beyond model \"m\"'s trained range [3.00, 15.00]"),
-            "{w}"
-        );
-    }
-
-    /// A point of another method (here the frequency-domain point moved by 8 %, as a time
-    /// domain that disagrees) gets the offsets of the model's own frequency-domain point,
-    /// spanned to hold that point too, and a warning; a point that agrees gets no warning.
-    #[test]
-    fn another_methods_point_gets_an_interval_that_spans_the_frequency_domains() {
-        let (t, section, s) = case();
-        let base = frequency_domain(&t, &section, &s, None).unwrap();
-        let (u0, f0) = base.point().unwrap();
-        let bands = Bands {
-            lower: scaled(&t, 0.99),
-            upper: scaled(&t, 1.01),
-        };
-        let mut same = base.clone();
-        let own = intervals(&t, &bands, &section, &s, None, base.point(), &mut same)
-            .unwrap()
-            .unwrap();
-        assert!(same.warnings.is_empty(), "{:?}", same.warnings);
-        let [lo0, hi0] = own.critical_wind_speed;
-        for k in [1.08, 0.92] {
-            let mut other = base.clone();
-            other.critical_wind_speed = Some(k * u0);
-            other.flutter_frequency = Some(f0);
-            let iv = intervals(&t, &bands, &section, &s, None, base.point(), &mut other)
-                .unwrap()
-                .unwrap();
-            let [lo, hi] = iv.critical_wind_speed;
-            let (below, above) = (u0 - lo0, hi0 - u0);
-            assert_eq!(lo, (k * u0).min(u0) - below);
-            assert_eq!(hi, (k * u0).max(u0) + above);
-            assert_eq!(iv.flutter_frequency, own.flutter_frequency);
-            assert!(
-                other.warnings.iter().any(|w| w.contains("span both")),
-                "{:?}",
-                other.warnings
-            );
-        }
-    }
-
-    /// U_div goes as 1 / sqrt(K^2 A3) at the table's largest reduced velocity (the
-    /// torsion row of the static problem; H3 enters only its heave row, which no
-    /// eigenvalue sees), so bands of +-4 % on every derivative give [U / sqrt(1.04),
-    /// U / sqrt(0.96)]; a limit that turns the moment slope over leaves no divergence.
-    #[test]
-    fn the_divergence_interval_follows_the_moment_slopes_band() {
-        let (t, section, s) = case();
-        let mut warnings = Vec::new();
-        let none = divergence_with_interval(&t, None, &section, &s, &mut warnings).unwrap();
-        let u = none.0.expect("the plate diverges").wind_speed;
-        assert_eq!(none.1, None);
-        let bands = Bands {
-            lower: scaled(&t, 0.96),
-            upper: scaled(&t, 1.04),
-        };
-        let (d, iv) =
-            divergence_with_interval(&t, Some(&bands), &section, &s, &mut warnings).unwrap();
-        assert_eq!(d.map(|d| d.wind_speed), Some(u));
-        let [lo, hi] = iv.expect("an interval");
-        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
-        assert!(close(lo, u / 1.04f64.sqrt()), "{lo} against {u}");
-        assert!(close(hi, u / 0.96f64.sqrt()), "{hi} against {u}");
-        assert!(warnings.is_empty(), "{warnings:?}");
-        let turned = Bands {
-            lower: scaled(&t, -0.5),
-            upper: scaled(&t, 1.04),
-        };
-        let (d, iv) =
-            divergence_with_interval(&t, Some(&turned), &section, &s, &mut warnings).unwrap();
-        assert!(d.is_some() && iv.is_none());
-        assert!(warnings[0].contains("may not diverge"), "{warnings:?}");
-    }
-
-    #[test]
-    fn bands_of_zero_width_give_the_point_and_wider_bands_a_wider_interval() {
-        let (t, section, s) = case();
-        let mut r = frequency_domain(&t, &section, &s, None).unwrap();
-        let (u, f) = r.point().unwrap();
-        let point = Bands {
-            lower: t.clone(),
-            upper: t.clone(),
-        };
-        let iv = intervals(&t, &point, &section, &s, None, Some((u, f)), &mut r)
-            .unwrap()
-            .unwrap();
-        assert_eq!(iv.critical_wind_speed, [u, u]);
-        assert_eq!(iv.flutter_frequency, [f, f]);
-        let mut width = 0.0;
-        for rel in [0.01, 0.03] {
-            let bands = Bands {
-                lower: scaled(&t, 1.0 - rel),
-                upper: scaled(&t, 1.0 + rel),
-            };
-            let iv = intervals(&t, &bands, &section, &s, None, Some((u, f)), &mut r)
-                .unwrap()
-                .unwrap();
-            let [lo, hi] = iv.critical_wind_speed;
-            assert!(lo < u && u < hi, "{u} in [{lo}, {hi}]");
-            assert!(hi - lo > width, "wider bands, wider interval");
-            // Each derivative within a few % moves U_cr by at most a few %.
-            assert!(hi - lo < 8.0 * rel * u, "{lo} {hi}");
-            width = hi - lo;
-        }
-    }
-}
+mod tests;

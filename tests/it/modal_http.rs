@@ -178,13 +178,17 @@ fn a_bridge_on_a_model_has_intervals_that_hold_theodorsens_answer() {
             "modal": modal}),
     );
     assert_eq!(st, 200, "{from_table}");
-    for key in [
-        "critical_wind_speed_interval",
-        "flutter_frequency_interval",
-        "divergence_wind_speed_interval",
-    ] {
+    for key in ["critical_wind_speed_interval", "flutter_frequency_interval"] {
         assert_eq!(from_table[key], r[key], "{key}: {from_table} against {r}");
     }
+    // U_div is read at the top of the trained range, where the model's intervals are
+    // widened (EDGE_INTERVAL_FACTOR); a table's given bands are read as given.
+    let [tlo, thi] = interval(&from_table, "divergence_wind_speed_interval");
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9 * b;
+    assert!(
+        close(dlo, d - 1.5 * (d - tlo)) && close(dhi, d + 1.5 * (thi - d)),
+        "{r}"
+    );
     let halves = |second: Value| {
         let mut m = modal.clone();
         m["sections"] = json!([{"from": -1348.0, "to": 0.0, "model": "flat-plate"}, second]);

@@ -41,7 +41,11 @@ impl Bands {
             set(&mut lower, k, lo);
             set(&mut upper, k, hi);
         }
-        Ok(Self { lower, upper })
+        Ok(Self {
+            lower,
+            upper,
+            trained: None,
+        })
     }
 }
 

@@ -184,6 +184,11 @@ pub struct Bands {
     pub lower: DerivativeTable,
     /// Upper limits.
     pub upper: DerivativeTable,
+    /// Each motion's trained reduced velocities `[heave, pitch]` of the model the bands
+    /// were calibrated for; `None` for bands given with a table (their reach is the
+    /// table's business). Intervals read near their ends are widened
+    /// (`dynamics::interval::EDGE_INTERVAL_FACTOR`).
+    pub trained: Option<[[f64; 2]; 2]>,
 }
 
 impl Bands {
@@ -209,7 +214,11 @@ impl Bands {
             lower.push(v, &d.offset(&w, -1.0));
             upper.push(v, &d.offset(&w, 1.0));
         }
-        Self { lower, upper }
+        Self {
+            lower,
+            upper,
+            trained: Some(model.reduced_velocity_ranges()),
+        }
     }
 }
 

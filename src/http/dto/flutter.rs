@@ -265,8 +265,11 @@ pub struct FlutterResponse {
     /// bands or an interval would be open: see `warnings`). Each banded derivative moved
     /// to each limit, the flutter point recomputed, the moves' root sum of squares per
     /// side; on a bridge a model's (or a table's) derivative moves on every section that
-    /// reads it. A time-domain interval also spans the frequency-domain point of the same
-    /// model's derivatives.
+    /// reads it. A model's offsets are widened 1.5x when the flutter point lies past 0.9
+    /// of its trained reduced velocities (0 the middle, 1 an end), where its bands
+    /// under-cover (see `warnings`); a table's given bands are read as given. A
+    /// time-domain interval also spans the frequency-domain point of the same model's
+    /// derivatives.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub critical_wind_speed_interval: Option<[f64; 2]>,
     /// `[low, high]` of the flutter frequency (Hz), as `critical_wind_speed_interval`.
@@ -281,7 +284,8 @@ pub struct FlutterResponse {
     /// come before flutter.
     pub divergence_wind_speed: Option<f64>,
     /// U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by
-    /// `critical_wind_speed_interval`'s rule (any answer with bands). It bounds the
+    /// `critical_wind_speed_interval`'s rule (any answer with bands; read at the top of
+    /// a model's trained range, so a model's is always widened 1.5x). It bounds the
     /// model's quasi-static reading; the static limit can lie below it (see
     /// `divergence_wind_speed`).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -8,7 +8,7 @@ use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
-use crate::dynamics::interval::{divergence_with_interval, edge_warning, intervals};
+use crate::dynamics::interval::{divergence_with_interval, intervals};
 use crate::dynamics::modal::{ModalInput, ModalStructure};
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
@@ -356,14 +356,6 @@ fn section_flutter(
         }
         None => None,
     };
-    if let (Some(_), Some((u, f))) = (iv, result.point()) {
-        let v_r = u / (f * m.model.section.width);
-        result.warnings.extend(edge_warning(
-            v_r,
-            m.model.reduced_velocity_ranges(),
-            "the model's",
-        ));
-    }
     // Which amplitudes the answer is at: for an amplitude-dependent section it matters.
     result.warnings.push(match method {
         Method::TimeDomain => describe_start(&m.model, &opts.simulation),

@@ -1,0 +1,205 @@
+//! Tests of the bridge intervals (`super`).
+
+use super::super::tests::{case, scaled};
+use super::*;
+use crate::dynamics::frequency::frequency_domain;
+use crate::dynamics::interval::intervals;
+use crate::dynamics::modal::ModalStructure;
+use crate::dynamics::scanlan::ScanlanTable;
+
+/// Tight enough that the bisection's rounding (a few 1e-5 m/s) is far below the
+/// offsets compared (tenths of a m/s).
+const TOLERANCE: f64 = 1e-5;
+
+/// The 2-DOF case as a bridge: its two uniform modes over the unit span, one strip
+/// or the span's halves (span paths `half/0`, `half/1`), with +-2 % bands.
+fn bridge(halves: bool) -> (ModalInput, Vec<StripSpec>, Bands) {
+    let (t, section, s) = case();
+    let modal = ModalInput::from(&ModalStructure::from(&s));
+    let whole = StripSpec::whole(ScanlanTable::from(&t), section);
+    let specs = if halves {
+        [[0.0, 0.5], [0.5, 1.0]]
+            .into_iter()
+            .enumerate()
+            .map(|(k, span)| StripSpec {
+                span: Some(span),
+                span_path: format!("half/{k}"),
+                ..whole.clone()
+            })
+            .collect()
+    } else {
+        vec![whole]
+    };
+    let bands = Bands {
+        lower: scaled(&t, 0.98),
+        upper: scaled(&t, 1.02),
+        trained: None,
+    };
+    (modal, specs, bands)
+}
+
+/// The bridge's answer and its intervals with each strip's source (`None`: no bands).
+fn solved(halves: bool, sources: &[Option<usize>]) -> (f64, BridgeIntervals, Vec<String>) {
+    let (modal, specs, bands) = bridge(halves);
+    let bands: Vec<Option<StripBands>> = (sources.iter())
+        .map(|s| {
+            s.map(|source| StripBands {
+                source,
+                bands: bands.clone(),
+            })
+        })
+        .collect();
+    let b = BandedBridge {
+        structure: &modal,
+        specs: &specs,
+        bands: &bands,
+        range: None,
+        tolerance: TOLERANCE,
+    };
+    let system = assemble(&modal, &specs).unwrap();
+    let result = (system.system)
+        .flutter(None, system.reach, TOLERANCE, Control::none())
+        .unwrap();
+    let divergence = system.system.divergence();
+    let mut warnings = Vec::new();
+    let iv = bridge_intervals(
+        &b,
+        (&result, divergence.as_ref()),
+        Par::Seq,
+        Control::none(),
+        &mut warnings,
+    )
+    .unwrap();
+    (result.critical_wind_speed.unwrap(), iv, warnings)
+}
+
+/// The section's own intervals (the 2-DOF determinant) and the bridge's (p-k on its
+/// two modes) come from the same moves of the same derivatives: they agree to the
+/// two solvers' difference (here under 1e-7 relative; 1e-5 leaves room for either
+/// solver's stopping rule and is a thousandth of the half-widths, 1 % of U_cr).
+#[test]
+fn a_section_as_a_bridge_gets_the_sections_intervals() {
+    let (t, section, s) = case();
+    let bands = bridge(false).2;
+    let mut r = frequency_domain(&t, &section, &s, None).unwrap();
+    let point = r.point();
+    let own = intervals(&t, &bands, &section, &s, None, point, &mut r)
+        .unwrap()
+        .unwrap();
+    let (u, iv, warnings) = solved(false, &[Some(0)]);
+    let iv_flutter = iv.flutter.unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    for (a, b) in iv_flutter
+        .critical_wind_speed
+        .iter()
+        .zip(own.critical_wind_speed)
+    {
+        assert!((a / b - 1.0).abs() < 1e-5, "{a} against {b} (U_cr {u})");
+    }
+    for (a, b) in iv_flutter
+        .flutter_frequency
+        .iter()
+        .zip(own.flutter_frequency)
+    {
+        assert!((a / b - 1.0).abs() < 1e-5, "{a} against {b}");
+    }
+    let mut w = Vec::new();
+    let (_, div) =
+        super::super::divergence_with_interval(&t, Some(&bands), &section, &s, &mut w).unwrap();
+    let [lo, hi] = iv.divergence.unwrap();
+    let [dlo, dhi] = div.unwrap();
+    assert!((lo / dlo - 1.0).abs() < 1e-9 && (hi / dhi - 1.0).abs() < 1e-9);
+}
+
+/// Two halves of one source move together: the whole girder's interval. Two sources'
+/// moves are independent: each half carries half the girder's load, so to first order
+/// each moves U_cr half as far, and their root sum of squares is 1/sqrt(2) of the
+/// whole's offsets (to the bands' non-linearity: 0.2 % at +-2 %; 1 % allowed).
+#[test]
+fn one_sources_strips_move_together_and_two_sources_add_in_quadrature() {
+    let (u, whole, _) = solved(false, &[Some(0)]);
+    let (u_shared, shared, _) = solved(true, &[Some(0), Some(0)]);
+    let (_, apart, _) = solved(true, &[Some(0), Some(1)]);
+    assert!((u_shared - u).abs() < 1e-4, "{u_shared} against {u}");
+    let half_widths = |iv: &BridgeIntervals| {
+        let [lo, hi] = iv.flutter.unwrap().critical_wind_speed;
+        [u - lo, hi - u]
+    };
+    let (w, s, a) = (
+        half_widths(&whole),
+        half_widths(&shared),
+        half_widths(&apart),
+    );
+    for side in 0..2 {
+        assert!(w[side] > 0.1, "{w:?}");
+        assert!(
+            (s[side] / w[side] - 1.0).abs() < 1e-3,
+            "{s:?} against {w:?}"
+        );
+        let ratio = a[side] / w[side];
+        assert!(
+            (ratio * 2f64.sqrt() - 1.0).abs() < 0.01,
+            "{ratio} (side {side})"
+        );
+    }
+}
+
+/// A band that lets another mode go first is named: H1's upper limit at minus H1
+/// turns the heave mode's aerodynamic damping negative, so heave (mode 0) crosses
+/// before the torsion mode (1) that flutters on the table itself.
+#[test]
+fn a_band_that_lets_another_mode_flutter_first_is_named() {
+    let (modal, specs, mut bands) = bridge(false);
+    bands.upper.H1 = bands.lower.H1.iter().map(|h| -h / 0.98).collect();
+    let bands = [Some(StripBands { source: 0, bands })];
+    let b = BandedBridge {
+        structure: &modal,
+        specs: &specs,
+        bands: &bands,
+        range: None,
+        tolerance: TOLERANCE,
+    };
+    let system = assemble(&modal, &specs).unwrap();
+    let result = (system.system)
+        .flutter(None, system.reach, TOLERANCE, Control::none())
+        .unwrap();
+    assert_eq!(result.critical_mode, Some(1));
+    let mut warnings = Vec::new();
+    let iv = bridge_intervals(
+        &b,
+        (&result, None),
+        Par::Seq,
+        Control::none(),
+        &mut warnings,
+    )
+    .unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("mode 0 can flutter first instead of mode 1")),
+        "{warnings:?}"
+    );
+    let [lo, _] = iv.flutter.unwrap().critical_wind_speed;
+    assert!(lo < 0.5 * result.critical_wind_speed.unwrap(), "{lo}");
+}
+
+/// A strip without bands adds no width and is named; without any bands there is no
+/// interval.
+#[test]
+fn strips_without_bands_add_no_width_and_are_named() {
+    let (_, apart, _) = solved(true, &[Some(0), Some(1)]);
+    let (u, one, warnings) = solved(true, &[Some(0), None]);
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("no bands on half/1:")),
+        "{warnings:?}"
+    );
+    let [lo, hi] = one.flutter.unwrap().critical_wind_speed;
+    let [alo, ahi] = apart.flutter.unwrap().critical_wind_speed;
+    assert!(lo < u && hi > u);
+    assert!(alo < lo && ahi > hi, "[{lo}, {hi}] inside [{alo}, {ahi}]");
+    let (_, none, warnings) = solved(true, &[None, None]);
+    assert_eq!(none, BridgeIntervals::default());
+    assert!(warnings.is_empty(), "{warnings:?}");
+}
