@@ -38,9 +38,15 @@ fn bridge(halves: bool) -> (ModalInput, Vec<StripSpec>, Bands) {
     (modal, specs, bands)
 }
 
-/// The bridge's answer and its intervals with each strip's source (`None`: no bands).
-fn solved(halves: bool, sources: &[Option<usize>]) -> (f64, BridgeIntervals, Vec<String>) {
-    let (modal, specs, bands) = bridge(halves);
+/// The bridge's answer and its intervals with each strip's source (`None`: no bands),
+/// the bands edited by `edit` first.
+fn solved_with(
+    halves: bool,
+    sources: &[Option<usize>],
+    edit: impl Fn(&mut Bands),
+) -> (MultimodeResult, BridgeIntervals, Vec<String>) {
+    let (modal, specs, mut bands) = bridge(halves);
+    edit(&mut bands);
     let bands: Vec<Option<StripBands>> = (sources.iter())
         .map(|s| {
             s.map(|source| StripBands {
@@ -70,6 +76,12 @@ fn solved(halves: bool, sources: &[Option<usize>]) -> (f64, BridgeIntervals, Vec
         &mut warnings,
     )
     .unwrap();
+    (result, iv, warnings)
+}
+
+/// [`solved_with`] the bands as they are; U_cr for the answer.
+fn solved(halves: bool, sources: &[Option<usize>]) -> (f64, BridgeIntervals, Vec<String>) {
+    let (result, iv, warnings) = solved_with(halves, sources, |_| {});
     (result.critical_wind_speed.unwrap(), iv, warnings)
 }
 
@@ -149,30 +161,10 @@ fn one_sources_strips_move_together_and_two_sources_add_in_quadrature() {
 /// before the torsion mode (1) that flutters on the table itself.
 #[test]
 fn a_band_that_lets_another_mode_flutter_first_is_named() {
-    let (modal, specs, mut bands) = bridge(false);
-    bands.upper.H1 = bands.lower.H1.iter().map(|h| -h / 0.98).collect();
-    let bands = [Some(StripBands { source: 0, bands })];
-    let b = BandedBridge {
-        structure: &modal,
-        specs: &specs,
-        bands: &bands,
-        range: None,
-        tolerance: TOLERANCE,
-    };
-    let system = assemble(&modal, &specs).unwrap();
-    let result = (system.system)
-        .flutter(None, system.reach, TOLERANCE, Control::none())
-        .unwrap();
+    let (result, iv, warnings) = solved_with(false, &[Some(0)], |b| {
+        b.upper.H1 = b.lower.H1.iter().map(|h| -h / 0.98).collect();
+    });
     assert_eq!(result.critical_mode, Some(1));
-    let mut warnings = Vec::new();
-    let iv = bridge_intervals(
-        &b,
-        (&result, None),
-        Par::Seq,
-        Control::none(),
-        &mut warnings,
-    )
-    .unwrap();
     assert!(
         warnings
             .iter()
