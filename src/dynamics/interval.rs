@@ -50,16 +50,20 @@ pub const EDGE_INTERVAL_FACTOR: f64 = 1.5;
 /// `bands`: [`EDGE_INTERVAL_FACTOR`] past [`EDGE_POSITION`] of either trained range, 1
 /// elsewhere and for bands given with a table.
 pub fn edge_scale(bands: &Bands, v_r: f64) -> f64 {
-    match bands.trained {
-        Some(ranges)
-            if ranges
-                .iter()
-                .any(|r| range_position(v_r, *r) > EDGE_POSITION) =>
-        {
-            EDGE_INTERVAL_FACTOR
-        }
-        _ => 1.0,
+    match bands.trained.and_then(|ranges| past_edge(v_r, ranges)) {
+        Some(_) => EDGE_INTERVAL_FACTOR,
+        None => 1.0,
     }
+}
+
+/// The range of `ranges` that `v_r` lies furthest out in, and its position there, when
+/// that lies past [`EDGE_POSITION`]: the one test behind [`edge_scale`] and
+/// [`edge_warning`].
+fn past_edge(v_r: f64, ranges: [[f64; 2]; 2]) -> Option<([f64; 2], f64)> {
+    (ranges.into_iter())
+        .map(|r| (r, range_position(v_r, r)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter(|(_, xi)| *xi > EDGE_POSITION)
 }
 
 /// A warning for a flutter point at reduced velocity `v_r` read off a model (`whose`,
@@ -67,12 +71,7 @@ pub fn edge_scale(bands: &Bands, v_r: f64) -> f64 {
 /// reduced velocities `ranges` (`SectionModel::reduced_velocity_ranges`; the one it is
 /// further out in is named).
 pub fn edge_warning(v_r: f64, ranges: [[f64; 2]; 2], whose: &str) -> Option<String> {
-    let range = (ranges.into_iter())
-        .max_by(|a, b| range_position(v_r, *a).total_cmp(&range_position(v_r, *b)))?;
-    let xi = range_position(v_r, range);
-    if xi <= EDGE_POSITION {
-        return None;
-    }
+    let (range, xi) = past_edge(v_r, ranges)?;
     let [lo, hi] = range;
     let place = if xi > 1.0 {
         "beyond"

@@ -181,11 +181,6 @@ fn solve(
     upper: bool,
     ctl: Control<'_>,
 ) -> Result<Moved, AeroError> {
-    let (name, _) = DerivativeTable::default().columns()[j];
-    let k = NAMES
-        .iter()
-        .position(|n| *n == name)
-        .expect("H1..A4 are named");
     let specs: Vec<StripSpec> = (b.specs.iter().zip(b.bands))
         .map(|(spec, bands)| {
             let mut spec = spec.clone();
@@ -195,7 +190,12 @@ fn solve(
                 } else {
                     &x.bands.lower
                 };
-                spec.table.columns[k] = Some(column(limit, j).clone());
+                let (name, col) = limit.columns()[j];
+                let k = NAMES
+                    .iter()
+                    .position(|n| *n == name)
+                    .expect("H1..A4 are named");
+                spec.table.columns[k] = Some(col.clone());
             }
             spec
         })

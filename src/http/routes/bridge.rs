@@ -1,7 +1,8 @@
 //! Multimode requests: which tables act where (the request's, stored models', the
 //! sections'), resolved before the work, and the work itself on a worker.
 
-use crate::aero::derivatives::{Bands, extract, flutter_grid};
+use crate::aero::AeroError;
+use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
@@ -25,6 +26,19 @@ pub struct GivenTable {
     pub table: ScanlanTable,
     /// Their bands (H1..A4), checked against the table.
     pub bands: Option<Bands>,
+}
+
+impl GivenTable {
+    /// `table` with its bands' `limits`, checked against its H1..A4 (`path` names the
+    /// bands in errors, e.g. `derivatives/bands`).
+    pub fn new(
+        table: ScanlanTable,
+        limits: Option<[Option<Limits>; 8]>,
+        path: &str,
+    ) -> Result<Self, AeroError> {
+        let bands = (limits.map(|l| Bands::given(&table.two_dof(), l, path))).transpose()?;
+        Ok(Self { table, bands })
+    }
 }
 
 /// Where a strip's derivatives come from.
@@ -134,14 +148,11 @@ impl BridgePlan {
                             (Source::Model(m), section)
                         }
                         (None, Some(mut t)) => {
-                            let limits = t.bands.take();
-                            let table = ScanlanTable::from(t);
+                            let limits = t.bands.take().map(Into::into);
                             let path = format!("{at}/derivatives/bands");
-                            let bands = (limits
-                                .map(|l| Bands::given(&table.two_dof(), l.into(), &path)))
-                            .transpose()?;
+                            let given = GivenTable::new(t.into(), limits, &path)?;
                             (
-                                Source::Table(Box::new(GivenTable { table, bands })),
+                                Source::Table(Box::new(given)),
                                 s.section.map_or(default_section.clone(), Section::from),
                             )
                         }

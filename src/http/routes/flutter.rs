@@ -312,13 +312,12 @@ async fn table_flutter(
             return answer(&sub.headers, r, title);
         }
     };
-    let bands =
-        (limits.map(|l| Bands::given(&table.two_dof(), l, "derivatives/bands"))).transpose()?;
+    let given = GivenTable::new(table, limits, "derivatives/bands")?;
     let plan = BridgePlan::new(
         st,
         structure,
         sections,
-        Whole::Table(Box::new(GivenTable { table, bands }), section),
+        Whole::Table(Box::new(given), section),
         req.wind_speed_range,
         None,
         diagram,
