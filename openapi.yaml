@@ -2665,6 +2665,14 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/ModalDto'
             description: 'The bridge in modal space (or give `structure`): frequency domain only.'
+        static_slopes:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/StaticSlopes'
+            description: |-
+              The section's static coefficients' slopes from a static test: static divergence
+              is read from them instead of the stiffness derivatives at the largest reduced
+              velocity (see StaticSlopes). With `modal.sections`, give each section's own.
         structure:
           oneOf:
           - type: 'null'
@@ -3425,6 +3433,13 @@ components:
             description: |-
               The cross-section of `derivatives` (default: the request's `section`, or the
               path's model's).
+        static_slopes:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/StaticSlopes'
+            description: |-
+              This part's static coefficients' slopes, when measured (see the request's
+              `static_slopes`).
         to:
           type: number
           format: double
@@ -3445,6 +3460,45 @@ components:
           type: number
           format: double
           description: a (rad).
+    StaticSlopes:
+      type: object
+      description: |-
+        The slopes (per rad, at the deck's mean angle) of a section's static coefficients from
+        a static test, in the API's conventions: C_D = D / (0.5 rho U^2 B), C_L = L / (0.5 rho
+        U^2 B) with lift positive downward, C_M = M / (0.5 rho U^2 B^2) nose-up (Theodorsen's
+        plate about mid-chord: lift -6.283, moment 1.571). Static divergence is then read at
+        the static limit itself, not from the stiffness derivatives at the table's (or
+        model's) largest reduced velocity, which on the plate find it 15 % late at v_r 17. A
+        given moment slope's U_div has no interval (the derivatives' bands say nothing of it:
+        ask again with the slope's own limits).
+      required:
+      - moment
+      properties:
+        drag:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'dC_D/da (per rad); absent: read from the table''s P3 at its largest v_r.'
+          maximum: 1000
+          minimum: -1000
+        lift:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            dC_L/da (per rad); absent: read from the table's H3 at its largest v_r (it acts
+            only on bridge modes that move vertically where they twist).
+          maximum: 1000
+          minimum: -1000
+        moment:
+          type: number
+          format: double
+          description: dC_M/da (per rad).
+          maximum: 1000
+          minimum: -1000
+      additionalProperties: false
     Status:
       type: string
       description: A job's status as the API shows it.
@@ -3485,6 +3539,14 @@ components:
           type: string
           description: The stored model's id.
           pattern: ^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$
+        static_slopes:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/StaticSlopes'
+            description: |-
+              The section's static coefficients' slopes from a static test: static divergence
+              is read from them instead of the stiffness derivatives at the largest reduced
+              velocity (see StaticSlopes). With `modal.sections`, give each section's own.
         structure:
           oneOf:
           - type: 'null'
@@ -3618,6 +3680,14 @@ components:
         section:
           $ref: '#/components/schemas/Section'
           description: The section the table belongs to.
+        static_slopes:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/StaticSlopes'
+            description: |-
+              The section's static coefficients' slopes from a static test: static divergence
+              is read from them instead of the stiffness derivatives at the largest reduced
+              velocity (see StaticSlopes). With `modal.sections`, give each section's own.
         structure:
           oneOf:
           - type: 'null'

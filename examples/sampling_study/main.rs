@@ -209,12 +209,13 @@ fn run(case: &StudyCase, options: &TrainingOptions, seed: u64, time_domain: bool
                 s.fd.push([rel(m.critical_wind_speed, uo), rel(m.flutter_frequency, fo)]);
                 s.fd_position.extend(m.point().map(|(u, f)| position(u, f)));
                 // U_div against the oracle's reading at the same (the grid's largest) v_r.
-                let od = section_divergence(&oracle_table, &section, &modal).expect("oracle");
+                let od = section_divergence(&oracle_table, &section, &modal, None).expect("oracle");
                 let (d, iv) = divergence_with_interval(
                     &ex.table,
                     ex.bands.as_ref(),
                     &section,
                     &modal,
+                    None,
                     &mut Vec::new(),
                 )
                 .expect("divergence");

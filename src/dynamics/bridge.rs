@@ -2,7 +2,7 @@
 //! that carry each derivative table.
 
 use super::modal::{ModalInput, SpanIntegrals};
-use super::multimode::{Aeroelastic, Strip};
+use super::multimode::{Aeroelastic, StaticSlopes, Strip};
 use super::scanlan::{ScanlanCurves, ScanlanTable};
 use crate::aero::AeroError;
 use crate::aero::error::MAX_WIND_SPEED;
@@ -22,6 +22,8 @@ pub struct StripSpec {
     pub table_path: String,
     /// Where the span sits in the request, e.g. `modal/sections/2`.
     pub span_path: String,
+    /// The section's static coefficients' slopes, when measured.
+    pub static_slopes: Option<StaticSlopes>,
 }
 
 impl StripSpec {
@@ -34,6 +36,7 @@ impl StripSpec {
             section,
             table_path: "derivatives".into(),
             span_path: "modal".into(),
+            static_slopes: None,
         }
     }
 }
@@ -93,6 +96,7 @@ pub fn assemble(structure: &ModalInput, strips: &[StripSpec]) -> Result<Bridge, 
             width: spec.section.width,
             air_density: spec.section.air_density,
             integrals: SpanIntegrals::new(&s, from, to),
+            static_slopes: spec.static_slopes,
         });
     }
     let covered: f64 = spans.iter().map(|(r, _)| r[1] - r[0]).sum();

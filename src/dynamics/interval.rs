@@ -18,7 +18,7 @@ mod multimode;
 pub use multimode::{BandedBridge, BridgeIntervals, StripBands, bridge_intervals};
 
 use super::frequency::{FlutterResult, frequency_domain};
-use super::multimode::{Divergence, section_divergence};
+use super::multimode::{Divergence, StaticSlopes, section_divergence};
 use super::structure::Modal;
 use crate::aero::AeroError;
 use crate::aero::calibration::range_position;
@@ -179,33 +179,35 @@ fn offsets(
     })
 }
 
-/// The static divergence speed of a section's `table` ([`section_divergence`]) and,
-/// with `bands`, its interval `[low, high]`, the same rule as U_cr's (each derivative
-/// moved to its band's limits; at the table's largest reduced velocity, where U_div is
-/// read, only the stiffness derivatives move it). The interval describes the model's
-/// reading; how far a quasi-static reading lies from the static limit is the divergence
-/// warning's to say. A warning is added to `warnings` when a band limit leaves no
-/// divergence (the interval would be open).
+/// The static divergence speed of a section's `table` ([`section_divergence`]; under
+/// the static moment slope where `slopes` gives it) and, with `bands`, its interval
+/// `[low, high]`, the same rule as U_cr's (each derivative moved to its band's limits; at
+/// the table's largest reduced velocity, where U_div is read, only the stiffness
+/// derivatives move it). The interval describes the model's reading; how far a
+/// quasi-static reading lies from the static limit is the divergence warning's to say. A
+/// given slope has no interval: the bands say nothing of it. A warning is added to
+/// `warnings` when a band limit leaves no divergence (the interval would be open).
 pub fn divergence_with_interval(
     table: &DerivativeTable,
     bands: Option<&Bands>,
     section: &Section,
     s: &Modal,
+    slopes: Option<StaticSlopes>,
     warnings: &mut Vec<String>,
 ) -> Result<(Option<Divergence>, Option<[f64; 2]>), AeroError> {
-    let Some(d) = section_divergence(table, section, s)? else {
+    let Some(d) = section_divergence(table, section, s, slopes)? else {
         return Ok((None, None));
     };
-    let Some(bands) = bands else {
+    let (Some(bands), Some(v_r)) = (bands, d.reduced_velocity) else {
         return Ok((Some(d), None));
     };
     let u = d.wind_speed;
     let solve = |moved: &DerivativeTable| {
-        Ok(section_divergence(moved, section, s)?.map(|m| [m.wind_speed]))
+        Ok(section_divergence(moved, section, s, slopes)?.map(|m| [m.wind_speed]))
     };
     match band_offsets(table, bands, [u], solve)? {
         Some([[below, above]]) => {
-            let k = edge_scale(bands, d.reduced_velocity);
+            let k = edge_scale(bands, v_r);
             Ok((Some(d), Some([u - k * below, u + k * above])))
         }
         None => {

@@ -5,7 +5,7 @@
 //! gets the number without the warning; a response past it settles on a static
 //! deflection, which is no limit cycle.
 
-use crate::common::server::{config, scratch, start};
+use crate::common::server::{Server, config, scratch, start};
 use serde_json::{Value, json};
 
 /// The structure: the reference case with its two frequencies swapped.
@@ -17,12 +17,27 @@ fn low_torsion() -> Value {
 /// U_div read at the table's largest v_r on the plate: the static limit times
 /// sqrt((pi / 2) / (K^2 A3)), K^2 A3 from Theodorsen's closed form.
 fn plate_reading(v_r: f64) -> f64 {
-    let limit = (4.0 * 2.47e6 * (0.2 * std::f64::consts::PI).powi(2)
-        / (std::f64::consts::PI * 1.2 * 31.0f64.powi(2)))
-    .sqrt();
     let k = 2.0 * std::f64::consts::PI / v_r;
     let a3 = aeroelm::aero::theodorsen::flat_plate_derivatives(v_r).A3;
-    limit * (std::f64::consts::PI / 2.0 / (k * k * a3)).sqrt()
+    plate_limit() * (std::f64::consts::PI / 2.0 / (k * k * a3)).sqrt()
+}
+
+/// The plate's static limit for [`low_torsion`]: C_M = (pi / 2) a against I omega_a^2
+/// (32.81 m/s).
+fn plate_limit() -> f64 {
+    let pi = std::f64::consts::PI;
+    (4.0 * 2.47e6 * (0.2 * pi).powi(2) / (pi * 1.2 * 31.0f64.powi(2))).sqrt()
+}
+
+/// Theodorsen's derivatives at the reduced velocities `v_r`, from the server.
+fn plate_table(s: &Server, v_r: Vec<f64>) -> Value {
+    let (st, table) = s.json(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        &json!({"reduced_velocities": v_r}),
+    );
+    assert_eq!(st, 200, "{table}");
+    table
 }
 
 fn divergence(r: &Value) -> f64 {
@@ -35,13 +50,7 @@ fn divergence(r: &Value) -> f64 {
 fn a_table_without_flutter_answers_its_divergence() {
     let dir = scratch("divergence-table");
     let s = start(&dir, config(None, 8 << 20));
-    let v_r: Vec<f64> = (1..=60).map(f64::from).collect();
-    let (st, table) = s.json(
-        "POST",
-        "/reference/flat-plate/derivatives",
-        &json!({"reduced_velocities": v_r}),
-    );
-    assert_eq!(st, 200, "{table}");
+    let table = plate_table(&s, (1..=60).map(f64::from).collect());
     let section = json!({"width": 31.0, "air_density": 1.2});
     let body = json!({"section": section, "derivatives": table, "structure": low_torsion()});
     let (st, r) = s.json("POST", "/flutter", &body);
@@ -183,6 +192,85 @@ fn a_response_past_divergence_settles_on_a_static_deflection() {
     assert!(
         warnings.contains("static deflection") && warnings.contains("extrapolated"),
         "{r}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// With the section's static moment slope given (the plate's pi / 2), divergence is read
+/// at the static limit, not 15 % late from a table that ends at v_r 17: the table's
+/// 2-DOF and modal forms, a bridge section's own slopes, and a stored model (whose bands
+/// then give no U_div interval: they are not the slope's). Bad slopes are 422s that name
+/// the field.
+#[test]
+fn given_static_slopes_read_divergence_at_the_static_limit() {
+    let dir = scratch("divergence-slopes");
+    let s = start(&dir, config(None, 8 << 20));
+    let table = plate_table(&s, (2..=17).map(f64::from).collect());
+    let section = json!({"width": 31.0, "air_density": 1.2});
+    let slopes = json!({"moment": std::f64::consts::FRAC_PI_2});
+    let limit = plate_limit();
+    let mut body = json!({"section": section, "derivatives": table, "structure": low_torsion()});
+    let (_, read) = s.json("POST", "/flutter", &body);
+    assert!(divergence(&read) > 1.14 * limit, "{read}");
+    body["static_slopes"] = slopes.clone();
+    let (st, r) = s.json("POST", "/flutter", &body);
+    assert_eq!(st, 200, "{r}");
+    assert!((divergence(&r) / limit - 1.0).abs() < 1e-9, "{r}");
+    assert!(
+        r["warnings"]
+            .to_string()
+            .contains("from the given static moment slopes"),
+        "{r}"
+    );
+    let modes = json!([
+        {"frequency": 0.278, "damping_ratio": 0.01, "generalized_mass": 22740.0,
+            "vertical": [1.0, 1.0]},
+        {"frequency": 0.1, "damping_ratio": 0.01, "generalized_mass": 2.47e6,
+            "torsion": [1.0, 1.0]}]);
+    let whole = json!({"section": section, "derivatives": table, "static_slopes": slopes,
+        "modal": {"nodes": [0.0, 1.0], "modes": modes}});
+    let per_section = json!({"section": section, "derivatives": table,
+        "modal": {"nodes": [0.0, 1.0], "modes": modes, "sections": [
+            {"from": 0.0, "to": 1.0, "derivatives": table, "static_slopes": slopes}]}});
+    for body in [&whole, &per_section] {
+        let (st, m) = s.json("POST", "/flutter", body);
+        assert_eq!(st, 200, "{m}");
+        assert!((divergence(&m) / limit - 1.0).abs() < 1e-6, "{m}");
+    }
+    let refused = |body: &Value, pointer: &str| {
+        let (st, p) = s.json("POST", "/flutter", body);
+        assert_eq!(st, 422, "{p}");
+        assert_eq!(p["errors"][0]["pointer"], pointer, "{p}");
+    };
+    let mut both = per_section.clone();
+    both["static_slopes"] = slopes.clone();
+    refused(&both, "/static_slopes");
+    let mut bad = body.clone();
+    bad["static_slopes"] = json!({"moment": "steep"});
+    refused(&bad, "/static_slopes/moment");
+    bad["static_slopes"] = json!({"moment": 1.0, "lift": -1e300});
+    refused(&bad, "/static_slopes/lift");
+    bad["static_slopes"] = json!({"moment": 1.0, "pitch": 2.0});
+    refused(&bad, "/static_slopes/pitch");
+    // A stored model: the reading from its derivatives has an interval, the given slope
+    // none.
+    let model = |extra: Value| {
+        let mut body = json!({"structure": low_torsion(), "method": "frequency-domain"});
+        body.as_object_mut()
+            .unwrap()
+            .extend(extra.as_object().unwrap().clone());
+        let (st, r) = s.json("POST", "/models/flat-plate/flutter", &body);
+        assert_eq!(st, 200, "{r}");
+        r
+    };
+    let read = model(json!({}));
+    assert!(read["divergence_wind_speed_interval"].is_array(), "{read}");
+    let given = model(json!({"static_slopes": slopes}));
+    assert!((divergence(&given) / limit - 1.0).abs() < 1e-9, "{given}");
+    assert_eq!(
+        given["divergence_wind_speed_interval"],
+        Value::Null,
+        "{given}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

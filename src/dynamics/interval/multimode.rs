@@ -141,10 +141,11 @@ pub fn bridge_intervals(
             ));
         }
     }
-    if let Some(d) = divergence {
+    // Where every strip's static moment slope is given, the bands say nothing of U_div.
+    if let Some((d, v_r)) = divergence.and_then(|d| Some((d, d.reduced_velocity?))) {
         let u = d.wind_speed;
         let pairs = (solved.iter().zip(&moves)).map(|(p, &(source, _))| {
-            let k = source_scale(b, source, |_| d.reduced_velocity);
+            let k = source_scale(b, source, |_| v_r);
             p.map(|m| m.divergence.map(|mu| [u + k * (mu - u)]))
         });
         out.divergence = match rss_offsets([u], pairs) {

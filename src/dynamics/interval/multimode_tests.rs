@@ -5,6 +5,7 @@ use super::*;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::interval::intervals;
 use crate::dynamics::modal::ModalStructure;
+use crate::dynamics::multimode::StaticSlopes;
 use crate::dynamics::scanlan::ScanlanTable;
 
 /// Tight enough that the bisection's rounding (a few 1e-5 m/s) is far below the
@@ -39,14 +40,14 @@ fn bridge(halves: bool) -> (ModalInput, Vec<StripSpec>, Bands) {
 }
 
 /// The bridge's answer and its intervals with each strip's source (`None`: no bands),
-/// the bands edited by `edit` first.
+/// the bands and the strips edited by `edit` first.
 fn solved_with(
     halves: bool,
     sources: &[Option<usize>],
-    edit: impl Fn(&mut Bands),
+    edit: impl Fn(&mut Bands, &mut [StripSpec]),
 ) -> (MultimodeResult, BridgeIntervals, Vec<String>) {
-    let (modal, specs, mut bands) = bridge(halves);
-    edit(&mut bands);
+    let (modal, mut specs, mut bands) = bridge(halves);
+    edit(&mut bands, &mut specs);
     let bands: Vec<Option<StripBands>> = (sources.iter())
         .map(|s| {
             s.map(|source| StripBands {
@@ -81,7 +82,7 @@ fn solved_with(
 
 /// [`solved_with`] the bands as they are; U_cr for the answer.
 fn solved(halves: bool, sources: &[Option<usize>]) -> (f64, BridgeIntervals, Vec<String>) {
-    let (result, iv, warnings) = solved_with(halves, sources, |_| {});
+    let (result, iv, warnings) = solved_with(halves, sources, |_, _| {});
     (result.critical_wind_speed.unwrap(), iv, warnings)
 }
 
@@ -117,7 +118,8 @@ fn a_section_as_a_bridge_gets_the_sections_intervals() {
     }
     let mut w = Vec::new();
     let (_, div) =
-        super::super::divergence_with_interval(&t, Some(&bands), &section, &s, &mut w).unwrap();
+        super::super::divergence_with_interval(&t, Some(&bands), &section, &s, None, &mut w)
+            .unwrap();
     let [lo, hi] = iv.divergence.unwrap();
     let [dlo, dhi] = div.unwrap();
     assert!((lo / dlo - 1.0).abs() < 1e-9 && (hi / dhi - 1.0).abs() < 1e-9);
@@ -161,7 +163,7 @@ fn one_sources_strips_move_together_and_two_sources_add_in_quadrature() {
 /// before the torsion mode (1) that flutters on the table itself.
 #[test]
 fn a_band_that_lets_another_mode_flutter_first_is_named() {
-    let (result, iv, warnings) = solved_with(false, &[Some(0)], |b| {
+    let (result, iv, warnings) = solved_with(false, &[Some(0)], |b, _| {
         b.upper.H1 = b.lower.H1.iter().map(|h| -h / 0.98).collect();
     });
     assert_eq!(result.critical_mode, Some(1));
@@ -194,4 +196,25 @@ fn strips_without_bands_add_no_width_and_are_named() {
     let (_, none, warnings) = solved(true, &[None, None]);
     assert_eq!(none, BridgeIntervals::default());
     assert!(warnings.is_empty(), "{warnings:?}");
+}
+
+/// A strip with its static moment slope given reads U_div from it, and its bands no longer
+/// move U_div: with one half given the interval comes from the other half's moves
+/// (narrower than the whole girder's), with both none.
+#[test]
+fn given_static_slopes_take_their_strips_out_of_the_divergence_interval() {
+    let slopes = StaticSlopes::new(1.5, None, None, "static_slopes").unwrap();
+    let given = |k: usize| {
+        move |_: &mut Bands, specs: &mut [StripSpec]| specs[k].static_slopes = Some(slopes)
+    };
+    let width = |iv: &BridgeIntervals| iv.divergence.map(|[lo, hi]| hi - lo);
+    let (_, read, _) = solved_with(true, &[Some(0), Some(0)], |_, _| {});
+    let (_, one, _) = solved_with(true, &[Some(0), Some(0)], given(0));
+    let (_, both, _) = solved_with(true, &[Some(0), Some(0)], |b, specs| {
+        given(0)(b, specs);
+        given(1)(b, specs);
+    });
+    let (read, one) = (width(&read).unwrap(), width(&one).unwrap());
+    assert!(0.0 < one && one < read, "{one} against {read}");
+    assert_eq!(both.divergence, None);
 }

@@ -43,7 +43,7 @@ fn intervals_near_the_end_of_the_trained_range_are_widened() {
         .unwrap()
         .unwrap();
     let mut w = Vec::new();
-    let plain_div = divergence_with_interval(&t, Some(&given), &section, &s, &mut w).unwrap();
+    let plain_div = divergence_with_interval(&t, Some(&given), &section, &s, None, &mut w).unwrap();
     assert!(
         r.warnings.is_empty() && w.is_empty(),
         "{:?} {w:?}",
@@ -67,7 +67,8 @@ fn intervals_near_the_end_of_the_trained_range_are_widened() {
             assert!(close(got[1], x + k * (was[1] - x)), "{got:?} {was:?}");
         }
         assert_eq!(r.warnings.iter().any(|w| w.contains("widened")), widened);
-        let (d, div) = divergence_with_interval(&t, Some(&given), &section, &s, &mut w).unwrap();
+        let (d, div) =
+            divergence_with_interval(&t, Some(&given), &section, &s, None, &mut w).unwrap();
         let (d, [lo, hi], [plo, phi]) = (d.unwrap().wind_speed, div.unwrap(), plain_div.1.unwrap());
         let e = EDGE_INTERVAL_FACTOR;
         assert!(close(lo, d - e * (d - plo)) && close(hi, d + e * (phi - d)));
@@ -133,12 +134,13 @@ fn another_methods_point_gets_an_interval_that_spans_the_frequency_domains() {
 /// U_div goes as 1 / sqrt(K^2 A3) at the table's largest reduced velocity (the
 /// torsion row of the static problem; H3 enters only its heave row, which no
 /// eigenvalue sees), so bands of +-4 % on every derivative give [U / sqrt(1.04),
-/// U / sqrt(0.96)]; a limit that turns the moment slope over leaves no divergence.
+/// U / sqrt(0.96)]; a limit that turns the moment slope over leaves no divergence; a
+/// given static moment slope has no interval (the bands are the table's, not its).
 #[test]
 fn the_divergence_interval_follows_the_moment_slopes_band() {
     let (t, section, s) = case();
     let mut warnings = Vec::new();
-    let none = divergence_with_interval(&t, None, &section, &s, &mut warnings).unwrap();
+    let none = divergence_with_interval(&t, None, &section, &s, None, &mut warnings).unwrap();
     let u = none.0.expect("the plate diverges").wind_speed;
     assert_eq!(none.1, None);
     let bands = Bands {
@@ -146,7 +148,8 @@ fn the_divergence_interval_follows_the_moment_slopes_band() {
         upper: scaled(&t, 1.04),
         trained: None,
     };
-    let (d, iv) = divergence_with_interval(&t, Some(&bands), &section, &s, &mut warnings).unwrap();
+    let (d, iv) =
+        divergence_with_interval(&t, Some(&bands), &section, &s, None, &mut warnings).unwrap();
     assert_eq!(d.map(|d| d.wind_speed), Some(u));
     let [lo, hi] = iv.expect("an interval");
     let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
@@ -158,9 +161,15 @@ fn the_divergence_interval_follows_the_moment_slopes_band() {
         upper: scaled(&t, 1.04),
         trained: None,
     };
-    let (d, iv) = divergence_with_interval(&t, Some(&turned), &section, &s, &mut warnings).unwrap();
+    let (d, iv) =
+        divergence_with_interval(&t, Some(&turned), &section, &s, None, &mut warnings).unwrap();
     assert!(d.is_some() && iv.is_none());
     assert!(warnings[0].contains("may not diverge"), "{warnings:?}");
+    let given = StaticSlopes::new(1.5, None, None, "static_slopes").unwrap();
+    let (d, iv) =
+        divergence_with_interval(&t, Some(&bands), &section, &s, Some(given), &mut warnings)
+            .unwrap();
+    assert!(d.is_some_and(|d| d.reduced_velocity.is_none()) && iv.is_none());
 }
 
 #[test]

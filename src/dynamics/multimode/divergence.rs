@@ -13,7 +13,8 @@
 //! tend to zero; at a finite K they do not, and read there they would couple a soft
 //! heave mode that has no static counterpart (3 % on the plate at f_h 0.1 Hz, v_r 60).
 //! Each strip's slopes are read at its table's largest reduced velocity, the nearest to
-//! the static limit a table has.
+//! the static limit a table has, unless the strip has the static coefficients' slopes
+//! measured in a static test ([`StaticSlopes`]): those are the limit itself.
 
 use super::Aeroelastic;
 use crate::aero::AeroError;
@@ -32,9 +33,60 @@ use std::f64::consts::PI;
 pub struct Divergence {
     /// U_div (m/s).
     pub wind_speed: f64,
-    /// The reduced velocity the stiffness derivatives were read at: the table's largest
-    /// (with several strips, the smallest of their largest).
-    pub reduced_velocity: f64,
+    /// The reduced velocity the moment's stiffness derivative was read at: the table's
+    /// largest (with several strips, the smallest of their largest); `None` when every
+    /// strip's static moment slope was given ([`StaticSlopes`]).
+    pub reduced_velocity: Option<f64>,
+}
+
+/// The slopes (per rad, at the deck's mean angle) of a section's static coefficients
+/// measured in a static test, in the API's conventions: C_D = D / (0.5 rho U^2 B), C_L =
+/// L / (0.5 rho U^2 B) with lift positive downward, C_M = M / (0.5 rho U^2 B^2) nose-up
+/// (the flat plate about mid-chord: lift -2 pi, moment pi / 2). They are the stiffness
+/// derivatives' static limit (K^2 P3, K^2 H3, K^2 A3 as K -> 0), so with them divergence
+/// is read where it happens instead of at a table's largest reduced velocity (on the
+/// plate 15 % late at v_r 17). Validated on construction: every slope finite and at most
+/// [`MAX_SLOPE`] in magnitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticSlopes {
+    moment: f64,
+    lift: Option<f64>,
+    drag: Option<f64>,
+}
+
+/// The largest static slope (per rad) taken: far above any deck's (the plate's lift
+/// slope is 2 pi), low enough that the static stiffness stays a finite number (the
+/// schema of `StaticSlopesDto` states the same bounds).
+pub const MAX_SLOPE: f64 = 1e3;
+
+impl StaticSlopes {
+    /// dC_M/da, and dC_L/da and dC_D/da when measured (each `None` is read from the
+    /// table as without slopes: they act only through modes that move vertically or
+    /// laterally where they twist). `path` names the slopes in errors (e.g.
+    /// `static_slopes`).
+    pub fn new(
+        moment: f64,
+        lift: Option<f64>,
+        drag: Option<f64>,
+        path: &str,
+    ) -> Result<Self, AeroError> {
+        for (name, v) in [("moment", Some(moment)), ("lift", lift), ("drag", drag)] {
+            if let Some(v) = v.filter(|v| v.is_nan() || v.abs() > MAX_SLOPE) {
+                return Err(AeroError::invalid(
+                    format!("{path}/{name}"),
+                    format!(
+                        "{v} is not a slope per rad of at most {MAX_SLOPE} in magnitude (a deck's are of order 1-10)"
+                    ),
+                ));
+            }
+        }
+        Ok(Self { moment, lift, drag })
+    }
+
+    /// The given slope of force row `row` (0 drag, 1 lift, 2 moment), if any.
+    fn of(&self, row: usize) -> Option<f64> {
+        [self.drag, self.lift, Some(self.moment)][row]
+    }
 }
 
 /// The torsion column of the force matrix (columns p, h, a).
@@ -49,20 +101,29 @@ impl Aeroelastic {
     pub fn divergence(&self) -> Option<Divergence> {
         let n = self.modes();
         let mut s = Mat::<f64>::zeros(n, n);
-        let mut read_at = f64::INFINITY;
+        let mut read_at: Option<f64> = None;
         for strip in &self.strips {
             let v_r = strip.curves.range()[1];
-            read_at = read_at.min(v_r);
+            let given = strip.static_slopes;
+            if given.is_none() {
+                read_at = Some(read_at.map_or(v_r, |r| r.min(v_r)));
+            }
             let k = 2.0 * PI / v_r;
-            let scale = 0.5 * strip.air_density * k * k;
             let a = strip.curves.force_matrix(v_r, strip.width);
             for (ai, row) in a.iter().enumerate() {
-                let slope = row[TORSION].re;
-                if slope == 0.0 {
+                // The row's force per unit pitch over rho U^2 / 2: K^2 Re A read at v_r,
+                // or the given slope times the chord (B^2 for the moment, as in A).
+                let chord = strip.width.powi(if ai == TORSION { 2 } else { 1 });
+                let stiffness = match given.and_then(|g| g.of(ai)) {
+                    Some(slope) => slope * chord,
+                    None => k * k * row[TORSION].re,
+                };
+                if stiffness == 0.0 {
                     continue;
                 }
+                let scale = 0.5 * strip.air_density * stiffness;
                 for (idx, ik) in strip.integrals.of(ai, TORSION).iter().enumerate() {
-                    s[(idx / n, idx % n)] += scale * slope * ik;
+                    s[(idx / n, idx % n)] += scale * ik;
                 }
             }
         }
@@ -80,21 +141,27 @@ impl Aeroelastic {
             .filter(|l| l.re > 0.0 && l.im.abs() <= REAL * l.norm())
             .map(|l| l.re)
             .fold(0.0, f64::max);
-        (lambda > 0.0 && read_at.is_finite()).then(|| Divergence {
+        (lambda > 0.0).then(|| Divergence {
             wind_speed: 1.0 / lambda.sqrt(),
             reduced_velocity: read_at,
         })
     }
 }
 
-/// The divergence of a 2-DOF section (`structure`) under `table`.
+/// The divergence of a 2-DOF section (`structure`) under `table`, or under its static
+/// moment slope where given (`slopes`; the 2-DOF section has no lateral motion, and its
+/// heave no twist: only the moment acts).
 pub fn section_divergence(
     table: &DerivativeTable,
     section: &Section,
     structure: &Modal,
+    slopes: Option<StaticSlopes>,
 ) -> Result<Option<Divergence>, AeroError> {
     let modal = ModalInput::from(&ModalStructure::from(structure));
-    let strip = StripSpec::whole(ScanlanTable::from(table), section.clone());
+    let strip = StripSpec {
+        static_slopes: slopes,
+        ..StripSpec::whole(ScanlanTable::from(table), section.clone())
+    };
     Ok(assemble(&modal, &[strip])?.system.divergence())
 }
 
@@ -117,7 +184,7 @@ pub fn plate_excess(v_r: f64) -> f64 {
 /// speed `critical` (m/s), or within the reading's reach of it ([`plate_excess`]), or
 /// with no flutter found; `None` when it lies beyond that reach above U_cr.
 pub fn divergence_warning(d: &Divergence, critical: Option<f64>) -> Option<String> {
-    let excess = plate_excess(d.reduced_velocity);
+    let excess = d.reduced_velocity.map_or(0.0, plate_excess);
     let lower = d.wind_speed / (1.0 + excess);
     let at = match critical {
         Some(u) if u < lower => return None,
@@ -127,180 +194,19 @@ pub fn divergence_warning(d: &Divergence, critical: Option<f64>) -> Option<Strin
         Some(u) => format!("below the critical speed {u:.2} m/s"),
         None => "where the search found no flutter speed".to_string(),
     };
-    Some(format!(
-        "static divergence at {:.2} m/s, {at}: the wind's stiffness cancels the structure's (no oscillation: a flutter search does not see it). Read from the stiffness derivatives at v_r {:.1}, the table's largest, as quasi-static; the static limit (v_r -> infinity) can lie lower: on Theodorsen's plate a reading there is {:.1} % above it. Confirm with the static moment coefficient's slope",
-        d.wind_speed,
-        d.reduced_velocity,
-        100.0 * excess
-    ))
+    let first = format!(
+        "static divergence at {:.2} m/s, {at}: the wind's stiffness cancels the structure's (no oscillation: a flutter search does not see it)",
+        d.wind_speed
+    );
+    Some(match d.reduced_velocity {
+        Some(v_r) => format!(
+            "{first}. Read from the stiffness derivatives at v_r {v_r:.1}, the table's largest, as quasi-static; the static limit (v_r -> infinity) can lie lower: on Theodorsen's plate a reading there is {:.1} % above it. Confirm with the static moment coefficient's slope (static_slopes)",
+            100.0 * excess
+        ),
+        None => format!("{first}, from the given static moment slopes"),
+    })
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn structure(f_h: f64, f_a: f64) -> Modal {
-        Modal {
-            mass: 22740.0,
-            inertia: 2.47e6,
-            omega_h: 2.0 * PI * f_h,
-            omega_a: 2.0 * PI * f_a,
-            zeta_h: 0.0,
-            zeta_a: 0.0,
-        }
-    }
-
-    fn plate() -> Section {
-        Section {
-            width: 31.0,
-            air_density: 1.2,
-            description: None,
-        }
-    }
-
-    /// The plate's static limit: the moment about mid-chord of the quarter-chord lift,
-    /// C_M = (pi / 2) a, against the torsional stiffness I omega_a^2.
-    fn plate_limit(s: &Modal) -> f64 {
-        (4.0 * s.inertia * s.omega_a.powi(2) / (PI * 1.2 * 31.0f64.powi(2))).sqrt()
-    }
-
-    fn plate_table(top: f64) -> DerivativeTable {
-        let v: Vec<f64> = (0..40)
-            .map(|i| 2.0 + (top - 2.0) * f64::from(i) / 39.0)
-            .collect();
-        DerivativeTable::flat_plate(&v).unwrap()
-    }
-
-    /// Theodorsen's plate on a low torsional frequency (f_a 0.1 Hz below f_h 0.278 Hz: no
-    /// flutter in the scan): divergence at the plate's static limit, 32.81 m/s, as far
-    /// above it as [`plate_excess`] says of the reading's v_r (the heave column acting
-    /// not, the torsion's alone decides: to rounding).
-    #[test]
-    fn the_plate_diverges_where_its_static_moment_slope_says() {
-        let s = structure(0.278, 0.1);
-        let limit = plate_limit(&s);
-        assert!((limit - 32.81).abs() < 0.01, "{limit}");
-        for top in [17.0, 60.0, 1000.0] {
-            let d = section_divergence(&plate_table(top), &plate(), &s)
-                .unwrap()
-                .unwrap();
-            assert_eq!(d.reduced_velocity, top);
-            let excess = d.wind_speed / limit - 1.0;
-            let want = plate_excess(top);
-            assert!(
-                (excess - want).abs() < 1e-12,
-                "v_r {top}: {excess} against {want}"
-            );
-        }
-        assert!(plate_excess(1000.0) < 0.004 && plate_excess(17.0) > 0.14);
-    }
-
-    /// One stiffness term alone (A3, constant over v_r): U^2 = I omega_a^2 / (rho / 2
-    /// K^2 B^2 A3) at the table's largest v_r, to rounding.
-    #[test]
-    fn one_moment_slope_gives_the_closed_form() {
-        let v: Vec<f64> = vec![4.0, 6.0, 8.0, 10.0];
-        let zero = vec![0.0; 4];
-        let t = DerivativeTable {
-            reduced_velocity: v,
-            H1: zero.clone(),
-            H2: zero.clone(),
-            H3: zero.clone(),
-            H4: zero.clone(),
-            A1: zero.clone(),
-            A2: zero.clone(),
-            A3: vec![2.0; 4],
-            A4: zero,
-        };
-        let s = structure(0.1, 0.278);
-        let k = 2.0 * PI / 10.0;
-        let want = (s.inertia * s.omega_a.powi(2) / (0.6 * k * k * 31.0f64.powi(2) * 2.0)).sqrt();
-        let d = section_divergence(&t, &plate(), &s).unwrap().unwrap();
-        assert!(
-            (d.wind_speed / want - 1.0).abs() < 1e-12,
-            "{} against {want}",
-            d.wind_speed
-        );
-        // A negative slope stiffens the section: no divergence.
-        let mut t = t;
-        t.A3 = vec![-2.0; 4];
-        assert_eq!(section_divergence(&t, &plate(), &s).unwrap(), None);
-        // The heave column does not act: a static translation makes no static force.
-        t.A3 = vec![0.0; 4];
-        t.H4 = vec![50.0; 4];
-        t.A4 = vec![50.0; 4];
-        assert_eq!(section_divergence(&t, &plate(), &s).unwrap(), None);
-    }
-
-    /// A bridge's torsion mode of shape sin(pi x / L), its generalised mass I L / 2: the
-    /// section's divergence (the span integral of the shape squared cancels), over one
-    /// strip or two that halve the span; to the span integrals' quadrature.
-    #[test]
-    fn a_torsion_mode_diverges_as_its_section() {
-        let s = structure(0.278, 0.1);
-        let table = plate_table(60.0);
-        let section = section_divergence(&table, &plate(), &s).unwrap().unwrap();
-        let l = 1000.0;
-        let nodes: Vec<f64> = (0..=200).map(|i| l * f64::from(i) / 200.0).collect();
-        let shape: Vec<f64> = nodes.iter().map(|x| (PI * x / l).sin()).collect();
-        let mode = |f: f64, m: f64, vertical: bool| crate::dynamics::modal::ModeInput {
-            frequency: f,
-            damping_ratio: 0.0,
-            generalized_mass: m,
-            lateral: None,
-            vertical: vertical.then(|| shape.clone()),
-            torsion: (!vertical).then(|| shape.clone()),
-        };
-        let modal = ModalInput {
-            nodes,
-            modes: vec![
-                mode(0.278, s.mass * l / 2.0, true),
-                mode(0.1, s.inertia * l / 2.0, false),
-            ],
-        };
-        let table = ScanlanTable::from(&table);
-        let whole = StripSpec::whole(table.clone(), plate());
-        let halves: Vec<StripSpec> = [[0.0, l / 2.0], [l / 2.0, l]]
-            .into_iter()
-            .map(|span| StripSpec {
-                span: Some(span),
-                ..whole.clone()
-            })
-            .collect();
-        for strips in [vec![whole.clone()], halves] {
-            let d = assemble(&modal, &strips)
-                .unwrap()
-                .system
-                .divergence()
-                .unwrap();
-            let rel = d.wind_speed / section.wind_speed - 1.0;
-            assert!(
-                rel.abs() < 1e-4,
-                "{} against {}",
-                d.wind_speed,
-                section.wind_speed
-            );
-        }
-    }
-
-    #[test]
-    fn the_warning_says_when_divergence_may_come_first() {
-        let d = Divergence {
-            wind_speed: 40.0,
-            reduced_velocity: 17.0,
-        };
-        // The plate's reading at v_r 17 is ~15 % high: the reach is 40 / 1.15 ~ 34.8.
-        assert!(divergence_warning(&d, None).unwrap().contains("no flutter"));
-        assert!(
-            divergence_warning(&d, Some(45.0))
-                .unwrap()
-                .contains("below the critical")
-        );
-        assert!(
-            divergence_warning(&d, Some(37.0))
-                .unwrap()
-                .contains("reach")
-        );
-        assert_eq!(divergence_warning(&d, Some(30.0)), None);
-    }
-}
+#[path = "divergence_tests.rs"]
+mod tests;

@@ -16,7 +16,9 @@
 mod divergence;
 mod pk;
 
-pub use divergence::{Divergence, divergence_warning, plate_excess, section_divergence};
+pub use divergence::{
+    Divergence, MAX_SLOPE, StaticSlopes, divergence_warning, plate_excess, section_divergence,
+};
 
 use super::frequency::Iteration;
 use super::modal::{ModalStructure, SpanIntegrals};
@@ -37,6 +39,8 @@ pub struct Strip {
     pub air_density: f64,
     /// Span integrals over the strip.
     pub integrals: SpanIntegrals,
+    /// Its static coefficients' slopes, when measured (divergence reads them).
+    pub static_slopes: Option<StaticSlopes>,
 }
 
 /// The aeroelastic system: structure and strips.

@@ -1,6 +1,6 @@
 //! Flutter requests (three forms, each its own type) and the answer.
 
-use super::modal::{DerivativeTableInput, Diagram, DiagramRequest, ModalDto};
+use super::modal::{DerivativeTableInput, Diagram, DiagramRequest, ModalDto, StaticSlopesDto};
 use super::records::SectionDto;
 use crate::dynamics::frequency::{FlutterResult, Iteration};
 use crate::dynamics::interval::Intervals;
@@ -99,6 +99,10 @@ pub struct ModelFlutterRequest {
     /// section the onset found depends on it: a small one gives the linear onset (see also
     /// `/models/{id}/limit-cycles`).
     pub initial_pitch: Option<f64>,
+    /// The section's static coefficients' slopes from a static test: static divergence
+    /// is read from them instead of the stiffness derivatives at the largest reduced
+    /// velocity (see StaticSlopes). With `modal.sections`, give each section's own.
+    pub static_slopes: Option<StaticSlopesDto>,
 }
 
 /// `POST /flutter` on a stored model.
@@ -122,6 +126,10 @@ pub struct StoredModelFlutterRequest {
     pub diagram: Option<DiagramRequest>,
     /// Time domain: the initial pitch displacement (rad); see the model route.
     pub initial_pitch: Option<f64>,
+    /// The section's static coefficients' slopes from a static test: static divergence
+    /// is read from them instead of the stiffness derivatives at the largest reduced
+    /// velocity (see StaticSlopes). With `modal.sections`, give each section's own.
+    pub static_slopes: Option<StaticSlopesDto>,
 }
 
 impl StoredModelFlutterRequest {
@@ -137,6 +145,7 @@ impl StoredModelFlutterRequest {
                 tolerance: self.tolerance,
                 diagram: self.diagram,
                 initial_pitch: self.initial_pitch,
+                static_slopes: self.static_slopes,
             },
         )
     }
@@ -158,6 +167,10 @@ pub struct TableFlutterRequest {
     pub wind_speed_range: Option<[f64; 2]>,
     /// A V-f / V-g diagram at these wind speeds.
     pub diagram: Option<DiagramRequest>,
+    /// The section's static coefficients' slopes from a static test: static divergence
+    /// is read from them instead of the stiffness derivatives at the largest reduced
+    /// velocity (see StaticSlopes). With `modal.sections`, give each section's own.
+    pub static_slopes: Option<StaticSlopesDto>,
 }
 
 /// `POST /flutter`: a stored model (`model`) or a derivative table (`section` +

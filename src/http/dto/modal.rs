@@ -3,9 +3,10 @@
 
 use super::analysis::{Band, FitR2};
 use super::records::SectionDto;
+use crate::aero::AeroError;
 use crate::aero::derivatives::Limits;
 use crate::dynamics::modal::{ModalInput, ModeInput};
-use crate::dynamics::multimode::ModeCurve;
+use crate::dynamics::multimode::{ModeCurve, StaticSlopes};
 use crate::dynamics::scanlan::ScanlanTable;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -121,6 +122,41 @@ pub struct SpanSectionDto {
     /// The cross-section of `derivatives` (default: the request's `section`, or the
     /// path's model's).
     pub section: Option<SectionDto>,
+    /// This part's static coefficients' slopes, when measured (see the request's
+    /// `static_slopes`).
+    pub static_slopes: Option<StaticSlopesDto>,
+}
+
+/// The slopes (per rad, at the deck's mean angle) of a section's static coefficients from
+/// a static test, in the API's conventions: C_D = D / (0.5 rho U^2 B), C_L = L / (0.5 rho
+/// U^2 B) with lift positive downward, C_M = M / (0.5 rho U^2 B^2) nose-up (Theodorsen's
+/// plate about mid-chord: lift -6.283, moment 1.571). Static divergence is then read at
+/// the static limit itself, not from the stiffness derivatives at the table's (or
+/// model's) largest reduced velocity, which on the plate find it 15 % late at v_r 17. A
+/// given moment slope's U_div has no interval (the derivatives' bands say nothing of it:
+/// ask again with the slope's own limits).
+#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+#[schema(as = StaticSlopes)]
+#[serde(deny_unknown_fields)]
+pub struct StaticSlopesDto {
+    /// dC_M/da (per rad).
+    #[schema(minimum = -1000, maximum = 1000)]
+    pub moment: f64,
+    /// dC_L/da (per rad); absent: read from the table's H3 at its largest v_r (it acts
+    /// only on bridge modes that move vertically where they twist).
+    #[schema(minimum = -1000, maximum = 1000)]
+    pub lift: Option<f64>,
+    /// dC_D/da (per rad); absent: read from the table's P3 at its largest v_r.
+    #[schema(minimum = -1000, maximum = 1000)]
+    pub drag: Option<f64>,
+}
+
+impl StaticSlopesDto {
+    /// The validated domain form (`path` names the slopes in errors, e.g.
+    /// `static_slopes`).
+    pub fn slopes(&self, path: &str) -> Result<StaticSlopes, AeroError> {
+        StaticSlopes::new(self.moment, self.lift, self.drag, path)
+    }
 }
 
 /// The structure in modal space: still-air modes with their shapes at the nodes.

@@ -9,7 +9,7 @@ use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::frequency::check_range;
 use crate::dynamics::interval::{BandedBridge, StripBands, bridge_intervals, edge_warning};
 use crate::dynamics::modal::ModalInput;
-use crate::dynamics::multimode::check_diagram;
+use crate::dynamics::multimode::{StaticSlopes, check_diagram};
 use crate::dynamics::scanlan::ScanlanTable;
 use crate::http::dto::{Diagram, FlutterResponse, Method, SpanSectionDto};
 use crate::http::error::Problem;
@@ -56,6 +56,7 @@ struct PendingStrip {
     section: Section,
     table_path: String,
     span_path: String,
+    static_slopes: Option<StaticSlopes>,
 }
 
 /// A multimode request, resolved and checked: everything but the heavy work.
@@ -117,6 +118,7 @@ impl BridgePlan {
                 section: default_section,
                 table_path: "derivatives".into(),
                 span_path: "modal".into(),
+                static_slopes: None,
                 source: match whole {
                     Whole::Table(t, _) => Source::Table(t),
                     Whole::Model(m) => Source::Model(m),
@@ -163,11 +165,15 @@ impl BridgePlan {
                             ));
                         }
                     };
+                    let slopes = s
+                        .static_slopes
+                        .map(|d| d.slopes(&format!("{at}/static_slopes")));
                     out.push(PendingStrip {
                         span: Some([s.from, s.to]),
                         source,
                         section,
                         table_path: format!("{at}/derivatives"),
+                        static_slopes: slopes.transpose()?,
                         span_path: at,
                     });
                 }
@@ -181,6 +187,24 @@ impl BridgePlan {
             tolerance,
             diagram,
         })
+    }
+
+    /// The request's top-level static slopes, for the whole girder's aerodynamics; with
+    /// `modal.sections` each section gives its own, and a top-level one is refused.
+    pub fn with_static_slopes(mut self, slopes: Option<StaticSlopes>) -> Result<Self, Problem> {
+        let Some(slopes) = slopes else {
+            return Ok(self);
+        };
+        match self.strips.as_mut_slice() {
+            [whole] if whole.span.is_none() => {
+                whole.static_slopes = Some(slopes);
+                Ok(self)
+            }
+            _ => Err(Problem::invalid(
+                "/static_slopes",
+                "with modal.sections give each section's own (modal/sections/k/static_slopes)",
+            )),
+        }
     }
 
     /// Extracts the models' derivatives, assembles the bridge, finds U_cr and, when asked,
@@ -232,6 +256,7 @@ impl BridgePlan {
                 section: s.section,
                 table_path: s.table_path,
                 span_path: s.span_path,
+                static_slopes: s.static_slopes,
             });
         }
         let bridge = assemble(&self.structure, &specs)?;

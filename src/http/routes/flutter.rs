@@ -10,6 +10,7 @@ use crate::control::Control;
 use crate::dynamics::frequency::frequency_domain;
 use crate::dynamics::interval::{divergence_with_interval, intervals};
 use crate::dynamics::modal::{ModalInput, ModalStructure};
+use crate::dynamics::multimode::StaticSlopes;
 use crate::dynamics::search::{
     SearchOptions, check_options, start_in_flutter_mode, time_domain_search,
 };
@@ -177,6 +178,7 @@ async fn run_model_flutter(
     req: ModelFlutterRequest,
 ) -> Result<Response, Problem> {
     let frame = frame(req.structure, req.modal)?;
+    let slopes = (req.static_slopes.map(|d| d.slopes("static_slopes"))).transpose()?;
     let title = format!("{} v{}: flutter", m.id, m.version);
     let diagram = req.diagram.map(|d| d.wind_speeds);
     let (structure, sections) = match frame {
@@ -215,7 +217,7 @@ async fn run_model_flutter(
             }
             check_options(&opts)?;
             return run_heavy(st, sub, title, move |par, ctl| {
-                let mut answer = section_flutter(&m, &s, opts, method, ctl, par)?;
+                let mut answer = section_flutter(&m, &s, opts, method, slopes, (ctl, par))?;
                 answer.warnings.splice(0..0, chosen);
                 Ok(answer)
             })
@@ -242,7 +244,8 @@ async fn run_model_flutter(
         req.wind_speed_range,
         req.tolerance,
         diagram,
-    )?;
+    )?
+    .with_static_slopes(slopes)?;
     run_heavy(st, sub, title, move |par, ctl| plan.run(par, ctl)).await
 }
 
@@ -274,6 +277,7 @@ async fn table_flutter(
         .take()
         .map(<[Option<Limits>; 8]>::from);
     let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
+    let slopes = (req.static_slopes.map(|d| d.slopes("static_slopes"))).transpose()?;
     let section = Section::from(req.section);
     let title = "derivative table: flutter".to_string();
     let diagram = req.diagram.map(|d| d.wind_speeds);
@@ -300,6 +304,7 @@ async fn table_flutter(
                         bands.as_ref(),
                         &section,
                         &s,
+                        slopes,
                         &mut result.warnings,
                     )?;
                     Ok((result, iv, divergence))
@@ -321,7 +326,8 @@ async fn table_flutter(
         req.wind_speed_range,
         None,
         diagram,
-    )?;
+    )?
+    .with_static_slopes(slopes)?;
     run_heavy(st, sub, title, move |par, ctl| plan.run(par, ctl)).await
 }
 
@@ -330,8 +336,8 @@ fn section_flutter(
     s: &Modal,
     mut opts: SearchOptions,
     method: Method,
-    ctl: Control<'_>,
-    par: Par,
+    slopes: Option<StaticSlopes>,
+    (ctl, par): (Control<'_>, Par),
 ) -> Result<FlutterResponse, Problem> {
     let t = Instant::now();
     // The derivatives on the model's range: the frequency-domain solution, and the bands
@@ -368,6 +374,7 @@ fn section_flutter(
         ex.bands.as_ref(),
         &m.model.section,
         s,
+        slopes,
         &mut result.warnings,
     )?;
     if method == Method::TimeDomain && fd_point.is_none() && result.critical_wind_speed.is_some() {
