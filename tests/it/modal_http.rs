@@ -5,7 +5,7 @@
 use crate::common::server::{config, scratch, start};
 use serde_json::{Value, json};
 
-fn body(name: &str) -> Value {
+pub(crate) fn body(name: &str) -> Value {
     let path = format!(
         "{}/tests/it/fixtures/iabse/{name}.json",
         env!("CARGO_MANIFEST_DIR")
@@ -123,7 +123,7 @@ fn a_stored_model_in_modal_space_agrees_with_its_two_dof_answer() {
 }
 
 /// The interval of a bridge answer's `key`, as `[low, high]`.
-fn interval(r: &Value, key: &str) -> [f64; 2] {
+pub(crate) fn interval(r: &Value, key: &str) -> [f64; 2] {
     [0, 1].map(|k| r[key][k].as_f64().unwrap_or_else(|| panic!("{key}: {r}")))
 }
 
