@@ -290,6 +290,20 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
         };
         assert_eq!(text(c, id).await, shown, "{field}");
     }
+    // With a static moment slope the divergence shown is the API's from it, without an
+    // interval.
+    set(c, "#fl-cm", "1.5708").await;
+    click(c, "#fl-run").await;
+    let mut sloped = body.clone();
+    sloped["static_slopes"] = json!({"moment": 1.5708});
+    let (st, api) = s.json("POST", "/models/browser-plate/flutter", &sloped);
+    assert_eq!(st, 200, "{api}");
+    let d = api["divergence_wind_speed"].as_f64().expect("it diverges");
+    let want = format!("{d:.2}");
+    let shown = wait_text(c, "#fl-div", 120, |t| t == want).await;
+    assert_eq!(shown, want);
+    assert_eq!(text(c, "#fl-div-iv").await, "none");
+    set(c, "#fl-cm", "").await;
     // A response history: the growth rate shown is the API's.
     click(c, "#re-run").await;
     c.wait()
