@@ -292,10 +292,10 @@ async fn drive(c: &Client, s: &Server, file: &Path) {
     }
     // With a static moment slope the divergence shown is the API's from it, without an
     // interval.
-    set(c, "#fl-cm", "1.5708").await;
+    set(c, "#fl-cm", "1.5").await;
     click(c, "#fl-run").await;
     let mut sloped = body.clone();
-    sloped["static_slopes"] = json!({"moment": 1.5708});
+    sloped["static_slopes"] = json!({"moment": 1.5});
     let (st, api) = s.json("POST", "/models/browser-plate/flutter", &sloped);
     assert_eq!(st, 200, "{api}");
     let d = api["divergence_wind_speed"].as_f64().expect("it diverges");
