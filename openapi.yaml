@@ -1569,13 +1569,13 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/TableBands'
             description: |-
-              Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
-              {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the flutter
-              answer (a 2-DOF section, a diagram or a bridge) then has
+              Bands of the derivatives, as a model's `/derivatives` answers them for H1..A4
+              (`{"H1": {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the
+              flutter answer (a 2-DOF section, a diagram or a bridge) then has
               `critical_wind_speed_interval`, `flutter_frequency_interval` and
               `divergence_wind_speed_interval` from them. On a bridge each table's errors move
-              on its own, a stored model's on every section that reads it; the lateral
-              derivatives carry no band.
+              on its own, a stored model's on every section that reads it, and the lateral
+              derivatives' bands (H5, H6, A5, A6, P1..P6; a model has none) move too.
         fit_r2:
           oneOf:
           - type: 'null'
@@ -3622,7 +3622,11 @@ components:
       additionalProperties: false
     TableBands:
       type: object
-      description: Given bands of the eight 2-DOF derivatives; a missing one has no width.
+      description: |-
+        Given bands of a table's derivatives; a missing one has no width. H1..A4 act on
+        every answer with bands; the lateral ones (H5, H6, A5, A6, P1..P6) on a bridge's
+        (a 2-DOF section has no lateral motion: checked, not read), each only where the
+        table has that derivative.
       properties:
         A1:
           oneOf:
@@ -3640,6 +3644,14 @@ components:
           oneOf:
           - type: 'null'
           - $ref: '#/components/schemas/Band'
+        A5:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        A6:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
         H1:
           oneOf:
           - type: 'null'
@@ -3653,6 +3665,38 @@ components:
           - type: 'null'
           - $ref: '#/components/schemas/Band'
         H4:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H5:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        H6:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P1:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P2:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P3:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P4:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P5:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/Band'
+        P6:
           oneOf:
           - type: 'null'
           - $ref: '#/components/schemas/Band'

@@ -53,6 +53,7 @@ pub fn bridge_flutter(
     let bands = [bands.map(|b| StripBands {
         source: 0,
         bands: b.clone(),
+        lateral: Vec::new(),
     })];
     let b = BandedBridge {
         structure,

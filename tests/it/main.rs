@@ -27,6 +27,7 @@ mod http_limits;
 mod memory;
 mod modal_edge;
 mod modal_http;
+mod modal_lateral;
 mod multimode;
 mod nonlinear;
 mod parsers_prop;

@@ -19,25 +19,7 @@ impl Bands {
         let (mut lower, mut upper) = (table.clone(), table.clone());
         for (k, ((name, value), given)) in table.columns().into_iter().zip(limits).enumerate() {
             let Some((lo, hi)) = given else { continue };
-            for (side, limit, sign) in [("lower", &lo, -1.0), ("upper", &hi, 1.0)] {
-                let at = format!("{path}/{name}/{side}");
-                if limit.len() != value.len() {
-                    return Err(AeroError::invalid(
-                        &at,
-                        format!("has {} rows but the table has {}", limit.len(), value.len()),
-                    ));
-                }
-                finite_all(&at, limit)?;
-                if let Some(i) = (0..limit.len()).find(|&i| sign * (limit[i] - value[i]) < 0.0) {
-                    return Err(AeroError::invalid(
-                        format!("{at}/{i}"),
-                        format!(
-                            "{} lies on the wrong side of the table's {name}, {}",
-                            limit[i], value[i]
-                        ),
-                    ));
-                }
-            }
+            check_limits(value, (&lo, &hi), &format!("{path}/{name}"))?;
             set(&mut lower, k, lo);
             set(&mut upper, k, hi);
         }
@@ -47,6 +29,36 @@ impl Bands {
             trained: None,
         })
     }
+}
+
+/// Checks one derivative's limits `(lo, hi)` against its `value`s: as long, finite, each
+/// on its side; `path` names the derivative in errors (e.g. `derivatives/bands/P1`).
+pub fn check_limits(
+    value: &[f64],
+    (lo, hi): (&[f64], &[f64]),
+    path: &str,
+) -> Result<(), AeroError> {
+    let name = path.rsplit('/').next().unwrap_or(path);
+    for (side, limit, sign) in [("lower", lo, -1.0), ("upper", hi, 1.0)] {
+        let at = format!("{path}/{side}");
+        if limit.len() != value.len() {
+            return Err(AeroError::invalid(
+                &at,
+                format!("has {} rows but the table has {}", limit.len(), value.len()),
+            ));
+        }
+        finite_all(&at, limit)?;
+        if let Some(i) = (0..limit.len()).find(|&i| sign * (limit[i] - value[i]) < 0.0) {
+            return Err(AeroError::invalid(
+                format!("{at}/{i}"),
+                format!(
+                    "{} lies on the wrong side of the table's {name}, {}",
+                    limit[i], value[i]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Replaces column `k` (H1..H4, A1..A4) of `t`.

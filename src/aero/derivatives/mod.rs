@@ -4,7 +4,7 @@
 mod fit;
 mod given;
 
-pub use given::Limits;
+pub use given::{Limits, check_limits};
 
 pub(crate) use fit::{harmonic_fit, scanlan_fit};
 

@@ -12,7 +12,7 @@
 
 use super::{Intervals, edge_scale, rss_offsets};
 use crate::aero::AeroError;
-use crate::aero::derivatives::{Bands, DerivativeTable};
+use crate::aero::derivatives::Bands;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::modal::ModalInput;
@@ -30,6 +30,32 @@ pub struct StripBands {
     pub source: usize,
     /// The 90 % limits of H1..A4, row by row with the strip's table.
     pub bands: Bands,
+    /// Limits given on the lateral derivatives (H5, H6, A5, A6, P1..P6) of a table; a
+    /// model has none (it is trained on heave and pitch).
+    pub lateral: Vec<LateralBand>,
+}
+
+/// A given band on one of a table's lateral derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralBand {
+    /// The derivative's place in [`NAMES`] (H5, H6, A5, A6, P1..P6).
+    pub column: usize,
+    /// Lower limits, row by row with the table.
+    pub lower: Vec<f64>,
+    /// Upper limits.
+    pub upper: Vec<f64>,
+}
+
+impl StripBands {
+    /// Every banded derivative's limits, by its place in [`NAMES`]: H1..A4 from the bands,
+    /// then the lateral ones.
+    fn limits(&self) -> impl Iterator<Item = (usize, &Vec<f64>, &Vec<f64>)> {
+        let named = |name: &str| NAMES.iter().position(|n| *n == name).expect("named");
+        let (lo, hi) = (self.bands.lower.columns(), self.bands.upper.columns());
+        (lo.into_iter().zip(hi))
+            .map(move |((name, l), (_, h))| (named(name), l, h))
+            .chain(self.lateral.iter().map(|b| (b.column, &b.lower, &b.upper)))
+    }
 }
 
 /// A bridge as its answer was solved: structure, strips and their bands (one per strip,
@@ -91,18 +117,17 @@ pub fn bridge_intervals(
     let sources: BTreeSet<usize> = b.bands.iter().flatten().map(|s| s.source).collect();
     // A derivative no strip of a source bands wide moves nothing: not solved.
     let moves: Vec<(usize, usize)> = (sources.iter())
-        .flat_map(|&s| (0..8).map(move |j| (s, j)))
-        .filter(|&(s, j)| {
-            b.bands
-                .iter()
-                .flatten()
-                .any(|x| x.source == s && column(&x.bands.lower, j) != column(&x.bands.upper, j))
+        .flat_map(|&s| (0..NAMES.len()).map(move |k| (s, k)))
+        .filter(|&(s, k)| {
+            (b.bands.iter().flatten().filter(|x| x.source == s))
+                .flat_map(StripBands::limits)
+                .any(|(column, lo, hi)| column == k && lo != hi)
         })
         .collect();
-    let solved = par_map_counted(par, &moves, ctl, |&(source, j), ctl| {
+    let solved = par_map_counted(par, &moves, ctl, |&(source, k), ctl| {
         Ok([
-            solve(b, source, j, false, ctl)?,
-            solve(b, source, j, true, ctl)?,
+            solve(b, source, k, false, ctl)?,
+            solve(b, source, k, true, ctl)?,
         ])
     });
     let solved = solved.into_iter().collect::<Result<Vec<_>, AeroError>>()?;
@@ -168,35 +193,23 @@ fn source_scale(b: &BandedBridge<'_>, source: usize, v_r: impl Fn(f64) -> f64) -
         .fold(1.0, f64::max)
 }
 
-/// Column `j` (H1..H4, A1..A4) of `t`.
-fn column(t: &DerivativeTable, j: usize) -> &Vec<f64> {
-    t.columns()[j].1
-}
-
-/// The bridge with derivative `j` of every strip of `source` at its lower (or `upper`)
-/// limit, solved as the answer was.
+/// The bridge with derivative `k` (its place in [`NAMES`]) of every strip of `source` at
+/// its lower (or `upper`) limit, solved as the answer was.
 fn solve(
     b: &BandedBridge<'_>,
     source: usize,
-    j: usize,
+    k: usize,
     upper: bool,
     ctl: Control<'_>,
 ) -> Result<Moved, AeroError> {
     let specs: Vec<StripSpec> = (b.specs.iter().zip(b.bands))
         .map(|(spec, bands)| {
             let mut spec = spec.clone();
-            if let Some(x) = bands.as_ref().filter(|x| x.source == source) {
-                let limit = if upper {
-                    &x.bands.upper
-                } else {
-                    &x.bands.lower
-                };
-                let (name, col) = limit.columns()[j];
-                let k = NAMES
-                    .iter()
-                    .position(|n| *n == name)
-                    .expect("H1..A4 are named");
-                spec.table.columns[k] = Some(col.clone());
+            let limit = (bands.iter().filter(|x| x.source == source))
+                .flat_map(StripBands::limits)
+                .find(|(column, _, _)| *column == k);
+            if let Some((_, lo, hi)) = limit {
+                spec.table.columns[k] = Some(if upper { hi } else { lo }.clone());
             }
             spec
         })

@@ -53,6 +53,7 @@ fn solved_with(
             s.map(|source| StripBands {
                 source,
                 bands: bands.clone(),
+                lateral: Vec::new(),
             })
         })
         .collect();

@@ -37,13 +37,13 @@ pub struct DerivativeTableInput {
     pub P4: Option<Vec<f64>>,
     pub P5: Option<Vec<f64>>,
     pub P6: Option<Vec<f64>>,
-    /// Bands of H1..H4 and A1..A4, as a model's `/derivatives` answers them (`{"H1":
-    /// {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the flutter
-    /// answer (a 2-DOF section, a diagram or a bridge) then has
+    /// Bands of the derivatives, as a model's `/derivatives` answers them for H1..A4
+    /// (`{"H1": {"lower": [...], "upper": [...]}, ...}`; a missing one has no width): the
+    /// flutter answer (a 2-DOF section, a diagram or a bridge) then has
     /// `critical_wind_speed_interval`, `flutter_frequency_interval` and
     /// `divergence_wind_speed_interval` from them. On a bridge each table's errors move
-    /// on its own, a stored model's on every section that reads it; the lateral
-    /// derivatives carry no band.
+    /// on its own, a stored model's on every section that reads it, and the lateral
+    /// derivatives' bands (H5, H6, A5, A6, P1..P6; a model has none) move too.
     pub bands: Option<TableBands>,
     /// Accepted so that a `/derivatives` answer can be sent as it is; not read.
     pub fit_r2: Option<FitR2>,
@@ -51,7 +51,10 @@ pub struct DerivativeTableInput {
     pub warnings: Option<Vec<String>>,
 }
 
-/// Given bands of the eight 2-DOF derivatives; a missing one has no width.
+/// Given bands of a table's derivatives; a missing one has no width. H1..A4 act on
+/// every answer with bands; the lateral ones (H5, H6, A5, A6, P1..P6) on a bridge's
+/// (a 2-DOF section has no lateral motion: checked, not read), each only where the
+/// table has that derivative.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[allow(non_snake_case, missing_docs)]
@@ -64,11 +67,48 @@ pub struct TableBands {
     pub A2: Option<Band>,
     pub A3: Option<Band>,
     pub A4: Option<Band>,
+    pub H5: Option<Band>,
+    pub H6: Option<Band>,
+    pub A5: Option<Band>,
+    pub A6: Option<Band>,
+    pub P1: Option<Band>,
+    pub P2: Option<Band>,
+    pub P3: Option<Band>,
+    pub P4: Option<Band>,
+    pub P5: Option<Band>,
+    pub P6: Option<Band>,
 }
 
-impl From<TableBands> for [Option<Limits>; 8] {
+/// A table's given bands as the domain reads them.
+#[derive(Debug, Clone, Default)]
+pub struct GivenLimits {
+    /// H1..H4, A1..A4.
+    pub two_dof: [Option<Limits>; 8],
+    /// The lateral ones given, each with its name.
+    pub lateral: Vec<(&'static str, Limits)>,
+}
+
+impl From<TableBands> for GivenLimits {
     fn from(b: TableBands) -> Self {
-        [b.H1, b.H2, b.H3, b.H4, b.A1, b.A2, b.A3, b.A4].map(|b| b.map(|b| (b.lower, b.upper)))
+        let limits = |b: Option<Band>| b.map(|b| (b.lower, b.upper));
+        let lateral = [
+            ("H5", b.H5),
+            ("H6", b.H6),
+            ("A5", b.A5),
+            ("A6", b.A6),
+            ("P1", b.P1),
+            ("P2", b.P2),
+            ("P3", b.P3),
+            ("P4", b.P4),
+            ("P5", b.P5),
+            ("P6", b.P6),
+        ];
+        Self {
+            two_dof: [b.H1, b.H2, b.H3, b.H4, b.A1, b.A2, b.A3, b.A4].map(limits),
+            lateral: (lateral.into_iter())
+                .filter_map(|(name, b)| Some((name, limits(b)?)))
+                .collect(),
+        }
     }
 }
 

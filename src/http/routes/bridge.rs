@@ -2,16 +2,18 @@
 //! sections'), resolved before the work, and the work itself on a worker.
 
 use crate::aero::AeroError;
-use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
+use crate::aero::derivatives::{Bands, check_limits, extract, flutter_grid};
 use crate::aero::records::Section;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::frequency::check_range;
-use crate::dynamics::interval::{BandedBridge, StripBands, bridge_intervals, edge_warning};
+use crate::dynamics::interval::{
+    BandedBridge, LateralBand, StripBands, bridge_intervals, edge_warning,
+};
 use crate::dynamics::modal::ModalInput;
 use crate::dynamics::multimode::{StaticSlopes, check_diagram};
-use crate::dynamics::scanlan::ScanlanTable;
-use crate::http::dto::{Diagram, FlutterResponse, Method, SpanSectionDto};
+use crate::dynamics::scanlan::{NAMES, ScanlanTable};
+use crate::http::dto::{Diagram, FlutterResponse, GivenLimits, Method, SpanSectionDto};
 use crate::http::error::Problem;
 use crate::http::state::AppState;
 use crate::store::{StoredModel, valid_id};
@@ -26,18 +28,49 @@ pub struct GivenTable {
     pub table: ScanlanTable,
     /// Their bands (H1..A4), checked against the table.
     pub bands: Option<Bands>,
+    /// Bands on its lateral derivatives, checked against the table.
+    pub lateral: Vec<LateralBand>,
 }
 
 impl GivenTable {
-    /// `table` with its bands' `limits`, checked against its H1..A4 (`path` names the
-    /// bands in errors, e.g. `derivatives/bands`).
+    /// `table` with its bands' `limits`, checked against its derivatives (`path` names
+    /// the bands in errors, e.g. `derivatives/bands`). A lateral band needs its
+    /// derivative in the table: a missing one is zero, and nothing to bound.
     pub fn new(
         table: ScanlanTable,
-        limits: Option<[Option<Limits>; 8]>,
+        limits: Option<GivenLimits>,
         path: &str,
     ) -> Result<Self, AeroError> {
-        let bands = (limits.map(|l| Bands::given(&table.two_dof(), l, path))).transpose()?;
-        Ok(Self { table, bands })
+        let Some(limits) = limits else {
+            return Ok(Self {
+                table,
+                bands: None,
+                lateral: Vec::new(),
+            });
+        };
+        let bands = Bands::given(&table.two_dof(), limits.two_dof, path)?;
+        let mut lateral = Vec::with_capacity(limits.lateral.len());
+        for (name, (lower, upper)) in limits.lateral {
+            let column = NAMES.iter().position(|n| *n == name).expect("a derivative");
+            let at = format!("{path}/{name}");
+            let Some(value) = &table.columns[column] else {
+                return Err(AeroError::invalid(
+                    at,
+                    format!("the table has no {name} to bound (give its values too)"),
+                ));
+            };
+            check_limits(value, (&lower, &upper), &at)?;
+            lateral.push(LateralBand {
+                column,
+                lower,
+                upper,
+            });
+        }
+        Ok(Self {
+            table,
+            bands: Some(bands),
+            lateral,
+        })
     }
 }
 
@@ -150,7 +183,7 @@ impl BridgePlan {
                             (Source::Model(m), section)
                         }
                         (None, Some(mut t)) => {
-                            let limits = t.bands.take().map(Into::into);
+                            let limits = t.bands.take().map(GivenLimits::from);
                             let path = format!("{at}/derivatives/bands");
                             let given = GivenTable::new(t.into(), limits, &path)?;
                             (
@@ -220,14 +253,15 @@ impl BridgePlan {
         let mut models: Vec<Arc<StoredModel>> = Vec::new();
         let mut sources = 0;
         for s in self.strips {
-            let (table, b, source) = match s.source {
+            let (table, b, source, lateral) = match s.source {
                 Source::Table(t) => {
                     sources += 1;
-                    (t.table, t.bands, sources - 1)
+                    (t.table, t.bands, sources - 1, t.lateral)
                 }
                 Source::Model(m) => match extracted.get(&m.id) {
-                    // A model on several sections is extracted once.
-                    Some(x) => x.clone(),
+                    // A model on several sections is extracted once; it has no
+                    // lateral derivatives, nor bands on them.
+                    Some((t, b, source)) => (t.clone(), b.clone(), *source, Vec::new()),
                     None => {
                         let [lo, hi] = m.model.pitch.reduced_velocity;
                         let grid = flutter_grid(&m.model);
@@ -245,11 +279,15 @@ impl BridgePlan {
                         models.push(Arc::clone(&m));
                         let x = (ScanlanTable::from(&ex.table), ex.bands, sources - 1);
                         extracted.insert(m.id.clone(), x.clone());
-                        x
+                        (x.0, x.1, x.2, Vec::new())
                     }
                 },
             };
-            bands.push(b.map(|bands| StripBands { source, bands }));
+            bands.push(b.map(|bands| StripBands {
+                source,
+                bands,
+                lateral,
+            }));
             specs.push(StripSpec {
                 span: s.span,
                 table,

@@ -3,7 +3,7 @@
 
 use super::analysis::svg_response;
 use super::bridge::{BridgePlan, GivenTable, Whole};
-use crate::aero::derivatives::{Bands, Limits, extract, flutter_grid};
+use crate::aero::derivatives::{extract, flutter_grid};
 use crate::aero::model::SectionModel;
 use crate::aero::records::Section;
 use crate::control::Control;
@@ -17,8 +17,8 @@ use crate::dynamics::search::{
 use crate::dynamics::start::{describe_start, one_amplitude_motions};
 use crate::dynamics::structure::{Modal, Structure};
 use crate::http::dto::{
-    FlutterRequest, FlutterResponse, Method, ModalDto, ModelFlutterRequest, SpanSectionDto,
-    StructureDto, TableFlutterRequest, parse_model_flutter,
+    FlutterRequest, FlutterResponse, GivenLimits, Method, ModalDto, ModelFlutterRequest,
+    SpanSectionDto, StructureDto, TableFlutterRequest, parse_model_flutter,
 };
 use crate::http::error::{BodyProblems, HeavyProblems, ModelProblems, Problem, StorageProblems};
 use crate::http::extract::{Body, ModelId, ModelVersion, Submission, wants_csv, wants_svg};
@@ -271,12 +271,8 @@ async fn table_flutter(
     sub: &Submission,
     mut req: TableFlutterRequest,
 ) -> Result<Response, Problem> {
-    let limits = req
-        .derivatives
-        .bands
-        .take()
-        .map(<[Option<Limits>; 8]>::from);
-    let table: crate::dynamics::scanlan::ScanlanTable = req.derivatives.into();
+    let limits = req.derivatives.bands.take().map(GivenLimits::from);
+    let given = GivenTable::new(req.derivatives.into(), limits, "derivatives/bands")?;
     let slopes = (req.static_slopes.map(|d| d.slopes("static_slopes"))).transpose()?;
     let section = Section::from(req.section);
     let title = "derivative table: flutter".to_string();
@@ -285,10 +281,9 @@ async fn table_flutter(
         Frame::Bridge(modal) => bridge_parts(modal),
         Frame::Section(s) if diagram.is_some() => section_as_bridge(&s),
         Frame::Section(s) => {
-            // The 2-DOF determinant (the lateral terms have nothing to act on).
-            let table = table.two_dof();
-            let bands =
-                (limits.map(|l| Bands::given(&table, l, "derivatives/bands"))).transpose()?;
+            // The 2-DOF determinant (the lateral terms and their bands have nothing to
+            // act on).
+            let (table, bands) = (given.table.two_dof(), given.bands);
             let range = req.wind_speed_range;
             let t = Instant::now();
             let (result, iv, (divergence, divergence_interval)) = st
@@ -317,7 +312,6 @@ async fn table_flutter(
             return answer(&sub.headers, r, title);
         }
     };
-    let given = GivenTable::new(table, limits, "derivatives/bands")?;
     let plan = BridgePlan::new(
         st,
         structure,
