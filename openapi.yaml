@@ -1937,7 +1937,8 @@ components:
             derivatives make none. From the slopes a static rotation changes (K^2 A3, K^2 H3,
             K^2 P3; a static translation changes no force) read at the table's largest reduced
             velocity as quasi-static: the static limit can lie lower (on Theodorsen's plate a
-            reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
+            reading at v_r 17 is 15 % above it, at v_r 60 5 %), or from the request's
+            `static_slopes` where given (the static limit itself). A warning says when it may
             come before flutter.
         divergence_wind_speed_interval:
           type:
@@ -2568,6 +2569,20 @@ components:
             - 'null'
             format: double
           description: Damping ratio per wind speed.
+        damping_ratio_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type:
+            - array
+            - 'null'
+            items:
+              type: number
+              format: double
+          description: |-
+            `[low, high]` of the damping ratio per wind speed, as `frequency_interval`: where
+            it straddles zero the mode may be unstable within the bands.
         frequency:
           type: array
           items:
@@ -2576,6 +2591,22 @@ components:
             - 'null'
             format: double
           description: Frequency (Hz) per wind speed.
+        frequency_interval:
+          type:
+          - array
+          - 'null'
+          items:
+            type:
+            - array
+            - 'null'
+            items:
+              type: number
+              format: double
+          description: |-
+            `[low, high]` of the frequency per wind speed from the derivatives' 90 % bands,
+            by `critical_wind_speed_interval`'s rule (each banded derivative moved to each
+            limit, the diagram drawn again, the moves' root sum of squares per side); null
+            where the mode is lost in the answer or in a move. Absent without bands.
     ModeDto:
       type: object
       description: One still-air mode.

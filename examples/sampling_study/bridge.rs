@@ -61,10 +61,17 @@ pub fn bridge_flutter(
         bands: &bands,
         range: None,
         tolerance: TOLERANCE,
+        diagram: None,
     };
     let mut warnings = Vec::new();
-    let iv = bridge_intervals(&b, (&r, None), Par::Seq, Control::none(), &mut warnings)
-        .expect("intervals");
+    let iv = bridge_intervals(
+        &b,
+        (&r, None, None),
+        Par::Seq,
+        Control::none(),
+        &mut warnings,
+    )
+    .expect("intervals");
     Some(Point {
         wind_speed,
         frequency,

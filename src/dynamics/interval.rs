@@ -15,7 +15,9 @@
 
 mod multimode;
 
-pub use multimode::{BandedBridge, BridgeIntervals, LateralBand, StripBands, bridge_intervals};
+pub use multimode::{
+    BandedBridge, BridgeIntervals, CurveIntervals, LateralBand, StripBands, bridge_intervals,
+};
 
 use super::frequency::{FlutterResult, frequency_domain};
 use super::multimode::{Divergence, StaticSlopes, section_divergence};

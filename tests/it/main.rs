@@ -25,6 +25,7 @@ mod http;
 mod http_bundled;
 mod http_limits;
 mod memory;
+mod modal_diagram;
 mod modal_edge;
 mod modal_http;
 mod modal_lateral;

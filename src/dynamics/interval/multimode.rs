@@ -16,7 +16,7 @@ use crate::aero::derivatives::Bands;
 use crate::control::Control;
 use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::modal::ModalInput;
-use crate::dynamics::multimode::{Divergence, MultimodeResult};
+use crate::dynamics::multimode::{Divergence, ModeCurve, MultimodeResult};
 use crate::dynamics::par_map_counted;
 use crate::dynamics::scanlan::NAMES;
 use faer::Par;
@@ -72,31 +72,49 @@ pub struct BandedBridge<'a> {
     pub range: Option<[f64; 2]>,
     /// The flutter search's tolerance (m/s).
     pub tolerance: f64,
+    /// The answer's diagram wind speeds (m/s), when it has a diagram: each move draws it
+    /// too.
+    pub diagram: Option<&'a [f64]>,
 }
 
 /// A bridge answer's intervals `[low, high]`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct BridgeIntervals {
     /// U_cr and f_cr; `None` without flutter, or when a band limit leaves none.
     pub flutter: Option<Intervals>,
     /// U_div (m/s); `None` without divergence, or when a band limit leaves none.
     pub divergence: Option<[f64; 2]>,
+    /// The diagram's curves, mode by mode; `None` without a diagram.
+    pub diagram: Option<Vec<CurveIntervals>>,
 }
 
-/// What one move gives: the flutter point (U, f, critical mode) and U_div.
-#[derive(Debug, Clone, Copy)]
+/// One mode's diagram intervals, per wind speed; `None` where the mode is lost (in the
+/// answer, or in a move: the interval would be open).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveIntervals {
+    /// f (Hz).
+    pub frequency: Vec<Option<[f64; 2]>>,
+    /// zeta.
+    pub damping_ratio: Vec<Option<[f64; 2]>>,
+}
+
+/// What one move gives: the flutter point (U, f, critical mode), U_div and the diagram's
+/// curves (when asked).
+#[derive(Debug, Clone)]
 struct Moved {
     flutter: Option<(f64, f64, usize)>,
     divergence: Option<f64>,
+    curves: Option<Vec<ModeCurve>>,
 }
 
-/// The intervals of a bridge's answer `result` and divergence `divergence`, from the
-/// strips' bands (none when no strip has any); the moves run on `par`'s threads and
-/// report `ctl`'s progress. Warnings go to `warnings`: an interval left open, strips that
-/// add no width, and a critical mode that changes within the bands.
+/// The intervals of a bridge's answer `result`, divergence `divergence` and diagram
+/// `curves` (at `b.diagram`'s wind speeds), from the strips' bands (none when no strip has
+/// any); the moves run on `par`'s threads and report `ctl`'s progress. Warnings go to
+/// `warnings`: an interval left open, strips that add no width, and a critical mode that
+/// changes within the bands.
 pub fn bridge_intervals(
     b: &BandedBridge<'_>,
-    (result, divergence): (&MultimodeResult, Option<&Divergence>),
+    (result, divergence, curves): (&MultimodeResult, Option<&Divergence>, Option<&[ModeCurve]>),
     par: Par,
     ctl: Control<'_>,
     warnings: &mut Vec<String>,
@@ -139,7 +157,7 @@ pub fn bridge_intervals(
     ) {
         let pairs = (solved.iter().zip(&moves)).map(|(p, &(source, _))| {
             let k = source_scale(b, source, |width| u / (f * width));
-            p.map(|m| {
+            p.each_ref().map(|m| {
                 m.flutter
                     .map(|(mu, mf, _)| [u + k * (mu - u), f + k * (mf - f)])
             })
@@ -171,7 +189,8 @@ pub fn bridge_intervals(
         let u = d.wind_speed;
         let pairs = (solved.iter().zip(&moves)).map(|(p, &(source, _))| {
             let k = source_scale(b, source, |_| v_r);
-            p.map(|m| m.divergence.map(|mu| [u + k * (mu - u)]))
+            p.each_ref()
+                .map(|m| m.divergence.map(|mu| [u + k * (mu - u)]))
         });
         out.divergence = match rss_offsets([u], pairs) {
             Some([[below, above]]) => Some([d.wind_speed - below, d.wind_speed + above]),
@@ -181,7 +200,44 @@ pub fn bridge_intervals(
             }
         };
     }
+    if let (Some(curves), Some(speeds)) = (curves, b.diagram) {
+        let modes = curves.iter().enumerate();
+        let drawn = modes.map(|(i, c)| curve_intervals(b, (&solved, &moves), (i, c), speeds));
+        out.diagram = Some(drawn.collect());
+    }
     Ok(out)
+}
+
+/// Mode `i`'s diagram intervals around its curve `c` at `speeds`, from the moves' curves
+/// (each point's offsets by the rule of U_cr's, widened at the point's reduced velocity
+/// as a flutter point there would be).
+fn curve_intervals(
+    b: &BandedBridge<'_>,
+    (solved, moves): (&[[Moved; 2]], &[(usize, usize)]),
+    (i, c): (usize, &ModeCurve),
+    speeds: &[f64],
+) -> CurveIntervals {
+    let mut out = CurveIntervals {
+        frequency: Vec::with_capacity(speeds.len()),
+        damping_ratio: Vec::with_capacity(speeds.len()),
+    };
+    for (k, &u) in speeds.iter().enumerate() {
+        let point = (c.frequency[k].zip(c.damping_ratio[k])).and_then(|(f, z)| {
+            let pairs = solved.iter().zip(moves).map(|(p, &(source, _))| {
+                let s = source_scale(b, source, |width| u / (f * width));
+                p.each_ref().map(|m| {
+                    let moved = m.curves.as_ref()?.get(i)?;
+                    let (mf, mz) = moved.frequency[k].zip(moved.damping_ratio[k])?;
+                    Some([f + s * (mf - f), z + s * (mz - z)])
+                })
+            });
+            let [df, dz] = rss_offsets([f, z], pairs)?;
+            Some(([f - df[0], f + df[1]], [z - dz[0], z + dz[1]]))
+        });
+        out.frequency.push(point.map(|p| p.0));
+        out.damping_ratio.push(point.map(|p| p.1));
+    }
+    out
 }
 
 /// The factor on `source`'s moves ([`super::edge_scale`] of its bands at the reduced
@@ -224,6 +280,10 @@ fn solve(
             _ => None,
         },
         divergence: bridge.system.divergence().map(|d| d.wind_speed),
+        curves: match b.diagram {
+            Some(speeds) => Some(bridge.system.diagram(speeds, ctl)?),
+            None => None,
+        },
     })
 }
 

@@ -46,6 +46,16 @@ fn solved_with(
     sources: &[Option<usize>],
     edit: impl Fn(&mut Bands, &mut [StripSpec]),
 ) -> (MultimodeResult, BridgeIntervals, Vec<String>) {
+    drawn(halves, sources, edit, None)
+}
+
+/// [`solved_with`], and a diagram at `speeds` with its intervals.
+fn drawn(
+    halves: bool,
+    sources: &[Option<usize>],
+    edit: impl Fn(&mut Bands, &mut [StripSpec]),
+    speeds: Option<&[f64]>,
+) -> (MultimodeResult, BridgeIntervals, Vec<String>) {
     let (modal, mut specs, mut bands) = bridge(halves);
     edit(&mut bands, &mut specs);
     let bands: Vec<Option<StripBands>> = (sources.iter())
@@ -63,16 +73,18 @@ fn solved_with(
         bands: &bands,
         range: None,
         tolerance: TOLERANCE,
+        diagram: speeds,
     };
     let system = assemble(&modal, &specs).unwrap();
     let result = (system.system)
         .flutter(None, system.reach, TOLERANCE, Control::none())
         .unwrap();
     let divergence = system.system.divergence();
+    let curves = speeds.map(|v| system.system.diagram(v, Control::none()).unwrap());
     let mut warnings = Vec::new();
     let iv = bridge_intervals(
         &b,
-        (&result, divergence.as_ref()),
+        (&result, divergence.as_ref(), curves.as_deref()),
         Par::Seq,
         Control::none(),
         &mut warnings,
@@ -218,4 +230,52 @@ fn given_static_slopes_take_their_strips_out_of_the_divergence_interval() {
     let (read, one) = (width(&read).unwrap(), width(&one).unwrap());
     assert!(0.0 < one && one < read, "{one} against {read}");
     assert_eq!(both.divergence, None);
+}
+
+/// A diagram's damping interval at U_cr is U_cr's interval seen through the damping's
+/// slope there (to first order each move shifts the crossing by its damping change over
+/// the slope, and the root sums of squares agree): the critical mode's zeta interval at
+/// U_cr holds zero, its offsets are the slope times U_cr's to 2 % (the bands' +-2 % make
+/// the second order that small), and every point of every curve lies in its interval.
+#[test]
+fn a_diagrams_damping_interval_at_u_cr_is_u_crs_interval_through_the_slope() {
+    let (u, iv, _) = solved(false, &[Some(0)]);
+    let [lo, hi] = iv.flutter.unwrap().critical_wind_speed;
+    let du = 0.05;
+    let speeds = [u - du, u, u + du];
+    let (result, iv, _) = drawn(false, &[Some(0)], |_, _| {}, Some(&speeds));
+    let mode = result.critical_mode.unwrap();
+    let (modal, specs, _) = bridge(false);
+    let curves = (assemble(&modal, &specs).unwrap().system)
+        .diagram(&speeds, Control::none())
+        .unwrap();
+    let z = &curves[mode].damping_ratio;
+    let slope = (z[2].unwrap() - z[0].unwrap()) / (2.0 * du);
+    assert!(slope < 0.0, "the damping falls through zero: {slope}");
+    let diagram = iv.diagram.unwrap();
+    let [zlo, zhi] = diagram[mode].damping_ratio[1].unwrap();
+    let z0 = z[1].unwrap();
+    assert!(
+        zlo < 0.0 && 0.0 < zhi && z0.abs() < 1e-4,
+        "[{zlo}, {zhi}] around {z0}"
+    );
+    // A move that lowers U_cr lowers the damping at U_cr: the lower sides correspond.
+    let (want_lo, want_hi) = (-slope * (u - lo), -slope * (hi - u));
+    assert!(
+        ((z0 - zlo) / want_lo - 1.0).abs() < 0.02,
+        "{} against {want_lo}",
+        z0 - zlo
+    );
+    assert!(
+        ((zhi - z0) / want_hi - 1.0).abs() < 0.02,
+        "{} against {want_hi}",
+        zhi - z0
+    );
+    for (c, d) in curves.iter().zip(&diagram) {
+        for k in 0..speeds.len() {
+            let ([flo, fhi], [dlo, dhi]) = (d.frequency[k].unwrap(), d.damping_ratio[k].unwrap());
+            let (f, z) = (c.frequency[k].unwrap(), c.damping_ratio[k].unwrap());
+            assert!(flo <= f && f <= fhi && dlo <= z && z <= dhi);
+        }
+    }
 }

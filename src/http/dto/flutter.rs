@@ -293,7 +293,8 @@ pub struct FlutterResponse {
     /// derivatives make none. From the slopes a static rotation changes (K^2 A3, K^2 H3,
     /// K^2 P3; a static translation changes no force) read at the table's largest reduced
     /// velocity as quasi-static: the static limit can lie lower (on Theodorsen's plate a
-    /// reading at v_r 17 is 15 % above it, at v_r 60 5 %). A warning says when it may
+    /// reading at v_r 17 is 15 % above it, at v_r 60 5 %), or from the request's
+    /// `static_slopes` where given (the static limit itself). A warning says when it may
     /// come before flutter.
     pub divergence_wind_speed: Option<f64>,
     /// U_div's interval `[low, high]` (m/s) from the derivatives' 90 % bands, by

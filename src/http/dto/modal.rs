@@ -5,6 +5,7 @@ use super::analysis::{Band, FitR2};
 use super::records::SectionDto;
 use crate::aero::AeroError;
 use crate::aero::derivatives::Limits;
+use crate::dynamics::interval::CurveIntervals;
 use crate::dynamics::modal::{ModalInput, ModeInput};
 use crate::dynamics::multimode::{ModeCurve, StaticSlopes};
 use crate::dynamics::scanlan::ScanlanTable;
@@ -248,6 +249,16 @@ pub struct ModeCurveDto {
     pub frequency: Vec<Option<f64>>,
     /// Damping ratio per wind speed.
     pub damping_ratio: Vec<Option<f64>>,
+    /// `[low, high]` of the frequency per wind speed from the derivatives' 90 % bands,
+    /// by `critical_wind_speed_interval`'s rule (each banded derivative moved to each
+    /// limit, the diagram drawn again, the moves' root sum of squares per side); null
+    /// where the mode is lost in the answer or in a move. Absent without bands.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_interval: Option<Vec<Option<[f64; 2]>>>,
+    /// `[low, high]` of the damping ratio per wind speed, as `frequency_interval`: where
+    /// it straddles zero the mode may be unstable within the bands.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio_interval: Option<Vec<Option<[f64; 2]>>>,
 }
 
 /// Every mode's frequency and damping ratio against wind speed, in the request's order.
@@ -260,17 +271,25 @@ pub struct Diagram {
 }
 
 impl Diagram {
-    /// The answer for the domain's curves.
-    pub fn new(wind_speeds: Vec<f64>, curves: Vec<ModeCurve>) -> Self {
+    /// The answer for the domain's curves and, with bands, their intervals.
+    pub fn new(
+        wind_speeds: Vec<f64>,
+        curves: Vec<ModeCurve>,
+        intervals: Option<Vec<CurveIntervals>>,
+    ) -> Self {
+        let mut intervals = intervals.map(Vec::into_iter);
+        let modes = curves.into_iter().map(|c| {
+            let iv = intervals.as_mut().and_then(Iterator::next);
+            ModeCurveDto {
+                frequency: c.frequency,
+                damping_ratio: c.damping_ratio,
+                frequency_interval: iv.as_ref().map(|iv| iv.frequency.clone()),
+                damping_ratio_interval: iv.map(|iv| iv.damping_ratio),
+            }
+        });
         Self {
             wind_speeds,
-            modes: curves
-                .into_iter()
-                .map(|c| ModeCurveDto {
-                    frequency: c.frequency,
-                    damping_ratio: c.damping_ratio,
-                })
-                .collect(),
+            modes: modes.collect(),
         }
     }
 
@@ -278,18 +297,30 @@ impl Diagram {
     /// where lost).
     pub fn csv(&self) -> String {
         let mut out = String::from("wind_speed");
-        for i in 0..self.modes.len() {
+        for (i, m) in self.modes.iter().enumerate() {
             out.push_str(&format!(",mode{i}_frequency,mode{i}_damping_ratio"));
+            if m.frequency_interval.is_some() {
+                out.push_str(&format!(
+                    ",mode{i}_frequency_low,mode{i}_frequency_high,mode{i}_damping_ratio_low,mode{i}_damping_ratio_high"
+                ));
+            }
         }
         out.push('\n');
         let cell = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
         for (k, u) in self.wind_speeds.iter().enumerate() {
             out.push_str(&format!("{u}"));
             for m in &self.modes {
-                out.push(',');
-                out.push_str(&cell(m.frequency[k]));
-                out.push(',');
-                out.push_str(&cell(m.damping_ratio[k]));
+                for v in [m.frequency[k], m.damping_ratio[k]] {
+                    out.push(',');
+                    out.push_str(&cell(v));
+                }
+                let ivs = [&m.frequency_interval, &m.damping_ratio_interval];
+                for iv in ivs.into_iter().flatten() {
+                    for side in 0..2 {
+                        out.push(',');
+                        out.push_str(&cell(iv[k].map(|x| x[side])));
+                    }
+                }
             }
             out.push('\n');
         }

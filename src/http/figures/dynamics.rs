@@ -1,12 +1,16 @@
 //! Figures of the dynamics answers: flutter, response histories, limit cycles.
 
 use super::series;
-use crate::http::dto::{FlutterResponse, LimitCyclesResponse, ResponseDto};
+use crate::http::dto::{FlutterResponse, LimitCyclesResponse, ModeCurveDto, ResponseDto};
 use crate::plot::{Band, Figure, Look, Panel, Series};
 
+/// A diagram curve's intervals per wind speed, as the answer gives them.
+type CurveBand = Option<Vec<Option<[f64; 2]>>>;
+
 /// A flutter answer: each mode's frequency and damping ratio against U (a V-f / V-g
-/// diagram) or, for a search, the evaluated growth rates and frequencies; U_cr marked and
-/// its interval shaded, and the static divergence marked when there is no U_cr or it lies
+/// diagram, the critical mode's 90 % band shaded when the answer has one) or, for a
+/// search, the evaluated growth rates and frequencies; U_cr marked and its interval
+/// shaded, and the static divergence marked when there is no U_cr or it lies
 /// among the plotted wind speeds (beyond them it would squeeze the curves into a corner;
 /// the answer gives it either way).
 pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
@@ -35,7 +39,7 @@ pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
     };
     let panels = match &r.diagram {
         Some(d) => {
-            let curves = |pick: fn(usize, &crate::http::dto::ModeCurveDto) -> Option<f64>| {
+            let curves = |pick: fn(usize, &ModeCurveDto) -> Option<f64>| {
                 (d.modes.iter().enumerate())
                     .map(|(i, m)| Series {
                         label: format!("mode {i}"),
@@ -46,15 +50,30 @@ pub fn flutter(r: &FlutterResponse, title: String) -> Figure {
                     })
                     .collect()
             };
-            vec![
-                panel("V-f", "f (Hz)", curves(|k, m| m.frequency[k]), true),
-                panel(
-                    "V-g",
-                    "damping ratio (-)",
-                    curves(|k, m| m.damping_ratio[k]),
-                    false,
-                ),
-            ]
+            // The critical mode's 90 % band from the derivatives' bands, when drawn.
+            let band = |pick: fn(&ModeCurveDto) -> &CurveBand| {
+                let mode = r.critical_mode?;
+                let iv = pick(d.modes.get(mode)?).as_ref()?;
+                let at: Vec<(f64, [f64; 2])> = (d.wind_speeds.iter().zip(iv))
+                    .filter_map(|(&u, iv)| Some((u, (*iv)?)))
+                    .collect();
+                Some(Band {
+                    label: format!("90 % band, mode {mode}"),
+                    x: at.iter().map(|p| p.0).collect(),
+                    lower: at.iter().map(|p| p.1[0]).collect(),
+                    upper: at.iter().map(|p| p.1[1]).collect(),
+                })
+            };
+            let mut vf = panel("V-f", "f (Hz)", curves(|k, m| m.frequency[k]), true);
+            vf.band = band(|m| &m.frequency_interval);
+            let mut vg = panel(
+                "V-g",
+                "damping ratio (-)",
+                curves(|k, m| m.damping_ratio[k]),
+                false,
+            );
+            vg.band = band(|m| &m.damping_ratio_interval);
+            vec![vf, vg]
         }
         None => {
             let mut it = r.iterations.clone();

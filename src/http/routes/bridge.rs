@@ -303,13 +303,11 @@ impl BridgePlan {
         let one_width = specs.iter().all(|s| s.section.width == width);
         warnings.extend(bridge.warnings.iter().cloned());
         // Progress in shares of the work: the search, the diagram (about as long), the
-        // intervals' moves (16 searches per banded source, on the job's threads).
+        // intervals' moves (16 searches per banded source, on the job's threads, each
+        // with its diagram when there is one).
         let banded = bands.iter().any(Option::is_some);
-        let weights = [
-            1.0,
-            f64::from(u8::from(self.diagram.is_some())),
-            if banded { 8.0 } else { 0.0 },
-        ];
+        let drawn = f64::from(u8::from(self.diagram.is_some()));
+        let weights = [1.0, drawn, if banded { 8.0 * (1.0 + drawn) } else { 0.0 }];
         let total: f64 = weights.iter().sum();
         let part =
             |k: usize| ctl.mapped(weights[..k].iter().sum::<f64>() / total, weights[k] / total);
@@ -320,11 +318,8 @@ impl BridgePlan {
             self.tolerance,
             ctl.with_progress(&first),
         )?;
-        let diagram = match self.diagram {
-            Some(speeds) => {
-                let curves = bridge.system.diagram(&speeds, ctl.with_progress(&second))?;
-                Some(Diagram::new(speeds, curves))
-            }
+        let curves = match &self.diagram {
+            Some(speeds) => Some(bridge.system.diagram(speeds, ctl.with_progress(&second))?),
             None => None,
         };
         let divergence = bridge.system.divergence();
@@ -334,15 +329,18 @@ impl BridgePlan {
             bands: &bands,
             range: self.range,
             tolerance: self.tolerance,
+            diagram: self.diagram.as_deref(),
         };
         let mut interval_warnings = Vec::new();
-        let iv = bridge_intervals(
+        let mut iv = bridge_intervals(
             &banded_bridge,
-            (&result, divergence.as_ref()),
+            (&result, divergence.as_ref(), curves.as_deref()),
             par,
             ctl.with_progress(&rest),
             &mut interval_warnings,
         )?;
+        let diagram = (self.diagram.zip(curves))
+            .map(|(speeds, curves)| Diagram::new(speeds, curves, iv.diagram.take()));
         warnings.extend(result.warnings);
         warnings.extend(interval_warnings);
         if let (Some(_), Some(u), Some(f)) = (
