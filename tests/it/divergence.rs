@@ -245,6 +245,9 @@ fn given_static_slopes_read_divergence_at_the_static_limit() {
     let mut both = per_section.clone();
     both["static_slopes"] = slopes.clone();
     refused(&both, "/static_slopes");
+    let mut steep = per_section.clone();
+    steep["modal"]["sections"][0]["static_slopes"] = json!({"moment": 1.0, "lift": 2e3});
+    refused(&steep, "/modal/sections/0/static_slopes/lift");
     let mut bad = body.clone();
     bad["static_slopes"] = json!({"moment": "steep"});
     refused(&bad, "/static_slopes/moment");
