@@ -25,6 +25,12 @@ pub const NAMES: [&str; 18] = [
     "P5", "P6",
 ];
 
+/// The place of derivative `name` in [`NAMES`] (the table's column). Callers pass names
+/// of [`NAMES`] or of `DerivativeTable::columns`; any other is a bug, and panics.
+pub fn column(name: &str) -> usize {
+    (NAMES.iter().position(|n| *n == name)).unwrap_or_else(|| panic!("{name} is no derivative"))
+}
+
 /// A table of any of the eighteen derivatives; a missing one is zero.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ScanlanTable {
@@ -38,11 +44,7 @@ impl From<&DerivativeTable> for ScanlanTable {
     fn from(t: &DerivativeTable) -> Self {
         let mut columns: [Option<Vec<f64>>; 18] = Default::default();
         for (name, col) in t.columns() {
-            let k = NAMES
-                .iter()
-                .position(|n| *n == name)
-                .expect("H1..A4 are named");
-            columns[k] = Some(col.clone());
+            columns[column(name)] = Some(col.clone());
         }
         Self {
             reduced_velocity: t.reduced_velocity.clone(),
@@ -56,8 +58,9 @@ impl ScanlanTable {
     pub fn two_dof(&self) -> DerivativeTable {
         let n = self.reduced_velocity.len();
         let col = |name: &str| {
-            let k = NAMES.iter().position(|x| *x == name).expect("a known name");
-            self.columns[k].clone().unwrap_or_else(|| vec![0.0; n])
+            self.columns[column(name)]
+                .clone()
+                .unwrap_or_else(|| vec![0.0; n])
         };
         DerivativeTable {
             reduced_velocity: self.reduced_velocity.clone(),

@@ -18,7 +18,7 @@ use crate::dynamics::bridge::{StripSpec, assemble};
 use crate::dynamics::modal::ModalInput;
 use crate::dynamics::multimode::{Divergence, ModeCurve, MultimodeResult};
 use crate::dynamics::par_map_counted;
-use crate::dynamics::scanlan::NAMES;
+use crate::dynamics::scanlan::{NAMES, column};
 use faer::Par;
 use std::collections::BTreeSet;
 
@@ -50,10 +50,9 @@ impl StripBands {
     /// Every banded derivative's limits, by its place in [`NAMES`]: H1..A4 from the bands,
     /// then the lateral ones.
     fn limits(&self) -> impl Iterator<Item = (usize, &Vec<f64>, &Vec<f64>)> {
-        let named = |name: &str| NAMES.iter().position(|n| *n == name).expect("named");
         let (lo, hi) = (self.bands.lower.columns(), self.bands.upper.columns());
         (lo.into_iter().zip(hi))
-            .map(move |((name, l), (_, h))| (named(name), l, h))
+            .map(|((name, l), (_, h))| (column(name), l, h))
             .chain(self.lateral.iter().map(|b| (b.column, &b.lower, &b.upper)))
     }
 }
@@ -155,14 +154,9 @@ pub fn bridge_intervals(
         result.flutter_frequency,
         result.critical_mode,
     ) {
-        let pairs = (solved.iter().zip(&moves)).map(|(p, &(source, _))| {
-            let k = source_scale(b, source, |width| u / (f * width));
-            p.each_ref().map(|m| {
-                m.flutter
-                    .map(|(mu, mf, _)| [u + k * (mu - u), f + k * (mf - f)])
-            })
-        });
-        out.flutter = match rss_offsets([u, f], pairs) {
+        let read = |m: &Moved| m.flutter.map(|(mu, mf, _)| [mu, mf]);
+        let at = |width: f64| u / (f * width);
+        out.flutter = match moved_offsets(b, (&solved, &moves), [u, f], at, read) {
             Some([du, df]) => Some(Intervals {
                 critical_wind_speed: [u - du[0], u + du[1]],
                 flutter_frequency: [f - df[0], f + df[1]],
@@ -187,12 +181,8 @@ pub fn bridge_intervals(
     // Where every strip's static moment slope is given, the bands say nothing of U_div.
     if let Some((d, v_r)) = divergence.and_then(|d| Some((d, d.reduced_velocity?))) {
         let u = d.wind_speed;
-        let pairs = (solved.iter().zip(&moves)).map(|(p, &(source, _))| {
-            let k = source_scale(b, source, |_| v_r);
-            p.each_ref()
-                .map(|m| m.divergence.map(|mu| [u + k * (mu - u)]))
-        });
-        out.divergence = match rss_offsets([u], pairs) {
+        let read = |m: &Moved| m.divergence.map(|mu| [mu]);
+        out.divergence = match moved_offsets(b, (&solved, &moves), [u], |_| v_r, read) {
             Some([[below, above]]) => Some([d.wind_speed - below, d.wind_speed + above]),
             None => {
                 warnings.push("no divergence interval: within the derivatives' 90 % bands the bridge may not diverge".into());
@@ -223,21 +213,39 @@ fn curve_intervals(
     };
     for (k, &u) in speeds.iter().enumerate() {
         let point = (c.frequency[k].zip(c.damping_ratio[k])).and_then(|(f, z)| {
-            let pairs = solved.iter().zip(moves).map(|(p, &(source, _))| {
-                let s = source_scale(b, source, |width| u / (f * width));
-                p.each_ref().map(|m| {
-                    let moved = m.curves.as_ref()?.get(i)?;
-                    let (mf, mz) = moved.frequency[k].zip(moved.damping_ratio[k])?;
-                    Some([f + s * (mf - f), z + s * (mz - z)])
-                })
-            });
-            let [df, dz] = rss_offsets([f, z], pairs)?;
+            let read = |m: &Moved| {
+                let moved = m.curves.as_ref()?.get(i)?;
+                let (mf, mz) = moved.frequency[k].zip(moved.damping_ratio[k])?;
+                Some([mf, mz])
+            };
+            let at = |width: f64| u / (f * width);
+            let [df, dz] = moved_offsets(b, (solved, moves), [f, z], at, read)?;
             Some(([f - df[0], f + df[1]], [z - dz[0], z + dz[1]]))
         });
         out.frequency.push(point.map(|p| p.0));
         out.damping_ratio.push(point.map(|p| p.1));
     }
     out
+}
+
+/// Offsets (below, above) of the `N` quantities `x0` from the moves (`solved`, one pair
+/// per entry of `moves`): each move's reading (`read`; `None` leaves the interval open)
+/// with its offset from `x0` widened by its source's [`source_scale`] at the reduced
+/// velocity `v_r` gives for a chord, root-sum-square per side ([`rss_offsets`]). The one
+/// rule behind every interval of a bridge answer.
+fn moved_offsets<const N: usize>(
+    b: &BandedBridge<'_>,
+    (solved, moves): (&[[Moved; 2]], &[(usize, usize)]),
+    x0: [f64; N],
+    v_r: impl Fn(f64) -> f64,
+    read: impl Fn(&Moved) -> Option<[f64; N]>,
+) -> Option<[[f64; 2]; N]> {
+    let pairs = solved.iter().zip(moves).map(|(p, &(source, _))| {
+        let k = source_scale(b, source, &v_r);
+        p.each_ref()
+            .map(|m| read(m).map(|x| std::array::from_fn(|q| x0[q] + k * (x[q] - x0[q]))))
+    });
+    rss_offsets(x0, pairs)
 }
 
 /// The factor on `source`'s moves ([`super::edge_scale`] of its bands at the reduced

@@ -12,7 +12,7 @@ use crate::dynamics::interval::{
 };
 use crate::dynamics::modal::ModalInput;
 use crate::dynamics::multimode::{StaticSlopes, check_diagram};
-use crate::dynamics::scanlan::{NAMES, ScanlanTable};
+use crate::dynamics::scanlan::{ScanlanTable, column};
 use crate::http::dto::{Diagram, FlutterResponse, GivenLimits, Method, SpanSectionDto};
 use crate::http::error::Problem;
 use crate::http::state::AppState;
@@ -51,9 +51,9 @@ impl GivenTable {
         let bands = Bands::given(&table.two_dof(), limits.two_dof, path)?;
         let mut lateral = Vec::with_capacity(limits.lateral.len());
         for (name, (lower, upper)) in limits.lateral {
-            let column = NAMES.iter().position(|n| *n == name).expect("a derivative");
+            let k = column(name);
             let at = format!("{path}/{name}");
-            let Some(value) = &table.columns[column] else {
+            let Some(value) = &table.columns[k] else {
                 return Err(AeroError::invalid(
                     at,
                     format!("the table has no {name} to bound (give its values too)"),
@@ -61,7 +61,7 @@ impl GivenTable {
             };
             check_limits(value, (&lower, &upper), &at)?;
             lateral.push(LateralBand {
-                column,
+                column: k,
                 lower,
                 upper,
             });
