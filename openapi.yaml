@@ -1990,6 +1990,31 @@ components:
           items:
             type: string
           description: Explanations (no flutter in range, extrapolation, ...).
+    ForceBands:
+      type: object
+      description: A prediction's 90 % half-widths.
+      required:
+      - cl
+      - cm
+      - lift
+      - moment
+      properties:
+        cl:
+          type: number
+          format: double
+          description: Of C_L.
+        cm:
+          type: number
+          format: double
+          description: Of C_M.
+        lift:
+          type: number
+          format: double
+          description: Of L (N/m).
+        moment:
+          type: number
+          format: double
+          description: Of M (N m/m).
     ForcedMotionDto:
       type: object
       description: A forced harmonic motion x = amplitude sin(2 pi f t).
@@ -2946,6 +2971,19 @@ components:
       - components
       - warnings
       properties:
+        band_half_widths:
+          oneOf:
+          - type: 'null'
+          - $ref: '#/components/schemas/ForceBands'
+            description: |-
+              The forces' 90 % half-widths, the same at every sample: `cl` +- `band_half_widths.cl`
+              holds the section's C_L at 90 % of the samples of a history like the records. From
+              the errors of networks trained without a record group on that group's records
+              (their noise included), per moving motion, widened towards the ends of its trained
+              reduced velocities at the history's dominant one, the two motions combined
+              root-sum-square. They say nothing beyond the trained motion states (the warnings
+              say when a history leaves them). Null for a model without force bands (trained
+              with fixed `neurons` and `regularization`, or stored before 2026-12-25).
         cl:
           type: array
           items:

@@ -46,6 +46,7 @@
 //! (BENCHMARKS.md, a_s 6 and 10, both forms).
 
 mod between;
+mod forces;
 pub mod measure;
 mod scores;
 mod width;
@@ -58,6 +59,7 @@ use crate::elm::select::{Choices, FoldRows, assign_folds, fold_members, held_gro
 use crate::elm::{Dataset, Elm, ElmError};
 use between::between_points;
 use faer::Par;
+use forces::ForceScores;
 use measure::{GroupMeasure, Level};
 use scores::{Point, Reader, relative_scores};
 pub use width::{
@@ -84,6 +86,11 @@ pub struct Calibration {
     /// each with its amplitude (m or rad); none in a file written before they were
     /// (version 8).
     pub ends: Option<[(f64, [f64; 4]); 2]>,
+    /// The 90 % half-widths of the forces (C_L, C_M) of a history of this motion,
+    /// relative to the RMS of its predicted component: the fold ensembles' errors on the
+    /// single-motion rows they held out, relative to their record's (`forces`); none in a
+    /// file written before they were (version 10).
+    pub force: Option<[f64; 2]>,
 }
 
 impl Calibration {
@@ -181,6 +188,10 @@ pub struct CalibrationInput<'a> {
     /// The ensemble the model deploys, trained on every row: its scores between its
     /// records cap the bands ([`DEPLOYED_MARGIN`]).
     pub deployed: &'a [Elm],
+    /// The motion of each row's record when it moves in one motion only.
+    pub row_motion: &'a [Option<Motion>],
+    /// The index of each row's record.
+    pub row_record: &'a [usize],
 }
 
 /// The calibration of each scored motion (see the module documentation), from the same
@@ -205,9 +216,17 @@ pub fn calibrate(
         .collect();
     let mut held_out: Vec<Option<[f64; 4]>> = vec![None; input.measures.len()];
     let mut reader = Reader::new(input);
+    let mut forces = ForceScores::new(
+        data,
+        input.rows,
+        (&fold_of_row, input.folds),
+        (input.row_motion, input.row_record),
+        input.scored,
+    );
     let fold_share = 1.0 / input.members.len() as f64;
     let mut score_fold = |k: usize, elm: Elm| {
         control.checkpoint().map_err(|_| ElmError::Cancelled)?;
+        forces.add(data, (k, &elm), fold_share, par)?;
         let held_rows: Vec<usize> = (0..data.rows()).filter(|&r| fold_of_row[r] == k).collect();
         let held = held_groups(data.groups(), &held_rows);
         for (i, m) in input.measures.iter().enumerate() {
@@ -248,11 +267,12 @@ pub fn calibrate(
     }
     let held_out = relative_scores(input.scored.len(), &at_groups, &held_out);
     let deployed = relative_scores(input.scored.len(), &between, &deployed);
+    let force = forces.half_widths(data, input.scored.len());
     input
         .scored
         .iter()
-        .zip(held_out.into_iter().zip(deployed))
-        .map(|(s, (out, between))| {
+        .zip(held_out.into_iter().zip(deployed).zip(force))
+        .map(|(s, ((out, between), force))| {
             let [lowest, reference, highest] = out;
             let groups = reference[0].len();
             if groups == 0 {
@@ -281,6 +301,7 @@ pub fn calibrate(
                 groups,
                 amplitude: Level::Reference.of(s.domain),
                 ends,
+                force,
             })
         })
         .collect()
@@ -297,6 +318,7 @@ mod tests {
             groups: 9,
             amplitude: 0.05,
             ends: Some([(0.01, [0.10; 4]), (0.09, [0.04; 4])]),
+            force: None,
         };
         // Magnitudes 5 (lift) and 1 (moment): half-width = scale x magnitude.
         let values = [3.0, 4.0, 0.6, 0.8];

@@ -12,10 +12,16 @@
 //! The lag states are read the same way wherever the network is: for a harmonic motion
 //! (derivatives, bands, probes) as their steady state, z = beta (beta x - x') /
 //! (beta^2 + K^2); along a history (records, predictions, the integrator) by the filter,
-//! exact for a motion linear between samples, started in the harmonic steady state at
-//! the history's own frequency (so a harmonic record needs no warm-up). The two agree
-//! for a harmonic history to the interpolation's error, (K ds)^2 / 12 of the amplitude:
-//! 0.2 % at 40 samples per cycle.
+//! exact for a motion cubic between samples (each lagged feature's Hermite cubic through
+//! its values and its derivative, the next feature, at both ends), started in the
+//! harmonic steady state at the history's own frequency (so a harmonic record needs no
+//! warm-up). The two agree for a harmonic history to the interpolation's error, of order
+//! (K ds)^4 / 720 of the amplitude: 1e-7 at 40 samples per cycle. (The filter exact for a
+//! motion linear between samples, until 2026-12-25, erred by (K ds)^2 / 12: 0.2 % at 40
+//! samples per cycle, 0.8 % at the bundled records' 20, so a network learnt lag states
+//! that its derivatives, read at the steady state, never see, and a history's forces
+//! moved with its sampling: 20x the force band's width at 40 samples per cycle on the
+//! sampling study's first case, BENCHMARKS.md.)
 
 use super::error::AeroError;
 use super::records::Motion;
@@ -101,15 +107,21 @@ impl Memory {
     }
 
     /// The lag states `z` advanced over a step of `ds` (reduced time) from the state
-    /// `prev` to `next`, exact for a motion linear over the step.
+    /// `prev` to `next` (x, x', x''; derivatives in reduced time), exact for a motion
+    /// whose lagged features (x and x') are each the cubic through their values and
+    /// derivatives at both ends of the step.
     #[inline]
     pub fn advance(&self, z: &Lags, prev: &[f64; 3], next: &[f64; 3], ds: f64) -> Lags {
         let mut out = *z;
         for (j, &b) in self.poles.iter().enumerate() {
-            let (e, w1, w2) = weights(b * ds);
+            let [e, m0, m1, m2, m3] = moments(b * ds);
+            let (rise, start, end) = (3.0 * m2 - 2.0 * m3, m1 - 2.0 * m2 + m3, m3 - m2);
             for (k, offset) in [0, MAX_POLES].into_iter().enumerate() {
                 let i = offset + j;
-                out[i] = e * z[i] + w1 * prev[k] + w2 * (next[k] - prev[k]);
+                out[i] = e * z[i]
+                    + m0 * prev[k]
+                    + rise * (next[k] - prev[k])
+                    + ds * (start * prev[k + 1] + end * next[k + 1]);
             }
         }
         out
@@ -163,19 +175,31 @@ pub fn history_inputs(
     out
 }
 
-/// exp(-g), and the weights of x_n and of x_{n+1} - x_n in the exact step of
-/// z' = beta (x - z) for x linear over it (g = beta ds): the convolution of
-/// beta e^{-beta (ds - t)} with x_n + (x_{n+1} - x_n) t / ds.
-fn weights(g: f64) -> (f64, f64, f64) {
+/// exp(-g) and the moments m_k = integral over t in [0, 1] of g e^{-g (1 - t)} t^k,
+/// k = 0..3: a step of z' = beta (x - z) over g = beta ds adds sum_k m_k c_k to
+/// e^{-g} z for x = sum_k c_k t^k. By parts m_k = 1 - k m_{k-1} / g, which loses digits
+/// as k! / g^k: below g = 1 their series g sum_n (-g)^n k! / (k + n + 1)! (to 1e-17).
+fn moments(g: f64) -> [f64; 5] {
     let e = (-g).exp();
-    // 1 - (1 - e) / g loses digits as eps / g for a small step: below 0.01 its series
-    // g/2 - g^2/6 + g^3/24 - g^4/120 + g^5/720 (truncated at 1e-13 relative).
-    let w2 = if g < 1e-2 {
-        g * (0.5 - g * (1.0 / 6.0 - g * (1.0 / 24.0 - g * (1.0 / 120.0 - g / 720.0))))
-    } else {
-        1.0 - (1.0 - e) / g
-    };
-    (e, 1.0 - e, w2)
+    let mut m = [e, 1.0 - e, 0.0, 0.0, 0.0];
+    if g >= 1.0 {
+        for k in 1..4 {
+            m[k + 1] = 1.0 - k as f64 * m[k] / g;
+        }
+        return m;
+    }
+    for k in 0..4 {
+        let (mut term, mut sum) = (1.0 / (k as f64 + 1.0), 0.0);
+        for n in 0..40 {
+            sum += term;
+            if term.abs() <= 1e-17 * sum.abs() {
+                break;
+            }
+            term *= -g / (k + n + 2) as f64;
+        }
+        m[k + 1] = g * sum;
+    }
+    m
 }
 
 #[cfg(test)]
@@ -215,7 +239,8 @@ mod tests {
     }
 
     /// A harmonic history (with an offset) started in its steady state stays there:
-    /// the filter and the steady state agree to the interpolation's (K ds)^2 / 12.
+    /// the filter and the steady state agree to the cubic interpolation's error, bounded
+    /// here by 1.5 (K ds)^4 / 720 of the amplitude (x K for the velocity's lag).
     #[test]
     fn a_harmonic_history_follows_its_steady_state() {
         let m = Memory::new(vec![0.15, 0.45, 2.0]).unwrap();
@@ -225,7 +250,7 @@ mod tests {
                 .map(|i| harmonic(kk, i as f64 * ds))
                 .collect();
             let lags = m.history(&states, ds, kk);
-            let bound = 0.3 * (kk * ds).powi(2) / 12.0 * 1.5 * kk.max(1.0);
+            let bound = 0.3 * (kk * ds).powi(4) / 720.0 * 1.5 * kk.max(1.0) + 1e-13;
             for (s, z) in states.iter().zip(&lags) {
                 let mut about = *s;
                 about[0] -= 0.1;
@@ -245,7 +270,12 @@ mod tests {
     fn a_step_is_exact_for_linear_motion() {
         let m = Memory::new(vec![0.3]).unwrap();
         for ds in [1e-7, 1e-3, 0.7, 20.0] {
-            let z = m.advance(&[0.0; 2 * MAX_POLES], &[0.0; 3], &[2.0 * ds, 0.0, 0.0], ds);
+            let z = m.advance(
+                &[0.0; 2 * MAX_POLES],
+                &[0.0, 2.0, 0.0],
+                &[2.0 * ds, 2.0, 0.0],
+                ds,
+            );
             let g = 0.3 * ds;
             let exact = if g < 1e-6 {
                 // Below, the closed form is all rounding: its series, to g^3 / 24 relative.
@@ -259,6 +289,41 @@ mod tests {
                 "{ds} {} {exact}",
                 z[0]
             );
+        }
+    }
+
+    /// A step is exact for a cubic: x = t^3 from z(0) = 0 has
+    /// z = t^3 - 3 t^2 / b + 6 t / b^2 - 6 (1 - e^{-b t}) / b^3; on either side of the
+    /// moments' switch from their series to the recurrence (g = 1).
+    #[test]
+    fn a_step_is_exact_for_cubic_motion() {
+        let b = 0.3;
+        let m = Memory::new(vec![b]).unwrap();
+        let exact = |t: f64| {
+            t.powi(3) - 3.0 * t * t / b + 6.0 * t / (b * b)
+                - 6.0 * (1.0 - (-b * t).exp()) / b.powi(3)
+        };
+        for ds in [0.1, 1.0 / b - 1e-9, 1.0 / b + 1e-9, 12.0] {
+            let next = [ds.powi(3), 3.0 * ds * ds, 6.0 * ds];
+            let z = m.advance(&[0.0; 2 * MAX_POLES], &[0.0; 3], &next, ds);
+            let want = exact(ds);
+            assert!(
+                (z[0] - want).abs() <= 1e-9 * want.abs(),
+                "{ds} {} {want}",
+                z[0]
+            );
+        }
+        // The moments against their closed forms where those keep their digits.
+        let g: f64 = 2.5;
+        let e = (-g).exp();
+        let m1 = 1.0 - (1.0 - e) / g;
+        let m2 = 1.0 - 2.0 * m1 / g;
+        let got = moments(g);
+        assert!((got[2] - m1).abs() < 1e-15 && (got[3] - m2).abs() < 1e-15);
+        let series = moments(0.999_999);
+        let recurrence = moments(1.0);
+        for k in 0..5 {
+            assert!((series[k] - recurrence[k]).abs() < 1e-6, "{k}");
         }
     }
 

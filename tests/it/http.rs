@@ -61,6 +61,8 @@ fn train_retrain_delete_and_restart_with_the_store_intact() {
     let pred = json!({"wind_speed": 30.0, "dt": 0.3, "pitch": (0..40).map(|i| 0.03 * (i as f64 * 0.4).sin()).collect::<Vec<_>>()});
     let (st, before) = s.json("POST", "/models/deck-1/predict", &pred);
     assert_eq!(st, 200);
+    // Fixed neurons and regularisation: no held-out groups, so no force bands.
+    assert!(before["band_half_widths"].is_null(), "{before}");
     drop(s);
 
     // Restart on the same folder: both models back, the prediction unchanged.

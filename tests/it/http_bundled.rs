@@ -49,6 +49,17 @@ fn reads_and_analyses_on_the_bundled_model() {
         .unwrap();
     let lift: Vec<f64> = serde_json::from_value(p["lift"].clone()).unwrap();
     assert_eq!(lift, direct.lift);
+    // Its bands too (tests/it/force_bands.rs checks them against Theodorsen).
+    let b = direct.bands.expect("force bands");
+    let hw = &p["band_half_widths"];
+    for (key, want) in [
+        ("cl", b.cl),
+        ("cm", b.cm),
+        ("lift", b.lift),
+        ("moment", b.moment),
+    ] {
+        assert_eq!(hw[key].as_f64(), Some(want), "{key}: {p}");
+    }
     assert!(
         p["components"]["cl_a"]
             .as_array()

@@ -18,6 +18,7 @@ mod flutter_bundled;
 mod flutter_default;
 mod flutter_mode;
 mod flutter_oracle;
+mod force_bands;
 mod gateway;
 mod homogeneous;
 mod hostile;

@@ -128,8 +128,11 @@ pub(crate) fn interval(r: &Value, key: &str) -> [f64; 2] {
 }
 
 /// The bundled model on the Great Belt bridge (12 modes): intervals from its bands that
-/// hold Theodorsen's answer on the same bridge (the plate's table, the model's air
-/// density), as its 2-DOF intervals hold the section's. The girder's two halves from
+/// hold Theodorsen's answer on the same bridge (the closed-form plate the model's records
+/// come from, over the model's trained range, at the model's air density: IABSE's 11a
+/// table lacks A3's still-air inertia term, pi / 64 x K^2, which moves this bridge's U_cr
+/// by 0.25 %, from 82.81 to 83.01 m/s, more than the model's interval is wide), as its
+/// 2-DOF intervals hold the section's. The girder's two halves from
 /// the same model share its errors: the same intervals; a half from a table without
 /// bands is named as adding no width.
 #[test]
@@ -143,8 +146,15 @@ fn a_bridge_on_a_model_has_intervals_that_hold_theodorsens_answer() {
         &json!({"modal": modal}),
     );
     assert_eq!(st, 200, "{r}");
+    let grid: Vec<f64> = (0..=156).map(|i| 1.5 + 0.1 * f64::from(i)).collect();
+    let (st, theodorsen) = s.json(
+        "POST",
+        "/reference/flat-plate/derivatives",
+        &json!({"reduced_velocities": grid}),
+    );
+    assert_eq!(st, 200, "{theodorsen}");
     let plate = json!({"section": {"width": 31.0, "air_density": 1.2},
-        "derivatives": body("11a")["derivatives"], "modal": modal});
+        "derivatives": theodorsen, "modal": modal});
     let (st, oracle) = s.json("POST", "/flutter", &plate);
     assert_eq!(st, 200, "{oracle}");
     assert_eq!(

@@ -158,11 +158,25 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let v6 = record::decode(&v6).unwrap();
     assert!(v6.model.memory.poles().is_empty() && v6.model.calibration.is_some());
     assert_eq!(record::decode(&record::encode(&v6).unwrap()).unwrap(), v6);
-    let bundled = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    // Today's bundled model has force bands (version 10); the bundled model before them
+    // (version 8, also trained before the lag states' filter was exact for a cubic
+    // between samples, so other networks) loads without them and round-trips as
+    // version 8.
+    let today = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
+    assert_eq!(format::open(&today).unwrap().0, 10);
+    let today = record::decode(&today).unwrap();
+    let c = today.model.calibration.as_ref().expect("bands");
+    assert!(c.heave.force.is_some() && c.pitch.force.is_some());
+    let bundled = fixture("flat-plate.v8.aeroelm");
     assert_eq!(format::open(&bundled).unwrap().0, 8);
     let bundled = record::decode(&bundled).unwrap();
     assert_eq!(bundled.model.memory.poles(), &[0.45]);
-    // Today's bands are calibrated at the ends of the trained amplitudes too (version 8).
+    let c = bundled.model.calibration.as_ref().expect("bands");
+    assert!(c.heave.force.is_none() && c.pitch.force.is_none());
+    let again = record::encode(&bundled).unwrap();
+    assert_eq!(format::open(&again).unwrap().0, 8);
+    assert_eq!(record::decode(&again).unwrap(), bundled);
+    // Version 8's bands are calibrated at the ends of the trained amplitudes too.
     // The bundled model of version 7, the same training before they were, loads
     // without them, round-trips as version 7, and has today's networks exactly and
     // middle calibration to rounding: the ends add to a training and change nothing
@@ -282,13 +296,22 @@ fn hidden_features_round_trip_and_mixed_ones_are_refused() {
 /// A reference amplitude off the middle of the trained ones (the record amplitude nearest
 /// it, set at training) is kept in version 9, with or without bands, and
 /// is where derivatives are read by default; at the middle a model keeps its older
-/// version (the bundled model: evenly spaced amplitudes, version 8).
+/// version (the bundled model without its force bands: evenly spaced amplitudes,
+/// version 8). Force bands are kept in version 10, whatever the reference.
 #[test]
 fn a_reference_amplitude_off_the_middle_is_kept_in_version_9() {
     use aeroelm::aero::derivatives::extract;
     use aeroelm::control::Control;
     use aeroelm::store::{format, record};
     let mut m = stored("deck", 1);
+    assert_eq!(format::open(&record::encode(&m).unwrap()).unwrap().0, 10);
+    let c = m.model.calibration.as_mut().unwrap();
+    (c.heave.force, c.pitch.force) = (None, Some([0.01, 0.002]));
+    let bytes = record::encode(&m).unwrap();
+    assert_eq!(format::open(&bytes).unwrap().0, 10);
+    assert_eq!(record::decode(&bytes).unwrap(), m);
+    let c = m.model.calibration.as_mut().unwrap();
+    c.pitch.force = None;
     assert_eq!(format::open(&record::encode(&m).unwrap()).unwrap().0, 8);
     let [lo, hi] = m.model.pitch.amplitude;
     assert_eq!(m.model.pitch.reference_amplitude, 0.5 * (lo + hi));

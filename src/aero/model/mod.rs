@@ -12,7 +12,7 @@ use crate::elm::{Elm, Scratch, SelectionReport};
 mod predict;
 mod reference;
 
-pub use predict::{Components, Prediction, PredictionInput};
+pub use predict::{Components, ForceBands, Prediction, PredictionInput};
 pub use reference::{RecordLevel, reference_amplitude};
 
 /// Where a motion was trained (the records that move in it): what it may be asked

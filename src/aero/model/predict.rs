@@ -1,8 +1,10 @@
 //! Forces for arbitrary motion histories: each motion's inputs along its history (lag
-//! states from its dominant frequency), the networks of the form, domain warnings.
+//! states from its dominant frequency), the networks of the form, domain warnings, and
+//! the forces' 90 % bands from the calibration.
 
 use super::{Form, MotionDomain, Networks, SectionModel};
 use crate::aero::calculus::{derivative, dominant_frequency};
+use crate::aero::calibration::{EDGE_GROWTH, edge_factor};
 use crate::aero::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
 use crate::aero::memory::history_inputs;
 use crate::aero::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion};
@@ -49,8 +51,32 @@ pub struct Prediction {
     pub moment: Vec<f64>,
     /// The components.
     pub components: Components,
+    /// The forces' 90 % half-widths, when the model has force bands.
+    pub bands: Option<ForceBands>,
     /// Where the motion leaves the training domain.
     pub warnings: Vec<String>,
+}
+
+/// The 90 % half-widths of a prediction's forces, the same at every sample of the
+/// history: each moving motion's calibrated half-widths ([`Calibration::force`]) times
+/// the RMS over the history of the coefficient's component from that motion, widened
+/// towards the ends of its trained reduced velocities at the history's dominant one as
+/// the derivative bands are ([`edge_factor`]; a history without one takes the ends'
+/// factor), the two motions' combined root-sum-square (their networks' errors are not
+/// the same error). They say nothing beyond the trained motion states: the warnings say
+/// when a history leaves them.
+///
+/// [`Calibration::force`]: crate::aero::calibration::Calibration::force
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceBands {
+    /// C_L's half-width.
+    pub cl: f64,
+    /// C_M's half-width.
+    pub cm: f64,
+    /// L's (N/m).
+    pub lift: f64,
+    /// M's (N m/m).
+    pub moment: f64,
 }
 
 /// Chord width, wind speed and sampling interval of a history.
@@ -224,14 +250,50 @@ impl SectionModel {
             cm_a,
         };
         let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
+        let bands = self
+            .force_half_widths(at, [input.heave.as_deref(), input.pitch.as_deref()], &comps)
+            .map(|[cl, cm]| ForceBands {
+                cl,
+                cm,
+                lift: cl * ls,
+                moment: cm * ms,
+            });
         Ok(Prediction {
             lift: cl.iter().map(|c| c * ls).collect(),
             moment: cm.iter().map(|c| c * ms).collect(),
             cl,
             cm,
             components: comps,
+            bands,
             warnings,
         })
+    }
+
+    /// The (C_L, C_M) half-widths of [`ForceBands`] for the given `histories` (heave's,
+    /// pitch's) and their `parts`; None without force bands for a moving motion.
+    fn force_half_widths(
+        &self,
+        at: Sampled,
+        histories: [Option<&[f64]>; 2],
+        parts: &Components,
+    ) -> Option<[f64; 2]> {
+        let c = self.calibration.as_ref()?;
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        let mut squares = [0.0; 2];
+        for (m, x) in Motion::ALL.into_iter().zip(histories) {
+            let Some(x) = x else { continue };
+            let (force, part) = match m {
+                Motion::Heave => (c.heave.force, [&parts.cl_h, &parts.cm_h]),
+                Motion::Pitch => (c.pitch.force, [&parts.cl_a, &parts.cm_a]),
+            };
+            let edge = dominant_frequency(x, at.dt).map_or(1.0 + EDGE_GROWTH, |f| {
+                edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
+            });
+            for ((s, f), part) in squares.iter_mut().zip(force?).zip(part) {
+                *s += (edge * f * rms(part)).powi(2);
+            }
+        }
+        Some(squares.map(f64::sqrt))
     }
 }
 

@@ -194,6 +194,8 @@ pub(super) fn train_networks(
                 rows: &sel.rows,
                 memory,
                 deployed: &members,
+                row_motion: &arr.kinds.iter().map(|k| k.single()).collect::<Vec<_>>(),
+                row_record: &arr.records,
             },
             ctl,
             par,

@@ -3,7 +3,7 @@
 use super::bounds;
 use crate::aero::derivatives::{Bands, DerivativeTable, Extraction, FitQuality};
 use crate::aero::metrics::Metrics;
-use crate::aero::model::{Components, Prediction, PredictionInput};
+use crate::aero::model::{Components, ForceBands, Prediction, PredictionInput};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -65,8 +65,42 @@ pub struct PredictionDto {
     pub moment: Vec<f64>,
     /// The components.
     pub components: ComponentHistories,
+    /// The forces' 90 % half-widths, the same at every sample: `cl` +- `band_half_widths.cl`
+    /// holds the section's C_L at 90 % of the samples of a history like the records. From
+    /// the errors of networks trained without a record group on that group's records
+    /// (their noise included), per moving motion, widened towards the ends of its trained
+    /// reduced velocities at the history's dominant one, the two motions combined
+    /// root-sum-square. They say nothing beyond the trained motion states (the warnings
+    /// say when a history leaves them). Null for a model without force bands (trained
+    /// with fixed `neurons` and `regularization`, or stored before 2026-12-25).
+    pub band_half_widths: Option<ForceBandsDto>,
     /// Where the motion leaves the training domain.
     pub warnings: Vec<String>,
+}
+
+/// A prediction's 90 % half-widths.
+#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+#[schema(as = ForceBands)]
+pub struct ForceBandsDto {
+    /// Of C_L.
+    pub cl: f64,
+    /// Of C_M.
+    pub cm: f64,
+    /// Of L (N/m).
+    pub lift: f64,
+    /// Of M (N m/m).
+    pub moment: f64,
+}
+
+impl From<ForceBands> for ForceBandsDto {
+    fn from(b: ForceBands) -> Self {
+        Self {
+            cl: b.cl,
+            cm: b.cm,
+            lift: b.lift,
+            moment: b.moment,
+        }
+    }
 }
 
 impl From<Prediction> for PredictionDto {
@@ -88,6 +122,7 @@ impl From<Prediction> for PredictionDto {
                 cl_a,
                 cm_a,
             },
+            band_half_widths: p.bands.map(ForceBandsDto::from),
             warnings: p.warnings,
         }
     }

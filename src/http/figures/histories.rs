@@ -2,7 +2,7 @@
 
 use super::series;
 use crate::http::dto::{HarmonicsResponse, MetricsDto, PredictionDto};
-use crate::plot::{Figure, Look, Panel, Series};
+use crate::plot::{Band, Figure, Look, Panel, Series};
 
 /// Two histories against time, with their seven metric values.
 pub fn compare(reference: &[f64], candidate: &[f64], dt: f64, m: &MetricsDto) -> Figure {
@@ -78,9 +78,10 @@ pub fn prediction(
         })
         .collect();
     let c = &p.components;
-    for (name, total, from_h, from_a) in [
-        ("C_L", &p.cl, &c.cl_h, &c.cl_a),
-        ("C_M", &p.cm, &c.cm_h, &c.cm_a),
+    let widths = p.band_half_widths.map(|b| (b.cl, b.cm));
+    for (name, total, from_h, from_a, width) in [
+        ("C_L", &p.cl, &c.cl_h, &c.cl_a, widths.map(|w| w.0)),
+        ("C_M", &p.cm, &c.cm_h, &c.cm_a, widths.map(|w| w.1)),
     ] {
         let legend = name == "C_L";
         let s = vec![
@@ -88,7 +89,14 @@ pub fn prediction(
             series("from pitch", Look::Palette(1), trace(from_a)),
             series("total", Look::Main, trace(total)),
         ];
-        panels.push(panel(name, &format!("{name} (-)"), s, legend));
+        let mut panel = panel(name, &format!("{name} (-)"), s, legend);
+        panel.band = width.map(|w| Band {
+            label: "total's 90 % band".into(),
+            x: (0..total.len()).map(|k| k as f64 * dt).collect(),
+            lower: total.iter().map(|v| v - w).collect(),
+            upper: total.iter().map(|v| v + w).collect(),
+        });
+        panels.push(panel);
     }
     Figure {
         title,

@@ -10,6 +10,8 @@
 //! for a model that has them). Version 9: version 7 followed by version 8's ends if any
 //! and each motion's reference amplitude (written only for a model whose reference is
 //! not the middle of its trained amplitudes, which older versions take it to be).
+//! Version 10: version 9 followed by each motion's force bands (written only for a model
+//! that has them: every model trained with a selection since 2026-12-25).
 
 use super::tags::{CriterionV6, FeaturesV5};
 use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members, middle};
@@ -22,11 +24,12 @@ use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
-/// The newest format version, which [`encode`] writes for a model whose reference
-/// amplitudes are not the middle of its trained ones (otherwise version 8 for a model
-/// whose bands are calibrated at the ends of the trained amplitudes, 7 for a model with
-/// lag states, 6 for a memoryless one: what earlier releases read).
-pub const CURRENT_VERSION: u32 = 9;
+/// The newest format version, which [`encode`] writes for a model with force bands
+/// (otherwise version 9 for a model whose reference amplitudes are not the middle of its
+/// trained ones, 8 for a model whose bands are calibrated at the ends of the trained
+/// amplitudes, 7 for a model with lag states, 6 for a memoryless one: what earlier
+/// releases read).
+pub const CURRENT_VERSION: u32 = 10;
 
 #[derive(Serialize, Deserialize)]
 struct FileV5 {
@@ -74,6 +77,13 @@ struct FileV9 {
     ends: Option<[EndsV8; 2]>,
     /// Heave's (m), then pitch's (rad) reference amplitude.
     reference: [f64; 2],
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV10 {
+    file: FileV9,
+    /// Heave's, then pitch's force half-widths (C_L, C_M), where calibrated.
+    force: [Option<[f64; 2]>; 2],
 }
 
 /// Puts a version-6 file's selection parts back into the decoded networks.
@@ -205,13 +215,22 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
         file,
         lag_poles: sm.memory.poles().to_vec(),
     };
+    let force = (sm.calibration.as_ref()).map_or([None; 2], |c| [c.heave.force, c.pitch.force]);
+    if force != [None; 2] {
+        let file = FileV9 {
+            file,
+            ends,
+            reference,
+        };
+        return format::encode(CURRENT_VERSION, &FileV10 { file, force });
+    }
     if reference != [&sm.heave, &sm.pitch].map(|d| middle(d.amplitude)) {
         let file = FileV9 {
             file,
             ends,
             reference,
         };
-        return format::encode(CURRENT_VERSION, &file);
+        return format::encode(9, &file);
     }
     match (file.lag_poles.is_empty(), ends) {
         (true, None) => format::encode(6, &file.file),
@@ -220,9 +239,9 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
     }
 }
 
-/// A version-4 to 9 payload.
+/// A version-4 to 10 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let mut reference = None;
+    let (mut reference, mut force) = (None, [None; 2]);
     let (v7, ends) = match version {
         4 => {
             let file = format::decode_payload::<FileV4>(payload)?;
@@ -248,7 +267,13 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             (parts, Some(v8.ends))
         }
         _ => {
-            let v9: FileV9 = format::decode_payload(payload)?;
+            let v9: FileV9 = if version == 9 {
+                format::decode_payload(payload)?
+            } else {
+                let v10: FileV10 = format::decode_payload(payload)?;
+                force = v10.force;
+                v10.file
+            };
             reference = Some(v9.reference);
             let v7 = v9.file;
             let parts = (v7.file.file, Some(v7.file.selections), v7.lag_poles);
@@ -288,12 +313,13 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
                     let (mut heave, mut pitch): (Calibration, Calibration) =
                         (c.heave.into(), c.pitch.into());
                     (heave.ends, pitch.ends) = (ends.map(|e| e[0]), ends.map(|e| e[1]));
+                    [heave.force, pitch.force] = force;
                     Some(Calibrations { heave, pitch })
                 }
-                (None, None) => None,
-                (None, Some(_)) => {
+                (None, None) if force == [None; 2] => None,
+                _ => {
                     return Err(FormatError::Decode(
-                        "band calibration ends without a band calibration".into(),
+                        "band calibration ends or force bands without a band calibration".into(),
                     ));
                 }
             },

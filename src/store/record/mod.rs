@@ -30,6 +30,9 @@
 //!   reference amplitude ([`MotionDomain::reference_amplitude`]); versions 1-8 load with
 //!   the middle of the trained amplitudes as the reference, where their bands were
 //!   calibrated. `current` writes it only for a model whose reference is not the middle.
+//! - Version 10 is version 9 followed by each motion's force bands
+//!   ([`Calibration::force`]); versions 1-9 load without them. `current` writes it only
+//!   for a model that has them.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -283,7 +286,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4..=9 => current::decode(version, payload),
+        4..=10 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }

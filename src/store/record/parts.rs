@@ -172,6 +172,8 @@ impl From<CalibrationV3> for Calibration {
             amplitude: c.amplitude,
             // Versions 1-7: calibrated at the middle amplitude only.
             ends: None,
+            // Versions 1-9: no force bands.
+            force: None,
         }
     }
 }
