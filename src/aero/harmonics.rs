@@ -13,7 +13,7 @@ use super::AeroError;
 use super::derivatives::{PITCH_AMPLITUDE_RANGE, harmonic_fit};
 use super::error::{MAX_WIND_SPEED, REDUCED_VELOCITY_RANGE, positive_at_most, within};
 use super::memory::history_inputs;
-use super::metrics::{CompareOptions, Metrics, compare};
+use super::metrics::{CompareOptions, Metrics, compare, rms};
 use super::model::SectionModel;
 use super::records::{Motion, Record};
 use crate::elm::Scratch;
@@ -114,10 +114,6 @@ pub fn amplitudes(x: &[f64], dt: f64, f: f64, n: usize) -> Vec<f64> {
     (1..=n)
         .map(|k| c[(2 * k - 1, 0)].hypot(c[(2 * k, 0)]))
         .collect()
-}
-
-fn rms(x: &[f64]) -> f64 {
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
 }
 
 fn nrmse(candidate: &[f64], reference: &[f64]) -> f64 {

@@ -104,7 +104,8 @@ pub fn compare(
     })
 }
 
-fn rms(x: &[f64]) -> f64 {
+/// The root mean square of `x` (not empty).
+pub(crate) fn rms(x: &[f64]) -> f64 {
     (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
 }
 

@@ -7,6 +7,7 @@ use crate::aero::calculus::{derivative, dominant_frequency};
 use crate::aero::calibration::{EDGE_GROWTH, edge_factor};
 use crate::aero::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
 use crate::aero::memory::history_inputs;
+use crate::aero::metrics::rms;
 use crate::aero::records::{MAX_DT, MIN_DT, MIN_SAMPLES, Motion};
 use crate::aero::training::engine;
 use faer::{Mat, Par};
@@ -278,7 +279,6 @@ impl SectionModel {
         parts: &Components,
     ) -> Option<[f64; 2]> {
         let c = self.calibration.as_ref()?;
-        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         let mut squares = [0.0; 2];
         for (m, x) in Motion::ALL.into_iter().zip(histories) {
             let Some(x) = x else { continue };
