@@ -80,12 +80,11 @@ pub struct ForceBands {
     pub moment: f64,
 }
 
-/// Chord width, wind speed and sampling interval of a history.
+/// Chord width and wind speed of a history.
 #[derive(Clone, Copy)]
 struct Sampled {
     b: f64,
     u: f64,
-    dt: f64,
 }
 
 impl Networks {
@@ -127,10 +126,16 @@ impl Networks {
 }
 
 impl MotionDomain {
-    /// Warnings for a history `x` of `motion` beyond the trained amplitudes and reduced
-    /// velocities.
-    fn check(&self, motion: Motion, at: Sampled, x: &[f64], warnings: &mut Vec<String>) {
-        let Sampled { b, u, dt } = at;
+    /// Warnings for a history `x` of `motion`, of dominant frequency `dominant`, beyond
+    /// the trained amplitudes and reduced velocities.
+    fn check(
+        &self,
+        motion: Motion,
+        at: Sampled,
+        (x, dominant): (&[f64], Option<f64>),
+        warnings: &mut Vec<String>,
+    ) {
+        let Sampled { b, u } = at;
         let name = motion.name();
         let amp = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // 5% slack: amplitudes between trained ones are interpolation, not extrapolation.
@@ -140,7 +145,7 @@ impl MotionDomain {
                 self.amplitude[0], self.amplitude[1]
             ));
         }
-        if let Some(f) = dominant_frequency(x, dt) {
+        if let Some(f) = dominant {
             let v = u / (f * b);
             if v < self.reduced_velocity[0] * 0.95 || v > self.reduced_velocity[1] * 1.05 {
                 warnings.push(format!(
@@ -188,13 +193,14 @@ impl SectionModel {
         let at = Sampled {
             b: self.section.width,
             u,
-            dt,
         };
         let mut warnings: Vec<String> = self.features_warning().into_iter().collect();
         // Per motion, its inputs (zero when absent); lag states start in the steady state
-        // of the motion's dominant frequency (none: held at its first sample).
+        // of the motion's dominant frequency (none: held at its first sample), which also
+        // places the history in the trained reduced velocities and its force band.
         let w = self.memory.width();
         let mut feats = [Mat::zeros(n, w), Mat::zeros(n, w)];
+        let mut dominant = [None; 2];
         for (k, m) in Motion::ALL.into_iter().enumerate() {
             let x = match m {
                 Motion::Heave => &input.heave,
@@ -203,10 +209,11 @@ impl SectionModel {
             if let Some(x) = x {
                 finite_all(m.name(), x)?;
                 let (xd, xdd) = (derivative(x, dt, 1), derivative(x, dt, 2));
-                let kk = dominant_frequency(x, dt).map_or(0.0, |f| 2.0 * PI * f * at.b / u);
+                dominant[k] = dominant_frequency(x, dt);
+                let kk = dominant[k].map_or(0.0, |f| 2.0 * PI * f * at.b / u);
                 let rows = history_inputs(&self.memory, m, at.b, u, dt, kk, (x, &xd, &xdd));
                 feats[k] = Mat::from_fn(n, w, |i, d| rows[i * w + d]);
-                self.domain(m).check(m, at, x, &mut warnings);
+                self.domain(m).check(m, at, (x, dominant[k]), &mut warnings);
             }
         }
         let [fh, fa] = &feats;
@@ -252,7 +259,12 @@ impl SectionModel {
         };
         let (ls, ms) = (self.section.lift_scale(u), self.section.moment_scale(u));
         let bands = self
-            .force_half_widths(at, [input.heave.as_deref(), input.pitch.as_deref()], &comps)
+            .force_half_widths(
+                at,
+                [&input.heave, &input.pitch].map(Option::is_some),
+                dominant,
+                &comps,
+            )
             .map(|[cl, cm]| ForceBands {
                 cl,
                 cm,
@@ -270,23 +282,27 @@ impl SectionModel {
         })
     }
 
-    /// The (C_L, C_M) half-widths of [`ForceBands`] for the given `histories` (heave's,
-    /// pitch's) and their `parts`; None without force bands for a moving motion.
+    /// The (C_L, C_M) half-widths of [`ForceBands`] for the motions `given` (heave,
+    /// pitch) with their histories' `dominant` frequencies and their `parts`; None without
+    /// force bands for a moving motion.
     fn force_half_widths(
         &self,
         at: Sampled,
-        histories: [Option<&[f64]>; 2],
+        given: [bool; 2],
+        dominant: [Option<f64>; 2],
         parts: &Components,
     ) -> Option<[f64; 2]> {
         let c = self.calibration.as_ref()?;
         let mut squares = [0.0; 2];
-        for (m, x) in Motion::ALL.into_iter().zip(histories) {
-            let Some(x) = x else { continue };
+        for ((m, given), dominant) in Motion::ALL.into_iter().zip(given).zip(dominant) {
+            if !given {
+                continue;
+            }
             let (force, part) = match m {
                 Motion::Heave => (c.heave.force, [&parts.cl_h, &parts.cm_h]),
                 Motion::Pitch => (c.pitch.force, [&parts.cl_a, &parts.cm_a]),
             };
-            let edge = dominant_frequency(x, at.dt).map_or(1.0 + EDGE_GROWTH, |f| {
+            let edge = dominant.map_or(1.0 + EDGE_GROWTH, |f| {
                 edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
             });
             for ((s, f), part) in squares.iter_mut().zip(force?).zip(part) {
