@@ -1193,9 +1193,12 @@ components:
           description: |-
             Each derivative's half-width relative to its component's transfer-function
             magnitude (C_Lh: H1 and H4, C_Mh: A1 and A4, C_La: H2 and H3, C_Ma: A2 and A3), at
-            the reference amplitudes, over the middle 70 % of the trained reduced
-            velocities (towards their ends the bands widen, to 1.5x at the ends). With fewer
-            than 9 held-out groups a component's two coefficients share one width.
+            the reference amplitudes. With 9 or more held-out groups a band follows the
+            reduced velocity (1.2x the largest of the model's own three scores between its
+            records nearest it, never above the held-out quantile), and this is its width where
+            those scores are at their 90 % quantile; with fewer it is one width over the
+            middle 70 % of the trained reduced velocities, and a component's two coefficients
+            share it. Towards the ends of the range every band widens, to 2x at the ends.
     BandWidthsAt:
       type: object
       description: The bands' relative half-widths calibrated at one amplitude pair.

@@ -29,9 +29,11 @@
 //! nearest record's amplitude a, taken to a_ref as score x a / a_ref. The band's
 //! half-width is the scores' split-conformal quantile (per derivative; per component, its
 //! two coefficients pooled, with fewer than [`PER_COEFFICIENT_GROUPS`] groups), capped
-//! (from that many groups) at [`DEPLOYED_MARGIN`] x the quantile of the deployed
-//! ensemble's own scores half-way between neighbouring groups (fold ensembles without a
-//! group can be far worse than the model a user gets; `between`), times the model's own
+//! (from that many groups) at [`DEPLOYED_MARGIN`] x the largest of the deployed
+//! ensemble's own scores half-way between neighbouring groups at the [`NEAREST_SCORES`]
+//! points nearest the reduced velocity asked (fold ensembles without a group can be far
+//! worse than the model a user gets, `between`; and one width over the range must be
+//! several times the typical error where the model is worst), times the model's own
 //! magnitude at that v_r, widened towards the ends of the trained v_r ([`edge_factor`]),
 //! where no held-out group is.
 //!
@@ -48,6 +50,7 @@
 mod between;
 mod forces;
 pub mod measure;
+mod scale;
 mod scores;
 mod width;
 
@@ -61,92 +64,18 @@ use between::between_points;
 use faer::Par;
 use forces::ForceScores;
 use measure::{GroupMeasure, Level};
-use scores::{Point, Reader, relative_scores};
+pub(crate) use scale::magnitudes;
+pub use scale::{Calibration, LevelScores};
+use scores::{Point, Reader, columns, relative_scores};
 pub use width::{
-    DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, MIN_CALIBRATION_GROUPS, PER_COEFFICIENT_GROUPS,
-    edge_factor, range_position,
+    DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, FORCE_EDGE_GROWTH, FORCE_EDGE_START,
+    MIN_CALIBRATION_GROUPS, NEAREST_SCORES, PER_COEFFICIENT_GROUPS, edge_factor, force_edge_factor,
+    range_position,
 };
 use width::{capped, quantiles};
 
 /// The bands' nominal coverage.
 pub const BAND_LEVEL: f64 = 0.9;
-
-/// A motion model's band calibration.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Calibration {
-    /// Half-width of each derivative in `harmonic_fit`'s order, relative to its
-    /// component's transfer-function magnitude, at [`Calibration::amplitude`].
-    pub scale: [f64; 4],
-    /// Held-out groups the quantiles came from.
-    pub groups: usize,
-    /// The amplitude (m or rad) the scores are taken to: the reference amplitude (in a
-    /// file from before 2026-12-24 the middle of the trained ones).
-    pub amplitude: f64,
-    /// The same scales calibrated at the lowest and at the highest trained amplitude,
-    /// each with its amplitude (m or rad); none in a file written before they were
-    /// (version 8).
-    pub ends: Option<[(f64, [f64; 4]); 2]>,
-    /// The 90 % half-widths of the forces (C_L, C_M) of a history of this motion,
-    /// relative to the RMS of its predicted component: the fold ensembles' errors on the
-    /// single-motion rows they held out, relative to their record's (`forces`); none in a
-    /// file written before they were (version 10).
-    pub force: Option<[f64; 2]>,
-}
-
-impl Calibration {
-    /// Half-width of each of the four derivatives `values` (in `harmonic_fit`'s order)
-    /// asked at amplitude `amp`.
-    pub fn half_width(&self, values: [f64; 4], amp: f64) -> [f64; 4] {
-        let scale = self.scale_at(amp);
-        let m = magnitudes(values);
-        std::array::from_fn(|j| scale[j] * m[j])
-    }
-
-    /// The relative half-widths at amplitude `amp`, from those calibrated at the lowest,
-    /// the reference and the highest trained amplitude: between two of them, the scale times
-    /// the amplitude (the force error a derivative error comes from) is linear in
-    /// amplitude; below the lowest that force error is held (the scale grows as 1 / amp),
-    /// above the highest the scale is. (Linear in the scale itself, tried first, let the
-    /// lowest amplitude's large relative errors widen the bands at every amplitude below
-    /// a_ref: at 5 degrees on the non-linear plate 5x the earlier width, BENCHMARKS.md.)
-    /// Without the ends (an older file), the reference's scales, grown as a_ref / amp below
-    /// a_ref and not narrowed above it.
-    fn scale_at(&self, amp: f64) -> [f64; 4] {
-        let reference = (self.amplitude, self.scale);
-        let Some([lo, hi]) = self.ends else {
-            let grow = (self.amplitude / amp).max(1.0);
-            return self.scale.map(|s| s * grow);
-        };
-        let between = |(a, p): (f64, [f64; 4]), (b, q): (f64, [f64; 4])| {
-            let t = (amp - a) / (b - a);
-            std::array::from_fn(|j| (a * p[j] + t * (b * q[j] - a * p[j])) / amp)
-        };
-        if amp == reference.0 {
-            // Exactly the reference's (the default amplitude), without a rounding.
-            self.scale
-        } else if amp <= lo.0 {
-            lo.1.map(|s| s * lo.0 / amp)
-        } else if amp < reference.0 {
-            between(lo, reference)
-        } else if amp < hi.0 {
-            between(reference, hi)
-        } else {
-            hi.1
-        }
-    }
-
-    /// Whether the quantile carries the conformal guarantee (see
-    /// [`MIN_CALIBRATION_GROUPS`]).
-    pub fn is_conformal(&self) -> bool {
-        self.groups >= MIN_CALIBRATION_GROUPS
-    }
-}
-
-/// Each coefficient's component magnitude |c_v + i c_d| (pairs 0-1 and 2-3).
-pub(crate) fn magnitudes(c: [f64; 4]) -> [f64; 4] {
-    let (l, m) = (c[0].hypot(c[1]), c[2].hypot(c[3]));
-    [l, l, m, m]
-}
 
 /// A motion whose single-motion records are scored.
 pub struct Scored<'a> {
@@ -273,74 +202,42 @@ pub fn calibrate(
         .iter()
         .zip(held_out.into_iter().zip(deployed).zip(force))
         .map(|(s, ((out, between), force))| {
-            let [lowest, reference, highest] = out;
-            let groups = reference[0].len();
+            let groups = out[Level::Reference as usize].len();
             if groups == 0 {
                 return Err(ElmError::Empty {
                     what: "held-out record groups for the derivative bands",
                 });
             }
-            let [between_lowest, between_reference, between_highest] = between;
             // Between-points were read only where a level has the groups a quantile per
             // coefficient needs (`groups_at`); elsewhere the held-out quantile stands.
-            let scale = |out: [Vec<f64>; 4], between: [Vec<f64>; 4]| {
-                if between[0].is_empty() {
-                    quantiles(out)
+            let levels: [LevelScores; 3] = std::array::from_fn(|l| LevelScores {
+                held_out: if out[l].is_empty() {
+                    [f64::NAN; 4]
                 } else {
-                    capped(quantiles(out), quantiles(between))
+                    quantiles(columns(&out[l]))
+                },
+                between: between[l].clone(),
+            });
+            let uniform = |l: Level| {
+                let level = &levels[l as usize];
+                if level.between.is_empty() {
+                    level.held_out
+                } else {
+                    capped(level.held_out, quantiles(columns(&level.between)))
                 }
             };
-            let ends = (!lowest[0].is_empty() && !highest[0].is_empty()).then(|| {
-                [
-                    (Level::Lowest.of(s.domain), scale(lowest, between_lowest)),
-                    (Level::Highest.of(s.domain), scale(highest, between_highest)),
-                ]
-            });
+            let ends = (!out[0].is_empty() && !out[2].is_empty())
+                .then(|| [Level::Lowest, Level::Highest].map(|l| (l.of(s.domain), uniform(l))));
+            let scale = uniform(Level::Reference);
+            let local = levels.iter().any(|l| !l.between.is_empty());
             Ok(Calibration {
-                scale: scale(reference, between_reference),
+                scale,
                 groups,
                 amplitude: Level::Reference.of(s.domain),
                 ends,
                 force,
+                local: local.then(|| Box::new(levels)),
             })
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn half_widths_are_linear_in_amplitude_between_the_calibrated_ones() {
-        let c = Calibration {
-            scale: [0.02; 4],
-            groups: 9,
-            amplitude: 0.05,
-            ends: Some([(0.01, [0.10; 4]), (0.09, [0.04; 4])]),
-            force: None,
-        };
-        // Magnitudes 5 (lift) and 1 (moment): half-width = scale x magnitude.
-        let values = [3.0, 4.0, 0.6, 0.8];
-        let at = |amp| c.half_width(values, amp);
-        let close = |got: [f64; 4], scale: f64| {
-            (got.iter().zip([5.0, 5.0, 1.0, 1.0])).all(|(g, m)| (g - scale * m).abs() < 1e-12)
-        };
-        assert!(close(at(0.05), 0.02));
-        // Scale x amplitude 0.001 at 0.01 and at 0.05, 0.0036 at 0.09: linear between.
-        assert!(
-            close(at(0.03), 0.001 / 0.03),
-            "between the lowest and the middle"
-        );
-        assert!(close(at(0.07), 0.00230 / 0.07), "half-way to the highest");
-        assert!(
-            close(at(0.09), 0.04) && close(at(0.2), 0.04),
-            "held above the highest"
-        );
-        assert!(close(at(0.005), 0.2), "as 1 / amplitude below the lowest");
-        // An older file's calibration: the middle's, grown below it, held above.
-        let old = Calibration { ends: None, ..c };
-        assert!(close(old.half_width(values, 0.025), 0.04));
-        assert!(close(old.half_width(values, 0.09), 0.02));
-    }
 }

@@ -1,7 +1,8 @@
 //! Calibrated bands and intervals on a sampling of the study family (a small one, so that
 //! it trains in seconds): the bands contain the model's values and most of Theodorsen's
-//! (the study's target is 85 % of the points; one seeded case must reach it too), and the
-//! U_cr interval of either method contains its own U_cr and is useful (narrow).
+//! (the study's target is 85 % of the points; one seeded case must reach it too) at a
+//! width following the model's errors over the reduced velocities, and the U_cr interval
+//! of either method contains its own U_cr and is useful (narrow).
 
 use aeroelm::aero::calibration::PER_COEFFICIENT_GROUPS;
 use aeroelm::aero::derivatives::{DerivativeTable, extract};
@@ -59,6 +60,30 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
             m.scale
         );
     }
+    // From that many groups the bands follow the reduced velocity: each coefficient's
+    // relative half-width moves over the middle of the range (where no edge widens it)
+    // with the model's own scores between its records, never above the held-out
+    // quantile.
+    let [lo_v, hi_v] = c.range();
+    let middle: Vec<f64> = (0..=20)
+        .map(|i| lo_v + (hi_v - lo_v) * (0.2 + 0.03 * f64::from(i)))
+        .collect();
+    for m in [&cal.heave, &cal.pitch] {
+        let levels = m.local.as_deref().expect("local scores");
+        let held_out = levels[1].held_out;
+        let unit = |v: f64| m.half_width([1.0, 0.0, 1.0, 0.0], v, m.amplitude);
+        for j in 0..4 {
+            let s: Vec<f64> = middle.iter().map(|&v| unit(v)[j]).collect();
+            let (min, max) = s
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+            assert!(
+                max <= held_out[j] && min > 0.0,
+                "{j}: {s:?} vs {held_out:?}"
+            );
+            eprintln!("coefficient {j}: relative half-width {min:.2e}-{max:.2e}");
+        }
+    }
     let grid = study::evaluation_grid(c.range());
     let ex = extract(&model, &grid, None, None, Control::none()).unwrap();
     let bands = ex.bands.as_ref().expect("a selected model has bands");
@@ -73,8 +98,27 @@ fn bands_cover_theodorsen_and_intervals_contain_u_cr() {
             assert!(lo[i] <= v[i] && v[i] <= hi[i], "{name} at {v_r}");
         }
     }
-    let [coverage, _] = study::band_coverage(&study::band_points(&ex.table, bands, &oracle));
+    let [coverage, ratio] = study::band_coverage(&study::band_points(&ex.table, bands, &oracle));
+    eprintln!(
+        "bands: {:.1} % inside, median half-width {ratio:.2}x the median error",
+        100.0 * coverage
+    );
     assert!(coverage >= 0.85, "coverage {coverage}");
+    // Useful, not just wide: the study's target for the median over samplings is 3x;
+    // and narrower than the same calibration's one width per derivative over the range
+    // (measured 2.1x with 87.9 % inside, against 4.0x with 98.9 %).
+    assert!(ratio <= 3.0, "half-width {ratio}x the error");
+    let mut uniform = model.clone();
+    let c = uniform.calibration.as_mut().unwrap();
+    (c.heave.local, c.pitch.local) = (None, None);
+    let wide = extract(&uniform, &grid, None, None, Control::none()).unwrap();
+    let points = study::band_points(&wide.table, wide.bands.as_ref().unwrap(), &oracle);
+    let [wide_coverage, wide_ratio] = study::band_coverage(&points);
+    eprintln!(
+        "one width: {:.1} % inside, {wide_ratio:.2}x",
+        100.0 * wide_coverage
+    );
+    assert!(ratio < wide_ratio, "{ratio} vs {wide_ratio}");
     // Flutter on the reference deck: the interval holds the model's U_cr, is at most
     // 5 % wide on a side, and holds Theodorsen's 79.08 m/s.
     let modal = study::structures()[0].modal("s").unwrap();

@@ -37,9 +37,9 @@ fn responses_and_limit_cycles_of_the_bundled_model() {
     assert!((0.15..0.3).contains(&f), "pitch-branch frequency {f}");
 
     // At rest just below the model's onset, where the bands allow the section to
-    // flutter (at the smallest trained pitch amplitude U_cr is 79.14 m/s in [78.95,
-    // 79.32] for this model), the answer says so; well below it, not.
-    for (u, warns) in [(79.0, true), (75.0, false)] {
+    // flutter (at the smallest trained pitch amplitude U_cr is 79.14 m/s in [79.03,
+    // 79.24] for this model), the answer says so; well below it, not.
+    for (u, warns) in [(79.1, true), (75.0, false)] {
         let body = json!({"structure": structure(), "wind_speed": u, "duration": 8000.0,
             "initial": {"heave": 0.0, "pitch": 0.02}, "every": 1000});
         let (st, r) = s.json("POST", "/models/flat-plate/response", &body);
@@ -48,7 +48,7 @@ fn responses_and_limit_cycles_of_the_bundled_model() {
         let w = r["warnings"].to_string();
         eprintln!("at rest at {u} m/s: {w}");
         assert_eq!(
-            w.contains("the section may flutter from 78.95"),
+            w.contains("the section may flutter from 79.03"),
             warns,
             "{w}"
         );

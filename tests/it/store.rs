@@ -158,15 +158,27 @@ fn older_format_versions_still_load_and_answer_bit_for_bit() {
     let v6 = record::decode(&v6).unwrap();
     assert!(v6.model.memory.poles().is_empty() && v6.model.calibration.is_some());
     assert_eq!(record::decode(&record::encode(&v6).unwrap()).unwrap(), v6);
-    // Today's bundled model has force bands (version 10); the bundled model before them
-    // (version 8, also trained before the lag states' filter was exact for a cubic
-    // between samples, so other networks) loads without them and round-trips as
-    // version 8.
+    // Today's bundled model has bands that follow the reduced velocity (version 11);
+    // the bundled model before them (version 10, with force bands and uniform bands)
+    // loads without them, round-trips as version 10, and is today's model otherwise:
+    // the same training, and the same uniform scales (what a summary reports).
     let today = std::fs::read(crate::common::BUNDLED_FILE).unwrap();
-    assert_eq!(format::open(&today).unwrap().0, 10);
+    assert_eq!(format::open(&today).unwrap().0, 11);
     let today = record::decode(&today).unwrap();
     let c = today.model.calibration.as_ref().expect("bands");
     assert!(c.heave.force.is_some() && c.pitch.force.is_some());
+    assert!(c.heave.local.is_some() && c.pitch.local.is_some());
+    let v10 = record::decode(&fixture("flat-plate.v10.aeroelm")).unwrap();
+    let again = record::encode(&v10).unwrap();
+    assert_eq!(format::open(&again).unwrap().0, 10);
+    assert_eq!(record::decode(&again).unwrap(), v10);
+    let mut uniform = today.model.clone();
+    let c = uniform.calibration.as_mut().unwrap();
+    (c.heave.local, c.pitch.local) = (None, None);
+    assert_eq!(uniform, v10.model);
+    // The bundled model before force bands (version 8, also trained before the lag
+    // states' filter was exact for a cubic between samples, so other networks) loads
+    // without them and round-trips as version 8.
     let bundled = fixture("flat-plate.v8.aeroelm");
     assert_eq!(format::open(&bundled).unwrap().0, 8);
     let bundled = record::decode(&bundled).unwrap();
@@ -297,13 +309,26 @@ fn hidden_features_round_trip_and_mixed_ones_are_refused() {
 /// it, set at training) is kept in version 9, with or without bands, and
 /// is where derivatives are read by default; at the middle a model keeps its older
 /// version (the bundled model without its force bands: evenly spaced amplitudes,
-/// version 8). Force bands are kept in version 10, whatever the reference.
+/// version 8). Force bands are kept in version 10, whatever the reference, and scores
+/// behind bands that follow the reduced velocity in version 11.
 #[test]
 fn a_reference_amplitude_off_the_middle_is_kept_in_version_9() {
     use aeroelm::aero::derivatives::extract;
     use aeroelm::control::Control;
     use aeroelm::store::{format, record};
     let mut m = stored("deck", 1);
+    assert_eq!(format::open(&record::encode(&m).unwrap()).unwrap().0, 11);
+    let c = m.model.calibration.as_mut().unwrap();
+    c.heave.local = None;
+    let bytes = record::encode(&m).unwrap();
+    assert_eq!(
+        format::open(&bytes).unwrap().0,
+        11,
+        "pitch's scores are kept"
+    );
+    assert_eq!(record::decode(&bytes).unwrap(), m);
+    let c = m.model.calibration.as_mut().unwrap();
+    c.pitch.local = None;
     assert_eq!(format::open(&record::encode(&m).unwrap()).unwrap().0, 10);
     let c = m.model.calibration.as_mut().unwrap();
     (c.heave.force, c.pitch.force) = (None, Some([0.01, 0.002]));

@@ -80,24 +80,32 @@ impl Point {
     }
 }
 
+/// Read points' reduced velocities and their four coefficients' scores.
+pub(super) type Located = Vec<(f64, [f64; 4])>;
+
 /// Per scored motion (`motions` of them, [`Point::scored`] indexing them) and level
-/// (indexed by `Level as usize`), each coefficient's scores:
-/// the error of `derivatives` (one per measure, none where not read) against what the
-/// records say, relative to the component's magnitude there, taken to the level's
-/// amplitude ([`Point::weight`]).
+/// (indexed by `Level as usize`), each read point's reduced velocity and its four
+/// coefficients' scores: the error of `derivatives` (one per point, none where not read)
+/// against what the records say, relative to the component's magnitude there, taken to
+/// the level's amplitude ([`Point::weight`]). In the points' order.
 pub(super) fn relative_scores(
     motions: usize,
     points: &[Point],
     derivatives: &[Option<[f64; 4]>],
-) -> Vec<[[Vec<f64>; 4]; 3]> {
-    let mut scores: Vec<[[Vec<f64>; 4]; 3]> = (0..motions).map(|_| Default::default()).collect();
+) -> Vec<[Located; 3]> {
+    let mut scores: Vec<[Located; 3]> = (0..motions).map(|_| Default::default()).collect();
     for (m, d) in points.iter().zip(derivatives) {
         let Some(read) = d else { continue };
         let (own, mag) = (m.derivatives, magnitudes(m.derivatives));
-        for j in 0..4 {
-            let e = m.weight * (read[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE);
-            scores[m.scored][m.level as usize][j].push(e);
-        }
+        let e = std::array::from_fn(|j| {
+            m.weight * (read[j] - own[j]).abs() / mag[j].max(f64::MIN_POSITIVE)
+        });
+        scores[m.scored][m.level as usize].push((m.reduced_velocity, e));
     }
     scores
+}
+
+/// Each coefficient's scores of `located` ([`relative_scores`]), for its quantiles.
+pub(super) fn columns(located: &[(f64, [f64; 4])]) -> [Vec<f64>; 4] {
+    std::array::from_fn(|j| located.iter().map(|(_, e)| e[j]).collect())
 }

@@ -1,8 +1,10 @@
 //! How wide a band is: the split-conformal quantile of a level's scores, the cap from the
-//! deployed ensemble's scores between its records, and the widening towards the ends of
-//! the trained reduced velocities, where no held-out group is.
+//! deployed ensemble's scores between its records nearest the reduced velocity asked, and
+//! the widening towards the ends of the trained reduced velocities, where no held-out
+//! group is.
 
 use super::BAND_LEVEL;
+use super::scale::LevelScores;
 
 /// Fewest held-out groups for which the split-conformal quantile at [`BAND_LEVEL`] exists
 /// once a component pools its two coefficients' scores: 2n of them need
@@ -14,9 +16,12 @@ pub const MIN_CALIBRATION_GROUPS: usize = 5;
 /// pool their scores to keep the guarantee (down to [`MIN_CALIBRATION_GROUPS`]).
 pub const PER_COEFFICIENT_GROUPS: usize = 9;
 
-/// How much wider than the deployed ensemble's own 90 % quantile of scores half-way
-/// between its records a band may be, below the held-out quantile, when there are at
-/// least [`PER_COEFFICIENT_GROUPS`] held-out groups.
+/// How much wider than the deployed ensemble's own scores half-way between its records a
+/// band may be, below the held-out quantile, when there are at least
+/// [`PER_COEFFICIENT_GROUPS`] held-out groups: since 2026-12-25 than the largest of the
+/// [`NEAREST_SCORES`] nearest the reduced velocity asked (`local_scale`), before than
+/// their 90 % quantile over the range (still [`super::Calibration::scale`], what a
+/// model's summary reports). The figures below are of that first form.
 ///
 /// Why: the held-out quantile scores fold ensembles, each without a group, and where a
 /// record's absence is what makes their error they are far worse than the ensemble the
@@ -37,23 +42,53 @@ pub const PER_COEFFICIENT_GROUPS: usize = 9;
 /// non-linear plate's default records (8 groups) keep their bands.
 pub const DEPLOYED_MARGIN: f64 = 1.2;
 
-/// Where the bands start to widen towards the ends of the trained reduced velocities:
-/// at this fraction of the half-range from its middle (xi, 0 at the middle, 1 at the
-/// ends).
+/// How many of the deployed ensemble's scores between the records, those nearest a
+/// reduced velocity, set a band there (`local_scale`).
+///
+/// Why: a model's errors are far from uniform over the reduced velocities, so one width
+/// per derivative over the whole range must be several times the typical error to hold
+/// where the model is worst: in the sampling study even a factor chosen per sampling
+/// with the oracle in hand left the uniform bands 2.9-3.1x the median error at 85 %
+/// coverage, 3.3-3.4x at 90 % (three seeds, 30 noise-free samplings each; BENCHMARKS.md,
+/// "Bands from the scores nearest each reduced velocity"). The largest of the nearest
+/// three follows where the errors are without trusting one point. Of 720 rules measured
+/// offline on seeds 2026 and 2027 (2, 3, 4 or 6 nearest, their largest or RMS, margins
+/// 0.8-2, floors under them, the edge shapes below), this one with [`DEPLOYED_MARGIN`]
+/// kept every sampling of both at >= 87 % (narrower ones, at 2.0-2.2x, held 85-86 %,
+/// margins larger or more points held more at more width): retrained, lowest
+/// 87.4 and 91.3 %, mean 96.3 %, median half-widths 2.35 and 2.37x the median error
+/// (one width over the range: 4.51 and 4.03x); the held-out seed 2028 87.9 % at 2.62x
+/// (4.08x). At 5 % noise the scores between the records are noisy too: mean 92.4 %, but
+/// the lowest sampling 76.1 % (one width: 98.3 and 85.9 %, at 6.2x; 4.2x now).
+pub const NEAREST_SCORES: usize = 3;
+
+/// Where the derivative bands start to widen towards the ends of the trained reduced
+/// velocities: at this fraction of the half-range from its middle (xi, 0 at the middle,
+/// 1 at the ends).
 pub const EDGE_START: f64 = 0.7;
 
-/// How much wider the bands are at the ends of the trained reduced velocities (linear in
-/// xi from [`EDGE_START`]; beyond the ends, where a model extrapolates, they keep growing).
+/// How much wider the derivative bands are at the ends of the trained reduced velocities
+/// (linear in xi from [`EDGE_START`]; beyond the ends, where a model extrapolates, they
+/// keep growing).
 ///
 /// Why: the lowest and highest v_r never leave the training rows, so every held-out group
-/// a quantile comes from is interior, while the deployed model's errors are largest in
-/// the outer fifth of its range. The sampling study's two-member models (30 noise-free
-/// samplings per seed; BENCHMARKS.md, "Where the bands miss") had 10-21 % of their points
-/// outside a uniform band at xi 0.8-1.0 and 0-2 % near the middle; its lowest sampling
-/// covered 82.6 %. Of 128 shapes measured offline on those models this one holds every
-/// sampling of both seeds at >= 85 % (lowest 87.1 and 93.4 %) for the least width (3.76
-/// and 3.52x the median error, from 3.36 and 3.37).
-pub const EDGE_GROWTH: f64 = 0.5;
+/// a quantile comes from is interior, and no score between the records lies in the
+/// outer gaps either, while the deployed model's errors are largest in the outer fifth
+/// of its range. Measured with [`NEAREST_SCORES`] (its "Why"): growths 0.5-2 from xi
+/// 0.7 or 0.8 held the lowest sampling of seeds 2026 and 2027 alike (87.4 % and 91-93 %
+/// from 1 up); 2 from 0.8 put the Great Belt bridge, which flutters near xi 0.9, in
+/// reach of another mode on more samplings (seed 2027: the interval's half-width P90
+/// 18.3 %, against 0.57 % with 1 from 0.7), and a coupled model's limit cycle at the
+/// top of its range lost its interval. (With uniform bands 0.5 from 0.7 was best, BENCHMARKS.md,
+/// "Where the bands miss"; the force bands keep that shape, [`force_edge_factor`].)
+pub const EDGE_GROWTH: f64 = 1.0;
+
+/// [`EDGE_START`] of the force bands of a history (`/predict`).
+pub const FORCE_EDGE_START: f64 = 0.7;
+
+/// [`EDGE_GROWTH`] of the force bands of a history: the derivative bands' shape when the
+/// force bands were calibrated (BENCHMARKS.md, "force bands").
+pub const FORCE_EDGE_GROWTH: f64 = 0.5;
 
 /// Where `v_r` lies in the trained `range`: 0 at its middle, 1 at either end (xi; above
 /// 1 outside). The bands miss most in the outer fifth (BENCHMARKS.md, "Where the bands
@@ -64,14 +99,44 @@ pub fn range_position(v_r: f64, range: [f64; 2]) -> f64 {
     (v_r - 0.5 * (range[0] + range[1])).abs() / half.max(f64::MIN_POSITIVE)
 }
 
-/// The factor on a band's half-width at `v_r` for a model trained over reduced
-/// velocities `range` (see [`EDGE_GROWTH`]).
+/// The factor on a derivative band's half-width at `v_r` for a model trained over
+/// reduced velocities `range` (see [`EDGE_GROWTH`]).
 pub fn edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
+    ramp(v_r, range, EDGE_START, EDGE_GROWTH)
+}
+
+/// The factor on a force band's half-width for a history whose dominant reduced velocity
+/// is `v_r` (see [`FORCE_EDGE_GROWTH`]).
+pub fn force_edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
+    ramp(v_r, range, FORCE_EDGE_START, FORCE_EDGE_GROWTH)
+}
+
+/// 1 out to xi = `start`, then linear in xi to 1 + `growth` at the ends of `range`.
+fn ramp(v_r: f64, range: [f64; 2], start: f64, growth: f64) -> f64 {
     if range[1] <= range[0] {
         return 1.0;
     }
     let xi = range_position(v_r, range);
-    1.0 + EDGE_GROWTH * ((xi - EDGE_START) / (1.0 - EDGE_START)).max(0.0)
+    1.0 + growth * ((xi - start) / (1.0 - start)).max(0.0)
+}
+
+/// The relative half-widths at `v_r` of a level with scores between the records
+/// (`level.between`, not empty): [`DEPLOYED_MARGIN`] x the largest of the
+/// [`NEAREST_SCORES`] nearest `v_r`, never above the held-out quantile (which stands
+/// where a nearby score is not finite: no cap from a failed read).
+pub(super) fn local_scale(level: &LevelScores, v_r: f64) -> [f64; 4] {
+    let mut near: Vec<&(f64, [f64; 4])> = level.between.iter().collect();
+    near.sort_by(|a, b| (a.0 - v_r).abs().total_cmp(&(b.0 - v_r).abs()));
+    near.truncate(NEAREST_SCORES);
+    let largest = std::array::from_fn(|j| {
+        let scores = near.iter().map(|p| p.1[j]);
+        if scores.clone().all(f64::is_finite) {
+            scores.fold(0.0, f64::max)
+        } else {
+            f64::NAN
+        }
+    });
+    capped(level.held_out, largest)
 }
 
 /// The split-conformal quantile of `scores` (not empty) at `level`: the
@@ -155,10 +220,46 @@ mod tests {
         for v in [9.0, 4.2, 13.8, 11.0] {
             assert_eq!(edge_factor(v, r), 1.0, "v_r {v}");
         }
-        let close = |v: f64, f: f64| (edge_factor(v, r) - f).abs() < 1e-12;
-        assert!(close(16.0, 1.5) && close(2.0, 1.5), "the ends");
-        assert!(close(14.95, 1.25), "half-way from xi 0.7 to the end");
-        assert!(close(18.1, 2.0), "extrapolated: xi 1.3 keeps growing");
+        let close = |got: f64, f: f64| (got - f).abs() < 1e-12;
+        assert!(close(edge_factor(16.0, r), 2.0) && close(edge_factor(2.0, r), 2.0));
+        assert!(
+            close(edge_factor(14.95, r), 1.5),
+            "half-way from xi 0.7 to the end"
+        );
+        assert!(
+            close(edge_factor(18.1, r), 3.0),
+            "extrapolated: xi 1.3 keeps growing"
+        );
         assert_eq!(edge_factor(5.0, [5.0, 5.0]), 1.0, "one reduced velocity");
+        // The force bands' shape: from xi 0.7 to 1.5x at the ends.
+        assert_eq!(force_edge_factor(13.8, r), 1.0);
+        assert!(close(force_edge_factor(14.95, r), 1.25));
+        assert!(close(force_edge_factor(2.0, r), 1.5));
+    }
+
+    #[test]
+    fn a_local_band_is_the_largest_of_the_nearest_scores_capped_by_the_held_out() {
+        let level = LevelScores {
+            held_out: [0.01, 0.01, 0.01, 0.01],
+            between: vec![
+                (4.0, [0.001, 0.002, 0.02, f64::NAN]),
+                (6.0, [0.003, 0.001, 0.0, 0.001]),
+                (8.0, [0.002, 0.001, 0.0, 0.001]),
+                (10.0, [0.009, 0.009, 0.009, 0.009]),
+            ],
+        };
+        // Nearest 5.9: 6, 4 and 8 (10 is fourth).
+        let got = local_scale(&level, 5.9);
+        let want = [
+            DEPLOYED_MARGIN * 0.003,
+            DEPLOYED_MARGIN * 0.002,
+            0.01, // 1.2 x 0.02 above the held-out quantile
+            0.01, // a score that is not finite: the held-out quantile
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-15, "{got:?}");
+        }
+        // Nearest 9.5: 10, 8 and 6, whose 1.2 x 0.009 is above the held-out quantile.
+        assert_eq!(local_scale(&level, 9.5), [0.01; 4]);
     }
 }

@@ -209,7 +209,7 @@ impl Bands {
             let mut w = Derivatives::default();
             for (m, c, amp) in [(Motion::Heave, heave, h0), (Motion::Pitch, pitch, a0)] {
                 let edge = edge_factor(v, model.domain(m).reduced_velocity);
-                w.set_motion(m, c.half_width(d.motion(m), amp).map(|x| edge * x));
+                w.set_motion(m, c.half_width(d.motion(m), v, amp).map(|x| edge * x));
             }
             lower.push(v, &d.offset(&w, -1.0));
             upper.push(v, &d.offset(&w, 1.0));

@@ -4,7 +4,7 @@
 
 use super::{Form, MotionDomain, Networks, SectionModel};
 use crate::aero::calculus::{derivative, dominant_frequency};
-use crate::aero::calibration::{EDGE_GROWTH, edge_factor};
+use crate::aero::calibration::{FORCE_EDGE_GROWTH, force_edge_factor};
 use crate::aero::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
 use crate::aero::memory::history_inputs;
 use crate::aero::metrics::rms;
@@ -61,11 +61,11 @@ pub struct Prediction {
 /// The 90 % half-widths of a prediction's forces, the same at every sample of the
 /// history: each moving motion's calibrated half-widths ([`Calibration::force`]) times
 /// the RMS over the history of the coefficient's component from that motion, widened
-/// towards the ends of its trained reduced velocities at the history's dominant one as
-/// the derivative bands are ([`edge_factor`]; a history without one takes the ends'
-/// factor), the two motions' combined root-sum-square (their networks' errors are not
-/// the same error). They say nothing beyond the trained motion states: the warnings say
-/// when a history leaves them.
+/// towards the ends of its trained reduced velocities at the history's dominant one
+/// ([`force_edge_factor`]; a history without one takes the ends' factor), the two
+/// motions' combined root-sum-square (their networks' errors are not the same error).
+/// They say nothing beyond the trained motion states: the warnings say when a history
+/// leaves them.
 ///
 /// [`Calibration::force`]: crate::aero::calibration::Calibration::force
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -302,8 +302,8 @@ impl SectionModel {
                 Motion::Heave => (c.heave.force, [&parts.cl_h, &parts.cm_h]),
                 Motion::Pitch => (c.pitch.force, [&parts.cl_a, &parts.cm_a]),
             };
-            let edge = dominant.map_or(1.0 + EDGE_GROWTH, |f| {
-                edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
+            let edge = dominant.map_or(1.0 + FORCE_EDGE_GROWTH, |f| {
+                force_edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
             });
             for ((s, f), part) in squares.iter_mut().zip(force?).zip(part) {
                 *s += (edge * f * rms(part)).powi(2);

@@ -1,4 +1,4 @@
-//! Versions 4-9. Version 4: the training facts and each motion's domain at the top,
+//! Versions 4-11. Version 4: the training facts and each motion's domain at the top,
 //! the networks under the form tag (an ensemble per motion, or one on both motions), the
 //! bands' calibration of both motions. Version 5: version 4 followed by the networks'
 //! hidden features, which every network of a model shares. Version 6 (written for a
@@ -11,25 +11,27 @@
 //! and each motion's reference amplitude (written only for a model whose reference is
 //! not the middle of its trained amplitudes, which older versions take it to be).
 //! Version 10: version 9 followed by each motion's force bands (written only for a model
-//! that has them: every model trained with a selection since 2026-12-25).
+//! that has them: every model trained with a selection since 2026-12-25). Version 11:
+//! version 10 followed by each motion's scores behind bands that follow the reduced
+//! velocity (written only for a model that has them).
 
+use super::middle;
 use super::tags::{CriterionV6, FeaturesV5};
-use super::{CalibrationV3, ElmV1, SectionV1, SelectionV1, members, middle};
-use crate::aero::calibration::Calibration;
+use super::v4::{CalibrationsV4, FileV4, FormV4, networks};
+use crate::aero::calibration::{Calibration, LevelScores};
 use crate::aero::memory::Memory;
-use crate::aero::model::{Calibrations, Form, MotionDomain, Networks, SectionModel};
+use crate::aero::model::{Calibrations, Form, MotionDomain, SectionModel};
 use crate::elm::hidden::Features;
-use crate::elm::select::SelectionReport;
 use crate::store::StoredModel;
 use crate::store::format::{self, FormatError};
 use serde::{Deserialize, Serialize};
 
-/// The newest format version, which [`encode`] writes for a model with force bands
-/// (otherwise version 9 for a model whose reference amplitudes are not the middle of its
-/// trained ones, 8 for a model whose bands are calibrated at the ends of the trained
-/// amplitudes, 7 for a model with lag states, 6 for a memoryless one: what earlier
-/// releases read).
-pub const CURRENT_VERSION: u32 = 10;
+/// The newest format version, which [`encode`] writes for a model whose bands follow the
+/// reduced velocity (otherwise version 10 for a model with force bands, 9 for a model
+/// whose reference amplitudes are not the middle of its trained ones, 8 for a model whose
+/// bands are calibrated at the ends of the trained amplitudes, 7 for a model with lag
+/// states, 6 for a memoryless one: what earlier releases read).
+pub const CURRENT_VERSION: u32 = 11;
 
 #[derive(Serialize, Deserialize)]
 struct FileV5 {
@@ -86,6 +88,21 @@ struct FileV10 {
     force: [Option<[f64; 2]>; 2],
 }
 
+/// One level's scores behind a local calibration (version 11).
+#[derive(Serialize, Deserialize)]
+struct LevelV11 {
+    held_out: [f64; 4],
+    between: Vec<(f64, [f64; 4])>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct FileV11 {
+    file: FileV10,
+    /// Heave's, then pitch's scores per level (lowest, reference, highest), where the
+    /// bands follow the reduced velocity.
+    local: [Option<[LevelV11; 3]>; 2],
+}
+
 /// Puts a version-6 file's selection parts back into the decoded networks.
 fn restore(form: &mut Form, selections: Vec<Option<SelectionV6>>) -> Result<(), FormatError> {
     let mut networks = form.networks_mut();
@@ -113,56 +130,6 @@ fn restore(form: &mut Form, selections: Vec<Option<SelectionV6>>) -> Result<(), 
         }
     }
     Ok(())
-}
-
-#[derive(Serialize, Deserialize)]
-struct MotionDomainV4 {
-    reduced_velocity: [f64; 2],
-    amplitude: [f64; 2],
-    amplitude_nondimensional: [f64; 2],
-    mean_wind_speed: f64,
-}
-
-/// An ensemble and its training facts.
-#[derive(Serialize, Deserialize)]
-struct NetworksV4 {
-    members: Vec<ElmV1>,
-    selection: Option<SelectionV1>,
-    rows: usize,
-    feature_min: Vec<f64>,
-    feature_max: Vec<f64>,
-}
-
-#[derive(Serialize, Deserialize)]
-enum FormV4 {
-    /// An ensemble per motion (three inputs each), forces added.
-    Superposed {
-        heave: NetworksV4,
-        pitch: NetworksV4,
-    },
-    /// One ensemble on both motions (both motions' inputs, each three features and its lag
-    /// states).
-    Coupled(NetworksV4),
-}
-
-#[derive(Serialize, Deserialize)]
-struct CalibrationsV4 {
-    heave: CalibrationV3,
-    pitch: CalibrationV3,
-}
-
-#[derive(Serialize, Deserialize)]
-struct FileV4 {
-    id: String,
-    version: u64,
-    created_at: String,
-    section: SectionV1,
-    seed: u64,
-    training_seconds: f64,
-    heave: MotionDomainV4,
-    pitch: MotionDomainV4,
-    form: FormV4,
-    calibration: Option<CalibrationsV4>,
 }
 
 /// A complete file image of `m` in the current version.
@@ -216,13 +183,27 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
         lag_poles: sm.memory.poles().to_vec(),
     };
     let force = (sm.calibration.as_ref()).map_or([None; 2], |c| [c.heave.force, c.pitch.force]);
-    if force != [None; 2] {
+    let local = (sm.calibration.as_ref()).map_or([None, None], |c| {
+        [&c.heave, &c.pitch].map(|c| {
+            (c.local.as_deref()).map(|levels| {
+                levels.clone().map(|l| LevelV11 {
+                    held_out: l.held_out,
+                    between: l.between,
+                })
+            })
+        })
+    });
+    if force != [None; 2] || local.iter().any(Option::is_some) {
         let file = FileV9 {
             file,
             ends,
             reference,
         };
-        return format::encode(CURRENT_VERSION, &FileV10 { file, force });
+        let file = FileV10 { file, force };
+        if local.iter().all(Option::is_none) {
+            return format::encode(10, &file);
+        }
+        return format::encode(CURRENT_VERSION, &FileV11 { file, local });
     }
     if reference != [&sm.heave, &sm.pitch].map(|d| middle(d.amplitude)) {
         let file = FileV9 {
@@ -239,9 +220,9 @@ pub fn encode(m: &StoredModel) -> Result<Vec<u8>, FormatError> {
     }
 }
 
-/// A version-4 to 10 payload.
+/// A version-4 to 11 payload.
 pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, FormatError> {
-    let (mut reference, mut force) = (None, [None; 2]);
+    let (mut reference, mut force, mut local) = (None, [None; 2], [None, None]);
     let (v7, ends) = match version {
         4 => {
             let file = format::decode_payload::<FileV4>(payload)?;
@@ -267,12 +248,19 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             (parts, Some(v8.ends))
         }
         _ => {
-            let v9: FileV9 = if version == 9 {
-                format::decode_payload(payload)?
-            } else {
-                let v10: FileV10 = format::decode_payload(payload)?;
-                force = v10.force;
-                v10.file
+            let v9: FileV9 = match version {
+                9 => format::decode_payload(payload)?,
+                10 => {
+                    let v10: FileV10 = format::decode_payload(payload)?;
+                    force = v10.force;
+                    v10.file
+                }
+                _ => {
+                    let v11: FileV11 = format::decode_payload(payload)?;
+                    local = v11.local;
+                    force = v11.file.force;
+                    v11.file.file
+                }
             };
             reference = Some(v9.reference);
             let v7 = v9.file;
@@ -314,12 +302,21 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
                         (c.heave.into(), c.pitch.into());
                     (heave.ends, pitch.ends) = (ends.map(|e| e[0]), ends.map(|e| e[1]));
                     [heave.force, pitch.force] = force;
+                    [heave.local, pitch.local] = local.map(|l| {
+                        l.map(|levels| {
+                            Box::new(levels.map(|l| LevelScores {
+                                held_out: l.held_out,
+                                between: l.between,
+                            }))
+                        })
+                    });
                     Some(Calibrations { heave, pitch })
                 }
-                (None, None) if force == [None; 2] => None,
+                (None, None) if force == [None; 2] && local.iter().all(Option::is_none) => None,
                 _ => {
                     return Err(FormatError::Decode(
-                        "band calibration ends or force bands without a band calibration".into(),
+                        "band calibration ends, force bands or local scores without a band calibration"
+                            .into(),
                     ));
                 }
             },
@@ -327,59 +324,4 @@ pub(super) fn decode(version: u32, payload: &[u8]) -> Result<StoredModel, Format
             training_seconds: f.training_seconds,
         },
     })
-}
-
-/// An ensemble whose networks all take `inputs` inputs and give C_L, C_M.
-fn networks(n: NetworksV4, inputs: usize, features: Features) -> Result<Networks, FormatError> {
-    let members = members(n.members, features)?;
-    let shaped = |e: &crate::elm::Elm| e.inputs() == inputs && e.targets() == 2;
-    if !members.iter().all(shaped) || n.feature_min.len() != inputs || n.feature_max.len() != inputs
-    {
-        return Err(FormatError::Decode(format!(
-            "an ensemble of this form takes {inputs} inputs and gives C_L, C_M"
-        )));
-    }
-    Ok(Networks {
-        members,
-        selection: n.selection.map(SelectionReport::from),
-        rows: n.rows,
-        feature_min: n.feature_min,
-        feature_max: n.feature_max,
-    })
-}
-
-impl From<&Networks> for NetworksV4 {
-    fn from(n: &Networks) -> Self {
-        Self {
-            members: n.members.iter().map(ElmV1::from).collect(),
-            selection: n.selection.as_ref().map(SelectionV1::from),
-            rows: n.rows,
-            feature_min: n.feature_min.clone(),
-            feature_max: n.feature_max.clone(),
-        }
-    }
-}
-
-impl From<&MotionDomain> for MotionDomainV4 {
-    fn from(d: &MotionDomain) -> Self {
-        Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            mean_wind_speed: d.mean_wind_speed,
-        }
-    }
-}
-
-impl From<MotionDomainV4> for MotionDomain {
-    fn from(d: MotionDomainV4) -> Self {
-        Self {
-            reduced_velocity: d.reduced_velocity,
-            amplitude: d.amplitude,
-            amplitude_nondimensional: d.amplitude_nondimensional,
-            // Versions 4-8 read at the middle; `decode` sets a version-9 file's own.
-            reference_amplitude: middle(d.amplitude),
-            mean_wind_speed: d.mean_wind_speed,
-        }
-    }
 }

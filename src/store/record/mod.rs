@@ -33,6 +33,10 @@
 //! - Version 10 is version 9 followed by each motion's force bands
 //!   ([`Calibration::force`]); versions 1-9 load without them. `current` writes it only
 //!   for a model that has them.
+//! - Version 11 is version 10 followed by each motion's scores behind bands that follow
+//!   the reduced velocity ([`Calibration::local`]); versions 1-10 load with uniform
+//!   bands. `current` writes it only for a model that has them (every model trained
+//!   with at least 9 held-out groups since 2026-12-25), 10 for one with force bands.
 
 use super::StoredModel;
 use super::format::{self, FormatError};
@@ -49,6 +53,7 @@ use serde::{Deserialize, Serialize};
 mod current;
 mod parts;
 mod tags;
+mod v4;
 
 pub use current::{CURRENT_VERSION, encode};
 
@@ -286,7 +291,7 @@ pub fn decode(bytes: &[u8]) -> Result<StoredModel, FormatError> {
             let FormV3::Superposed { heave, pitch } = form;
             Ok((heave.try_into()?, pitch.try_into()?))
         }),
-        4..=10 => current::decode(version, payload),
+        4..=11 => current::decode(version, payload),
         v => Err(FormatError::Version(v)),
     }
 }

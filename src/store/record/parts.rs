@@ -174,6 +174,8 @@ impl From<CalibrationV3> for Calibration {
             ends: None,
             // Versions 1-9: no force bands.
             force: None,
+            // Versions 1-10: uniform bands over the reduced velocities.
+            local: None,
         }
     }
 }
