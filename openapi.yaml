@@ -1198,7 +1198,8 @@ components:
             records nearest it, never above the held-out quantile), and this is its width where
             those scores are at their 90 % quantile; with fewer it is one width over the
             middle 70 % of the trained reduced velocities, and a component's two coefficients
-            share it. Towards the ends of the range every band widens, to 2x at the ends.
+            share it. Towards the ends of the range every band widens, to 2x at the ends (1.5x for
+            one width).
     BandWidthsAt:
       type: object
       description: The bands' relative half-widths calibrated at one amplitude pair.

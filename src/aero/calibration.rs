@@ -68,9 +68,8 @@ pub(crate) use scale::magnitudes;
 pub use scale::{Calibration, LevelScores};
 use scores::{Point, Reader, columns, relative_scores};
 pub use width::{
-    DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, FORCE_EDGE_GROWTH, FORCE_EDGE_START,
-    MIN_CALIBRATION_GROUPS, NEAREST_SCORES, PER_COEFFICIENT_GROUPS, edge_factor, force_edge_factor,
-    range_position,
+    DEPLOYED_MARGIN, EDGE_GROWTH, EDGE_START, MIN_CALIBRATION_GROUPS, NEAREST_SCORES,
+    PER_COEFFICIENT_GROUPS, UNIFORM_EDGE_GROWTH, edge_factor, range_position, uniform_edge_factor,
 };
 use width::{capped, quantiles};
 

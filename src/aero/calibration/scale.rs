@@ -104,6 +104,18 @@ impl Calibration {
         }
     }
 
+    /// The factor on a band's half-width at `v_r` for a model trained over reduced
+    /// velocities `range`: [`super::edge_factor`] where the bands follow the reduced
+    /// velocity, [`super::uniform_edge_factor`] for one width over the range (the shape
+    /// it was calibrated with).
+    pub fn edge_factor(&self, v_r: f64, range: [f64; 2]) -> f64 {
+        if self.local.is_some() {
+            super::edge_factor(v_r, range)
+        } else {
+            super::uniform_edge_factor(v_r, range)
+        }
+    }
+
     /// Whether the quantile carries the conformal guarantee (see
     /// [`super::MIN_CALIBRATION_GROUPS`]).
     pub fn is_conformal(&self) -> bool {
@@ -189,5 +201,9 @@ mod tests {
         assert!((c.half_width(VALUES, 3.0, 0.05)[3] - 0.004).abs() < 1e-15);
         // The ends' levels, without scores, keep their uniform widths.
         assert!(close(c.half_width(VALUES, 8.0, 0.09), 0.04));
+        // At the ends of the trained range the bands widen 2x; one width over the range
+        // (an older file's) 1.5x, as it was calibrated.
+        assert_eq!(c.edge_factor(16.0, [2.0, 16.0]), 2.0);
+        assert_eq!(calibration().edge_factor(16.0, [2.0, 16.0]), 1.5);
     }
 }

@@ -56,9 +56,9 @@ pub const DEPLOYED_MARGIN: f64 = 1.2;
 /// 0.8-2, floors under them, the edge shapes below), this one with [`DEPLOYED_MARGIN`]
 /// kept every sampling of both at >= 87 % (narrower ones, at 2.0-2.2x, held 85-86 %,
 /// margins larger or more points held more at more width): retrained, lowest
-/// 87.4 and 91.3 %, mean 96.3 %, median half-widths 2.35 and 2.37x the median error
-/// (one width over the range: 4.51 and 4.03x); the held-out seed 2028 87.9 % at 2.62x
-/// (4.08x). At 5 % noise the scores between the records are noisy too: mean 92.4 %, but
+/// 87.4 and 91.3 %, mean 96.2 %, median half-widths 2.35 and 2.37x the median error
+/// (one width over the range: 4.51 and 4.03x); the held-out seed 2028 87.5 % at 2.62x
+/// (4.08x). At 5 % noise the scores between the records are noisy too: mean 92.3 %, but
 /// the lowest sampling 76.1 % (one width: 98.3 and 85.9 %, at 6.2x; 4.2x now).
 pub const NEAREST_SCORES: usize = 3;
 
@@ -79,16 +79,15 @@ pub const EDGE_START: f64 = 0.7;
 /// from 1 up); 2 from 0.8 put the Great Belt bridge, which flutters near xi 0.9, in
 /// reach of another mode on more samplings (seed 2027: the interval's half-width P90
 /// 18.3 %, against 0.57 % with 1 from 0.7), and a coupled model's limit cycle at the
-/// top of its range lost its interval. (With uniform bands 0.5 from 0.7 was best, BENCHMARKS.md,
-/// "Where the bands miss"; the force bands keep that shape, [`force_edge_factor`].)
+/// top of its range lost its interval. (With one width over the range 0.5 was best,
+/// BENCHMARKS.md, "Where the bands miss": [`UNIFORM_EDGE_GROWTH`].)
 pub const EDGE_GROWTH: f64 = 1.0;
 
-/// [`EDGE_START`] of the force bands of a history (`/predict`).
-pub const FORCE_EDGE_START: f64 = 0.7;
-
-/// [`EDGE_GROWTH`] of the force bands of a history: the derivative bands' shape when the
-/// force bands were calibrated (BENCHMARKS.md, "force bands").
-pub const FORCE_EDGE_GROWTH: f64 = 0.5;
+/// [`EDGE_GROWTH`] of bands with one width over the range: a model stored before its
+/// bands followed the reduced velocity (file versions before 11), or trained with fewer
+/// than [`PER_COEFFICIENT_GROUPS`] held-out groups, and the force bands of a history
+/// (`/predict`), which were calibrated with it.
+pub const UNIFORM_EDGE_GROWTH: f64 = 0.5;
 
 /// Where `v_r` lies in the trained `range`: 0 at its middle, 1 at either end (xi; above
 /// 1 outside). The bands miss most in the outer fifth (BENCHMARKS.md, "Where the bands
@@ -100,24 +99,26 @@ pub fn range_position(v_r: f64, range: [f64; 2]) -> f64 {
 }
 
 /// The factor on a derivative band's half-width at `v_r` for a model trained over
-/// reduced velocities `range` (see [`EDGE_GROWTH`]).
+/// reduced velocities `range` whose bands follow the reduced velocity (see
+/// [`EDGE_GROWTH`]).
 pub fn edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
-    ramp(v_r, range, EDGE_START, EDGE_GROWTH)
+    ramp(v_r, range, EDGE_GROWTH)
 }
 
-/// The factor on a force band's half-width for a history whose dominant reduced velocity
-/// is `v_r` (see [`FORCE_EDGE_GROWTH`]).
-pub fn force_edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
-    ramp(v_r, range, FORCE_EDGE_START, FORCE_EDGE_GROWTH)
+/// The same for a band of one width over the range, and for a force band at a history's
+/// dominant reduced velocity `v_r` (see [`UNIFORM_EDGE_GROWTH`]).
+pub fn uniform_edge_factor(v_r: f64, range: [f64; 2]) -> f64 {
+    ramp(v_r, range, UNIFORM_EDGE_GROWTH)
 }
 
-/// 1 out to xi = `start`, then linear in xi to 1 + `growth` at the ends of `range`.
-fn ramp(v_r: f64, range: [f64; 2], start: f64, growth: f64) -> f64 {
+/// 1 out to xi = [`EDGE_START`], then linear in xi to 1 + `growth` at the ends of
+/// `range`.
+fn ramp(v_r: f64, range: [f64; 2], growth: f64) -> f64 {
     if range[1] <= range[0] {
         return 1.0;
     }
     let xi = range_position(v_r, range);
-    1.0 + growth * ((xi - start) / (1.0 - start)).max(0.0)
+    1.0 + growth * ((xi - EDGE_START) / (1.0 - EDGE_START)).max(0.0)
 }
 
 /// The relative half-widths at `v_r` of a level with scores between the records
@@ -231,10 +232,10 @@ mod tests {
             "extrapolated: xi 1.3 keeps growing"
         );
         assert_eq!(edge_factor(5.0, [5.0, 5.0]), 1.0, "one reduced velocity");
-        // The force bands' shape: from xi 0.7 to 1.5x at the ends.
-        assert_eq!(force_edge_factor(13.8, r), 1.0);
-        assert!(close(force_edge_factor(14.95, r), 1.25));
-        assert!(close(force_edge_factor(2.0, r), 1.5));
+        // One width's (and the force bands') shape: from xi 0.7 to 1.5x at the ends.
+        assert_eq!(uniform_edge_factor(13.8, r), 1.0);
+        assert!(close(uniform_edge_factor(14.95, r), 1.25));
+        assert!(close(uniform_edge_factor(2.0, r), 1.5));
     }
 
     #[test]

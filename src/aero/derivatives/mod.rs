@@ -8,7 +8,7 @@ pub use given::{Limits, check_limits};
 
 pub(crate) use fit::{harmonic_fit, scanlan_fit};
 
-use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS, edge_factor};
+use super::calibration::{Calibration, MIN_CALIBRATION_GROUPS};
 use super::error::{AeroError, REDUCED_VELOCITY_RANGE, within};
 use super::model::{Calibrations, SectionModel};
 use super::records::Motion;
@@ -194,7 +194,8 @@ pub struct Bands {
 impl Bands {
     /// The bands of `model`'s `table`: each derivative plus and minus its half-width from
     /// the two motions' calibrations at amplitudes `h0` (m) and `a0` (rad), widened
-    /// towards the ends of each motion's trained reduced velocities ([`edge_factor`]).
+    /// towards the ends of each motion's trained reduced velocities
+    /// ([`Calibration::edge_factor`]).
     fn around(
         table: &DerivativeTable,
         model: &SectionModel,
@@ -208,7 +209,7 @@ impl Bands {
             let d = table.row(i);
             let mut w = Derivatives::default();
             for (m, c, amp) in [(Motion::Heave, heave, h0), (Motion::Pitch, pitch, a0)] {
-                let edge = edge_factor(v, model.domain(m).reduced_velocity);
+                let edge = c.edge_factor(v, model.domain(m).reduced_velocity);
                 w.set_motion(m, c.half_width(d.motion(m), v, amp).map(|x| edge * x));
             }
             lower.push(v, &d.offset(&w, -1.0));

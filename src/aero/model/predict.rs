@@ -4,7 +4,7 @@
 
 use super::{Form, MotionDomain, Networks, SectionModel};
 use crate::aero::calculus::{derivative, dominant_frequency};
-use crate::aero::calibration::{FORCE_EDGE_GROWTH, force_edge_factor};
+use crate::aero::calibration::{UNIFORM_EDGE_GROWTH, uniform_edge_factor};
 use crate::aero::error::{AeroError, MAX_WIND_SPEED, finite_all, positive_at_most};
 use crate::aero::memory::history_inputs;
 use crate::aero::metrics::rms;
@@ -62,7 +62,7 @@ pub struct Prediction {
 /// history: each moving motion's calibrated half-widths ([`Calibration::force`]) times
 /// the RMS over the history of the coefficient's component from that motion, widened
 /// towards the ends of its trained reduced velocities at the history's dominant one
-/// ([`force_edge_factor`]; a history without one takes the ends' factor), the two
+/// ([`uniform_edge_factor`]; a history without one takes the ends' factor), the two
 /// motions' combined root-sum-square (their networks' errors are not the same error).
 /// They say nothing beyond the trained motion states: the warnings say when a history
 /// leaves them.
@@ -302,8 +302,8 @@ impl SectionModel {
                 Motion::Heave => (c.heave.force, [&parts.cl_h, &parts.cm_h]),
                 Motion::Pitch => (c.pitch.force, [&parts.cl_a, &parts.cm_a]),
             };
-            let edge = dominant.map_or(1.0 + FORCE_EDGE_GROWTH, |f| {
-                force_edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
+            let edge = dominant.map_or(1.0 + UNIFORM_EDGE_GROWTH, |f| {
+                uniform_edge_factor(at.u / (f * at.b), self.domain(m).reduced_velocity)
             });
             for ((s, f), part) in squares.iter_mut().zip(force?).zip(part) {
                 *s += (edge * f * rms(part)).powi(2);

@@ -153,7 +153,8 @@ pub struct BandSummary {
     /// records nearest it, never above the held-out quantile), and this is its width where
     /// those scores are at their 90 % quantile; with fewer it is one width over the
     /// middle 70 % of the trained reduced velocities, and a component's two coefficients
-    /// share it. Towards the ends of the range every band widens, to 2x at the ends.
+    /// share it. Towards the ends of the range every band widens, to 2x at the ends (1.5x for
+    /// one width).
     pub relative_half_width: DerivativeWidths,
     /// The same at each amplitude the bands are calibrated at: the lowest, the reference and
     /// the highest trained ones of both motions (a band asked between two comes from
