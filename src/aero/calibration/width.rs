@@ -74,9 +74,11 @@ pub const EDGE_START: f64 = 0.7;
 /// Why: the lowest and highest v_r never leave the training rows, so every held-out group
 /// a quantile comes from is interior, and no score between the records lies in the
 /// outer gaps either, while the deployed model's errors are largest in the outer fifth
-/// of its range. Measured with [`NEAREST_SCORES`] (its "Why"): growths 0.5-2 from xi
-/// 0.7 or 0.8 held the lowest sampling of seeds 2026 and 2027 alike (87.4 % and 91-93 %
-/// from 1 up); 2 from 0.8 put the Great Belt bridge, which flutters near xi 0.9, in
+/// of its range. Measured with [`NEAREST_SCORES`] (its "Why"), the lowest sampling of
+/// seeds 2026 and 2027 and their median half-widths: growth 0.5 from xi 0.7 85.1 and
+/// 89.6 % (2.15 / 2.24x), 1 from 0.7 87.4 and 91.3 % (2.35 / 2.37x), 2 from 0.7 88.7 and
+/// 92.7 % (2.56 / 2.53x), 2 from 0.8 87.4 and 91.5 % (2.44 / 2.40x); 2 from 0.8 put the
+/// Great Belt bridge, which flutters near xi 0.9, in
 /// reach of another mode on more samplings (seed 2027: the interval's half-width P90
 /// 18.3 %, against 0.57 % with 1 from 0.7), and a coupled model's limit cycle at the
 /// top of its range lost its interval. (With one width over the range 0.5 was best,
