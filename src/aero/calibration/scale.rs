@@ -84,8 +84,10 @@ impl Calibration {
             let grow = (self.amplitude / amp).max(1.0);
             return reference.1.map(|s| s * grow);
         };
-        let lo = (lo.0, self.level_at(Level::Lowest, lo.1, v_r));
-        let hi = (hi.0, self.level_at(Level::Highest, hi.1, v_r));
+        // An end's scales at `v_r`, read only where `amp` needs them (not at the default
+        // amplitude, the reference).
+        let at =
+            |level: Level, (a, uniform): (f64, [f64; 4])| (a, self.level_at(level, uniform, v_r));
         let between = |(a, p): (f64, [f64; 4]), (b, q): (f64, [f64; 4])| {
             let t = (amp - a) / (b - a);
             std::array::from_fn(|j| (a * p[j] + t * (b * q[j] - a * p[j])) / amp)
@@ -94,13 +96,13 @@ impl Calibration {
             // Exactly the reference's (the default amplitude), without a rounding.
             reference.1
         } else if amp <= lo.0 {
-            lo.1.map(|s| s * lo.0 / amp)
+            at(Level::Lowest, lo).1.map(|s| s * lo.0 / amp)
         } else if amp < reference.0 {
-            between(lo, reference)
+            between(at(Level::Lowest, lo), reference)
         } else if amp < hi.0 {
-            between(reference, hi)
+            between(reference, at(Level::Highest, hi))
         } else {
-            hi.1
+            at(Level::Highest, hi).1
         }
     }
 
